@@ -4,6 +4,8 @@
 //! `*_default_tol` helpers reproduce Octave's `rank/null/orth/pinv` default
 //! `max(rows, cols) * sigma_max * eps`, which is what the reference cases used.
 
+pub mod dense;
+
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 
 /// The scalar of the core.
@@ -71,7 +73,7 @@ pub struct FullSvd {
 /// Full SVD (see [`FullSvd`]). Returns `None` if the decomposition fails to converge
 /// or `a` holds a non-finite entry.
 pub fn full_svd(a: &Mat) -> Option<FullSvd> {
-    if a.iter().any(|x| !x.is_finite()) {
+    if a.as_slice().iter().any(|x| !x.is_finite()) {
         return None;
     }
     let (m, n) = a.shape();
@@ -113,7 +115,7 @@ pub fn full_svd(a: &Mat) -> Option<FullSvd> {
 
 /// Singular values of `a`, decreasing.
 pub fn singular_values(a: &Mat) -> Option<Vec<Real>> {
-    if a.iter().any(|x| !x.is_finite()) {
+    if a.as_slice().iter().any(|x| !x.is_finite()) {
         return None;
     }
     if a.nrows() == 0 || a.ncols() == 0 {
@@ -230,40 +232,37 @@ pub fn solve(a: &Mat, b: &Mat, rcond_min: Real) -> Option<Mat> {
 /// A Cholesky factorisation of a symmetric positive definite matrix, refused when its
 /// pivots show it numerically singular: `(min L_ii / max L_ii)^2 <= rcond_min` (an upper
 /// bound of the reciprocal condition number, cheap compared with an SVD).
-pub struct Spd(nalgebra::Cholesky<Real, nalgebra::Dyn>);
+pub struct Spd(dense::Cholesky);
 
 impl Spd {
-    /// Factorises `a` (its lower triangle is used).
+    /// Factorises `a` (its lower triangle is used); `None` when it is not positive
+    /// definite to a pivot-based reciprocal condition above `rcond_min`.
     pub fn new(a: &Mat, rcond_min: Real) -> Option<Spd> {
-        if !a.is_square() || a.iter().any(|x| !x.is_finite()) {
+        let f = Spd(dense::Cholesky::new(a)?);
+        if f.0.size() > 0 && f.rcond_estimate() <= rcond_min {
             return None;
         }
-        let ch = a.clone().cholesky()?;
-        let d = ch.l_dirty().diagonal();
-        if d.is_empty() {
-            return Some(Spd(ch));
-        }
-        let (lo, hi) = d.iter().fold((Real::INFINITY, 0.0f64), |(lo, hi), &x| (lo.min(x.abs()), hi.max(x.abs())));
-        if hi <= 0.0 || (lo / hi).powi(2) <= rcond_min {
-            return None;
-        }
-        Some(Spd(ch))
+        Some(f)
     }
 
-    /// `a^-1 b`; `None` if the result is not finite.
+    /// `a^-1 b`; `None` if the result is not finite or `b` has the wrong number of rows.
     pub fn solve(&self, b: &Mat) -> Option<Mat> {
-        let x = self.0.solve(b);
-        if x.iter().all(|v| v.is_finite()) {
-            Some(x)
-        } else {
-            None
-        }
+        self.0.solve(b).filter(all_finite)
+    }
+
+    /// `a^-1 diag(d)`; `None` if the result is not finite or `d` has the wrong length.
+    pub fn solve_diagonal(&self, d: &[Real]) -> Option<Mat> {
+        self.0.solve_diagonal(d).filter(all_finite)
+    }
+
+    /// `L^-1 b` with `a = L L'`, so that `b' a^-1 b = (L^-1 b)' (L^-1 b)`.
+    pub fn solve_lower(&self, b: &Mat) -> Option<Mat> {
+        self.0.solve_lower(b).filter(all_finite)
     }
 
     /// `(min L_ii / max L_ii)^2`, the pivot-based condition estimate.
     pub fn rcond_estimate(&self) -> Real {
-        let d = self.0.l_dirty().diagonal();
-        let (lo, hi) = d.iter().fold((Real::INFINITY, 0.0f64), |(lo, hi), &x| (lo.min(x.abs()), hi.max(x.abs())));
+        let (lo, hi) = self.0.pivots().fold((Real::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x.abs()), hi.max(x.abs())));
         if hi > 0.0 {
             (lo / hi).powi(2)
         } else {
@@ -280,7 +279,7 @@ pub fn inverse(a: &Mat, rcond_min: Real) -> Option<Mat> {
 /// Eigen-decomposition of a symmetric matrix: eigenvalues ascending and the matching
 /// orthonormal eigenvectors as columns. `a` is symmetrised first.
 pub fn symmetric_eigen(a: &Mat) -> Option<(Vec<Real>, Mat)> {
-    if !a.is_square() || a.iter().any(|x| !x.is_finite()) {
+    if !a.is_square() || a.as_slice().iter().any(|x| !x.is_finite()) {
         return None;
     }
     let n = a.nrows();
@@ -385,28 +384,33 @@ pub fn exact_diagonal(m: &Mat) -> Option<Vector> {
         return None;
     }
     let n = m.nrows();
-    for j in 0..n {
-        for i in 0..n {
-            if i != j && m[(i, j)] != 0.0 {
-                return None;
-            }
-        }
-    }
-    Some(m.diagonal())
+    let s = m.as_slice();
+    let diagonal = Vector::from_iterator(n, (0..n).map(|i| s[i * n + i]));
+    // Off-diagonal entries are all zero exactly when the nonzeros are all on the diagonal
+    // (a count, which vectorises, instead of a branch per entry).
+    let nonzero = |v: &[Real]| v.iter().map(|&x| (x != 0.0) as usize).sum::<usize>();
+    (nonzero(s) == nonzero(diagonal.as_slice())).then_some(diagonal)
 }
 
 /// `k a` (k square), scaling rows when `k` is diagonal.
 pub fn mul_left(k: &Mat, a: &Mat) -> Mat {
     match exact_diagonal(k) {
-        Some(d) => {
-            let mut out = a.clone();
-            for (i, mut row) in out.row_iter_mut().enumerate() {
-                row *= d[i];
-            }
-            out
-        }
+        Some(d) => scale_rows(&d, a),
         None => k * a,
     }
+}
+
+/// `diag(d) a`.
+pub fn scale_rows(d: &Vector, a: &Mat) -> Mat {
+    let mut out = a.clone();
+    if out.nrows() > 0 {
+        for col in out.as_mut_slice().chunks_exact_mut(d.len()) {
+            for (x, &di) in col.iter_mut().zip(d.as_slice()) {
+                *x *= di;
+            }
+        }
+    }
+    out
 }
 
 /// `a k` (k square), scaling columns when `k` is diagonal.
@@ -414,13 +418,23 @@ pub fn mul_right(a: &Mat, k: &Mat) -> Mat {
     match exact_diagonal(k) {
         Some(d) => {
             let mut out = a.clone();
-            for (j, mut col) in out.column_iter_mut().enumerate() {
-                col *= d[j];
+            if out.nrows() > 0 {
+                for (col, &dj) in out.as_mut_slice().chunks_exact_mut(a.nrows()).zip(d.as_slice()) {
+                    for x in col.iter_mut() {
+                        *x *= dj;
+                    }
+                }
             }
             out
         }
         None => a * k,
     }
+}
+
+/// Largest absolute entry (0 for an empty matrix), over the storage slice: nalgebra's
+/// `amax` walks a generic iterator, several times slower at these sizes.
+pub fn max_abs(a: &[Real]) -> Real {
+    a.iter().fold(0.0, |m, &x| m.max(x.abs()))
 }
 
 /// Frobenius norm.
@@ -430,7 +444,7 @@ pub fn frobenius(a: &Mat) -> Real {
 
 /// True when every entry is finite.
 pub fn all_finite(a: &Mat) -> bool {
-    a.iter().all(|x| x.is_finite())
+    a.as_slice().iter().all(|x| x.is_finite())
 }
 
 /// Largest absolute entry of `a - a'` (0 for a symmetric matrix).

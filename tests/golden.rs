@@ -28,6 +28,10 @@ impl Check<'_> {
     }
 }
 
+/// Blocks of the homogeneous solution whose largest entry is below this fraction of the
+/// largest entry of their kernel vectors are round-off (compared as "both that small").
+const ROUNDOFF_BLOCK_RTOL: f64 = 1e-5;
+
 fn is_error(v: &Value) -> bool {
     v.get("error").is_some()
 }
@@ -218,11 +222,32 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
                     if rh[k] == eh[k] { Ok(()) } else { Err(format!("{} != {}", rh[k], eh[k])) },
                 );
             }
-            for u in ["w", "s", "u", "zr"] {
-                for p in ["co", "h", "rb"] {
+            for p in ["co", "h", "rb"] {
+                // A block whose entries are round-off of the rest of its kernel vectors
+                // (e.g. `uh` of DLR_grasp_tips3: 1e-6 against 0.5 elsewhere, just above
+                // the 1e-7 clipping) has no meaningful direction to compare: both must
+                // then be that small, and only larger blocks are compared as subspaces.
+                let scale = ["w", "s", "u", "zr"]
+                    .iter()
+                    .filter_map(|u| eh.get(format!("{u}{p}")).and_then(to_mat))
+                    .fold(0.0f64, |m, b| m.max(b.amax()));
+                let noise = ROUNDOFF_BLOCK_RTOL * scale;
+                for u in ["w", "s", "u", "zr"] {
                     let k = format!("{u}{p}");
                     if let (Some(a), Some(b)) = (to_mat(&rh[&k]), eh.get(&k).and_then(to_mat)) {
-                        c.record(&format!("quasistatic_hsolution.{k}"), same_subspace_rank_rtol(&a, &b, 1e-9, 1e-9));
+                        let result = if b.amax() <= noise {
+                            if a.amax() <= noise {
+                                Ok(())
+                            } else {
+                                Err(format!(
+                                    "reference block is round-off (<= {noise:.1e}) but ours reaches {:.1e}",
+                                    a.amax()
+                                ))
+                            }
+                        } else {
+                            same_subspace_rank_rtol(&a, &b, 1e-9, 1e-9)
+                        };
+                        c.record(&format!("quasistatic_hsolution.{k}"), result);
                     }
                 }
             }

@@ -177,7 +177,7 @@ fn quality_indices_are_invariant_under_a_change_of_wrist_pose() {
         for idx in quality::QualityIndex::ALL {
             match (q0.get(idx), q1.get(idx)) {
                 (Some(a), Some(b)) => {
-                    assert!((a - b).abs() <= 1e-8 * a.abs().max(1e-12), "{hand} {}: {a} vs {b}", idx.name())
+                    assert!((a - b).abs() <= 1e-8 * a.abs().max(1e-12), "{hand} {}: {a} vs {b} ({q0:?})", idx.name())
                 }
                 (None, None) => {}
                 (a, b) => panic!("{hand} {}: {a:?} vs {b:?}", idx.name()),

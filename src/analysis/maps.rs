@@ -1,9 +1,10 @@
 //! The quasi-static solution of eq. (4) for a synergy reference change (`SGquasistatic`)
 //! and its linear input-output maps eqs. (5)-(8) (`SGquasistaticMaps`).
 
-use super::{spd_named, spd_solve, AResult, Options};
+use super::{spd_named, spd_solve, AResult, Options, Singular};
 use crate::grasp::Grasp;
-use crate::math::{Mat, Real, Vector};
+use crate::math::dense::SparseColumns;
+use crate::math::{exact_diagonal, max_abs, mul_left, mul_right, Mat, Real, Vector};
 
 /// Linear maps from the synergy reference variation `dzr` (nz) to the outputs.
 #[derive(Debug, Clone)]
@@ -34,21 +35,52 @@ pub struct QuasistaticMaps {
 /// `X = (Uq + Kq)^-1 Kq`, `Z = S' Uq X S`, `Y = (Z + Kz)^-1 Kz`, then
 /// `V = Vq X S Y`, `P = Pq X S Y`, `Q = X S Y`, `T = Uq X S Y`.
 /// Fails when `G Kc G'` (a singular grasp), `Uq + Kq` or `Z + Kz` is singular.
+///
+/// `Uq X S` is formed as `Kq (S - X S)` (since `Uq X = (Uq + Kq - Kq)(Uq + Kq)^-1 Kq =
+/// Kq - Kq X`), which saves an nq x nq x nz product, unless the joints are much stiffer
+/// than the contacts, where that difference would cancel.
 pub fn quasistatic_maps(g: &Grasp, opts: &Options) -> AResult<QuasistaticMaps> {
     let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
-    let gk = crate::math::mul_right(gm, kc); // 6 x nl
+    // The hand Jacobian is mostly structural zeros: its products go through its nonzeros.
+    let js = SparseColumns::of(j);
+    let gk = mul_right(gm, kc); // 6 x nl
     let gkgt = spd_named(&(&gk * gm.transpose()), "G Kc G'", opts)?;
-    let kcj = crate::math::mul_left(kc, j); // nl x nq
-    let vq = spd_solve(&gkgt, &(&gk * j), "G Kc G'")?; // 6 x nq
-                                                       // Pq = Kc J - Kc G' (G Kc G')^-1 G Kc J = Kc J - (G Kc)' Vq.
-    let pq = &kcj - gk.transpose() * &vq;
-    let uq = j.transpose() * &pq;
-    let x = spd_solve(&spd_named(&(&uq + kq), "Uq + Kq", opts)?, kq, "Uq + Kq")?;
+    let vq = spd_solve(&gkgt, &sparse(js.left_mul(&gk), "G Kc J")?, "G Kc G'")?; // 6 x nq
+                                                                                 // Pq = Kc J - Kc G' (G Kc G')^-1 G Kc J = Kc J - (G Kc)' Vq.
+    let pq = mul_left(kc, j) - gk.transpose() * &vq;
+    let uq = sparse(js.transpose_mul(&pq), "J' Pq")?;
+    let a = spd_named(&(&uq + kq), "Uq + Kq", opts)?;
+    let kq_diag = exact_diagonal(kq);
+    let x = solve_stiffness(&a, kq, kq_diag.as_ref(), "Uq + Kq")?;
     let xs = &x * s;
-    let z = s.transpose() * &uq * &xs;
-    let y = spd_solve(&spd_named(&(&z + kz), "S' Uq X S + Kz", opts)?, kz, "S' Uq X S + Kz")?;
+    let uqxs = match &kq_diag {
+        Some(d) if max_abs(d.as_slice()) <= UQX_SHORTCUT_MAX_RATIO * max_abs(uq.as_slice()) => mul_left(kq, &(s - &xs)),
+        _ => &uq * &xs,
+    };
+    let z = s.transpose() * &uqxs;
+    let name = "S' Uq X S + Kz";
+    let y = solve_stiffness(&spd_named(&(&z + kz), name, opts)?, kz, exact_diagonal(kz).as_ref(), name)?;
     let xsy = &xs * &y;
-    Ok(QuasistaticMaps { v: &vq * &xsy, p: &pq * &xsy, q: xsy.clone(), t: &uq * &xsy, y, vq, x, pq, uq })
+    Ok(QuasistaticMaps { v: &vq * &xsy, p: &pq * &xsy, t: &uqxs * &y, q: xsy, y, vq, x, pq, uq })
+}
+
+/// `Kq / Uq` (largest entries) up to which `Uq X S = Kq (S - X S)` loses at most ~3 of
+/// 16 digits to cancellation.
+const UQX_SHORTCUT_MAX_RATIO: Real = 1e3;
+
+/// The result of a sparse product, or a [`Singular`] naming `name` on a shape mismatch
+/// (which the grasp's construction rules out).
+pub(crate) fn sparse(product: Option<Mat>, name: &str) -> AResult<Mat> {
+    product.ok_or_else(|| Singular::new(name, "the factors' shapes do not match"))
+}
+
+/// `f^-1 k` for a stiffness `k`, exploiting a diagonal `k` (`diagonal`).
+fn solve_stiffness(f: &crate::math::Spd, k: &Mat, diagonal: Option<&Vector>, name: &str) -> AResult<Mat> {
+    let x = match diagonal {
+        Some(d) => f.solve_diagonal(d.as_slice()),
+        None => f.solve(k),
+    };
+    x.ok_or_else(|| Singular::new(name, "the solution is not finite"))
 }
 
 /// The response to a synergy reference change `dzr` (`SGquasistatic`), eq. (4).

@@ -10,10 +10,10 @@
 //! - `uot  = sigma_max(Ho) / sigma_min(Ho)` (uniformity of transformation, as the
 //!   toolbox and the paper's Table II; the paper's text defines the reciprocal).
 //!
-//! Differences from the toolbox: singular values come from an SVD instead of `eigs`, so
-//! the toolbox's complex `mev` (a negative round-off determinant) is a real, tiny value,
-//! and a singular `G G'` or `Ho` gives `None` instead of `Inf`/garbage.
-
+//! Differences from the toolbox: singular values come from QR and one-sided Jacobi
+//! instead of `eigs`; `mev` of a rank-deficient `Ho` is 0 (the toolbox's is a tiny
+//! round-off product, or complex from a negative round-off determinant); and a singular
+//! `G G'` or `Ho` gives `None` instead of `Inf`/garbage.
 use super::Options;
 use crate::math::{singular_values, Mat, Real};
 
@@ -85,10 +85,16 @@ impl QualityIndices {
     }
 }
 
+/// Singular values (descending) by QR and one-sided Jacobi, which is several times faster
+/// than a general SVD at these sizes and as accurate; the SVD if Jacobi fails.
+fn small_singular_values(a: &Mat) -> Option<Vec<Real>> {
+    crate::math::dense::singular_values_jacobi(a).or_else(|| singular_values(a))
+}
+
 /// The five indices of grasp matrix `g` (6 x nl) and Jacobian `j` (nl x n).
 pub fn quality_indices(g: &Mat, j: &Mat, opts: &Options) -> QualityIndices {
     let mut out = QualityIndices::default();
-    let Some(sg) = singular_values(g) else {
+    let Some(sg) = small_singular_values(g) else {
         out.warnings.push("G has non-finite entries".into());
         return out;
     };
@@ -101,20 +107,29 @@ pub fn quality_indices(g: &Mat, j: &Mat, opts: &Options) -> QualityIndices {
     }
     out.msvg = Some(sg[5]);
     out.gii = Some(sg[5] / sg[0]);
-    let ggt = g * g.transpose();
-    let Some(ho) = crate::math::solve(&ggt, &(g * j), 0.0) else {
+    let ggt = crate::math::dense::gram(&g.transpose());
+    // J's structural zeros are skipped as the right-hand factor of G J.
+    let ho =
+        crate::math::dense::SparseColumns::of(j).left_mul(g).and_then(|gj| match crate::math::Spd::new(&ggt, 0.0) {
+            Some(f) => f.solve(&gj),
+            None => crate::math::solve(&ggt, &gj, 0.0),
+        });
+    let Some(ho) = ho else {
         out.warnings.push("G G' could not be inverted".into());
         return out;
     };
-    let Some(sh) = singular_values(&ho) else {
+    let Some(sh) = small_singular_values(&ho) else {
         out.warnings.push("Ho has non-finite entries".into());
         return out;
     };
     // Ho is 6 x n: with fewer than 6 columns it has rank < 6 and no volume.
     let smax = sh.first().copied().unwrap_or(0.0);
     let smin = if sh.len() >= 6 { sh[5] } else { 0.0 };
-    out.mev = Some(if sh.len() >= 6 { sh[..6].iter().product() } else { 0.0 });
-    if smax <= 0.0 || smin / smax <= opts.quality_rcond_min {
+    let rank_deficient = smax <= 0.0 || smin / smax <= opts.quality_rcond_min;
+    // A rank-deficient Ho spans no volume: its smallest singular value is round-off, and
+    // so would be the product (the toolbox's tiny, even complex, value).
+    out.mev = Some(if sh.len() >= 6 && !rank_deficient { sh[..6].iter().product() } else { 0.0 });
+    if rank_deficient {
         out.warnings.push(format!(
             "Ho = (G^+)' J has rank < 6 (sigma_min / sigma_max = {:.2e}): the hand cannot move the object in every direction, so dtsc and uot are undefined",
             if smax > 0.0 { smin / smax } else { 0.0 }

@@ -1,0 +1,555 @@
+//! Small dense kernels for the analysis hot path (matrices of a few to a few tens of rows).
+//!
+//! Why not nalgebra's own products and factorisations: at these sizes the cost of one
+//! analysis is dominated by allocation, transposed copies and the packing that a general
+//! GEMM does, not by arithmetic. These kernels work on column-major slices in place, skip
+//! the structural zeros that hand Jacobians are full of (a contact only moves the joints
+//! of its own finger), and on x86-64 use AVX2/FMA when the CPU has it (detected at run
+//! time, so one binary runs everywhere). The results agree with the textbook formulas to
+//! round-off; `tests` below check each kernel against nalgebra.
+//!
+//! Shapes are given as `rows x cols`; every matrix is column-major (nalgebra's layout).
+
+use super::{Mat, Real};
+
+/// Which implementation of the inner loops this CPU gets (checked once).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Isa {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2Fma,
+}
+
+fn isa() -> Isa {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::sync::OnceLock;
+        static ISA: OnceLock<Isa> = OnceLock::new();
+        *ISA.get_or_init(|| {
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                Isa::Avx2Fma
+            } else {
+                Isa::Portable
+            }
+        })
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        Isa::Portable
+    }
+}
+
+/// Rows per register block of the kernels: two AVX2 vectors, four wasm SIMD ones.
+const LANES: usize = 8;
+
+/// `y += s x` over equal lengths that are multiples of [`LANES`], so the loop compiles to
+/// whole vectors with no remainder.
+#[inline(always)]
+fn axpy_lanes(y: &mut [Real], x: &[Real], s: Real, fused: bool) {
+    for (yc, xc) in y.chunks_exact_mut(LANES).zip(x.chunks_exact(LANES)) {
+        // Fixed-size arrays (the conversions cannot fail on exact chunks).
+        let (Ok(yc), Ok(xc)) = (<&mut [Real; LANES]>::try_from(yc), <&[Real; LANES]>::try_from(xc)) else {
+            continue;
+        };
+        // Whole-array values, so the vectoriser sees one load, one multiply-add and one
+        // store per lane group.
+        let (xv, mut yv) = (*xc, *yc);
+        for l in 0..LANES {
+            yv[l] = if fused { xv[l].mul_add(s, yv[l]) } else { yv[l] + xv[l] * s };
+        }
+        *yc = yv;
+    }
+}
+
+/// A matrix stored by its nonzero entries, column by column (compressed sparse columns).
+/// Hand Jacobians are mostly structural zeros: a contact only moves the joints of its
+/// own finger, up to its own link, so `J` of the paradigmatic hand with five fingertip
+/// contacts has 60 nonzeros out of 300.
+#[derive(Debug, Clone)]
+pub struct SparseColumns {
+    nrows: usize,
+    ncols: usize,
+    /// `starts[c]..starts[c + 1]` index the entries of column `c`.
+    starts: Vec<usize>,
+    rows: Vec<usize>,
+    values: Vec<Real>,
+}
+
+impl SparseColumns {
+    /// The exactly nonzero entries of `a`.
+    pub fn of(a: &Mat) -> SparseColumns {
+        let (nrows, ncols) = a.shape();
+        let mut starts = Vec::with_capacity(ncols + 1);
+        let (mut rows, mut values) = (Vec::new(), Vec::new());
+        starts.push(0);
+        if nrows > 0 {
+            for col in a.as_slice().chunks_exact(nrows) {
+                for (r, &v) in col.iter().enumerate() {
+                    if v != 0.0 {
+                        rows.push(r);
+                        values.push(v);
+                    }
+                }
+                starts.push(rows.len());
+            }
+        }
+        starts.resize(ncols + 1, 0);
+        SparseColumns { nrows, ncols, starts, rows, values }
+    }
+
+    /// Rows x columns.
+    pub fn shape(&self) -> (usize, usize) {
+        (self.nrows, self.ncols)
+    }
+
+    /// Number of stored (nonzero) entries.
+    pub fn nonzeros(&self) -> usize {
+        self.values.len()
+    }
+
+    fn column(&self, c: usize) -> impl Iterator<Item = (usize, Real)> + '_ {
+        let range = self.starts[c]..self.starts[c + 1];
+        self.rows[range.clone()].iter().copied().zip(self.values[range].iter().copied())
+    }
+
+    /// `a * self` (`a` m x nrows): one `axpy` of a column of `a` per stored entry.
+    pub fn left_mul(&self, a: &Mat) -> Option<Mat> {
+        let m = a.nrows();
+        if a.ncols() != self.nrows {
+            return None;
+        }
+        let mut out = Mat::zeros(m, self.ncols);
+        if m == 0 {
+            return Some(out);
+        }
+        let acols = a.as_slice();
+        for (c, oc) in out.as_mut_slice().chunks_exact_mut(m).enumerate() {
+            for (r, v) in self.column(c) {
+                for (o, &x) in oc.iter_mut().zip(&acols[r * m..r * m + m]) {
+                    *o += x * v;
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// `self' * a` (`a` nrows x n), as `(a' self)'`: whole-column `axpy`s vectorise,
+    /// sparse dot products do not.
+    pub fn transpose_mul(&self, a: &Mat) -> Option<Mat> {
+        Some(self.left_mul(&a.transpose())?.transpose())
+    }
+
+    /// `self * a` (`a` ncols x n): each stored entry scatters into a column of the result.
+    pub fn mul(&self, a: &Mat) -> Option<Mat> {
+        if a.nrows() != self.ncols {
+            return None;
+        }
+        let (k, n, m) = (self.ncols, a.ncols(), self.nrows);
+        let mut out = Mat::zeros(m, n);
+        if k == 0 || m == 0 {
+            return Some(out);
+        }
+        for (aj, oj) in a.as_slice().chunks_exact(k).zip(out.as_mut_slice().chunks_exact_mut(m)) {
+            for (c, &x) in aj.iter().enumerate() {
+                if x != 0.0 {
+                    for (r, v) in self.column(c) {
+                        oj[r] += v * x;
+                    }
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// `self diag(d) self'` (nrows x nrows, symmetric): a sum of sparse outer products.
+    pub fn scaled_gram(&self, d: &[Real]) -> Option<Mat> {
+        if d.len() != self.ncols {
+            return None;
+        }
+        let m = self.nrows;
+        let mut out = Mat::zeros(m, m);
+        for (c, &dc) in d.iter().enumerate() {
+            for (r1, v1) in self.column(c) {
+                let s = dc * v1;
+                for (r2, v2) in self.column(c) {
+                    out[(r2, r1)] += s * v2;
+                }
+            }
+        }
+        Some(out)
+    }
+}
+
+/// A Cholesky factor `L` (lower, `A = L L'`) of a symmetric positive definite matrix.
+#[derive(Debug, Clone)]
+pub struct Cholesky {
+    n: usize,
+    /// Column-major n x n; only the lower triangle is meaningful.
+    l: Vec<Real>,
+}
+
+/// Right-hand sides stored transposed, each row of `b` a column padded to whole
+/// [`LANES`] blocks: the triangular sweeps then update all right-hand sides at once with
+/// whole-vector `axpy`s instead of one short, dependent loop per column.
+struct Transposed {
+    n: usize,
+    r: usize,
+    rp: usize,
+    data: Vec<Real>,
+}
+
+impl Transposed {
+    /// `b` (n x r, n > 0) transposed and padded.
+    fn of(b: &Mat) -> Transposed {
+        let (n, r) = b.shape();
+        let rp = r.div_ceil(LANES).max(1) * LANES;
+        let mut data = vec![0.0; rp * n];
+        for (j, col) in b.as_slice().chunks_exact(n).enumerate() {
+            for (row, &v) in data.chunks_exact_mut(rp).zip(col) {
+                row[j] = v;
+            }
+        }
+        Transposed { n, r, rp, data }
+    }
+
+    fn into_mat(self) -> Mat {
+        let mut out = vec![0.0; self.n * self.r];
+        for (j, col) in out.chunks_exact_mut(self.n).enumerate() {
+            for (v, row) in col.iter_mut().zip(self.data.chunks_exact(self.rp)) {
+                *v = row[j];
+            }
+        }
+        Mat::from_vec(self.n, self.r, out)
+    }
+}
+
+/// The forward (`L y = b`) and, when `back`, backward (`L' x = y`) sweeps over `t`.
+/// With `lower_rhs` the right-hand sides are known to be lower triangular (column j zero
+/// above row j), so the forward sweep only touches the nonzero prefix of each row.
+#[inline(always)]
+fn sweeps_body(n: usize, l: &[Real], t: &mut Transposed, back: bool, lower_rhs: bool, fused: bool) {
+    let rp = t.rp;
+    for k in 0..n {
+        let len = if lower_rhs { (k + 1).div_ceil(LANES) * LANES } else { rp }.min(rp);
+        let (head, tail) = t.data.split_at_mut((k + 1) * rp);
+        let xk = &mut head[k * rp..k * rp + len];
+        let inv = 1.0 / l[k * n + k];
+        for v in xk.iter_mut() {
+            *v *= inv;
+        }
+        for (i, xi) in tail.chunks_exact_mut(rp).enumerate() {
+            let f = l[k * n + k + 1 + i];
+            if f != 0.0 {
+                axpy_lanes(&mut xi[..len], xk, -f, fused);
+            }
+        }
+    }
+    if !back {
+        return;
+    }
+    for k in (0..n).rev() {
+        let (head, tail) = t.data.split_at_mut(k * rp);
+        let xk = &mut tail[..rp];
+        let inv = 1.0 / l[k * n + k];
+        for v in xk.iter_mut() {
+            *v *= inv;
+        }
+        for (i, xi) in head.chunks_exact_mut(rp).enumerate() {
+            let f = l[i * n + k];
+            if f != 0.0 {
+                axpy_lanes(xi, xk, -f, fused);
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn sweeps_avx2(n: usize, l: &[Real], t: &mut Transposed, back: bool, lower_rhs: bool) {
+    sweeps_body(n, l, t, back, lower_rhs, true)
+}
+
+impl Cholesky {
+    /// Factorises the square `a` (its lower triangle is read). `None` when `a` is not
+    /// square, has a non-finite entry, or is not positive definite.
+    pub fn new(a: &Mat) -> Option<Cholesky> {
+        let n = a.nrows();
+        if a.ncols() != n || a.as_slice().iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        // nalgebra's factorisation is already fast at these sizes; keep its factor.
+        let l = a.clone().cholesky()?.l_dirty().as_slice().to_vec();
+        if (0..n).any(|i| !(l[i * n + i] > 0.0 && l[i * n + i].is_finite())) {
+            return None;
+        }
+        Some(Cholesky { n, l })
+    }
+
+    /// Order n of the factorised matrix.
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    /// The diagonal of `L` (the pivots' square roots).
+    pub fn pivots(&self) -> impl Iterator<Item = Real> + '_ {
+        (0..self.n).map(move |i| self.l[i * self.n + i])
+    }
+
+    fn sweeps(&self, b: &Mat, back: bool, lower_rhs: bool) -> Option<Mat> {
+        if b.nrows() != self.n {
+            return None;
+        }
+        if self.n == 0 || b.ncols() == 0 {
+            return Some(b.clone());
+        }
+        let mut t = Transposed::of(b);
+        match isa() {
+            // SAFETY: the CPU was checked to support AVX2 and FMA.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma => unsafe { sweeps_avx2(self.n, &self.l, &mut t, back, lower_rhs) },
+            Isa::Portable => sweeps_body(self.n, &self.l, &mut t, back, lower_rhs, false),
+        }
+        Some(t.into_mat())
+    }
+
+    /// `A^-1 b` (`b` n x r). `None` when `b` has the wrong number of rows.
+    pub fn solve(&self, b: &Mat) -> Option<Mat> {
+        self.sweeps(b, true, false)
+    }
+
+    /// `A^-1 diag(d)`; the forward sweep skips the zeros above the diagonal.
+    pub fn solve_diagonal(&self, d: &[Real]) -> Option<Mat> {
+        if d.len() != self.n {
+            return None;
+        }
+        let b = Mat::from_diagonal(&nalgebra::DVector::from_column_slice(d));
+        self.sweeps(&b, true, true)
+    }
+
+    /// `L^-1 b` (`b` n x r): with it `b' A^-1 b = (L^-1 b)' (L^-1 b)`, symmetric by
+    /// construction.
+    pub fn solve_lower(&self, b: &Mat) -> Option<Mat> {
+        self.sweeps(b, false, false)
+    }
+}
+
+/// `w' w` (`w` k x n), exactly symmetric: the upper triangle is computed and mirrored.
+pub fn gram(w: &Mat) -> Mat {
+    let (k, n) = w.shape();
+    let mut out = Mat::zeros(n, n);
+    let cols: Vec<&[Real]> = w.as_slice().chunks_exact(k.max(1)).take(n).collect();
+    for j in 0..n {
+        for i in 0..=j {
+            let s: Real = if k == 0 { 0.0 } else { cols[i].iter().zip(cols[j]).map(|(a, b)| a * b).sum() };
+            out[(i, j)] = s;
+            out[(j, i)] = s;
+        }
+    }
+    out
+}
+
+/// Singular values of `a` (descending) by Householder QR of the taller orientation
+/// followed by one-sided (Hestenes) Jacobi on the small triangular factor. Jacobi
+/// computes small singular values to high relative accuracy, so rank decisions against
+/// `sigma_min / sigma_max` stay as reliable as with a full SVD. `None` when an entry is
+/// not finite or Jacobi does not converge (it always does in practice; the caller then
+/// falls back to the SVD).
+pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
+    if a.as_slice().iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    // Work on the orientation with at least as many rows as columns.
+    let t;
+    let tall = if a.nrows() >= a.ncols() {
+        a
+    } else {
+        t = a.transpose();
+        &t
+    };
+    let (m, n) = tall.shape();
+    if n == 0 {
+        return Some(vec![]);
+    }
+    // Householder QR with column pivoting: R (n x n, upper) has the singular values of
+    // `tall`, and its rows come out ordered by size, which makes Jacobi on R' converge in
+    // two or three sweeps instead of six or seven (Drmac and Veselic's preconditioning).
+    let mut q = tall.as_slice().to_vec();
+    for j in 0..n {
+        let tail_norm = |c: &[Real]| c[j..m].iter().map(|x| x * x).sum::<Real>();
+        let (mut best, mut best_norm) = (j, -1.0);
+        for (p, c) in q.chunks_exact(m).enumerate().skip(j) {
+            let v = tail_norm(c);
+            if v > best_norm {
+                (best, best_norm) = (p, v);
+            }
+        }
+        if best != j {
+            let (lo, hi) = q.split_at_mut(best * m);
+            lo[j * m..j * m + m].swap_with_slice(&mut hi[..m]);
+        }
+        let (left, right) = q.split_at_mut((j + 1) * m);
+        let col = &mut left[j * m + j..j * m + m];
+        let norm = col.iter().map(|x| x * x).sum::<Real>().sqrt();
+        if norm == 0.0 {
+            continue;
+        }
+        let alpha = if col[0] > 0.0 { -norm } else { norm };
+        // v = col - alpha e1, stored in col; H = I - 2 v v' / (v' v).
+        col[0] -= alpha;
+        let vtv = col.iter().map(|x| x * x).sum::<Real>();
+        if vtv > 0.0 {
+            for c in right.chunks_exact_mut(m) {
+                let cc = &mut c[j..m];
+                let f = 2.0 * col.iter().zip(cc.iter()).map(|(v, x)| v * x).sum::<Real>() / vtv;
+                for (x, v) in cc.iter_mut().zip(col.iter()) {
+                    *x -= f * v;
+                }
+            }
+        }
+        col[0] = alpha;
+    }
+    // Columns of R' (lower triangular): column j is row j of R.
+    let mut r = vec![0.0; n * n];
+    for j in 0..n {
+        for i in j..n {
+            r[j * n + i] = q[i * m + j];
+        }
+    }
+    // One-sided Jacobi: rotate pairs of columns until all are mutually orthogonal.
+    const MAX_SWEEPS: usize = 60;
+    let mut converged = false;
+    for _sweep in 0..MAX_SWEEPS {
+        let mut rotated = false;
+        for p in 0..n {
+            for qi in p + 1..n {
+                let (head, tail) = r.split_at_mut(qi * n);
+                let cp = &mut head[p * n..p * n + n];
+                let cq = &mut tail[..n];
+                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+                for (x, y) in cp.iter().zip(cq.iter()) {
+                    alpha += x * x;
+                    beta += y * y;
+                    gamma += x * y;
+                }
+                if gamma == 0.0 || gamma.abs() <= Real::EPSILON * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let tan = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let cos = 1.0 / (1.0 + tan * tan).sqrt();
+                let sin = cos * tan;
+                for (x, y) in cp.iter_mut().zip(cq.iter_mut()) {
+                    let (xp, yq) = (*x, *y);
+                    *x = cos * xp - sin * yq;
+                    *y = sin * xp + cos * yq;
+                }
+            }
+        }
+        if !rotated {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return None;
+    }
+    let mut s: Vec<Real> = r.chunks_exact(n).map(|c| c.iter().map(|x| x * x).sum::<Real>().sqrt()).collect();
+    s.sort_by(|a, b| b.total_cmp(a));
+    Some(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(m: usize, n: usize, seed: u64) -> Mat {
+        let mut state = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        Mat::from_fn(m, n, |_, _| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            // Some exact zeros, as in a hand Jacobian.
+            if u.abs() < 0.1 {
+                0.0
+            } else {
+                u
+            }
+        })
+    }
+
+    fn close(a: &Mat, b: &Mat, tol: Real) -> bool {
+        a.shape() == b.shape() && (a - b).amax() <= tol * (1.0 + b.amax())
+    }
+
+    #[test]
+    fn sparse_products_match_dense() {
+        for (m, k, n) in [(1, 1, 1), (6, 15, 20), (20, 20, 15), (15, 6, 20), (3, 0, 4), (0, 3, 2), (7, 5, 0)] {
+            let a = sample(m, k, 1);
+            let b = sample(k, n, 2);
+            let sb = SparseColumns::of(&b);
+            assert_eq!(sb.shape(), (k, n));
+            assert!(sb.nonzeros() <= k * n);
+            assert!(close(&sb.left_mul(&a).unwrap(), &(&a * &b), 1e-14), "{m}x{k} * {k}x{n}");
+            let c = sample(k, m, 3);
+            assert!(close(&sb.transpose_mul(&c).unwrap(), &(b.transpose() * &c), 1e-14));
+            let e = sample(n, m, 4);
+            assert!(close(&sb.mul(&e).unwrap(), &(&b * &e), 1e-14));
+            let d: Vec<Real> = (0..n).map(|i| 0.5 + i as Real).collect();
+            let want = &b * Mat::from_diagonal(&nalgebra::DVector::from_vec(d.clone())) * b.transpose();
+            assert!(close(&sb.scaled_gram(&d).unwrap(), &want, 1e-14));
+        }
+        let s = SparseColumns::of(&sample(4, 3, 1));
+        assert!(s.left_mul(&sample(2, 3, 1)).is_none());
+        assert!(s.transpose_mul(&sample(3, 2, 1)).is_none());
+        assert!(s.mul(&sample(4, 2, 1)).is_none());
+        assert!(s.scaled_gram(&[1.0]).is_none());
+    }
+
+    #[test]
+    fn cholesky_solves_and_rejects() {
+        for n in [1usize, 2, 6, 15, 20] {
+            let w = sample(n + 3, n, n as u64);
+            let a = w.transpose() * &w + Mat::identity(n, n) * 0.1;
+            let f = Cholesky::new(&a).unwrap();
+            let b = sample(n, 7, 9);
+            let x = f.solve(&b).unwrap();
+            assert!(close(&(&a * &x), &b, 1e-12), "n = {n}");
+            let d: Vec<Real> = (0..n).map(|i| 1.0 + i as Real).collect();
+            let xd = f.solve_diagonal(&d).unwrap();
+            assert!(close(&(&a * &xd), &Mat::from_diagonal(&nalgebra::DVector::from_vec(d)), 1e-12));
+            // (L^-1 b)'(L^-1 b) = b' A^-1 b.
+            let y = f.solve_lower(&b).unwrap();
+            assert!(close(&gram(&y), &(b.transpose() * &x), 1e-12));
+            let l = Mat::from_fn(n, n, |i, j| if i >= j { f.l[j * n + i] } else { 0.0 });
+            assert!(close(&(&l * l.transpose()), &a, 1e-13));
+        }
+        let indefinite = Mat::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        assert!(Cholesky::new(&indefinite).is_none());
+        assert!(Cholesky::new(&Mat::from_element(2, 2, f64::NAN)).is_none());
+        assert!(Cholesky::new(&Mat::zeros(2, 3)).is_none());
+    }
+
+    #[test]
+    fn jacobi_singular_values_match_the_svd() {
+        for (m, n) in [(6, 15), (6, 20), (15, 6), (3, 3), (1, 4), (6, 6)] {
+            let a = sample(m, n, (m * n) as u64);
+            let mut want: Vec<Real> = a.clone().svd(false, false).singular_values.iter().copied().collect();
+            want.sort_by(|a, b| b.total_cmp(a));
+            let got = singular_values_jacobi(&a).unwrap();
+            assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() <= 1e-13 * want[0], "{m}x{n}: {g} vs {w}");
+            }
+        }
+        // A rank-deficient matrix: the zero singular value comes out at round-off level.
+        let b = sample(6, 3, 4);
+        let a = &b * sample(3, 10, 5);
+        let s = singular_values_jacobi(&a).unwrap();
+        assert!(s[3] <= 1e-14 * s[0] && s[2] > 1e-3 * s[0], "{s:?}");
+        // A tiny but nonzero singular value keeps its relative accuracy.
+        let d = Mat::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 1e-12, 1e-3]));
+        let s = singular_values_jacobi(&d).unwrap();
+        assert!((s[2] - 1e-12).abs() <= 1e-26, "{s:?}");
+        assert!(singular_values_jacobi(&Mat::from_element(2, 2, f64::INFINITY)).is_none());
+    }
+}
