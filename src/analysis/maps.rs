@@ -116,3 +116,62 @@ pub fn quasistatic(g: &Grasp, maps: &QuasistaticMaps, dzr: &[Real]) -> Quasistat
         dz,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::stiffness::grasp_stiffness;
+
+    /// The maps and the stiffness by the textbook formulas with dense inverses, against
+    /// which the structured computation (sparse J, shortcuts, Cholesky sweeps) is checked.
+    fn textbook(g: &Grasp) -> (Vec<Mat>, Mat) {
+        let inv = |m: &Mat| m.clone().try_inverse().unwrap();
+        let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
+        let gkgt_inv = inv(&(gm * kc * gm.transpose()));
+        let pq = (Mat::identity(kc.nrows(), kc.nrows()) - kc * gm.transpose() * &gkgt_inv * gm) * kc * j;
+        let vq = &gkgt_inv * gm * kc * j;
+        let uq = j.transpose() * &pq;
+        let x = inv(&(&uq + kq)) * kq;
+        let z = s.transpose() * &uq * &x * s;
+        let y = inv(&(&z + kz)) * kz;
+        let xsy = &x * s * &y;
+        let maps = vec![&vq * &xsy, &pq * &xsy, xsy.clone(), &uq * &xsy, y, vq, x, pq, uq];
+        let c = inv(kc) + j * inv(kq) * j.transpose() + j * s * inv(kz) * s.transpose() * j.transpose();
+        (maps, gm * inv(&c) * gm.transpose())
+    }
+
+    fn close(a: &Mat, b: &Mat, rtol: Real) -> bool {
+        a.shape() == b.shape() && (a - b).amax() <= rtol * b.amax().max(1e-300)
+    }
+
+    #[test]
+    fn structured_maps_and_stiffness_match_the_textbook_formulas() {
+        let base = Grasp::from_scene(&crate::bench::reference_scene().unwrap()).unwrap();
+        let nl = base.kc.nrows();
+        // A full, symmetric positive definite contact stiffness (no diagonal shortcut).
+        let full_kc = {
+            let a = Mat::from_fn(nl, nl, |i, k| ((i * 7 + k * 3) % 5) as Real * 0.05);
+            &a * a.transpose() + Mat::identity(nl, nl) * 2.0
+        };
+        let cases: Vec<(&str, Box<dyn Fn(&mut Grasp)>)> = vec![
+            ("unit stiffness", Box::new(|_| {})),
+            ("stiff joints: Uq X S formed directly", Box::new(|g| g.kq *= 1e9)),
+            ("soft joints", Box::new(|g| g.kq *= 1e-3)),
+            ("full Kc", Box::new(move |g| g.kc = full_kc.clone())),
+            ("scaled synergies", Box::new(|g| g.kz *= 7.0)),
+        ];
+        for (name, edit) in cases {
+            let mut g = base.clone();
+            edit(&mut g);
+            let m = quasistatic_maps(&g, &Options::default()).unwrap();
+            let (want, k) = textbook(&g);
+            let got = [&m.v, &m.p, &m.q, &m.t, &m.y, &m.vq, &m.x, &m.pq, &m.uq];
+            for (i, (a, b)) in got.iter().zip(&want).enumerate() {
+                assert!(close(a, b, 1e-9), "{name}: map {i} differs by {:e}", (*a - b).amax());
+            }
+            let ks = grasp_stiffness(&g, &Options::default()).unwrap();
+            assert!(close(&ks, &k, 1e-9), "{name}: stiffness differs by {:e}", (&ks - &k).amax());
+            assert_eq!(ks, ks.transpose(), "{name}: stiffness is not exactly symmetric");
+        }
+    }
+}

@@ -80,7 +80,8 @@ impl SparseColumns {
     pub fn of(a: &Mat) -> SparseColumns {
         let (nrows, ncols) = a.shape();
         let mut starts = Vec::with_capacity(ncols + 1);
-        let (mut rows, mut values) = (Vec::new(), Vec::new());
+        let nonzeros = a.as_slice().iter().map(|&x| (x != 0.0) as usize).sum();
+        let (mut rows, mut values) = (Vec::with_capacity(nonzeros), Vec::with_capacity(nonzeros));
         starts.push(0);
         if nrows > 0 {
             for col in a.as_slice().chunks_exact(nrows) {
@@ -415,22 +416,24 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
             r[j * n + i] = q[i * m + j];
         }
     }
-    // One-sided Jacobi: rotate pairs of columns until all are mutually orthogonal.
+    // One-sided Jacobi: rotate pairs of columns until all are mutually orthogonal. The
+    // squared column norms are refreshed each sweep and updated through each rotation
+    // (`a' = a - t g`, `b' = b + t g`), so a pair costs one dot product, not three.
     const MAX_SWEEPS: usize = 60;
     let mut converged = false;
-    for _sweep in 0..MAX_SWEEPS {
+    let mut norms = vec![0.0; n];
+    for _ in 0..MAX_SWEEPS {
+        for (v, c) in norms.iter_mut().zip(r.chunks_exact(n)) {
+            *v = c.iter().map(|x| x * x).sum::<Real>();
+        }
         let mut rotated = false;
         for p in 0..n {
             for qi in p + 1..n {
                 let (head, tail) = r.split_at_mut(qi * n);
                 let cp = &mut head[p * n..p * n + n];
                 let cq = &mut tail[..n];
-                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-                for (x, y) in cp.iter().zip(cq.iter()) {
-                    alpha += x * x;
-                    beta += y * y;
-                    gamma += x * y;
-                }
+                let gamma: Real = cp.iter().zip(cq.iter()).map(|(x, y)| x * y).sum();
+                let (alpha, beta) = (norms[p], norms[qi]);
                 if gamma == 0.0 || gamma.abs() <= Real::EPSILON * (alpha * beta).sqrt() {
                     continue;
                 }
@@ -444,6 +447,8 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
                     *x = cos * xp - sin * yq;
                     *y = sin * xp + cos * yq;
                 }
+                norms[p] = alpha - tan * gamma;
+                norms[qi] = beta + tan * gamma;
             }
         }
         if !rotated {

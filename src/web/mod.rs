@@ -134,9 +134,7 @@ pub fn run_example(name: &str) -> Result<String, JsError> {
 /// (`set_synergy` + the panel summary) on the reference scene, as JSON.
 #[wasm_bindgen]
 pub fn bench(reps: usize) -> Result<String, JsError> {
-    let perf = web_sys::window()
-        .and_then(|w| w.performance())
-        .ok_or_else(|| JsError::new("performance.now() is not available"))?;
+    let perf = performance()?;
     let clock = move || perf.now();
     let mut v = crate::bench::analysis_benchmarks(&clock, reps.max(1)).map_err(js_error)?;
     let scene = crate::bench::reference_scene().map_err(js_error)?;
@@ -168,6 +166,32 @@ pub fn bench(reps: usize) -> Result<String, JsError> {
     v["session_open_and_report_json_us"] = serde_json::json!(report * 1000.0);
     v["clock"] = serde_json::json!("performance.now() (browsers coarsen it, e.g. to 0.1 ms or 5 us)");
     Ok(v.to_string())
+}
+
+/// `performance` of the global object, so the benchmarks run in a page and in Node alike.
+fn performance() -> Result<web_sys::Performance, JsError> {
+    js_sys::Reflect::get(&js_sys::global(), &"performance".into())
+        .ok()
+        .filter(|p| !p.is_undefined())
+        .map(JsCast::unchecked_into)
+        .ok_or_else(|| JsError::new("performance.now() is not available"))
+}
+
+/// Median microseconds of exactly the toolbox-timed work (`bench::maps_stiffness_quality`
+/// on `bench::reference_scene`) over `reps` batches: the quick figure of the wasm bench.
+#[wasm_bindgen]
+pub fn bench_maps_stiffness_quality(reps: usize) -> Result<f64, JsError> {
+    let perf = performance()?;
+    let clock = move || perf.now();
+    let scene = crate::bench::reference_scene().map_err(js_error)?;
+    let g = crate::grasp::Grasp::from_scene(&scene).map_err(js_error)?;
+    let opts = crate::analysis::Options::default();
+    let mut sink = 0.0;
+    let ms = crate::bench::median_ms(&clock, reps / 10 + 1, reps.max(1), &mut || {
+        sink += crate::bench::maps_stiffness_quality(&g, &opts)
+    });
+    std::hint::black_box(sink);
+    Ok(ms * 1000.0)
 }
 
 /// The scene the page opens with (JSON text): the paradigmatic hand at Santello's mean
