@@ -153,7 +153,8 @@ mod tests {
             let a = Mat::from_fn(nl, nl, |i, k| ((i * 7 + k * 3) % 5) as Real * 0.05);
             &a * a.transpose() + Mat::identity(nl, nl) * 2.0
         };
-        let cases: Vec<(&str, Box<dyn Fn(&mut Grasp)>)> = vec![
+        type Edit = Box<dyn Fn(&mut Grasp)>;
+        let cases: Vec<(&str, Edit)> = vec![
             ("unit stiffness", Box::new(|_| {})),
             ("stiff joints: Uq X S formed directly", Box::new(|g| g.kq *= 1e9)),
             ("soft joints", Box::new(|g| g.kq *= 1e-3)),
