@@ -422,7 +422,7 @@ fn dot6(a: &[Real; 6], b: &[Real; 6]) -> Real {
 /// directions, random ones and a local pattern search from the best few: an upper bound
 /// of `min_|u|=1 h(u)`.
 fn min_support(h: &dyn Fn(&[Real; 6]) -> Real, seeds: &[[Real; 6]], samples: usize, seed: u64) -> Real {
-    let mut rng = SplitMix64::new(seed ^ 0x5eed_5eed);
+    let mut rng = CachedGaussians::take(seed ^ 0x5eed_5eed);
     let normalize = |u: &mut [Real; 6]| {
         let n = u.iter().map(|x| x * x).sum::<Real>().sqrt();
         if n > 0.0 {
@@ -443,7 +443,7 @@ fn min_support(h: &dyn Fn(&[Real; 6]) -> Real, seeds: &[[Real; 6]], samples: usi
     }
     for _ in 0..samples {
         let mut u = [0.0; 6];
-        u.iter_mut().for_each(|x| *x = rng.gaussian());
+        u.iter_mut().for_each(|x| *x = rng.next());
         normalize(&mut u);
         cands.push((h(&u), u));
     }
@@ -456,7 +456,7 @@ fn min_support(h: &dyn Fn(&[Real; 6]) -> Real, seeds: &[[Real; 6]], samples: usi
             let mut improved = false;
             for _ in 0..24 {
                 let mut t = u;
-                t.iter_mut().for_each(|x| *x += sigma * rng.gaussian());
+                t.iter_mut().for_each(|x| *x += sigma * rng.next());
                 normalize(&mut t);
                 let ht = h(&t);
                 if ht < v {
@@ -1098,9 +1098,99 @@ impl SplitMix64 {
     }
 }
 
+/// The standard-normal sequence of `SplitMix64::new(seed).gaussian()`, generated once per
+/// seed and kept between calls (per thread): the support-function search draws tens of
+/// thousands of the same normals on every analysis, and Box-Muller's `ln` and `cos` were
+/// half of the wrench-space time. The values, and so the results, are exactly those of
+/// drawing them afresh.
+struct CachedGaussians {
+    kept: KeptGaussians,
+    pos: usize,
+}
+
+/// What the cache holds: the values drawn so far and the generator after them.
+struct KeptGaussians {
+    seed: u64,
+    rng: SplitMix64,
+    values: Vec<Real>,
+}
+
+thread_local! {
+    static GAUSSIANS: std::cell::RefCell<Vec<KeptGaussians>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+impl CachedGaussians {
+    /// Values kept per seed at most (8 bytes each); beyond, they are drawn and dropped.
+    const MAX_KEPT: usize = 1 << 18;
+    /// Seeds kept at most.
+    const MAX_SEEDS: usize = 8;
+
+    fn take(seed: u64) -> CachedGaussians {
+        let cached = GAUSSIANS
+            .try_with(|c| {
+                let mut c = c.try_borrow_mut().ok()?;
+                let i = c.iter().position(|g| g.seed == seed)?;
+                Some(c.swap_remove(i))
+            })
+            .ok()
+            .flatten();
+        let kept = cached.unwrap_or(KeptGaussians { seed, rng: SplitMix64::new(seed), values: Vec::new() });
+        CachedGaussians { kept, pos: 0 }
+    }
+
+    fn next(&mut self) -> Real {
+        let k = &mut self.kept;
+        if self.pos == k.values.len() {
+            let v = k.rng.gaussian();
+            if k.values.len() >= Self::MAX_KEPT {
+                self.pos += 1;
+                return v;
+            }
+            k.values.push(v);
+        }
+        let v = k.values.get(self.pos).copied().unwrap_or(0.0);
+        self.pos += 1;
+        v
+    }
+}
+
+impl Drop for CachedGaussians {
+    fn drop(&mut self) {
+        if self.pos > self.kept.values.len() {
+            // Drawn past the cap: the generator no longer sits at the kept values' end.
+            return;
+        }
+        let kept = KeptGaussians {
+            seed: self.kept.seed,
+            rng: self.kept.rng.clone(),
+            values: std::mem::take(&mut self.kept.values),
+        };
+        let _ = GAUSSIANS.try_with(|c| {
+            if let Ok(mut c) = c.try_borrow_mut() {
+                if c.len() < Self::MAX_SEEDS {
+                    c.push(kept);
+                }
+            }
+        });
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cached_gaussians_repeat_the_generator_exactly() {
+        let mut fresh = SplitMix64::new(42);
+        let want: Vec<Real> = (0..1000).map(|_| fresh.gaussian()).collect();
+        for round in 0..3 {
+            let mut g = CachedGaussians::take(42);
+            // Draw a different length each time: the cache extends and is reused.
+            let n = 300 + 350 * round;
+            let got: Vec<Real> = (0..n).map(|_| g.next()).collect();
+            assert_eq!(got, want[..n], "round {round}");
+        }
+    }
 
     fn cube_points(d: usize) -> Vec<Vec<Real>> {
         (0..1usize << d).map(|m| (0..d).map(|b| if m >> b & 1 == 1 { 1.0 } else { 0.0 }).collect()).collect()
