@@ -8,13 +8,22 @@
 //
 // Prints one JSON object (also written to target/e2e/bench.json). Times in ms unless the
 // key says us. The page records each frame that applied an edit (SyngraspApp.timings):
+//   gpu_wait  (gpu_synced only) waiting, before the frame starts, for the GPU to finish
+//             earlier work: mostly Chromium's compositing of the previous frame, which
+//             headless Chromium reads back whole (1280 x 800) every frame,
 //   analysis  Session edit (one analysis), viewer  Viewer::show, panels  the DOM update,
-//   render    Viewer::render (+ a one-pixel readback when `gpu_synced`, so that the GPU's
-//             work is included), total  the whole frame callback, input_to_frame  from the
-//             first input event of the frame to the end of its rendering.
+//   render    Viewer::render (+ a one-pixel readback when `gpu_synced`, so that the
+//             rasterisation of the frame is included), total  the frame's own work
+//             (analysis to drawn), input_to_frame  from the first input event of the frame
+//             to the end of its rendering (including the waits).
 // Series: `mouse_drag` (real mouse on the z1 slider: analyses skip the wrench-space hull
-// while dragging, as the page does), `keyboard` (arrow keys on the slider: every step is
-// a full analysis, as the CLI's), each with and without waiting for the GPU.
+// while dragging, as the page does, and the frames are drafts: half-size drawing buffer,
+// coarser meshes, as the user sees them during the drag; `release_*`: the full-size frame
+// after the release), `keyboard` (arrow keys on the slider: every step is a full analysis,
+// as the CLI's, in full-size frames), each with and without the GPU synced; and
+// `mouse_drag_full_size_gpu`, the same drag on a page opened with ?draft=1 (every frame
+// full size), for comparison. Each series lists the drawing-buffer sizes of its frames
+// and the share of draft frames.
 
 import fs from 'node:fs';
 import net from 'node:net';
@@ -69,12 +78,16 @@ const stats = (xs) => {
 const round = (o) => JSON.parse(JSON.stringify(o, (k, x) => (typeof x === 'number' ? Math.round(x * 1000) / 1000 : x)));
 
 const browser = await launch();
-const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
 const errors = [];
-page.on('pageerror', (e) => errors.push(e.message));
-await page.goto(base);
-await page.waitForFunction(() => window.syngrasp);
-await page.evaluate(() => window.syngrasp.ready);
+async function open(query = '') {
+  const p = await browser.newPage({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  p.on('pageerror', (e) => errors.push(e.message));
+  await p.goto(new URL(query, base).href);
+  await p.waitForFunction(() => window.syngrasp);
+  await p.evaluate(() => window.syngrasp.ready);
+  return p;
+}
+let page = await open();
 const setup = await page.evaluate(() => {
   const r = window.syngrasp.report();
   const gl = document.getElementById('view').getContext('webgl2');
@@ -98,11 +111,14 @@ async function series(drive, gpu) {
   const t = await page.evaluate(() => window.syngrasp.timings());
   const moves = t.filter((x) => x.keys.some((k) => k.startsWith('z')));
   const pick = (k) => stats(moves.map((x) => x[k]));
+  const sizes = [...new Set(moves.map((x) => String(x.size)))];
   return {
-    gpu_synced: gpu, frames: moves.length, analyses: moves.reduce((a, x) => a + x.analyses, 0),
-    analysis: pick('analysis'), viewer: pick('viewer'), panels: pick('panels'), render: pick('render'), total: pick('total'),
+    gpu_synced: gpu, frames: moves.length, drawing_buffers: sizes, draft_share: moves.filter((x) => x.draft).length / Math.max(1, moves.length), analyses: moves.reduce((a, x) => a + x.analyses, 0),
+    gpu_wait: pick('gpuWait'), analysis: pick('analysis'), viewer: pick('viewer'), panels: pick('panels'), render: pick('render'), total: pick('total'),
     input_to_frame: pick('inputToFrame'), frames_per_second: (1000 * moves.length) / wall,
     release_full_analysis: stats(t.filter((x) => x.keys.includes('~end')).map((x) => x.analysis)),
+    release_frame: stats(t.filter((x) => x.keys.includes('~end')).map((x) => x.total)),
+    release_drawing_buffer: t.filter((x) => x.keys.includes('~end')).map((x) => String(x.size))[0] ?? null,
   };
 }
 
@@ -125,6 +141,9 @@ out.mouse_drag_gpu = await series(mouse, true);
 out.keyboard = await series(keyboard, false);
 out.keyboard_gpu = await series(keyboard, true);
 out.wasm_bench = await page.evaluate((reps) => window.syngrasp.bench(reps), REPS);
+await page.close();
+page = await open('?draft=1');
+out.mouse_drag_full_size_gpu = await series(mouse, true);
 out.target_ms = 16;
 out.errors = errors;
 await browser.close();

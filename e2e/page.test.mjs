@@ -95,9 +95,15 @@ const shown = async (page, key) => {
 };
 const shownQuality = async (page) => Object.fromEntries(await Promise.all(['mev', 'gii', 'msvg', 'dtsc', 'uot'].map(async (k) => [k, await shown(page, `quality.${k}`)])));
 
-/** Copies the WebGL canvas into a 2-D canvas and summarises its pixels. */
-function canvasStats(page) {
+/**
+ * Waits until the view is at rest (no draft frames), draws it and, in the same task (the
+ * WebGL canvas keeps its pixels only until the frame is shown), copies it into a 2-D
+ * canvas and summarises its pixels.
+ */
+async function canvasStats(page) {
+  await page.waitForFunction(() => !window.syngrasp.draft());
   return page.evaluate(() => {
+    window.syngrasp.draw();
     const src = document.getElementById('view');
     const copy = document.createElement('canvas');
     copy.width = src.width;
@@ -648,6 +654,69 @@ test('choosing another hand and a custom hand file', async () => {
   await page.fill('#pose-inputs input >> nth=0', '15');
   await frames(page);
   assert.ok(Math.abs((await report(page)).fingertips[0][0] - tip[0] - 15) < 1e-9, 'wrist x moved the hand 15 mm');
+  noErrors(page);
+  await page.context().close();
+});
+
+test('while a slider or the camera is dragged the view draws smaller draft frames; at rest it is full size again', async () => {
+  const page = await openReady();
+  const size = () => page.evaluate(() => {
+    const c = document.getElementById('view');
+    return { width: c.width, height: c.height, css: [c.clientWidth, c.clientHeight], draft: window.syngrasp.draft() };
+  });
+  const atRest = async (what) => {
+    const s = await size();
+    assert.equal(s.draft, false, `${what}: no draft frames at rest`);
+    assert.deepEqual([s.width, s.height], s.css, `${what}: the frame at rest is full size`);
+  };
+  const isDraft = async (what) => {
+    const s = await size();
+    assert.equal(s.draft, true, `${what}: draft frames`);
+    assert.deepEqual([s.width, s.height], s.css.map((v) => Math.round(v / 2)), `${what}: a draft frame is half size`);
+  };
+  await atRest('after loading');
+  // A synergy slider, held down mid-drag.
+  const slider = page.locator('#synergy-0');
+  await slider.scrollIntoViewIfNeeded();
+  const box = await slider.boundingBox();
+  const y = box.y + box.height / 2;
+  const at = (f) => box.x + 8 + f * (box.width - 16);
+  await page.evaluate(() => window.syngrasp.clearTimings());
+  await page.mouse.move(at(0.5), y);
+  await page.mouse.down();
+  await page.mouse.move(at(0.75), y, { steps: 6 });
+  await frames(page);
+  await isDraft('slider held');
+  await page.mouse.up();
+  await frames(page);
+  await frames(page);
+  await atRest('after the slider is released');
+  const t = await page.evaluate(() => window.syngrasp.timings());
+  const moves = t.filter((x) => !x.keys.includes('~end'));
+  assert.ok(moves.length >= 2 && moves.every((x) => x.draft), `every frame of the drag was a draft (${moves.map((x) => x.draft)})`);
+  const release = t.find((x) => x.keys.includes('~end'));
+  assert.ok(release && !release.draft, 'the release frame is not a draft');
+  assert.deepEqual(release.size, (await size()).css, 'the release frame is full size');
+  assertHandDrawn(await canvasStats(page), { contacts: true });
+  // The camera, orbiting.
+  const view = await page.locator('#view').boundingBox();
+  const [cx, cy] = [view.x + view.width / 2, view.y + view.height / 2];
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  await page.mouse.move(cx + 80, cy + 20, { steps: 6 });
+  await frames(page);
+  await isDraft('orbit held');
+  await page.mouse.up();
+  await frames(page);
+  await atRest('after the orbit');
+  // The wheel: draft frames until it has been still for a moment.
+  await page.mouse.wheel(0, -200);
+  await frames(page);
+  await isDraft('wheel turning');
+  await page.waitForFunction(() => !window.syngrasp.draft(), null, { timeout: 2000 });
+  await frames(page);
+  await atRest('after the wheel');
+  assertHandDrawn(await canvasStats(page), { contacts: true });
   noErrors(page);
   await page.context().close();
 });

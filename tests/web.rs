@@ -312,6 +312,35 @@ fn manipulability_ellipsoids_are_the_images_of_the_unit_sphere() {
 }
 
 #[wasm_bindgen_test]
+fn draft_frames_use_coarser_meshes_and_the_frame_at_rest_comes_back_identical() {
+    let s = session();
+    let canvas = canvas();
+    let mut viewer = Viewer::new(canvas.clone()).map_err(message).unwrap();
+    viewer.show(&s, false);
+    viewer.render(W, H);
+    let full = pixels(&canvas);
+    assert!(!viewer.is_draft());
+    viewer.set_draft(true);
+    assert!(viewer.is_draft());
+    viewer.render(W, H);
+    let draft = pixels(&canvas);
+    assert_ne!(draft, full, "draft meshes are coarser");
+    let red = draft.iter().filter(|[r, g, b]| *r > 150 && *g < 80 && *b < 80).count();
+    assert!(red >= 5, "a draft still shows the contacts ({red} red pixels)");
+    // A drag: the scene changes while drafting; back at rest the full meshes draw the
+    // same picture as a viewer that never drafted.
+    viewer.orbit(40.0, 10.0);
+    viewer.show(&s, true);
+    viewer.render(W, H);
+    viewer.reset_view();
+    viewer.set_draft(false);
+    assert!(!viewer.is_draft());
+    viewer.render(W, H);
+    assert_eq!(pixels(&canvas), full, "the frame at rest is the full one again");
+    viewer.destroy();
+}
+
+#[wasm_bindgen_test]
 fn picking_a_link_finds_the_link_under_the_pixel() {
     let mut s = session();
     let report = json(&s.report_json());

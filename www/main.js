@@ -58,6 +58,13 @@ window.syngrasp = Object.freeze({
   bench: (reps = 100) => need().bench(reps),
   timings: () => need().timings(),
   clearTimings: () => need().clearTimings(),
+  /**
+   * Draws the view now. The canvas keeps its pixels only until the frame is shown, so
+   * read it (drawImage, toDataURL) in the same task as this call.
+   */
+  draw: () => need().renderNow(),
+  /** Whether the view draws draft frames now (smaller drawing buffer, coarser meshes: during a drag). */
+  draft: () => need().draft,
   /** For measurements: each frame waits for the GPU (reads a pixel back) before it is timed. */
   syncFrames: (on) => { need().syncFrames = Boolean(on); },
   analysisCount: () => need().analysisCount(),

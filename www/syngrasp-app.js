@@ -48,6 +48,21 @@ function antialiasing() {
   }
 }
 
+/**
+ * Draft frames while the user drags a slider or the camera: the drawing buffer is this
+ * fraction of the canvas's CSS size (times devicePixelRatio) and the viewer's meshes are
+ * coarser; the frame after the drag is full size again. `?draft=0.5` in the address sets
+ * the fraction, `?draft=1` turns draft frames off.
+ */
+function draftScale() {
+  const forced = Number(new URLSearchParams(location.search).get('draft'));
+  return forced > 0 && forced <= 1 ? forced : DRAFT_SCALE;
+}
+const DRAFT_SCALE = 0.5;
+
+/** A wheel zoom stays a draft until the wheel has been still this long (ms). */
+const WHEEL_SETTLE_MS = 150;
+
 /** How many frame timings are kept. */
 const TIMINGS_KEPT = 500;
 
@@ -69,6 +84,9 @@ export class SyngraspApp {
   #timings = [];
   #planRun = null;
   #interacting = false;
+  #draft = false;
+  #draftScale = draftScale();
+  #wheelTimer = 0;
   /** When set, a frame reads back one pixel so that its time includes the GPU's work. */
   syncFrames = false;
   /** When set, a click on the view picks a link (onPick) instead of only orbiting. */
@@ -163,6 +181,7 @@ export class SyngraspApp {
     else throw new TypeError('a scene is an object or JSON text');
     this.#pending.clear();
     this.#interacting = false;
+    this.#setDraft(false);
     if (this.#session) this.#call(() => this.#session.load(text));
     else this.#session = this.#call(() => new wasm.Session(text));
     this.#show(keepView);
@@ -207,13 +226,32 @@ export class SyngraspApp {
     if (!this.#session || this.#interacting || this.#panic) return;
     this.#interacting = true;
     this.#session.begin_interaction();
+    this.#setDraft(true);
   }
 
-  /** The drag ended: the next frame analyses the final posture in full (once). */
+  /** The drag ended: the next frame analyses the final posture in full (once), at full size. */
   endInteraction() {
     if (!this.#interacting) return;
     this.#interacting = false;
+    this.#setDraft(this.#drag !== null);
     this.schedule('~end', (s) => s.end_interaction());
+  }
+
+  /**
+   * Draft frames on or off (see DRAFT_SCALE). Turning them off redraws at full size on
+   * the next animation frame.
+   */
+  #setDraft(on) {
+    const draft = on && this.#draftScale < 1;
+    if (draft === this.#draft || !this.#viewer || this.#panic) return;
+    this.#draft = draft;
+    this.#handle(() => this.#call(() => this.#viewer.set_draft(draft)));
+    this.requestRender();
+  }
+
+  /** Whether frames are drafts now (a slider or the camera is being dragged). */
+  get draft() {
+    return this.#draft;
   }
 
   #requestFrame() {
@@ -225,6 +263,10 @@ export class SyngraspApp {
   }
 
   #runFrame() {
+    const start = performance.now();
+    // Measuring with the GPU: first wait for what it still has queued (the compositing of
+    // the previous frame), so that `render` is this frame's own drawing.
+    if (this.syncFrames && this.#pending.size > 0) this.#sync();
     const t0 = performance.now();
     let edits = 0;
     let analysed = t0;
@@ -250,7 +292,8 @@ export class SyngraspApp {
       if (this.syncFrames) this.#sync();
       const drawn = performance.now();
       this.#timings.push({
-        keys, analyses: edits, inputToFrame: drawn - since, wait: t0 - since,
+        keys, analyses: edits, draft: this.#draft, size: [this.#canvas.width, this.#canvas.height],
+        inputToFrame: drawn - since, wait: start - since, gpuWait: t0 - start,
         analysis: analysed - t0, viewer: shown - analysed, panels: panels - shown, render: drawn - panels, total: drawn - t0,
       });
       if (this.#timings.length > TIMINGS_KEPT) this.#timings.shift();
@@ -265,7 +308,12 @@ export class SyngraspApp {
     if (gl) gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
   }
 
-  /** Frame timings of queued edits (ms): inputToFrame, wait, analysis, viewer, panels, render, total. */
+  /**
+   * Frame timings of queued edits (ms): inputToFrame (from the first input of the frame to
+   * the end of its drawing), wait (for the animation frame), gpuWait (with syncFrames: for
+   * the GPU to finish earlier work), analysis, viewer, panels, render, total (this frame's
+   * own work, analysis to drawn); draft and size (drawing buffer) of the frame.
+   */
   timings() {
     return this.#timings.map((t) => ({ ...t }));
   }
@@ -451,12 +499,16 @@ export class SyngraspApp {
     this.#requestFrame();
   }
 
-  /** Draws a frame now, with the drawing buffer sized to the canvas's CSS size. */
+  /**
+   * Draws a frame now, with the drawing buffer sized to the canvas's CSS size (a fraction
+   * of it for a draft frame). The drawing buffer is not preserved after the frame is
+   * shown: read the canvas (toDataURL, drawImage) in the same task as this call.
+   */
   renderNow() {
     if (!this.#viewer) return;
-    const dpr = window.devicePixelRatio || 1;
-    const w = Math.max(1, Math.round(this.#canvas.clientWidth * dpr));
-    const h = Math.max(1, Math.round(this.#canvas.clientHeight * dpr));
+    const scale = (window.devicePixelRatio || 1) * (this.#draft ? this.#draftScale : 1);
+    const w = Math.max(1, Math.round(this.#canvas.clientWidth * scale));
+    const h = Math.max(1, Math.round(this.#canvas.clientHeight * scale));
     if (this.#canvas.width !== w) this.#canvas.width = w;
     if (this.#canvas.height !== h) this.#canvas.height = h;
     this.#call(() => this.#viewer.render(w, h));
@@ -481,6 +533,7 @@ export class SyngraspApp {
       d.moved += Math.abs(e.clientX - d.x) + Math.abs(e.clientY - d.y);
       d.x = e.clientX;
       d.y = e.clientY;
+      if (d.moved >= 4) this.#setDraft(true);
       this.#handle(() => {
         if (d.pan || e.shiftKey) this.#call(() => this.#viewer.pan(dx, dy));
         else this.#call(() => this.#viewer.orbit(dx, dy));
@@ -491,6 +544,7 @@ export class SyngraspApp {
       const d = this.#drag;
       if (!d || d.id !== e.pointerId) return;
       this.#drag = null;
+      this.#setDraft(this.#interacting);
       if (e.type === 'pointerup' && !d.pan && d.moved < 4 && this.pickMode) {
         const r = c.getBoundingClientRect();
         this.#handle(() => this.#onPick(this.pick(e.clientX - r.left, e.clientY - r.top)));
@@ -502,6 +556,9 @@ export class SyngraspApp {
     c.addEventListener('wheel', (e) => {
       e.preventDefault();
       const step = e.deltaMode === 1 ? 0.05 : e.deltaMode === 2 ? 1 : 0.0015;
+      this.#setDraft(true);
+      clearTimeout(this.#wheelTimer);
+      this.#wheelTimer = setTimeout(() => this.#setDraft(this.#interacting || this.#drag !== null), WHEEL_SETTLE_MS);
       this.#handle(() => {
         this.#call(() => this.#viewer.zoom(Math.exp(Math.max(-1, Math.min(1, e.deltaY * step)))));
         this.requestRender();
@@ -536,6 +593,7 @@ export class SyngraspApp {
   #stop() {
     if (this.#frame) cancelAnimationFrame(this.#frame);
     this.#frame = 0;
+    clearTimeout(this.#wheelTimer);
     this.#pending.clear();
     this.#events.abort();
     this.#resize?.disconnect();

@@ -1,13 +1,18 @@
-//! The 3-D view: turns [`viz::Geometry`] into three-d instanced cylinders, spheres and
-//! cones (and the object's mesh) and draws them on the page's WebGL2 canvas. The camera
-//! is a [`viz::OrbitView`]; picking a link casts its ray against [`viz::link_lines`].
+//! The 3-D view: turns [`viz::Geometry`] into three-d cylinders, spheres and cones (and
+//! the object's mesh) and draws them on the page's WebGL2 canvas. The camera is a
+//! [`viz::OrbitView`]; picking a link casts its ray against [`viz::link_lines`].
+//!
+//! Each kind of shape is one mesh: the unit mesh copied and transformed on the CPU for
+//! every instance, so a frame is a handful of draw calls. (Instanced draws cost a software
+//! rasteriser such as SwiftShader a draw per instance, and three-d's instanced vertex
+//! shader inverts a 4x4 matrix per vertex.)
 
 use std::sync::Arc;
 
 use three_d::{
-    AmbientLight, Camera, ClearState, Context, CpuMaterial, CpuMesh, DirectionalLight, Gm, Indices, InnerSpace,
-    InstancedMesh, Instances, Light, Mat4, Mesh, Object, PhysicalMaterial, Positions, Quat, Rad, RenderTarget, Srgba,
-    Vec3, Vec4, Viewport,
+    AmbientLight, Camera, ClearState, Context, CpuMaterial, CpuMesh, DirectionalLight, Gm, Indices, InnerSpace, Light,
+    Mat3, Mat4, Matrix, Mesh, MetricSpace, Object, PhysicalMaterial, Positions, Quat, Rad, RenderTarget, SquareMatrix,
+    Srgba, Vec3, Vec4, Viewport,
 };
 use wasm_bindgen::{prelude::*, JsCast};
 
@@ -21,6 +26,22 @@ const BACKGROUND: [f32; 3] = [0.965, 0.968, 0.976];
 const ORBIT_PER_PIXEL: f64 = 0.01;
 /// A click picks a link whose drawn cylinder passes within this many radii of the ray.
 const PICK_TOLERANCE: f64 = 2.5;
+
+/// Segments of the unit meshes: around a cylinder, around and along a sphere (three-d's
+/// `angle_subdivisions`), around a cone, around and along an ellipsoid.
+#[derive(Clone, Copy, PartialEq, Debug)]
+struct Tessellation {
+    cylinder: u32,
+    sphere: u32,
+    cone: u32,
+    ellipsoid: u32,
+}
+
+/// The meshes of a frame at rest.
+const FULL: Tessellation = Tessellation { cylinder: 24, sphere: 20, cone: 32, ellipsoid: 40 };
+/// The meshes while the user drags (see [`Viewer::set_draft`]): a software rasteriser
+/// spends most of a frame on the spheres' triangles (a ball of `sphere(20)` has 1520).
+const DRAFT: Tessellation = Tessellation { cylinder: 12, sphere: 8, cone: 12, ellipsoid: 16 };
 
 /// The colour of each role (sRGB), its opacity, and the words the legend uses for it.
 fn style(role: Role) -> ([u8; 3], u8, &'static str) {
@@ -69,11 +90,7 @@ fn cone_to(apex: Vec3, d: Vec3, height: f32, radius: f32) -> Mat4 {
     Mat4::from_translation(apex - d * height) * x_onto(d) * Mat4::from_nonuniform_scale(height, radius, radius)
 }
 
-fn instances(transformations: Vec<Mat4>, colors: Vec<Srgba>) -> Instances {
-    Instances { transformations, texture_transformations: None, colors: Some(colors) }
-}
-
-/// Instances under construction: transformations and colours.
+/// Instances of a shape: transformations of the unit mesh and colours.
 #[derive(Default)]
 struct Batch {
     t: Vec<Mat4>,
@@ -85,8 +102,116 @@ impl Batch {
         self.t.push(t);
         self.c.push(color(role));
     }
-    fn into_instances(self) -> Instances {
-        instances(self.t, self.c)
+}
+
+/// A unit mesh of three-d (cylinder, sphere, cone) as arrays.
+struct Unit {
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    indices: Vec<u32>,
+}
+
+impl Unit {
+    fn new(mut mesh: CpuMesh) -> Unit {
+        if mesh.normals.is_none() {
+            mesh.compute_normals();
+        }
+        let positions = mesh.positions.to_f32();
+        let indices = mesh.indices.to_u32().unwrap_or_else(|| (0..positions.len() as u32).collect());
+        Unit { normals: mesh.normals.unwrap_or_default(), positions, indices }
+    }
+}
+
+/// The material of the shapes of one colour (as three-d's default lit material, with
+/// the colour as albedo).
+fn material(context: &Context, colour: Srgba, transparent: bool) -> PhysicalMaterial {
+    let cpu = CpuMaterial { albedo: colour, roughness: 0.55, metallic: 0.0, ..Default::default() };
+    if transparent {
+        PhysicalMaterial::new_transparent(context, &cpu)
+    } else {
+        PhysicalMaterial::new_opaque(context, &cpu)
+    }
+}
+
+/// One kind of shape: its instances, drawn as one mesh per colour built from them
+/// (transparent ones back to front from the camera, as three-d orders instances).
+struct Shape {
+    unit: Unit,
+    transparent: bool,
+    instances: Batch,
+    meshes: Vec<Gm<Mesh, PhysicalMaterial>>,
+    /// The instance order `meshes` were built in (`None`: build them again).
+    order: Option<Vec<usize>>,
+}
+
+impl Shape {
+    fn new(unit: Unit, transparent: bool) -> Shape {
+        Shape { unit, transparent, instances: Batch::default(), meshes: Vec::new(), order: None }
+    }
+
+    fn set_instances(&mut self, instances: Batch) {
+        self.instances = instances;
+        self.order = None;
+    }
+
+    fn set_unit(&mut self, unit: Unit) {
+        self.unit = unit;
+        self.order = None;
+    }
+
+    /// Brings the meshes up to date for a camera at `eye`.
+    fn update(&mut self, context: &Context, eye: Vec3) -> &[Gm<Mesh, PhysicalMaterial>] {
+        let mut order: Vec<usize> = (0..self.instances.t.len()).collect();
+        if self.transparent {
+            let d: Vec<f32> = self.instances.t.iter().map(|m| m.w.truncate().distance2(eye)).collect();
+            order.sort_by(|a, b| d[*b].partial_cmp(&d[*a]).unwrap_or(std::cmp::Ordering::Equal));
+        }
+        if self.order.as_ref() != Some(&order) {
+            self.build(context, &order);
+            self.order = Some(order);
+        }
+        &self.meshes
+    }
+
+    fn build(&mut self, context: &Context, order: &[usize]) {
+        let mut colours: Vec<Srgba> = Vec::new();
+        for &k in order {
+            if !colours.contains(&self.instances.c[k]) {
+                colours.push(self.instances.c[k]);
+            }
+        }
+        self.meshes = colours
+            .into_iter()
+            .map(|colour| {
+                let members: Vec<usize> = order.iter().copied().filter(|&k| self.instances.c[k] == colour).collect();
+                let cpu = self.merged(&members);
+                Gm::new(Mesh::new(context, &cpu), material(context, colour, self.transparent))
+            })
+            .collect();
+    }
+
+    /// The unit mesh copied for each of `members` (instance numbers), transformed.
+    fn merged(&self, members: &[usize]) -> CpuMesh {
+        let u = &self.unit;
+        let nv = u.positions.len();
+        let mut positions = Vec::with_capacity(nv * members.len());
+        let mut normals = Vec::with_capacity(nv * members.len());
+        for &k in members {
+            let m = self.instances.t[k];
+            // Normals as three-d's instanced shader transforms them: the inverse transpose.
+            let m3 = Mat3::from_cols(m.x.truncate(), m.y.truncate(), m.z.truncate());
+            let normal_matrix = m3.invert().map_or(m3, |inv| inv.transpose());
+            positions.extend(u.positions.iter().map(|p| (m * p.extend(1.0)).truncate()));
+            normals.extend(u.normals.iter().map(|v| (normal_matrix * v).normalize()));
+        }
+        let indices = (0..members.len()).flat_map(|i| u.indices.iter().map(move |&j| j + (i * nv) as u32));
+        // 16-bit indices when they fit: half the upload.
+        let indices = if positions.len() <= usize::from(u16::MAX) + 1 {
+            Indices::U16(indices.map(|j| j as u16).collect())
+        } else {
+            Indices::U32(indices.collect())
+        };
+        CpuMesh { positions: Positions::F32(positions), indices, normals: Some(normals), ..Default::default() }
     }
 }
 
@@ -99,18 +224,32 @@ fn sig(x: f64) -> String {
     format!("{x:.d$}")
 }
 
+/// The kinds of shape of a frame: segments, balls, arrow heads (opaque), ghost segments,
+/// ghost balls, friction cones, ellipsoids (transparent).
+const SHAPES: usize = 7;
+
+/// The unit meshes of the shapes with tessellation `t`.
+fn units(t: Tessellation) -> [Unit; SHAPES] {
+    [
+        CpuMesh::cylinder(t.cylinder),
+        CpuMesh::sphere(t.sphere),
+        CpuMesh::cone(t.cone),
+        CpuMesh::cylinder(t.cylinder),
+        CpuMesh::sphere(t.sphere),
+        CpuMesh::cone(t.cone),
+        CpuMesh::sphere(t.ellipsoid),
+    ]
+    .map(Unit::new)
+}
+
 /// A 3-D view of a scene on a canvas. JavaScript owns the event loop: it calls
 /// [`Viewer::render`] after a change (scene, camera, canvas size).
 #[wasm_bindgen]
 pub struct Viewer {
     context: Context,
-    segments: Gm<InstancedMesh, PhysicalMaterial>,
-    balls: Gm<InstancedMesh, PhysicalMaterial>,
-    heads: Gm<InstancedMesh, PhysicalMaterial>,
-    ghost_segments: Gm<InstancedMesh, PhysicalMaterial>,
-    ghost_balls: Gm<InstancedMesh, PhysicalMaterial>,
-    cones: Gm<InstancedMesh, PhysicalMaterial>,
-    ellipsoids: Gm<InstancedMesh, PhysicalMaterial>,
+    /// The shapes (see [`SHAPES`]), tessellated as `tessellation`.
+    shapes: [Shape; SHAPES],
+    tessellation: Tessellation,
     object: Option<(Solid, Gm<Mesh, PhysicalMaterial>)>,
     show_object: bool,
     transparent: PhysicalMaterial,
@@ -132,9 +271,10 @@ pub struct Viewer {
 
 #[wasm_bindgen]
 impl Viewer {
-    /// Creates a viewer on `canvas`, with an antialiased WebGL2 context that preserves its
-    /// drawing buffer (so the page can be read back and exported). Fails when WebGL2 is
-    /// not available.
+    /// Creates a viewer on `canvas`, with an antialiased WebGL2 context. Fails when WebGL2
+    /// is not available. The context does not preserve its drawing buffer (that would cost
+    /// a copy of every frame): read the canvas back, or export it, in the same task as a
+    /// [`Viewer::render`].
     #[wasm_bindgen(constructor)]
     pub fn new(canvas: web_sys::HtmlCanvasElement) -> Result<Viewer, JsError> {
         Viewer::with_antialias(canvas, true)
@@ -144,7 +284,7 @@ impl Viewer {
     /// software renderer such as SwiftShader, where it doubles the cost of a frame).
     pub fn with_antialias(canvas: web_sys::HtmlCanvasElement, antialias: bool) -> Result<Viewer, JsError> {
         let options = js_sys::Object::new();
-        js_sys::Reflect::set(&options, &"preserveDrawingBuffer".into(), &true.into())
+        js_sys::Reflect::set(&options, &"preserveDrawingBuffer".into(), &false.into())
             .map_err(|_| JsError::new("cannot set the WebGL2 context options"))?;
         js_sys::Reflect::set(&options, &"antialias".into(), &antialias.into())
             .map_err(|_| JsError::new("cannot set the WebGL2 context options"))?;
@@ -159,25 +299,17 @@ impl Viewer {
         let gl = Arc::new(three_d::context::Context::from_webgl2_context(gl));
         let context = Context::from_gl_context(gl)
             .map_err(|e| JsError::new(&format!("cannot start three-d on this WebGL2 context: {e}")))?;
-        let cpu = CpuMaterial { albedo: Srgba::WHITE, roughness: 0.55, metallic: 0.0, ..Default::default() };
-        let opaque = PhysicalMaterial::new_opaque(&context, &cpu);
-        let transparent = PhysicalMaterial::new_transparent(&context, &cpu);
-        let empty = instances(Vec::new(), Vec::new());
-        let cylinder = CpuMesh::cylinder(24);
-        let sphere = CpuMesh::sphere(20);
-        let cone = CpuMesh::cone(32);
-        let gm = |mesh: &CpuMesh, m: &PhysicalMaterial| Gm::new(InstancedMesh::new(&context, &empty, mesh), m.clone());
+        let mut k = 0;
+        let shapes = units(FULL).map(|unit| {
+            k += 1;
+            Shape::new(unit, k > 3)
+        });
         Ok(Viewer {
-            segments: gm(&cylinder, &opaque),
-            balls: gm(&sphere, &opaque),
-            heads: gm(&cone, &opaque),
-            ghost_segments: gm(&cylinder, &transparent),
-            ghost_balls: gm(&sphere, &transparent),
-            cones: gm(&cone, &transparent),
-            ellipsoids: gm(&CpuMesh::sphere(40), &transparent),
+            shapes,
+            tessellation: FULL,
             object: None,
             show_object: false,
-            transparent,
+            transparent: material(&context, Srgba::WHITE, true),
             ambient: AmbientLight::new(&context, 0.45, Srgba::WHITE),
             key: DirectionalLight::new(&context, 1.6, Srgba::WHITE, Vec3::new(0.0, 0.0, -1.0)),
             fill: DirectionalLight::new(&context, 0.5, Srgba::WHITE, Vec3::new(0.0, 0.0, -1.0)),
@@ -256,16 +388,8 @@ impl Viewer {
             let m = Mat4::from_cols(col(0), col(1), col(2), Vec4::new(0.0, 0.0, 0.0, 1.0));
             ell.push(Mat4::from_translation(v3(&e.center)) * m, e.role);
         }
-        for (gm, batch) in [
-            (&mut self.segments, seg),
-            (&mut self.balls, ball),
-            (&mut self.heads, head),
-            (&mut self.ghost_segments, gseg),
-            (&mut self.ghost_balls, gball),
-            (&mut self.cones, cone),
-            (&mut self.ellipsoids, ell),
-        ] {
-            gm.geometry.set_instances(&batch.into_instances());
+        for (shape, batch) in self.shapes.iter_mut().zip([seg, ball, head, gseg, gball, cone, ell]) {
+            shape.set_instances(batch);
         }
         self.show_object = geo.mesh.is_some();
         if let (Some(mesh), Some(solid)) = (&geo.mesh, &g.solid) {
@@ -394,25 +518,35 @@ impl Viewer {
         let (d, right, up) = (v3(&view.direction()), v3(&view.right()), v3(&view.up()));
         self.key.direction = -(d + 0.6 * up - 0.5 * right);
         self.fill.direction = -(d - 0.3 * up + 0.8 * right);
-        let mut objects: Vec<&dyn Object> = Vec::with_capacity(8);
-        for gm in [
-            &self.segments,
-            &self.balls,
-            &self.heads,
-            &self.ghost_segments,
-            &self.ghost_balls,
-            &self.cones,
-            &self.ellipsoids,
-        ] {
-            if gm.geometry.instance_count() > 0 {
-                objects.push(gm);
-            }
+        let eye = camera.position();
+        let mut objects: Vec<&dyn Object> = Vec::with_capacity(SHAPES + 1);
+        for shape in &mut self.shapes {
+            objects.extend(shape.update(&self.context, eye).iter().map(|gm| gm as &dyn Object));
         }
         if let Some((_, gm)) = self.object.as_ref().filter(|_| self.show_object) {
             objects.push(gm);
         }
         let lights: [&dyn Light; 3] = [&self.ambient, &self.key, &self.fill];
         target.render(&camera, objects, &lights);
+    }
+
+    /// Draft frames while the user drags a slider or the camera: the spheres, cylinders,
+    /// cones and ellipsoids get fewer segments (the page also renders them into a smaller
+    /// drawing buffer). `false` goes back to the full meshes; the next
+    /// [`Viewer::render`] draws with them.
+    pub fn set_draft(&mut self, on: bool) {
+        let t = if on { DRAFT } else { FULL };
+        if t != self.tessellation {
+            for (shape, unit) in self.shapes.iter_mut().zip(units(t)) {
+                shape.set_unit(unit);
+            }
+            self.tessellation = t;
+        }
+    }
+
+    /// Whether frames are drafts (see [`Viewer::set_draft`]).
+    pub fn is_draft(&self) -> bool {
+        self.tessellation == DRAFT
     }
 
     /// Orbits the camera after a drag of `dx`, `dy` pixels (`dy` down the screen).
