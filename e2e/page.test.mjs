@@ -281,13 +281,21 @@ test('dragging a synergy slider with the mouse changes the indices shown and in 
   assert.ok((await page.locator('#legend li').allTextContents()).some((t) => t.includes('reference posture')));
   // From the keyboard: a joint slider and the tabs.
   const q0 = (await report(page)).q[5];
+  const seen = (await page.evaluate(() => window.syngrasp.timings())).length;
   await page.focus('#joint-5');
   await page.keyboard.press('ArrowRight');
   await page.keyboard.press('ArrowRight');
   await frames(page);
+  // Key steps are light frames like a drag's (no hull, drafts); report() then finishes
+  // them, so it is the complete analysis.
+  const steps = (await page.evaluate(() => window.syngrasp.timings())).slice(seen).filter((t) => t.keys.some((k) => !k.startsWith('~')));
+  assert.ok(steps.length >= 1, 'the key steps were applied in frames');
+  assert.ok(steps.every((t) => t.draft && t.analyses === 1), `key-step frames are drafts with one analysis: ${JSON.stringify(steps)}`);
   const r = await report(page);
   assert.ok(r.q[5] > q0, `joint 5 moved: ${q0} -> ${r.q[5]}`);
-  assert.ok(r.wrench_space, 'keyboard steps analyse in full');
+  assert.ok(r.wrench_space && typeof r.wrench_space.epsilon_l1 === 'number', 'report() after key steps is the full analysis');
+  assert.equal(await page.evaluate(() => window.syngrasp.draft()), false, 'full-size frames once the steps are finished');
+  assert.equal(await page.locator('#wrench-stale').count(), 0, 'no stale note once the steps are finished');
   await page.focus('#tab-hand');
   await page.keyboard.press('ArrowRight');
   assert.equal(await isVisible(page, '#panel-grasp'), true, 'arrow keys move between tabs');

@@ -38,7 +38,11 @@ window.syngrasp = Object.freeze({
   ready,
   scene: () => need().scene(),
   load: async (scene) => need().load(scene),
-  report: () => need().report(),
+  report: () => {
+    // Pending arrow-key steps finish first: the report is always the complete analysis.
+    need().settle();
+    return app.report();
+  },
   shareUrl: () => need().shareUrl(),
   summary: () => need().summary(),
   state: () => need().state(),

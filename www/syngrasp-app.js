@@ -63,6 +63,12 @@ const DRAFT_SCALE = 0.5;
 /** A wheel zoom stays a draft until the wheel has been still this long (ms). */
 const WHEEL_SETTLE_MS = 150;
 
+/**
+ * Arrow-key steps on a slider analyse and draw like a drag until the keys have been still
+ * this long (ms); then one full analysis and a full-size frame.
+ */
+const KEY_SETTLE_MS = 300;
+
 /** How many frame timings are kept. */
 const TIMINGS_KEPT = 500;
 
@@ -76,6 +82,8 @@ export class SyngraspApp {
   #events = new AbortController();
   #resize = null;
   #drag = null;
+  #keyTimer = 0;
+  #byKeys = false;
   #panic = null;
   #onPanic;
   #onChange;
@@ -181,6 +189,7 @@ export class SyngraspApp {
     else throw new TypeError('a scene is an object or JSON text');
     this.#pending.clear();
     this.#interacting = false;
+    this.#endKeySteps();
     this.#setDraft(false);
     if (this.#session) this.#call(() => this.#session.load(text));
     else this.#session = this.#call(() => new wasm.Session(text));
@@ -197,6 +206,7 @@ export class SyngraspApp {
    * on bad input (the session keeps its state). Returns what `f` returned.
    */
   edit(f, kind = 'structure', { keepView = true } = {}) {
+    this.settle();
     const s = this.#need();
     const out = this.#call(() => f(s));
     this.#show(keepView);
@@ -229,9 +239,46 @@ export class SyngraspApp {
     this.#setDraft(true);
   }
 
+  /**
+   * An arrow-key step on a slider (called on its keydown): like a drag, analyses skip the
+   * hull and frames are drafts, until KEY_SETTLE_MS after the last step, when the posture
+   * is analysed in full once and drawn at full size (a slider's own `change` events, which
+   * every key step fires, do not end it).
+   */
+  keyStep() {
+    if (!this.#session || this.#panic) return;
+    this.beginInteraction();
+    if (!this.#interacting) return;
+    this.#byKeys = true;
+    clearTimeout(this.#keyTimer);
+    this.#keyTimer = setTimeout(() => {
+      this.#keyTimer = 0;
+      this.#byKeys = false;
+      this.endInteraction();
+    }, KEY_SETTLE_MS);
+  }
+
+  /**
+   * Finishes pending key steps now: their queued edits and the full analysis run at once
+   * (window.syngrasp.report() and every direct edit call this, so they always see the
+   * complete analysis, as `syngrasp analyze` prints it).
+   */
+  settle() {
+    if (!this.#keyTimer) return;
+    this.#endKeySteps();
+    this.endInteraction();
+    this.#handle(() => this.#runFrame());
+  }
+
+  #endKeySteps() {
+    clearTimeout(this.#keyTimer);
+    this.#keyTimer = 0;
+    this.#byKeys = false;
+  }
+
   /** The drag ended: the next frame analyses the final posture in full (once), at full size. */
   endInteraction() {
-    if (!this.#interacting) return;
+    if (!this.#interacting || this.#byKeys) return;
     this.#interacting = false;
     this.#setDraft(this.#drag !== null);
     this.schedule('~end', (s) => s.end_interaction());
@@ -594,6 +641,7 @@ export class SyngraspApp {
     if (this.#frame) cancelAnimationFrame(this.#frame);
     this.#frame = 0;
     clearTimeout(this.#wheelTimer);
+    this.#endKeySteps();
     this.#pending.clear();
     this.#events.abort();
     this.#resize?.disconnect();

@@ -56,7 +56,7 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
           ? keyed('wrench.epsilon_linf', w.epsilon_linf.value)
           : h('span', {}, w.epsilon_linf ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}` : '–')),
         h('dt', {}, 'cones'), h('dd', { class: 'note' }, `μ = ${fmt(w.mu)}, ${w.cone_edges} edges, hard-finger; torque scale ${fmt(w.torque_scale)} mm`)),
-      w.stale ? h('p', { class: 'note', id: 'wrench-stale' }, 'From before the slider drag: updated when the slider is released.') : null]
+      w.stale ? h('p', { class: 'note', id: 'wrench-stale' }, 'From before this slider move: updated when it ends.') : null]
       : h('p', { class: 'note' }, `Not available: ${w.reason ?? 'no contacts'}.`)));
 
     cards.push(card('Subspaces', 'card-subspaces',

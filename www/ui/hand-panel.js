@@ -6,6 +6,9 @@ import { h, fill, fmt, row, numberInput, select } from './dom.js';
 
 const DEG = 180 / Math.PI;
 
+/** Keys with which a range input steps its value. */
+const STEP_KEYS = new Set(['ArrowLeft', 'ArrowRight', 'ArrowUp', 'ArrowDown', 'PageUp', 'PageDown', 'Home', 'End']);
+
 /** A range slider with an <output>; calls onInput(value) on every input event. */
 function slider({ label, min, max, step, value, onInput, unit = '', id, app }) {
   const input = h('input', { type: 'range', min: String(min), max: String(max), step: String(step), value: String(value), id, 'aria-valuetext': `${fmt(value, 3)} ${unit}`.trim() });
@@ -19,6 +22,10 @@ function slider({ label, min, max, step, value, onInput, unit = '', id, app }) {
   // A drag analyses without the wrench-space hull until it ends (see SyngraspApp).
   input.addEventListener('pointerdown', () => app.beginInteraction());
   input.addEventListener('change', () => app.endInteraction());
+  // Arrow, page and home/end keys step the slider: the same light frames until they stop.
+  input.addEventListener('keydown', (e) => {
+    if (STEP_KEYS.has(e.key)) app.keyStep();
+  });
   const r = row(label, input, out);
   r.classList.add('slider');
   return { row: r, input, out };
