@@ -113,7 +113,7 @@ impl Shape {
 pub struct Solid {
     pub shape: Shape,
     pub center: Vec3,
-    /// Sphere: diameter... see [`Solid::dims`]. The format's `size` is a number (sphere
+    /// As the format gives it (see `Solid::half_extents` for the half sizes): a number (sphere
     /// radius, cube side, cylinder radius) or `[a, b, c]` (cube sides; cylinder radius and height).
     pub size: Vec<Real>,
     /// `world_from_object` rotation.

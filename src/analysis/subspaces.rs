@@ -2,7 +2,7 @@
 //! forces of eq. (9) (`E_s = R(P)`), and the rigid-body motions (`SGrbMotions`).
 //!
 //! Bases are orthonormal columns. Rank decisions use the explicit tolerances of
-//! [`Options`](super::Options): a singular value counts when it exceeds
+//! [`super::Options`]: a singular value counts when it exceeds
 //! `subspace_rtol * sigma_max` (Octave's `orth` default, `max(m,n) sigma_max eps`, keeps
 //! round-off columns at singular postures: see `3F_stretched` in the reference cases).
 

@@ -1,14 +1,18 @@
-//! Small dense kernels for the analysis hot path (matrices of a few to a few tens of rows).
+//! Kernels for the analysis hot path, for matrices of a few to a few tens of rows, where
+//! the cost of an analysis is allocation, short loops and structure a general routine
+//! cannot see, more than arithmetic (dense products stay with nalgebra's GEMM, which is
+//! faster than a hand-written one here, natively and in wasm):
+//! - [`SparseColumns`]: products with the hand Jacobian through its nonzeros (a contact
+//!   moves only the joints of its own finger, up to its own link);
+//! - [`Cholesky`] solves on transposed, lane-padded right-hand sides, so that every step
+//!   is a whole-vector update of all of them (AVX2/FMA on x86-64 when the CPU has it,
+//!   detected at run time so that one binary runs everywhere; `simd128` in the page);
+//! - [`gram`] (`W' W`, exactly symmetric) and [`singular_values_jacobi`] (QR with column
+//!   pivoting, then one-sided Jacobi).
 //!
-//! Why not nalgebra's own products and factorisations: at these sizes the cost of one
-//! analysis is dominated by allocation, transposed copies and the packing that a general
-//! GEMM does, not by arithmetic. These kernels work on column-major slices in place, skip
-//! the structural zeros that hand Jacobians are full of (a contact only moves the joints
-//! of its own finger), and on x86-64 use AVX2/FMA when the CPU has it (detected at run
-//! time, so one binary runs everywhere). The results agree with the textbook formulas to
-//! round-off; `tests` below check each kernel against nalgebra.
-//!
-//! Shapes are given as `rows x cols`; every matrix is column-major (nalgebra's layout).
+//! The results agree with the textbook formulas to round-off; the `tests` below check each
+//! against nalgebra. Shapes are `rows x cols`; every matrix is column-major (nalgebra's
+//! layout).
 
 use super::{Mat, Real};
 
