@@ -155,10 +155,13 @@ impl SparseColumns {
             return Some(out);
         }
         for (aj, oj) in a.as_slice().chunks_exact(k).zip(out.as_mut_slice().chunks_exact_mut(m)) {
-            for (c, &x) in aj.iter().enumerate() {
+            for (&x, range) in aj.iter().zip(self.starts.windows(2)) {
                 if x != 0.0 {
-                    for (r, v) in self.column(c) {
-                        oj[r] += v * x;
+                    let (rows, values) = (&self.rows[range[0]..range[1]], &self.values[range[0]..range[1]]);
+                    for (&r, &v) in rows.iter().zip(values) {
+                        if let Some(o) = oj.get_mut(r) {
+                            *o += v * x;
+                        }
                     }
                 }
             }
