@@ -192,6 +192,32 @@ test('the page loads the wasm, draws the default grasp and shows its analysis', 
   await page.context().close();
 });
 
+test('the analysis panel follows every edit (its numbers are updated in place, not rebuilt)', async () => {
+  const page = await openReady();
+  const stiffness = (page) => page.evaluate(() => [...document.querySelectorAll('[data-key^="grasp_stiffness."]')].map((el) => [el.dataset.key, Number(el.dataset.value)]));
+  const node0 = await page.evaluate(() => { window.__q0 = document.querySelector('[data-key="quality.gii"]'); return !!window.__q0; });
+  assert.ok(node0, 'the panel shows gii');
+  let previous = null;
+  for (const z of [0.3, -0.2, 0.45]) {
+    const r = await page.evaluate((z) => window.syngrasp.setSynergy(0, z), z);
+    assert.deepEqual(await shownQuality(page), r.quality, `z1 = ${z}: the panel shows the report’s quality indices`);
+    assert.equal(await shown(page, 'wrench.epsilon'), r.wrench_space.epsilon_l1, `z1 = ${z}: epsilon`);
+    const kmax = Math.max(...r.grasp_stiffness.flat().map(Math.abs));
+    const k = await stiffness(page);
+    assert.equal(k.length, 36, 'all of K is shown');
+    for (const [key, v] of k) {
+      const [, i, j] = key.split('.').map(Number);
+      const want = r.grasp_stiffness[i][j];
+      assert.equal(v, Math.abs(want) < 1e-12 * kmax ? 0 : want, `z1 = ${z}: ${key}`);
+    }
+    assert.notDeepEqual(r.quality, previous, 'each edit changed the indices');
+    previous = r.quality;
+  }
+  assert.equal(await page.evaluate(() => window.__q0.isConnected), true, 'the same node was updated (no rebuild for a same-shaped analysis)');
+  noErrors(page);
+  await page.context().close();
+});
+
 test('report() has the CLI’s keys; scene() round trips through load(); a bad scene is rejected with the field named', async () => {
   const page = await openReady();
   const r = await report(page);

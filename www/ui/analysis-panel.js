@@ -13,27 +13,110 @@ const QUALITY = [
   ['uot', 'UOT', 'uniformity of transformation, σmax(Ho) / σmin(Ho)', 'smaller (1 is uniform)'],
 ];
 
-const keyed = (key, x, digits) => {
-  const el = num(x, digits);
-  el.dataset.key = key;
-  return el;
-};
+/**
+ * The panel is redrawn on every slider frame. It is built once with h(); later updates
+ * run the same code with element creation switched off, and every value that can change
+ * goes through a slot (keyed, yesNo, text, shape) that writes into the node it made the
+ * first time. A slot sequence that differs (another key or shape: a contact added, the
+ * wrench space becoming stale, a warning) makes the panel rebuild.
+ */
+class Slots {
+  building = true;
+  list = [];
+  cursor = 0;
+  mismatch = false;
 
-function card(title, id, ...body) {
-  return h('section', { class: 'card', id, 'aria-label': title }, h('h3', {}, title), ...body);
-}
+  /** h() while building, nothing while updating. */
+  h = (...args) => (this.building ? h(...args) : null);
 
-function yesNo(key, v, yes = 'yes', no = 'no', short = false) {
-  return h('span', { class: v ? 'ok' : 'bad', title: v ? yes : no, dataset: { key, value: String(v) } }, short ? (v ? '✓' : '✗') : v ? `✓ ${yes}` : `✗ ${no}`);
+  #slot(key, kind, make, apply) {
+    if (this.building) {
+      const node = make();
+      this.list.push({ key, kind, node });
+      return node;
+    }
+    const s = this.list[this.cursor++];
+    if (!s || s.key !== key || s.kind !== kind) this.mismatch = true;
+    else apply(s.node);
+    return null;
+  }
+
+  /** A number shown with fmt() that keeps the exact value in data-value and data-key. */
+  keyed(key, x, digits) {
+    const value = x === null || x === undefined ? 'null' : String(x);
+    return this.#slot(key, 'num', () => {
+      const el = num(x, digits);
+      el.dataset.key = key;
+      return el;
+    }, (el) => {
+      if (el.dataset.value === value) return;
+      el.dataset.value = value;
+      el.textContent = fmt(x, digits);
+    });
+  }
+
+  /** A ✓/✗ mark with data-key and data-value. */
+  yesNo(key, v, yes = 'yes', no = 'no', short = false) {
+    const show = (el) => {
+      el.className = v ? 'ok' : 'bad';
+      el.title = v ? yes : no;
+      el.dataset.value = String(v);
+      el.textContent = short ? (v ? '✓' : '✗') : v ? `✓ ${yes}` : `✗ ${no}`;
+    };
+    return this.#slot(key, 'yesno', () => {
+      const el = h('span', { dataset: { key } });
+      show(el);
+      return el;
+    }, (el) => {
+      if (el.dataset.value !== String(v)) show(el);
+    });
+  }
+
+  /** Text that changes with the numbers (a text node). */
+  text(key, t) {
+    return this.#slot(key, 'text', () => document.createTextNode(t), (node) => {
+      if (node.nodeValue !== t) node.nodeValue = t;
+    });
+  }
+
+  /** A structural fact (which parts are shown): when it changes, the panel rebuilds. */
+  shape(key) {
+    return this.#slot(key, 'shape', () => null, () => {});
+  }
 }
 
 export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
+  let slots = new Slots();
+
   function update(summary, state) {
-    $('summary-hand').textContent = state.hand.builtin ? String(state.hand.model) : String(state.hand.name);
-    $('summary-nq').textContent = String(summary.nq);
-    $('summary-nz').textContent = String(summary.nz);
-    $('summary-nc').textContent = String(summary.nc);
-    $('summary-nl').textContent = String(summary.nl);
+    const set = (id, t) => {
+      const el = $(id);
+      if (el.textContent !== t) el.textContent = t;
+    };
+    set('summary-hand', state.hand.builtin ? String(state.hand.model) : String(state.hand.name));
+    set('summary-nq', String(summary.nq));
+    set('summary-nz', String(summary.nz));
+    set('summary-nc', String(summary.nc));
+    set('summary-nl', String(summary.nl));
+    showWarnings(summary);
+    if (slots.list.length > 0) {
+      slots.building = false;
+      slots.cursor = 0;
+      slots.mismatch = false;
+      render(summary, slots);
+      if (!slots.mismatch && slots.cursor === slots.list.length) return;
+    }
+    slots = new Slots();
+    const cards = render(summary, slots);
+    fill(root, cards);
+  }
+
+  function render(summary, slots) {
+    const h = slots.h;
+    const keyed = (...a) => slots.keyed(...a);
+    const yesNo = (...a) => slots.yesNo(...a);
+    const text = (...a) => slots.text(...a);
+    const card = (title, id, ...body) => h('section', { class: 'card', id, 'aria-label': title }, h('h3', {}, title), ...body);
     const cards = [];
 
     const q = summary.quality ?? {};
@@ -48,14 +131,15 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
           h('td', { class: 'note' }, better)))))));
 
     const w = summary.wrench ?? {};
+    cards.push(slots.shape(`wrench:${!!w.available}:${!!w.stale}:${w.epsilon_linf?.value !== null && w.epsilon_linf?.value !== undefined}:${!!w.epsilon_linf}:${w.reason ?? ''}`));
     cards.push(card('Wrench space (Ferrari–Canny)', 'card-wrench', w.available
       ? [h('dl', {},
         h('dt', {}, 'force closure'), h('dd', {}, yesNo('wrench.force_closure', w.force_closure)),
         h('dt', {}, 'ε (L1)'), h('dd', {}, keyed('wrench.epsilon', w.epsilon)),
         h('dt', {}, 'ε (L∞)'), h('dd', {}, w.epsilon_linf?.value !== null && w.epsilon_linf?.value !== undefined
           ? keyed('wrench.epsilon_linf', w.epsilon_linf.value)
-          : h('span', {}, w.epsilon_linf ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}` : '–')),
-        h('dt', {}, 'cones'), h('dd', { class: 'note' }, `μ = ${fmt(w.mu)}, ${w.cone_edges} edges, hard-finger; torque scale ${fmt(w.torque_scale)} mm`)),
+          : h('span', {}, text('wrench.epsilon_linf_range', w.epsilon_linf ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}` : '–'))),
+        h('dt', {}, 'cones'), h('dd', { class: 'note' }, text('wrench.cones', `μ = ${fmt(w.mu)}, ${w.cone_edges} edges, hard-finger; torque scale ${fmt(w.torque_scale)} mm`))),
       w.stale ? h('p', { class: 'note', id: 'wrench-stale' }, 'From before this slider move: updated when it ends.') : null]
       : h('p', { class: 'note' }, `Not available: ${w.reason ?? 'no contacts'}.`)));
 
@@ -66,12 +150,13 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
         h('dt', { title: 'object motions without contact-force change (SGrbMotions)' }, 'rigid-body motions'), h('dd', {}, keyed('rigid_body_motions', summary.rigid_body_motions)))));
 
     const cf = summary.contact_forces;
+    cards.push(slots.shape(`forces:${cf ? cf.contacts.length : -1}`));
     cards.push(card('Friction check and best internal forces', 'card-forces', cf
       ? [h('dl', {},
         h('dt', {}, 'every contact inside its cone and bounds'), h('dd', {}, yesNo('contact_forces.feasible', cf.feasible)),
         h('dt', {}, 'cost (SGVcost)'), h('dd', {}, keyed('contact_forces.cost', cf.cost)),
         h('dt', {}, 'joint effort |J′λ|'), h('dd', {}, keyed('contact_forces.joint_effort', cf.joint_effort))),
-      h('p', { class: 'note' }, `Internal forces from ${cf.basis}, μ = ${fmt(cf.mu)}, normal force ≥ ${fmt(cf.fmin)} N, |f| ≤ ${fmt(cf.fmax)} N.`),
+      h('p', { class: 'note' }, text('contact_forces.note', `Internal forces from ${cf.basis}, μ = ${fmt(cf.mu)}, normal force ≥ ${fmt(cf.fmin)} N, |f| ≤ ${fmt(cf.fmax)} N.`)),
       h('table', { class: 'forces' },
         h('thead', {}, h('tr', {}, ['#', '|f| (N)', 'normal (N)', 'angle', 'cone', 'in cone'].map((t) => h('th', { scope: 'col' }, t)))),
         h('tbody', {}, cf.contacts.map((c, i) => {
@@ -80,14 +165,15 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
             h('td', {}, String(i)),
             h('td', {}, keyed(`contact_forces.${i}.norm`, c.norm, 3)),
             h('td', {}, keyed(`contact_forces.${i}.normal_force`, fr.normal_force, 3)),
-            h('td', {}, `${fmt((fr.angle ?? NaN) * 180 / Math.PI, 3)}°`),
-            h('td', {}, `${fmt(Math.atan(cf.mu) * 180 / Math.PI, 3)}°`),
+            h('td', {}, text(`contact_forces.${i}.angle`, `${fmt((fr.angle ?? NaN) * 180 / Math.PI, 3)}°`)),
+            h('td', {}, text(`contact_forces.${i}.cone`, `${fmt(Math.atan(cf.mu) * 180 / Math.PI, 3)}°`)),
             h('td', {}, yesNo(`contact_forces.${i}.inside_cone`, fr.inside_cone, 'inside the friction cone', 'outside the friction cone', true)));
         })))]
       : h('p', { class: 'note' }, 'Not available (no contacts, or an undefined normal).')));
 
     const ellipsoid = (e, role, label, unit) => {
       const c = colors()[role];
+      slots.shape(`${role}:${!!e}:${c ?? ''}`);
       return [h('dt', {}, c ? h('span', { class: 'swatch', style: { backgroundColor: c } }) : null, label),
         h('dd', {}, e
           ? [keyed(`${role}.0`, e.semi_axes[0], 3), ', ', keyed(`${role}.1`, e.semi_axes[1], 3), ', ', keyed(`${role}.2`, e.semi_axes[2], 3), h('span', { class: 'note' }, ` ${unit}`)]
@@ -100,6 +186,7 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
       h('p', { class: 'note' }, 'Object translations (forces) reached by unit synergy motions (forces): the ellipsoid {T ξ : |ξ| = 1} of the translational rows T of ueig (weig), drawn at the object centre.')));
 
     const K = summary.grasp_stiffness;
+    cards.push(slots.shape(`stiffness:${!!K}`));
     // Entries below 1e-12 of the largest are round-off: shown (and kept) as 0.
     const kmax = K ? Math.max(...K.flat().map(Math.abs)) : 0;
     const axes = ['x', 'y', 'z', 'θx', 'θy', 'θz'];
@@ -110,9 +197,16 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
       : h('p', { class: 'note' }, 'Undefined for this grasp (see the notes).'),
     K ? h('p', { class: 'note' }, 'w = K du: N/mm for forces per translation, N·mm/rad for torques per rotation.') : null));
 
-    fill(root, cards);
+    return cards;
+  }
 
+  /** The notes list, rebuilt only when its text changes (joints crossing a limit, ...). */
+  let shownWarnings = null;
+  function showWarnings(summary) {
     const warnings = Object.entries(summary.warnings ?? {}).flatMap(([key, list]) => list.map((t) => `${key}: ${t}`));
+    const key = JSON.stringify(warnings);
+    if (key === shownWarnings) return;
+    shownWarnings = key;
     fill($('summary-warnings'), warnings.map((t) => h('li', {}, t)));
     $('summary-warnings-block').hidden = warnings.length === 0;
   }

@@ -33,9 +33,12 @@ function slider({ label, min, max, step, value, onInput, unit = '', id, app }) {
 
 function setSlider(s, v, unit = '') {
   if (!Number.isFinite(v)) return;
+  // Called for every slider on every frame: write only what changed.
   if (Number(s.input.value) !== v) s.input.value = String(v);
-  s.out.textContent = fmt(v, 3);
-  s.input.setAttribute('aria-valuetext', `${fmt(v, 3)} ${unit}`.trim());
+  const text = fmt(v, 3);
+  if (s.out.textContent === text) return;
+  s.out.textContent = text;
+  s.input.setAttribute('aria-valuetext', `${text} ${unit}`.trim());
 }
 
 /** Fingertip contacts on every finger: a grasp to analyse as soon as a hand is chosen. */
