@@ -140,71 +140,94 @@ struct Shape {
     transparent: bool,
     instances: Batch,
     meshes: Vec<Gm<Mesh, PhysicalMaterial>>,
-    /// The instance order `meshes` were built in (`None`: build them again).
-    order: Option<Vec<usize>>,
+    /// The colour groups (colour, instance numbers in drawing order) `meshes` were built
+    /// for; `None`: build them again.
+    groups: Option<Vec<(Srgba, Vec<usize>)>>,
+    /// The instances moved since the meshes' vertices were written.
+    moved: bool,
 }
 
 impl Shape {
     fn new(unit: Unit, transparent: bool) -> Shape {
-        Shape { unit, transparent, instances: Batch::default(), meshes: Vec::new(), order: None }
+        Shape { unit, transparent, instances: Batch::default(), meshes: Vec::new(), groups: None, moved: false }
     }
 
     fn set_instances(&mut self, instances: Batch) {
         self.instances = instances;
-        self.order = None;
+        self.moved = true;
     }
 
     fn set_unit(&mut self, unit: Unit) {
         self.unit = unit;
-        self.order = None;
+        self.groups = None;
     }
 
-    /// Brings the meshes up to date for a camera at `eye`.
+    /// Brings the meshes up to date for a camera at `eye`. When only the instances'
+    /// transforms changed (a slider move: same shapes, colours and drawing order), the
+    /// vertices are rewritten into the existing GPU buffers; otherwise the meshes are
+    /// built again.
     fn update(&mut self, context: &Context, eye: Vec3) -> &[Gm<Mesh, PhysicalMaterial>] {
         let mut order: Vec<usize> = (0..self.instances.t.len()).collect();
         if self.transparent {
             let d: Vec<f32> = self.instances.t.iter().map(|m| m.w.truncate().distance2(eye)).collect();
             order.sort_by(|a, b| d[*b].partial_cmp(&d[*a]).unwrap_or(std::cmp::Ordering::Equal));
         }
-        if self.order.as_ref() != Some(&order) {
-            self.build(context, &order);
-            self.order = Some(order);
-        }
-        &self.meshes
-    }
-
-    fn build(&mut self, context: &Context, order: &[usize]) {
-        let mut colours: Vec<Srgba> = Vec::new();
-        for &k in order {
-            if !colours.contains(&self.instances.c[k]) {
-                colours.push(self.instances.c[k]);
+        let mut groups: Vec<(Srgba, Vec<usize>)> = Vec::new();
+        for &k in &order {
+            let c = self.instances.c[k];
+            match groups.iter_mut().find(|(g, _)| *g == c) {
+                Some((_, members)) => members.push(k),
+                None => groups.push((c, vec![k])),
             }
         }
-        self.meshes = colours
-            .into_iter()
-            .map(|colour| {
-                let members: Vec<usize> = order.iter().copied().filter(|&k| self.instances.c[k] == colour).collect();
-                let cpu = self.merged(&members);
-                Gm::new(Mesh::new(context, &cpu), material(context, colour, self.transparent))
-            })
-            .collect();
+        if self.groups.as_ref() == Some(&groups) && self.meshes.len() == groups.len() {
+            if self.moved {
+                for (gm, (_, members)) in self.meshes.iter_mut().zip(&groups) {
+                    let (positions, normals) = self.unit.transformed(&self.instances, members);
+                    // Same counts as when built, so these cannot fail; a failure would
+                    // only leave last frame's vertices.
+                    let _ = gm.geometry.set_positions(&positions);
+                    let _ = gm.geometry.set_normals(&normals);
+                }
+            }
+        } else {
+            self.meshes = groups
+                .iter()
+                .map(|(colour, members)| {
+                    let cpu = self.unit.merged(&self.instances, members);
+                    Gm::new(Mesh::new(context, &cpu), material(context, *colour, self.transparent))
+                })
+                .collect();
+            self.groups = Some(groups);
+        }
+        self.moved = false;
+        &self.meshes
     }
+}
 
-    /// The unit mesh copied for each of `members` (instance numbers), transformed.
-    fn merged(&self, members: &[usize]) -> CpuMesh {
-        let u = &self.unit;
-        let nv = u.positions.len();
+impl Unit {
+    /// The unit mesh's vertices and normals copied for each of `members` (instance
+    /// numbers), transformed.
+    fn transformed(&self, instances: &Batch, members: &[usize]) -> (Vec<Vec3>, Vec<Vec3>) {
+        let nv = self.positions.len();
         let mut positions = Vec::with_capacity(nv * members.len());
         let mut normals = Vec::with_capacity(nv * members.len());
         for &k in members {
-            let m = self.instances.t[k];
+            let m = instances.t[k];
             // Normals as three-d's instanced shader transforms them: the inverse transpose.
             let m3 = Mat3::from_cols(m.x.truncate(), m.y.truncate(), m.z.truncate());
             let normal_matrix = m3.invert().map_or(m3, |inv| inv.transpose());
-            positions.extend(u.positions.iter().map(|p| (m * p.extend(1.0)).truncate()));
-            normals.extend(u.normals.iter().map(|v| (normal_matrix * v).normalize()));
+            positions.extend(self.positions.iter().map(|p| (m * p.extend(1.0)).truncate()));
+            normals.extend(self.normals.iter().map(|v| (normal_matrix * v).normalize()));
         }
-        let indices = (0..members.len()).flat_map(|i| u.indices.iter().map(move |&j| j + (i * nv) as u32));
+        (positions, normals)
+    }
+
+    /// [`Unit::transformed`] as a mesh, with the indices.
+    fn merged(&self, instances: &Batch, members: &[usize]) -> CpuMesh {
+        let nv = self.positions.len();
+        let (positions, normals) = self.transformed(instances, members);
+        let indices = (0..members.len()).flat_map(|i| self.indices.iter().map(move |&j| j + (i * nv) as u32));
         // 16-bit indices when they fit: half the upload.
         let indices = if positions.len() <= usize::from(u16::MAX) + 1 {
             Indices::U16(indices.map(|j| j as u16).collect())
