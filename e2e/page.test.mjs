@@ -273,7 +273,7 @@ test('report() has the CLI’s keys; scene() round trips through load(); a bad s
   await page.context().close();
 });
 
-test('dragging a synergy slider with the mouse changes the indices shown and in report(), one analysis per frame; the keyboard works too', async () => {
+test('dragging a synergy slider with the mouse changes the indices shown and in report(), one analysis per frame', async () => {
   const page = await openReady();
   const before = await report(page);
   const shownBefore = await shownQuality(page);
@@ -305,7 +305,13 @@ test('dragging a synergy slider with the mouse changes the indices shown and in 
   assert.equal(await page.locator('#wrench-stale').count(), 0, 'no stale note after the release');
   // The ghost of the reference posture is drawn and listed.
   assert.ok((await page.locator('#legend li').allTextContents()).some((t) => t.includes('reference posture')));
-  // From the keyboard: a joint slider and the tabs.
+  noErrors(page);
+  await page.context().close();
+});
+
+test('arrow keys step the sliders with light frames until they settle; report() finishes them; the tabs work from the keyboard', async () => {
+  // Steps settle after a minute here, so that report() is what finishes them.
+  const page = await openReady('?keysettle=60000');
   const q0 = (await report(page)).q[5];
   const seen = (await page.evaluate(() => window.syngrasp.timings())).length;
   await page.focus('#joint-5');
@@ -317,11 +323,20 @@ test('dragging a synergy slider with the mouse changes the indices shown and in 
   const steps = (await page.evaluate(() => window.syngrasp.timings())).slice(seen).filter((t) => t.keys.some((k) => !k.startsWith('~')));
   assert.ok(steps.length >= 1, 'the key steps were applied in frames');
   assert.ok(steps.every((t) => t.draft && t.analyses === 1), `key-step frames are drafts with one analysis: ${JSON.stringify(steps)}`);
+  assert.equal(await page.evaluate(() => window.syngrasp.draft()), true, 'still stepping: draft frames');
+  assert.equal(await page.locator('#wrench-stale').count(), 1, 'still stepping: the wrench space is marked as from before');
   const r = await report(page);
   assert.ok(r.q[5] > q0, `joint 5 moved: ${q0} -> ${r.q[5]}`);
   assert.ok(r.wrench_space && typeof r.wrench_space.epsilon_l1 === 'number', 'report() after key steps is the full analysis');
   assert.equal(await page.evaluate(() => window.syngrasp.draft()), false, 'full-size frames once the steps are finished');
   assert.equal(await page.locator('#wrench-stale').count(), 0, 'no stale note once the steps are finished');
+  // A rejected scene in the middle of key steps leaves a complete analysis behind.
+  await page.focus('#joint-5');
+  await page.keyboard.press('ArrowRight');
+  const rejected = await page.evaluate(() => window.syngrasp.load('{"version":1,"hand":{"model":"nope"}}').then(() => null, (e) => String(e.message ?? e)));
+  assert.ok(rejected && rejected.includes('nope'), `the bad scene is rejected: ${rejected}`);
+  const after = await page.evaluate(() => window.syngrasp.setJoint(6, 0.1));
+  assert.ok(after.wrench_space && typeof after.wrench_space.epsilon_l1 === 'number', 'edits after the rejected scene analyse in full');
   await page.focus('#tab-hand');
   await page.keyboard.press('ArrowRight');
   assert.equal(await isVisible(page, '#panel-grasp'), true, 'arrow keys move between tabs');

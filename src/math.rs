@@ -395,15 +395,15 @@ pub fn exact_diagonal(m: &Mat) -> Option<Vector> {
 /// `k a` (k square), scaling rows when `k` is diagonal.
 pub fn mul_left(k: &Mat, a: &Mat) -> Mat {
     match exact_diagonal(k) {
-        Some(d) => scale_rows(&d, a),
-        None => k * a,
+        Some(d) if d.len() == a.nrows() => scale_rows(&d, a),
+        _ => k * a,
     }
 }
 
-/// `diag(d) a`.
+/// `diag(d) a`; `a` unchanged when `d`'s length is not `a`'s number of rows.
 pub fn scale_rows(d: &Vector, a: &Mat) -> Mat {
     let mut out = a.clone();
-    if out.nrows() > 0 {
+    if out.nrows() > 0 && d.len() == out.nrows() {
         for col in out.as_mut_slice().chunks_exact_mut(d.len()) {
             for (x, &di) in col.iter_mut().zip(d.as_slice()) {
                 *x *= di;
@@ -416,7 +416,7 @@ pub fn scale_rows(d: &Vector, a: &Mat) -> Mat {
 /// `a k` (k square), scaling columns when `k` is diagonal.
 pub fn mul_right(a: &Mat, k: &Mat) -> Mat {
     match exact_diagonal(k) {
-        Some(d) => {
+        Some(d) if d.len() == a.ncols() => {
             let mut out = a.clone();
             if out.nrows() > 0 {
                 for (col, &dj) in out.as_mut_slice().chunks_exact_mut(a.nrows()).zip(d.as_slice()) {
@@ -427,7 +427,7 @@ pub fn mul_right(a: &Mat, k: &Mat) -> Mat {
             }
             out
         }
-        None => a * k,
+        _ => a * k,
     }
 }
 

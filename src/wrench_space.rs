@@ -1106,6 +1106,8 @@ impl SplitMix64 {
 struct CachedGaussians {
     kept: KeptGaussians,
     pos: usize,
+    /// Values kept at most ([`CachedGaussians::MAX_KEPT`]; smaller in tests).
+    cap: usize,
 }
 
 /// What the cache holds: the values drawn so far and the generator after them.
@@ -1135,20 +1137,20 @@ impl CachedGaussians {
             .ok()
             .flatten();
         let kept = cached.unwrap_or(KeptGaussians { seed, rng: SplitMix64::new(seed), values: Vec::new() });
-        CachedGaussians { kept, pos: 0 }
+        CachedGaussians { kept, pos: 0, cap: Self::MAX_KEPT }
     }
 
     fn next(&mut self) -> Real {
         let k = &mut self.kept;
-        if self.pos == k.values.len() {
-            let v = k.rng.gaussian();
-            if k.values.len() >= Self::MAX_KEPT {
-                self.pos += 1;
-                return v;
-            }
+        if let Some(&v) = k.values.get(self.pos) {
+            self.pos += 1;
+            return v;
+        }
+        // Past the kept values (the generator sits at their end until the cap is passed).
+        let v = k.rng.gaussian();
+        if k.values.len() < self.cap && self.pos == k.values.len() {
             k.values.push(v);
         }
-        let v = k.values.get(self.pos).copied().unwrap_or(0.0);
         self.pos += 1;
         v
     }
@@ -1189,6 +1191,16 @@ mod tests {
             let n = 300 + 350 * round;
             let got: Vec<Real> = (0..n).map(|_| g.next()).collect();
             assert_eq!(got, want[..n], "round {round}");
+        }
+        // Past the cap the sequence goes on from the generator, and the next user starts
+        // afresh (the generator no longer sits at the kept values' end).
+        for round in 0..2 {
+            let mut g = CachedGaussians::take(7);
+            g.cap = 100;
+            let mut fresh = SplitMix64::new(7);
+            for i in 0..400 {
+                assert_eq!(g.next(), fresh.gaussian(), "round {round}, draw {i}");
+            }
         }
     }
 

@@ -28,8 +28,9 @@ impl Check<'_> {
     }
 }
 
-/// Blocks of the homogeneous solution whose largest entry is below this fraction of the
-/// largest entry of their kernel vectors are round-off (compared as "both that small").
+/// `uh` and `wh` blocks of the homogeneous solution (zero in theory) whose largest entry
+/// is below this fraction of the largest entry of their kernel vectors are round-off
+/// (compared as "both that small").
 const ROUNDOFF_BLOCK_RTOL: f64 = 1e-5;
 
 fn is_error(v: &Value) -> bool {
@@ -132,13 +133,13 @@ fn check_case(name: &str, doc: &Value) -> Check<'static> {
                 c.record(&key, if ours.is_null() { Ok(()) } else { Err(format!("expected null, ours {ours}")) });
             } else if idx == "mev" && r[qk]["dtsc"].is_null() {
                 // Ho is rank-deficient (ours says so): the true volume is 0 and the
-                // toolbox's sqrt(det) is round-off. Both must be negligible next to the
-                // volume scale sigma_max(Ho)^6.
+                // toolbox's sqrt(det) is round-off: ours is exactly 0, the toolbox's
+                // negligible next to the volume scale sigma_max(Ho)^6.
                 let scale = ho_sigma_max(r, qk).powi(6).max(1e-300);
                 let (a, b) = (ours.as_f64().unwrap_or(0.0).abs(), theirs.as_f64().unwrap_or(0.0).abs());
                 c.record(
                     &key,
-                    if a <= 1e-9 * scale && b <= 1e-6 * scale {
+                    if a == 0.0 && b <= 1e-6 * scale {
                         Ok(())
                     } else {
                         Err(format!("degenerate ellipsoid: ours {a:e}, toolbox {b:e}, scale {scale:e}"))
@@ -223,10 +224,12 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
                 );
             }
             for p in ["co", "h", "rb"] {
-                // A block whose entries are round-off of the rest of its kernel vectors
+                // The object motion `uh` and wrench `wh` of the "h" solutions (hand
+                // motions that leave the object still) are zero in theory; in a
+                // toolbox block that is round-off of the rest of its kernel vectors
                 // (e.g. `uh` of DLR_grasp_tips3: 1e-6 against 0.5 elsewhere, just above
-                // the 1e-7 clipping) has no meaningful direction to compare: both must
-                // then be that small, and only larger blocks are compared as subspaces.
+                // the 1e-7 clipping) there is no direction to compare, so ours must
+                // then be that small too. Every other block is compared as a subspace.
                 let scale = ["w", "s", "u", "zr"]
                     .iter()
                     .filter_map(|u| eh.get(format!("{u}{p}")).and_then(to_mat))
@@ -235,7 +238,8 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
                 for u in ["w", "s", "u", "zr"] {
                     let k = format!("{u}{p}");
                     if let (Some(a), Some(b)) = (to_mat(&rh[&k]), eh.get(&k).and_then(to_mat)) {
-                        let result = if b.amax() <= noise {
+                        let zero_in_theory = p == "h" && (u == "u" || u == "w");
+                        let result = if zero_in_theory && b.amax() <= noise {
                             if a.amax() <= noise {
                                 Ok(())
                             } else {

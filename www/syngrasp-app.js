@@ -65,8 +65,13 @@ const WHEEL_SETTLE_MS = 150;
 
 /**
  * Arrow-key steps on a slider analyse and draw like a drag until the keys have been still
- * this long (ms); then one full analysis and a full-size frame.
+ * this long (ms); then one full analysis and a full-size frame. `?keysettle=ms` in the
+ * address sets it (the tests lengthen it, to see the steps before they settle).
  */
+function keySettleMs() {
+  const forced = Number(new URLSearchParams(location.search).get('keysettle'));
+  return forced > 0 ? forced : KEY_SETTLE_MS;
+}
 const KEY_SETTLE_MS = 300;
 
 /** How many frame timings are kept. */
@@ -94,6 +99,7 @@ export class SyngraspApp {
   #interacting = false;
   #draft = false;
   #draftScale = draftScale();
+  #keySettleMs = keySettleMs();
   #wheelTimer = 0;
   /** When set, a frame reads back one pixel so that its time includes the GPU's work. */
   syncFrames = false;
@@ -187,12 +193,18 @@ export class SyngraspApp {
     if (typeof scene === 'string') text = scene;
     else if (scene !== null && typeof scene === 'object') text = JSON.stringify(scene);
     else throw new TypeError('a scene is an object or JSON text');
-    this.#pending.clear();
-    this.#interacting = false;
-    this.#endKeySteps();
-    this.#setDraft(false);
+    // Whatever is pending (key steps, a drag's last edit and its full analysis) finishes
+    // first, so that a rejected scene leaves the session complete, not in drag mode.
+    this.settle();
+    if (this.#interacting && this.#session) {
+      this.#interacting = false;
+      this.#call(() => this.#session.end_interaction());
+    }
     if (this.#session) this.#call(() => this.#session.load(text));
     else this.#session = this.#call(() => new wasm.Session(text));
+    this.#pending.clear();
+    this.#interacting = false;
+    this.#setDraft(false);
     this.#show(keepView);
     this.renderNow();
     this.#onChange('structure');
@@ -234,6 +246,9 @@ export class SyngraspApp {
    */
   beginInteraction() {
     if (!this.#session || this.#interacting || this.#panic) return;
+    // A previous drag's full analysis still queued would end this one: this drag's
+    // release analyses in full instead.
+    this.#pending.delete('~end');
     this.#interacting = true;
     this.#session.begin_interaction();
     this.#setDraft(true);
@@ -247,6 +262,8 @@ export class SyngraspApp {
    */
   keyStep() {
     if (!this.#session || this.#panic) return;
+    // During a pointer drag the keys change nothing: its release ends it.
+    if (this.#interacting && !this.#byKeys) return;
     this.beginInteraction();
     if (!this.#interacting) return;
     this.#byKeys = true;
@@ -255,7 +272,7 @@ export class SyngraspApp {
       this.#keyTimer = 0;
       this.#byKeys = false;
       this.endInteraction();
-    }, KEY_SETTLE_MS);
+    }, this.#keySettleMs);
   }
 
   /**
@@ -264,10 +281,11 @@ export class SyngraspApp {
    * complete analysis, as `syngrasp analyze` prints it).
    */
   settle() {
-    if (!this.#keyTimer) return;
-    this.#endKeySteps();
-    this.endInteraction();
-    this.#handle(() => this.#runFrame());
+    if (this.#keyTimer) {
+      this.#endKeySteps();
+      this.endInteraction();
+    }
+    if (this.#pending.size > 0) this.#handle(() => this.#runFrame());
   }
 
   #endKeySteps() {

@@ -36,9 +36,10 @@ pub struct QuasistaticMaps {
 /// `V = Vq X S Y`, `P = Pq X S Y`, `Q = X S Y`, `T = Uq X S Y`.
 /// Fails when `G Kc G'` (a singular grasp), `Uq + Kq` or `Z + Kz` is singular.
 ///
-/// `Uq X S` is formed as `Kq (S - X S)` (since `Uq X = (Uq + Kq - Kq)(Uq + Kq)^-1 Kq =
-/// Kq - Kq X`), which saves an nq x nq x nz product, unless the joints are much stiffer
-/// than the contacts, where that difference would cancel.
+/// With a diagonal `Kq`, `Uq X S` is formed as `Kq (S - X S)` (since `Uq X = (Uq + Kq -
+/// Kq)(Uq + Kq)^-1 Kq = Kq - Kq X`), which saves an nq x nq x nz product, unless `Kq`'s
+/// largest entry exceeds [`UQX_SHORTCUT_MAX_RATIO`] times `Uq`'s (stiff joints against the
+/// contacts' stiffness seen at the joints), where that difference would cancel.
 pub fn quasistatic_maps(g: &Grasp, opts: &Options) -> AResult<QuasistaticMaps> {
     let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
     // The hand Jacobian is mostly structural zeros: its products go through its nonzeros.
@@ -159,6 +160,18 @@ mod tests {
             ("stiff joints: Uq X S formed directly", Box::new(|g| g.kq *= 1e9)),
             ("soft joints", Box::new(|g| g.kq *= 1e-3)),
             ("full Kc", Box::new(move |g| g.kc = full_kc.clone())),
+            (
+                "full Kq and Kz",
+                Box::new(|g| {
+                    let full = |n: usize, s: Real| {
+                        let a = Mat::from_fn(n, n, |i, k| ((i * 5 + k * 11) % 7) as Real * 0.03);
+                        (&a * a.transpose() + Mat::identity(n, n)) * s
+                    };
+                    g.kq = full(g.kq.nrows(), 3.0);
+                    g.kz = full(g.kz.nrows(), 0.5);
+                }),
+            ),
+            ("Kq near the shortcut's limit", Box::new(|g| g.kq *= 2e3 * 2500.0)),
             ("scaled synergies", Box::new(|g| g.kz *= 7.0)),
         ];
         for (name, edit) in cases {

@@ -360,8 +360,8 @@ pub fn gram(w: &Mat) -> Mat {
 /// followed by one-sided (Hestenes) Jacobi on the small triangular factor. Jacobi
 /// computes small singular values to high relative accuracy, so rank decisions against
 /// `sigma_min / sigma_max` stay as reliable as with a full SVD. `None` when an entry is
-/// not finite or Jacobi does not converge (it always does in practice; the caller then
-/// falls back to the SVD).
+/// not finite or Jacobi has not converged in 60 sweeps (the caller then falls back to
+/// the SVD).
 pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
     if a.as_slice().iter().any(|x| !x.is_finite()) {
         return None;
@@ -427,6 +427,7 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
     // squared column norms are refreshed each sweep and updated through each rotation
     // (`a' = a - t g`, `b' = b + t g`), so a pair costs one dot product, not three.
     const MAX_SWEEPS: usize = 60;
+    let tol = (n as Real).sqrt() * Real::EPSILON;
     let mut converged = false;
     let mut norms = vec![0.0; n];
     for _ in 0..MAX_SWEEPS {
@@ -441,7 +442,10 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
                 let cq = &mut tail[..n];
                 let gamma: Real = cp.iter().zip(cq.iter()).map(|(x, y)| x * y).sum();
                 let (alpha, beta) = (norms[p], norms[qi]);
-                if gamma == 0.0 || gamma.abs() <= Real::EPSILON * (alpha * beta).sqrt() {
+                // Orthogonal to working accuracy: the threshold of LAPACK's dgesvj,
+                // sqrt(n) eps (plain eps is below the dot product's own round-off, and
+                // then a sweep can go on rotating noise).
+                if gamma == 0.0 || gamma.abs() <= tol * (alpha * beta).sqrt() {
                     continue;
                 }
                 rotated = true;
@@ -558,7 +562,7 @@ mod tests {
         let a = &b * sample(3, 10, 5);
         let s = singular_values_jacobi(&a).unwrap();
         assert!(s[3] <= 1e-14 * s[0] && s[2] > 1e-3 * s[0], "{s:?}");
-        // A tiny but nonzero singular value keeps its relative accuracy.
+        // A diagonal matrix needs no rotation: its tiny singular value comes back exactly.
         let d = Mat::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 1e-12, 1e-3]));
         let s = singular_values_jacobi(&d).unwrap();
         assert!((s[2] - 1e-12).abs() <= 1e-26, "{s:?}");
