@@ -708,7 +708,9 @@ test('choosing another hand and a custom hand file', async () => {
 });
 
 test('while a slider or the camera is dragged the view draws smaller draft frames; at rest it is full size again', async () => {
-  const page = await openReady();
+  // The wheel's drafts last 1.5 s here (150 ms by default), so that a slow machine still
+  // draws one before they end.
+  const page = await openReady('?wheelsettle=1500');
   const size = () => page.evaluate(() => {
     const c = document.getElementById('view');
     return { width: c.width, height: c.height, css: [c.clientWidth, c.clientHeight], draft: window.syngrasp.draft() };
@@ -762,7 +764,7 @@ test('while a slider or the camera is dragged the view draws smaller draft frame
   await page.mouse.wheel(0, -200);
   await frames(page);
   await isDraft('wheel turning');
-  await page.waitForFunction(() => !window.syngrasp.draft(), null, { timeout: 2000 });
+  await page.waitForFunction(() => !window.syngrasp.draft(), null, { timeout: 10000 });
   await frames(page);
   await atRest('after the wheel');
   assertHandDrawn(await canvasStats(page), { contacts: true });

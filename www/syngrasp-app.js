@@ -60,7 +60,10 @@ function draftScale() {
 }
 const DRAFT_SCALE = 0.5;
 
-/** A wheel zoom stays a draft until the wheel has been still this long (ms). */
+/**
+ * A wheel zoom stays a draft until the wheel has been still this long (ms); `?wheelsettle=ms`
+ * in the address sets it (the tests lengthen it, to see the draft on a slow machine).
+ */
 const WHEEL_SETTLE_MS = 150;
 
 /**
@@ -68,11 +71,13 @@ const WHEEL_SETTLE_MS = 150;
  * this long (ms); then one full analysis and a full-size frame. `?keysettle=ms` in the
  * address sets it (the tests lengthen it, to see the steps before they settle).
  */
-function keySettleMs() {
-  const forced = Number(new URLSearchParams(location.search).get('keysettle'));
-  return forced > 0 ? forced : KEY_SETTLE_MS;
-}
 const KEY_SETTLE_MS = 300;
+
+/** A positive number of milliseconds from the address's `name` parameter, else `fallback`. */
+function settleMs(name, fallback) {
+  const forced = Number(new URLSearchParams(location.search).get(name));
+  return forced > 0 ? forced : fallback;
+}
 
 /** How many frame timings are kept. */
 const TIMINGS_KEPT = 500;
@@ -99,7 +104,8 @@ export class SyngraspApp {
   #interacting = false;
   #draft = false;
   #draftScale = draftScale();
-  #keySettleMs = keySettleMs();
+  #keySettleMs = settleMs('keysettle', KEY_SETTLE_MS);
+  #wheelSettleMs = settleMs('wheelsettle', WHEEL_SETTLE_MS);
   #wheelTimer = 0;
   /** When set, a frame reads back one pixel so that its time includes the GPU's work. */
   syncFrames = false;
@@ -623,7 +629,7 @@ export class SyngraspApp {
       const step = e.deltaMode === 1 ? 0.05 : e.deltaMode === 2 ? 1 : 0.0015;
       this.#setDraft(true);
       clearTimeout(this.#wheelTimer);
-      this.#wheelTimer = setTimeout(() => this.#setDraft(this.#interacting || this.#drag !== null), WHEEL_SETTLE_MS);
+      this.#wheelTimer = setTimeout(() => this.#setDraft(this.#interacting || this.#drag !== null), this.#wheelSettleMs);
       this.#handle(() => {
         this.#call(() => this.#viewer.zoom(Math.exp(Math.max(-1, Math.min(1, e.deltaY * step)))));
         this.requestRender();
