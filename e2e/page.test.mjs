@@ -218,6 +218,39 @@ test('the analysis panel follows every edit (its numbers are updated in place, n
   await page.context().close();
 });
 
+test('the stiffness can be edited as full matrices (JSON); a wrong size is refused with the field named', async () => {
+  const page = await openReady();
+  const before = await report(page);
+  await page.click('#tab-hand');
+  await page.click('#stiffness-editor summary');
+  const text = page.locator('#stiffness-json');
+  assert.deepEqual(JSON.parse(await text.inputValue()), { contact: 1, joint: 1, synergy: 1 }, 'the editor starts from the scene’s stiffness');
+  // Kq: a full matrix (stiffer distal joints, coupled to their neighbours).
+  const n = before.q.length;
+  const kq = Array.from({ length: n }, (_, i) => Array.from({ length: n }, (_, j) => (i === j ? 2 + (i % 4) : Math.abs(i - j) === 1 ? 0.25 : 0)));
+  await text.fill(JSON.stringify({ contact: 1, joint: kq, synergy: 1 }));
+  await page.click('#stiffness-json-apply');
+  await frames(page);
+  const after = await report(page);
+  assert.equal(await isVisible(page, '#message'), false, 'no error');
+  assert.deepEqual(await page.evaluate(() => window.syngrasp.scene().stiffness.joint), kq, 'the scene holds the matrix');
+  assert.notDeepEqual(after.grasp_stiffness, before.grasp_stiffness, 'K follows Kq');
+  assert.equal(await page.locator('#stiffness-inputs input').first().isDisabled(), true, 'the scalar inputs are off for a matrix');
+  assert.deepEqual(JSON.parse(await page.locator('#stiffness-json').inputValue()).joint, kq, 'the editor shows the matrix');
+  await shot(page, 'stiffness-matrix');
+  // A 3 x 3 Kq for a 20-joint hand: refused, with the field named; the scene is kept.
+  await page.locator('#stiffness-json').fill(JSON.stringify({ contact: 1, joint: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], synergy: 1 }));
+  await page.click('#stiffness-json-apply');
+  await page.waitForFunction(() => !document.getElementById('message').hidden);
+  assert.match(await page.locator('#message-text').textContent(), /stiffness\.joint: expected a 20x20 matrix, got 3x3/);
+  assert.deepEqual((await report(page)).grasp_stiffness, after.grasp_stiffness, 'the scene is unchanged');
+  await page.locator('#stiffness-json').fill('{"contact": 1, "joint": ');
+  await page.click('#stiffness-json-apply');
+  assert.match(await page.locator('#message-text').textContent(), /stiffness: not JSON/);
+  noErrors(page);
+  await page.context().close();
+});
+
 test('report() has the CLI’s keys; scene() round trips through load(); a bad scene is rejected with the field named', async () => {
   const page = await openReady();
   const r = await report(page);

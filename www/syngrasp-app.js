@@ -422,6 +422,11 @@ export class SyngraspApp {
     return this.#session ? JSON.parse(this.#call(() => this.#session.summary_json())) : null;
   }
 
+  /** The scene's stiffness as JSON text (scalars or full matrices; see Session::stiffness_json). */
+  stiffnessJson() {
+    return this.#session ? this.#call(() => this.#session.stiffness_json()) : '';
+  }
+
   /** The controls' state (see Session::state_json). */
   state() {
     return this.#session ? JSON.parse(this.#call(() => this.#session.state_json())) : null;

@@ -241,8 +241,24 @@ export function createHandPanel(root, app, { onError }) {
         }
       });
     });
+    // Scalars or full matrices, as the scene format writes them (validated by the core,
+    // whose message names the field).
+    const matrixText = h('textarea', { id: 'stiffness-json', rows: '4', spellcheck: 'false', 'aria-label': 'stiffness as JSON: contact, joint and synergy, each a number or a full matrix' });
+    matrixText.value = app.stiffnessJson();
+    const applyMatrix = h('button', { type: 'button', id: 'stiffness-json-apply' }, 'Apply');
+    applyMatrix.addEventListener('click', () => {
+      try {
+        app.edit((s) => s.set_stiffness_json(matrixText.value));
+      } catch (e) {
+        onError(e);
+      }
+    });
+    const editor = h('details', { id: 'stiffness-editor', open: !scalar },
+      h('summary', {}, 'Edit as JSON (scalars or full matrices)'),
+      h('p', { class: 'note' }, `Kc is nl x nl (${state.contacts.length} contacts), Kq nq x nq, Kz nz x nz; a number k means k I.`),
+      matrixText, applyMatrix);
     fill(stiffBox, stiffInputs.map((el, k) => h('label', { class: 'cell' }, h('span', {}, ['Kc', 'Kq', 'Kz'][k]), el)),
-      scalar ? null : h('p', { class: 'note' }, 'This scene gives a stiffness as a full matrix; edit it in the scene JSON.'));
+      scalar ? null : h('p', { class: 'note' }, 'This scene gives a stiffness as a full matrix: edit it below.'), editor);
     update(state);
   }
 
