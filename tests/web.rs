@@ -174,6 +174,26 @@ fn numbers(v: &serde_json::Value) -> Vec<f64> {
 }
 
 #[wasm_bindgen_test]
+fn session_stiffness_takes_full_matrices_and_names_a_wrong_size() {
+    let mut s = session();
+    let before = json(&s.report_json());
+    assert_eq!(json(&s.stiffness_json()), serde_json::json!({ "contact": 1.0, "joint": 1.0, "synergy": 1.0 }));
+    let kz: Vec<Vec<f64>> = (0..15).map(|i| (0..15).map(|j| if i == j { 3.0 } else { 0.0 }).collect()).collect();
+    s.set_stiffness_json(&serde_json::json!({ "contact": 1, "joint": 1, "synergy": kz }).to_string())
+        .map_err(message)
+        .unwrap();
+    let after = json(&s.report_json());
+    assert_ne!(after["grasp_stiffness"], before["grasp_stiffness"], "K follows Kz");
+    assert_eq!(json(&s.stiffness_json())["synergy"][2][2].as_f64(), Some(3.0));
+    let scene = s.scene_json();
+    let msg = message(s.set_stiffness_json(r#"{"contact": [[1, 0], [0, 1]], "joint": 1, "synergy": 1}"#).unwrap_err());
+    assert!(msg.contains("stiffness.contact"), "message: {msg}");
+    assert!(message(s.set_stiffness_json("[1, 2]").unwrap_err()).contains("expected an object"));
+    assert!(message(s.set_stiffness_json("{").unwrap_err()).contains("not JSON"));
+    assert_eq!(s.scene_json(), scene, "a refused stiffness keeps the scene");
+}
+
+#[wasm_bindgen_test]
 fn session_edits_analyse_once_and_change_the_report() {
     let mut s = session();
     assert_eq!(s.analysis_count(), 1);
