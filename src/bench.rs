@@ -63,6 +63,17 @@ pub fn maps_stiffness_quality(g: &Grasp, opts: &Options) -> f64 {
     m.map(|m| m.p[(0, 0)]).unwrap_or(0.0) + k.map(|k| k[(0, 0)]).unwrap_or(0.0) + q.mev.unwrap_or(0.0)
 }
 
+/// Median microseconds of [`maps_stiffness_quality`] on [`reference_scene`] over `reps`
+/// samples (the toolbox-timed figure).
+pub fn maps_stiffness_quality_us(clock: &dyn Fn() -> f64, reps: usize) -> Result<f64> {
+    let g = Grasp::from_scene(&reference_scene()?)?;
+    let opts = Options::default();
+    let mut sink = 0.0;
+    let ms = median_ms(clock, reps / 10 + 1, reps.max(1), &mut || sink += maps_stiffness_quality(&g, &opts));
+    std::hint::black_box(sink);
+    Ok(ms * 1000.0)
+}
+
 /// The planner scene of the toolbox timing: three-fingered hand, 50 mm cube at the paper's
 /// pose (Roty(-pi/6), centre [-10, 60, -40]).
 pub fn planner_scene() -> Scene {
@@ -109,11 +120,9 @@ pub fn planner_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value>
 /// Analysis timings on the reference scene and against the number of contacts and
 /// synergies. `reps` repetitions per figure.
 pub fn analysis_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
-    let opts = Options::default();
     let scene = reference_scene()?;
-    let g = Grasp::from_scene(&scene)?;
+    let msq_us = maps_stiffness_quality_us(clock, reps)?;
     let mut sink = 0.0;
-    let msq = median_ms(clock, reps / 10 + 1, reps, &mut || sink += maps_stiffness_quality(&g, &opts));
     let full = median_ms(clock, reps / 10 + 1, reps, &mut || {
         if let Ok(r) = crate::report::analyze(&scene) {
             sink += r.grasp.g[(0, 0)];
@@ -163,7 +172,7 @@ pub fn analysis_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value
         by_synergies.push(json!({ "nz": nz, "analysis_us": t * 1000.0 }));
     }
     Ok(json!({
-        "maps_stiffness_quality_us": msq * 1000.0,
+        "maps_stiffness_quality_us": msq_us,
         "analysis_us": full * 1000.0,
         "analysis_without_wrench_space_us": full_no_wrench * 1000.0,
         "analysis_by_contacts": by_contacts,

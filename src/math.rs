@@ -255,6 +255,11 @@ impl Spd {
         self.0.solve_diagonal(d).filter(all_finite)
     }
 
+    /// Order n of the factorised matrix.
+    pub fn size(&self) -> usize {
+        self.0.size()
+    }
+
     /// `L^-1 b` with `a = L L'`, so that `b' a^-1 b = (L^-1 b)' (L^-1 b)`.
     pub fn solve_lower(&self, b: &Mat) -> Option<Mat> {
         self.0.solve_lower(b).filter(all_finite)
@@ -392,14 +397,6 @@ pub fn exact_diagonal(m: &Mat) -> Option<Vector> {
     (nonzero(s) == nonzero(diagonal.as_slice())).then_some(diagonal)
 }
 
-/// `k a` (k square), scaling rows when `k` is diagonal.
-pub fn mul_left(k: &Mat, a: &Mat) -> Mat {
-    match exact_diagonal(k) {
-        Some(d) if d.len() == a.nrows() => scale_rows(&d, a),
-        _ => k * a,
-    }
-}
-
 /// `diag(d) a`; `a` unchanged when `d`'s length is not `a`'s number of rows.
 pub fn scale_rows(d: &Vector, a: &Mat) -> Mat {
     let mut out = a.clone();
@@ -413,22 +410,17 @@ pub fn scale_rows(d: &Vector, a: &Mat) -> Mat {
     out
 }
 
-/// `a k` (k square), scaling columns when `k` is diagonal.
-pub fn mul_right(a: &Mat, k: &Mat) -> Mat {
-    match exact_diagonal(k) {
-        Some(d) if d.len() == a.ncols() => {
-            let mut out = a.clone();
-            if out.nrows() > 0 {
-                for (col, &dj) in out.as_mut_slice().chunks_exact_mut(a.nrows()).zip(d.as_slice()) {
-                    for x in col.iter_mut() {
-                        *x *= dj;
-                    }
-                }
+/// `a diag(d)`; `a` unchanged when `d`'s length is not `a`'s number of columns.
+pub fn scale_cols(a: &Mat, d: &Vector) -> Mat {
+    let mut out = a.clone();
+    if out.nrows() > 0 && d.len() == out.ncols() {
+        for (col, &dj) in out.as_mut_slice().chunks_exact_mut(a.nrows()).zip(d.as_slice()) {
+            for x in col.iter_mut() {
+                *x *= dj;
             }
-            out
         }
-        _ => a * k,
     }
+    out
 }
 
 /// Largest absolute entry (0 for an empty matrix), over the storage slice: nalgebra's

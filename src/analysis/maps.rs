@@ -4,7 +4,7 @@
 use super::{spd_named, spd_solve, AResult, Options, Singular};
 use crate::grasp::Grasp;
 use crate::math::dense::SparseColumns;
-use crate::math::{exact_diagonal, max_abs, mul_left, mul_right, Mat, Real, Vector};
+use crate::math::{exact_diagonal, max_abs, scale_cols, scale_rows, Mat, Real, Vector};
 
 /// Linear maps from the synergy reference variation `dzr` (nz) to the outputs.
 #[derive(Debug, Clone)]
@@ -44,18 +44,23 @@ pub fn quasistatic_maps(g: &Grasp, opts: &Options) -> AResult<QuasistaticMaps> {
     let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
     // The hand Jacobian is mostly structural zeros: its products go through its nonzeros.
     let js = SparseColumns::of(j);
-    let gk = mul_right(gm, kc); // 6 x nl
+    // Each stiffness is checked once for being diagonal (the usual `k I`): then its
+    // products are scalings.
+    let (kc_diag, kq_diag) = (exact_diagonal(kc), exact_diagonal(kq));
+    let gk = kc_diag.as_ref().map_or_else(|| gm * kc, |d| scale_cols(gm, d)); // 6 x nl
     let gkgt = spd_named(&(&gk * gm.transpose()), "G Kc G'", opts)?;
     let vq = spd_solve(&gkgt, &sparse(js.left_mul(&gk), "G Kc J")?, "G Kc G'")?; // 6 x nq
                                                                                  // Pq = Kc J - Kc G' (G Kc G')^-1 G Kc J = Kc J - (G Kc)' Vq.
-    let pq = mul_left(kc, j) - gk.transpose() * &vq;
+    let kcj = kc_diag.as_ref().map_or_else(|| kc * j, |d| scale_rows(d, j));
+    let pq = kcj - gk.transpose() * &vq;
     let uq = sparse(js.transpose_mul(&pq), "J' Pq")?;
     let a = spd_named(&(&uq + kq), "Uq + Kq", opts)?;
-    let kq_diag = exact_diagonal(kq);
     let x = solve_stiffness(&a, kq, kq_diag.as_ref(), "Uq + Kq")?;
     let xs = &x * s;
     let uqxs = match &kq_diag {
-        Some(d) if max_abs(d.as_slice()) <= UQX_SHORTCUT_MAX_RATIO * max_abs(uq.as_slice()) => mul_left(kq, &(s - &xs)),
+        Some(d) if max_abs(d.as_slice()) <= UQX_SHORTCUT_MAX_RATIO * max_abs(uq.as_slice()) => {
+            scale_rows(d, &(s - &xs))
+        }
         _ => &uq * &xs,
     };
     let z = s.transpose() * &uqxs;

@@ -53,18 +53,11 @@ fn main() -> ExitCode {
             let mut path = None;
             let mut pretty = false;
             for a in &args[1..] {
-                match a.as_str() {
-                    "--pretty" => pretty = true,
-                    s if s.starts_with("--") => {
-                        eprintln!("error: unknown option {s}\n{USAGE}");
-                        return ExitCode::from(2);
-                    }
-                    s => {
-                        if path.replace(s.to_string()).is_some() {
-                            eprintln!("error: analyze takes one scene file\n{USAGE}");
-                            return ExitCode::from(2);
-                        }
-                    }
+                if a == "--pretty" {
+                    pretty = true;
+                } else if let Err(e) = positional(&mut path, a, "analyze") {
+                    eprintln!("error: {e}\n{USAGE}");
+                    return ExitCode::from(2);
                 }
             }
             let scene = match scene_arg(path, "analyze") {
@@ -205,6 +198,23 @@ fn scene_arg(path: Option<String>, cmd: &str) -> Result<syngrasp::Scene, ExitCod
     syngrasp::Scene::from_json(&text).map_err(|e| bad_input(&e.to_string()))
 }
 
+/// A non-flag argument: `cmd`'s one scene file. An unknown `--option` is an error.
+fn positional(path: &mut Option<String>, arg: &str, cmd: &str) -> Result<(), String> {
+    if arg.starts_with("--") {
+        return Err(format!("unknown option {arg}"));
+    }
+    if path.replace(arg.to_string()).is_some() {
+        return Err(format!("{cmd} takes one scene file"));
+    }
+    Ok(())
+}
+
+/// The scene of a parsed command line, or the exit code of the parse error or of reading it.
+fn parsed_scene(parsed: Result<(), String>, path: Option<String>, cmd: &str) -> Result<syngrasp::Scene, ExitCode> {
+    parsed.map_err(|e| bad_input(&format!("{e} (see `syngrasp help`)")))?;
+    scene_arg(path, cmd)
+}
+
 /// Prints a command's result, or its error: exit 1 for a numerical failure, 2 for input.
 fn finish(result: syngrasp::Result<serde_json::Value>, pretty: bool) -> ExitCode {
     match result {
@@ -257,20 +267,12 @@ fn cli_plan(args: &[String]) -> ExitCode {
                     })
                 }
                 "--step" => opts.close.step = parse_flag(flag_value(&mut it, a)?, a, "an angle in rad")?,
-                s if s.starts_with("--") => return Err(format!("unknown option {s}")),
-                s => {
-                    if path.replace(s.to_string()).is_some() {
-                        return Err("plan takes one scene file".into());
-                    }
-                }
+                s => positional(&mut path, s, "plan")?,
             }
         }
         Ok(())
     })();
-    if let Err(e) = parsed {
-        return bad_input(&format!("{e} (see `syngrasp help`)"));
-    }
-    let scene = match scene_arg(path, "plan") {
+    let scene = match parsed_scene(parsed, path, "plan") {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -291,20 +293,12 @@ fn cli_close(args: &[String]) -> ExitCode {
                 "--pretty" => pretty = true,
                 "--synergy" => synergy = true,
                 "--step" => opts.step = parse_flag(flag_value(&mut it, a)?, a, "an angle in rad")?,
-                s if s.starts_with("--") => return Err(format!("unknown option {s}")),
-                s => {
-                    if path.replace(s.to_string()).is_some() {
-                        return Err("close takes one scene file".into());
-                    }
-                }
+                s => positional(&mut path, s, "close")?,
             }
         }
         Ok(())
     })();
-    if let Err(e) = parsed {
-        return bad_input(&format!("{e} (see `syngrasp help`)"));
-    }
-    let s = match scene_arg(path, "close") {
+    let s = match parsed_scene(parsed, path, "close") {
         Ok(s) => s,
         Err(code) => return code,
     };

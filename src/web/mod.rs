@@ -182,16 +182,7 @@ fn performance() -> Result<web_sys::Performance, JsError> {
 #[wasm_bindgen]
 pub fn bench_maps_stiffness_quality(reps: usize) -> Result<f64, JsError> {
     let perf = performance()?;
-    let clock = move || perf.now();
-    let scene = crate::bench::reference_scene().map_err(js_error)?;
-    let g = crate::grasp::Grasp::from_scene(&scene).map_err(js_error)?;
-    let opts = crate::analysis::Options::default();
-    let mut sink = 0.0;
-    let ms = crate::bench::median_ms(&clock, reps / 10 + 1, reps.max(1), &mut || {
-        sink += crate::bench::maps_stiffness_quality(&g, &opts)
-    });
-    std::hint::black_box(sink);
-    Ok(ms * 1000.0)
+    crate::bench::maps_stiffness_quality_us(&move || perf.now(), reps).map_err(js_error)
 }
 
 /// The scene the page opens with (JSON text): the paradigmatic hand at Santello's mean

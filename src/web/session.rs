@@ -485,6 +485,12 @@ impl Session {
             return Err(JsError::new(&format!("z[{k}]: the hand has {} synergies", z.len())));
         }
         z[k] = value;
+        self.apply_z(z)
+    }
+
+    /// Moves the hand to synergy activations `z` (`q = reference + S z`), analyses, and
+    /// keeps `z` when that succeeded.
+    fn apply_z(&mut self, z: Vec<Real>) -> Result<(), JsError> {
         let q = crate::synergies::activate(&self.synergies.reference, &self.synergies.s, &z, "z").map_err(js_error)?;
         let mut scene = self.scene.clone();
         scene.q = Some(q);
@@ -497,12 +503,7 @@ impl Session {
     pub fn set_z(&mut self, z_json: &str) -> Result<(), JsError> {
         let v: Value = crate::json::parse_text(z_json).map_err(|e| JsError::new(&format!("z: {e}")))?;
         let z = crate::json::numbers(&v, "z", crate::limits::MAX_SYNERGIES).map_err(js_error)?;
-        let q = crate::synergies::activate(&self.synergies.reference, &self.synergies.s, &z, "z").map_err(js_error)?;
-        let mut scene = self.scene.clone();
-        scene.q = Some(q);
-        self.apply(scene)?;
-        self.synergies.z = z;
-        Ok(())
+        self.apply_z(z)
     }
 
     /// Chooses the synergies: `"identity"` (fully actuated) or `"santello"` (paradigmatic
