@@ -2,7 +2,7 @@
 //! harness. The clock is passed in (milliseconds as `f64`), because `std::time::Instant`
 //! does not exist on `wasm32-unknown-unknown`.
 
-use crate::analysis::{maps, quality, stiffness, Options};
+use crate::analysis::{maps, quality, stiffness, Options, Prepared};
 use crate::error::Result;
 use crate::grasp::Grasp;
 use crate::scene::{ContactPlace, ContactSpec, ContactType, HandSpec, Scene, SynergySpec};
@@ -56,9 +56,10 @@ pub fn median_ms(clock: &dyn Fn() -> f64, warmup: usize, reps: usize, f: &mut dy
 /// Exactly the toolbox-timed work: the quasi-static maps, the grasp stiffness and the
 /// five quality indices of an already built grasp.
 pub fn maps_stiffness_quality(g: &Grasp, opts: &Options) -> f64 {
-    let m = maps::quasistatic_maps(g, opts).ok();
-    let k = stiffness::grasp_stiffness(g, opts).ok();
-    let q = quality::quality_indices(&g.g, &g.j, opts);
+    let prepared = Prepared::new(g);
+    let m = maps::quasistatic_maps_of(&prepared, opts).ok();
+    let k = stiffness::grasp_stiffness_of(&prepared, opts).ok();
+    let q = quality::quality_indices_of(&prepared, opts);
     // Something depending on every result, so nothing is optimised away.
     m.map(|m| m.p[(0, 0)]).unwrap_or(0.0) + k.map(|k| k[(0, 0)]).unwrap_or(0.0) + q.mev.unwrap_or(0.0)
 }

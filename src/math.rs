@@ -400,14 +400,19 @@ pub fn exact_diagonal(m: &Mat) -> Option<Vector> {
 /// `diag(d) a`; `a` unchanged when `d`'s length is not `a`'s number of rows.
 pub fn scale_rows(d: &Vector, a: &Mat) -> Mat {
     let mut out = a.clone();
-    if out.nrows() > 0 && d.len() == out.nrows() {
-        for col in out.as_mut_slice().chunks_exact_mut(d.len()) {
+    scale_rows_in_place(d, &mut out);
+    out
+}
+
+/// `a <- diag(d) a`; `a` unchanged when `d`'s length is not `a`'s number of rows.
+pub fn scale_rows_in_place(d: &Vector, a: &mut Mat) {
+    if a.nrows() > 0 && d.len() == a.nrows() {
+        for col in a.as_mut_slice().chunks_exact_mut(d.len()) {
             for (x, &di) in col.iter_mut().zip(d.as_slice()) {
                 *x *= di;
             }
         }
     }
-    out
 }
 
 /// `a diag(d)`; `a` unchanged when `d`'s length is not `a`'s number of columns.

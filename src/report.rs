@@ -112,11 +112,12 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
     );
 
     // Quasi-static maps.
+    let prepared = crate::analysis::Prepared::new(&g);
     let maps = if g.nc() == 0 {
         w.add("maps", "no contacts: there is no grasp to analyse");
         None
     } else {
-        match maps::quasistatic_maps(&g, opts) {
+        match maps::quasistatic_maps_of(&prepared, opts) {
             Ok(m) => Some(m),
             Err(e) => {
                 w.add("maps", format!("{e} (a singular grasp: the contacts cannot balance every wrench)"));
@@ -141,7 +142,7 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
         w.add("grasp_stiffness", "no contacts");
         None
     } else {
-        match stiffness::grasp_stiffness(&g, opts) {
+        match stiffness::grasp_stiffness_of(&prepared, opts) {
             Ok(k) => Some(k),
             Err(e) => {
                 w.add("grasp_stiffness", e.to_string());
@@ -152,7 +153,7 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
     r.insert("grasp_stiffness".into(), k.as_ref().map(mat_to_json).unwrap_or(Value::Null));
 
     // Quality indices.
-    let qi = quality::quality_indices(&g.g, &g.j, opts);
+    let qi = quality::quality_indices_of(&prepared, opts);
     for m in &qi.warnings {
         w.add("quality", m.clone());
     }

@@ -1,10 +1,9 @@
 //! The quasi-static solution of eq. (4) for a synergy reference change (`SGquasistatic`)
 //! and its linear input-output maps eqs. (5)-(8) (`SGquasistaticMaps`).
 
-use super::{spd_named, spd_solve, AResult, Options, Singular};
+use super::{spd_named, spd_solve, AResult, Options, Prepared, Singular};
 use crate::grasp::Grasp;
-use crate::math::dense::SparseColumns;
-use crate::math::{exact_diagonal, max_abs, scale_cols, scale_rows, Mat, Real, Vector};
+use crate::math::{max_abs, scale_cols, scale_rows, scale_rows_in_place, Mat, Real, Vector};
 
 /// Linear maps from the synergy reference variation `dzr` (nz) to the outputs.
 #[derive(Debug, Clone)]
@@ -41,31 +40,38 @@ pub struct QuasistaticMaps {
 /// largest entry exceeds [`UQX_SHORTCUT_MAX_RATIO`] times `Uq`'s (stiff joints against the
 /// contacts' stiffness seen at the joints), where that difference would cancel.
 pub fn quasistatic_maps(g: &Grasp, opts: &Options) -> AResult<QuasistaticMaps> {
+    quasistatic_maps_of(&Prepared::new(g), opts)
+}
+
+/// [`quasistatic_maps`] of a prepared grasp (J's nonzeros and the stiffness diagonals
+/// already found).
+pub fn quasistatic_maps_of(prepared: &Prepared, opts: &Options) -> AResult<QuasistaticMaps> {
+    let g = prepared.grasp;
     let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
-    // The hand Jacobian is mostly structural zeros: its products go through its nonzeros.
-    let js = SparseColumns::of(j);
-    // Each stiffness is checked once for being diagonal (the usual `k I`): then its
-    // products are scalings.
-    let (kc_diag, kq_diag) = (exact_diagonal(kc), exact_diagonal(kq));
+    let (js, kc_diag, kq_diag) = (&prepared.j, &prepared.kc_diagonal, &prepared.kq_diagonal);
     let gk = kc_diag.as_ref().map_or_else(|| gm * kc, |d| scale_cols(gm, d)); // 6 x nl
-    let gkgt = spd_named(&(&gk * gm.transpose()), "G Kc G'", opts)?;
+    let gkgt = spd_named(&(&gk * &prepared.gt), "G Kc G'", opts)?;
     let vq = spd_solve(&gkgt, &sparse(js.left_mul(&gk), "G Kc J")?, "G Kc G'")?; // 6 x nq
                                                                                  // Pq = Kc J - Kc G' (G Kc G')^-1 G Kc J = Kc J - (G Kc)' Vq.
-    let kcj = kc_diag.as_ref().map_or_else(|| kc * j, |d| scale_rows(d, j));
-    let pq = kcj - gk.transpose() * &vq;
+    let mut pq = kc_diag.as_ref().map_or_else(|| kc * j, |d| scale_rows(d, j));
+    // (nalgebra's `gemm_tr` and `tr_mul` go through dot products, slower than its GEMM.)
+    pq.gemm(-1.0, &gk.transpose(), &vq, 1.0);
     let uq = sparse(js.transpose_mul(&pq), "J' Pq")?;
     let a = spd_named(&(&uq + kq), "Uq + Kq", opts)?;
     let x = solve_stiffness(&a, kq, kq_diag.as_ref(), "Uq + Kq")?;
     let xs = &x * s;
-    let uqxs = match &kq_diag {
+    let uqxs = match kq_diag {
         Some(d) if max_abs(d.as_slice()) <= UQX_SHORTCUT_MAX_RATIO * max_abs(uq.as_slice()) => {
-            scale_rows(d, &(s - &xs))
+            let mut t = s - &xs;
+            scale_rows_in_place(d, &mut t);
+            t
         }
         _ => &uq * &xs,
     };
-    let z = s.transpose() * &uqxs;
+    let mut z = s.transpose() * &uqxs;
+    z += kz;
     let name = "S' Uq X S + Kz";
-    let y = solve_stiffness(&spd_named(&(&z + kz), name, opts)?, kz, exact_diagonal(kz).as_ref(), name)?;
+    let y = solve_stiffness(&spd_named(&z, name, opts)?, kz, prepared.kz_diagonal.as_ref(), name)?;
     let xsy = &xs * &y;
     Ok(QuasistaticMaps { v: &vq * &xsy, p: &pq * &xsy, t: &uqxs * &y, q: xsy, y, vq, x, pq, uq })
 }

@@ -15,6 +15,7 @@
 //! round-off product, or complex from a negative round-off determinant); and a singular
 //! `G G'` or `Ho` gives `None` instead of `Inf`/garbage.
 use super::Options;
+use crate::math::dense::{singular_values_from_gram, SparseColumns};
 use crate::math::{singular_values, Mat, Real};
 
 /// The indices; `None` where undefined (singular grasp or singular `Ho`).
@@ -93,8 +94,21 @@ fn small_singular_values(a: &Mat) -> Option<Vec<Real>> {
 
 /// The five indices of grasp matrix `g` (6 x nl) and Jacobian `j` (nl x n).
 pub fn quality_indices(g: &Mat, j: &Mat, opts: &Options) -> QualityIndices {
+    indices(g, &g.transpose(), &SparseColumns::of(j), opts)
+}
+
+/// [`quality_indices`] of a prepared grasp's `G` and hand Jacobian `J`.
+pub fn quality_indices_of(prepared: &super::Prepared, opts: &Options) -> QualityIndices {
+    indices(&prepared.grasp.g, &prepared.gt, &prepared.j, opts)
+}
+
+/// The indices of `g` (6 x nl, `gt` its transpose) and `j` (nl x n) by its nonzeros.
+fn indices(g: &Mat, gt: &Mat, j: &SparseColumns, opts: &Options) -> QualityIndices {
     let mut out = QualityIndices::default();
-    let Some(sg) = small_singular_values(g) else {
+    // G G' serves twice: its Cholesky factor has G's singular values, and it inverts
+    // into Ho.
+    let ggt = crate::math::dense::gram(gt);
+    let Some(sg) = singular_values_from_gram(&ggt).or_else(|| small_singular_values(g)) else {
         out.warnings.push("G has non-finite entries".into());
         return out;
     };
@@ -107,18 +121,17 @@ pub fn quality_indices(g: &Mat, j: &Mat, opts: &Options) -> QualityIndices {
     }
     out.msvg = Some(sg[5]);
     out.gii = Some(sg[5] / sg[0]);
-    let ggt = crate::math::dense::gram(&g.transpose());
     // J's structural zeros are skipped as the right-hand factor of G J.
-    let ho =
-        crate::math::dense::SparseColumns::of(j).left_mul(g).and_then(|gj| match crate::math::Spd::new(&ggt, 0.0) {
-            Some(f) => f.solve(&gj),
-            None => crate::math::solve(&ggt, &gj, 0.0),
-        });
+    let ho = j.left_mul(g).and_then(|gj| match crate::math::Spd::new(&ggt, 0.0) {
+        Some(f) => f.solve(&gj),
+        None => crate::math::solve(&ggt, &gj, 0.0),
+    });
     let Some(ho) = ho else {
         out.warnings.push("G G' could not be inverted".into());
         return out;
     };
-    let Some(sh) = small_singular_values(&ho) else {
+    let hht = crate::math::dense::gram(&ho.transpose());
+    let Some(sh) = singular_values_from_gram(&hht).or_else(|| small_singular_values(&ho)) else {
         out.warnings.push("Ho has non-finite entries".into());
         return out;
     };

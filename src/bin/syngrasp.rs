@@ -6,6 +6,10 @@
 
 use std::process::ExitCode;
 
+#[cfg(all(feature = "mimalloc", not(target_arch = "wasm32")))]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const USAGE: &str = "usage: syngrasp <command> [args]
 
 commands:

@@ -144,29 +144,28 @@ impl SparseColumns {
         Some(self.left_mul(&a.transpose())?.transpose())
     }
 
-    /// `self * a` (`a` ncols x n): each stored entry scatters into a column of the result.
+    /// `self * a` (`a` ncols x n), as `(a' self')'`: each stored entry `(r, c, v)` adds
+    /// `v` times row `c` of `a` to row `r` of the result, a whole-vector `axpy` in the
+    /// transposed layout (a scatter into each column would be three entries long).
     pub fn mul(&self, a: &Mat) -> Option<Mat> {
         if a.nrows() != self.ncols {
             return None;
         }
-        let (k, n, m) = (self.ncols, a.ncols(), self.nrows);
-        let mut out = Mat::zeros(m, n);
-        if k == 0 || m == 0 {
-            return Some(out);
+        let (n, m) = (a.ncols(), self.nrows);
+        if n == 0 || m == 0 {
+            return Some(Mat::zeros(m, n));
         }
-        for (aj, oj) in a.as_slice().chunks_exact(k).zip(out.as_mut_slice().chunks_exact_mut(m)) {
-            for (&x, range) in aj.iter().zip(self.starts.windows(2)) {
-                if x != 0.0 {
-                    let (rows, values) = (&self.rows[range[0]..range[1]], &self.values[range[0]..range[1]]);
-                    for (&r, &v) in rows.iter().zip(values) {
-                        if let Some(o) = oj.get_mut(r) {
-                            *o += v * x;
-                        }
-                    }
+        let at = a.transpose();
+        let mut out_t = Mat::zeros(n, m);
+        let (src, dst) = (at.as_slice(), out_t.as_mut_slice());
+        for (c, row_of_a) in src.chunks_exact(n).enumerate() {
+            for (r, v) in self.column(c) {
+                for (o, &x) in dst[r * n..r * n + n].iter_mut().zip(row_of_a) {
+                    *o += v * x;
                 }
             }
         }
-        Some(out)
+        Some(out_t.transpose())
     }
 
     /// `self diag(d) self'` (nrows x nrows, symmetric): a sum of sparse outer products.
@@ -423,6 +422,86 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
             r[j * n + i] = q[i * m + j];
         }
     }
+    jacobi_singular_values(&mut r, n)
+}
+
+/// Largest condition number `sigma_max / sigma_min` that [`singular_values_from_gram`]
+/// accepts. Forming `a a'` squares the condition, so its singular values carry a relative
+/// error of about `eps (sigma_max / sigma_i)^2`: at most ~1e-8 here, against the exact
+/// ones' ~1e-15 (the toolbox itself goes through `eig(a a')`).
+pub const GRAM_SVD_MAX_CONDITION: Real = 1e4;
+
+/// Singular values (descending) of a wide matrix `a` (k x n) from its Gram matrix
+/// `g = a a'` (k x k): pivoted Cholesky `P g P' = L L'`, then one-sided Jacobi on `L`,
+/// whose singular values are `a`'s (`L = R'` of the column-pivoted QR of `a'`, the
+/// factor [`singular_values_jacobi`] rotates, without the Householder passes over all n
+/// columns). `None` when `g` is not numerically positive definite or the condition
+/// exceeds [`GRAM_SVD_MAX_CONDITION`]: the caller then uses [`singular_values_jacobi`]
+/// on `a`, which is accurate at every condition.
+pub fn singular_values_from_gram(g: &Mat) -> Option<Vec<Real>> {
+    let k = g.nrows();
+    if g.ncols() != k || k == 0 {
+        return None;
+    }
+    // The whole symmetric matrix is kept, so that a pivot swaps whole rows and columns.
+    let mut w = g.as_slice().to_vec();
+    for j in 0..k {
+        let p = (j..k).max_by(|&a, &b| w[a * k + a].total_cmp(&w[b * k + b]))?;
+        if !(w[p * k + p] > 0.0 && w[p * k + p].is_finite()) {
+            return None;
+        }
+        if p != j {
+            for c in 0..k {
+                w.swap(c * k + j, c * k + p);
+            }
+            for i in 0..k {
+                w.swap(j * k + i, p * k + i);
+            }
+        }
+        let d = w[j * k + j].sqrt();
+        w[j * k + j] = d;
+        for i in j + 1..k {
+            w[j * k + i] /= d;
+        }
+        for c in j + 1..k {
+            let f = w[j * k + c];
+            for i in j + 1..k {
+                w[c * k + i] -= w[j * k + i] * f;
+            }
+        }
+    }
+    for j in 1..k {
+        w[j * k..j * k + j].fill(0.0);
+    }
+    let s = jacobi_singular_values(&mut w, k)?;
+    (s[k - 1] > 0.0 && s[0] <= GRAM_SVD_MAX_CONDITION * s[k - 1]).then_some(s)
+}
+
+/// Every pair `(p, q)`, `p < q`, of `0..n` once, in round-robin order: each round pairs
+/// disjoint columns, so consecutive rotations do not wait on each other's results (in
+/// row-cyclic order every rotation of a row reuses column `p`, a chain of divisions and
+/// square roots). Parallel orderings converge like the cyclic one.
+fn round_robin_pairs(n: usize) -> Vec<(usize, usize)> {
+    // The circle method: position 0 stays, the others rotate; with n odd, a phantom
+    // column n sits out one round each.
+    let m = n + n % 2;
+    let mut seats: Vec<usize> = (0..m).collect();
+    let mut pairs = Vec::with_capacity(n * n.saturating_sub(1) / 2);
+    for _ in 0..m.saturating_sub(1) {
+        for i in 0..m / 2 {
+            let (a, b) = (seats[i], seats[m - 1 - i]);
+            if a < n && b < n {
+                pairs.push((a.min(b), a.max(b)));
+            }
+        }
+        seats[1..].rotate_right(1);
+    }
+    pairs
+}
+
+/// Singular values (descending) of the n x n matrix `r` (column-major), whose columns
+/// are rotated in place; `None` when Jacobi has not converged in 60 sweeps.
+fn jacobi_singular_values(r: &mut [Real], n: usize) -> Option<Vec<Real>> {
     // One-sided Jacobi: rotate pairs of columns until all are mutually orthogonal. The
     // squared column norms are refreshed each sweep and updated through each rotation
     // (`a' = a - t g`, `b' = b + t g`), so a pair costs one dot product, not three.
@@ -430,13 +509,14 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
     let tol = (n as Real).sqrt() * Real::EPSILON;
     let mut converged = false;
     let mut norms = vec![0.0; n];
+    let pairs = round_robin_pairs(n);
     for _ in 0..MAX_SWEEPS {
         for (v, c) in norms.iter_mut().zip(r.chunks_exact(n)) {
             *v = c.iter().map(|x| x * x).sum::<Real>();
         }
         let mut rotated = false;
-        for p in 0..n {
-            for qi in p + 1..n {
+        for &(p, qi) in &pairs {
+            {
                 let (head, tail) = r.split_at_mut(qi * n);
                 let cp = &mut head[p * n..p * n + n];
                 let cq = &mut tail[..n];
@@ -445,12 +525,23 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
                 // Orthogonal to working accuracy: the threshold of LAPACK's dgesvj,
                 // sqrt(n) eps (plain eps is below the dot product's own round-off, and
                 // then a sweep can go on rotating noise).
-                if gamma == 0.0 || gamma.abs() <= tol * (alpha * beta).sqrt() {
+                // (Compared squared: a square root less per pair; the products only
+                // overflow for singular values beyond 1e77.)
+                if gamma == 0.0 || gamma * gamma <= tol * tol * (alpha * beta) {
                     continue;
                 }
                 rotated = true;
-                let zeta = (beta - alpha) / (2.0 * gamma);
-                let tan = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                // tan = sign(zeta) / (|zeta| + sqrt(1 + zeta^2)), zeta = (beta - alpha) /
+                // (2 gamma), multiplied through by |2 gamma|: one division fewer. The
+                // divider is what bounds a 6 x 6 Jacobi.
+                let (w, h) = (beta - alpha, 2.0 * gamma);
+                let r2 = w * w + h * h;
+                let tan = if r2.is_finite() {
+                    (if w.is_sign_negative() { -h } else { h }) / (w.abs() + r2.sqrt())
+                } else {
+                    let zeta = w / h;
+                    zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
+                };
                 let cos = 1.0 / (1.0 + tan * tan).sqrt();
                 let sin = cos * tan;
                 for (x, y) in cp.iter_mut().zip(cq.iter_mut()) {
@@ -543,6 +634,49 @@ mod tests {
         assert!(Cholesky::new(&indefinite).is_none());
         assert!(Cholesky::new(&Mat::from_element(2, 2, f64::NAN)).is_none());
         assert!(Cholesky::new(&Mat::zeros(2, 3)).is_none());
+    }
+
+    #[test]
+    fn gram_singular_values_match_the_svd_or_decline() {
+        for (m, n) in [(6, 15), (6, 20), (3, 3), (1, 4), (6, 6)] {
+            let a = sample(m, n, (7 * m + n) as u64);
+            let want = singular_values_jacobi(&a).unwrap();
+            let got = singular_values_from_gram(&gram(&a.transpose())).unwrap();
+            for (g, w) in got.iter().zip(&want) {
+                // eps kappa^2 relative to each value.
+                let kappa = want[0] / w;
+                assert!((g - w).abs() <= 1e-15 * kappa * kappa * w * 10.0, "{m}x{n}: {g} vs {w}");
+            }
+        }
+        // Conditioned beyond the limit, or rank-deficient: declined, so the caller uses
+        // the QR path.
+        let scaled = Mat::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 0.5, 2e-5]));
+        let a = &scaled * sample(3, 8, 3);
+        assert!(
+            singular_values_jacobi(&a).unwrap()[0] / singular_values_jacobi(&a).unwrap()[2] > GRAM_SVD_MAX_CONDITION
+        );
+        assert!(singular_values_from_gram(&gram(&a.transpose())).is_none());
+        let low_rank = sample(6, 3, 4) * sample(3, 10, 5);
+        assert!(singular_values_from_gram(&gram(&low_rank.transpose())).is_none());
+        assert!(singular_values_from_gram(&Mat::from_element(2, 2, f64::NAN)).is_none());
+        assert!(singular_values_from_gram(&Mat::zeros(2, 3)).is_none());
+        // Pivoting: a Gram matrix whose largest diagonal comes last.
+        let a = Mat::from_row_slice(3, 3, &[0.1, 0.0, 0.0, 0.0, 1.0, 0.2, 0.3, 0.0, 5.0]);
+        let got = singular_values_from_gram(&gram(&a.transpose())).unwrap();
+        let want = singular_values_jacobi(&a).unwrap();
+        assert!(got.iter().zip(&want).all(|(g, w)| (g - w).abs() <= 1e-12 * want[0]), "{got:?} vs {want:?}");
+    }
+
+    #[test]
+    fn round_robin_visits_every_pair_once() {
+        for n in 0..9 {
+            let mut pairs = round_robin_pairs(n);
+            assert_eq!(pairs.len(), n * n.saturating_sub(1) / 2, "n = {n}");
+            pairs.sort();
+            pairs.dedup();
+            assert_eq!(pairs.len(), n * n.saturating_sub(1) / 2, "n = {n}: a pair repeats");
+            assert!(pairs.iter().all(|&(p, q)| p < q && q < n));
+        }
     }
 
     #[test]
