@@ -219,6 +219,17 @@ impl Transposed {
         Transposed { n, r, rp, data }
     }
 
+    /// `diag(d)` (n x n, n > 0) transposed (itself) and padded.
+    fn diagonal(d: &[Real]) -> Transposed {
+        let n = d.len();
+        let rp = n.div_ceil(LANES).max(1) * LANES;
+        let mut data = vec![0.0; rp * n];
+        for (k, &v) in d.iter().enumerate() {
+            data[k * rp + k] = v;
+        }
+        Transposed { n, r: n, rp, data }
+    }
+
     fn into_mat(self) -> Mat {
         let mut out = vec![0.0; self.n * self.r];
         for (j, col) in out.chunks_exact_mut(self.n).enumerate() {
@@ -230,43 +241,90 @@ impl Transposed {
     }
 }
 
-/// The forward (`L y = b`) and, when `back`, backward (`L' x = y`) sweeps over `t`.
-/// With `lower_rhs` the right-hand sides are known to be lower triangular (column j zero
-/// above row j), so the forward sweep only touches the nonzero prefix of each row.
+/// `y -= s1 x1 + s2 x2` over equal lengths that are multiples of [`LANES`]: two rows of
+/// a sweep per pass over `y`, half the loads and stores of two [`axpy_lanes`].
+#[inline(always)]
+fn axpy2_lanes(y: &mut [Real], x1: &[Real], s1: Real, x2: &[Real], s2: Real, fused: bool) {
+    for ((yc, c1), c2) in y.chunks_exact_mut(LANES).zip(x1.chunks_exact(LANES)).zip(x2.chunks_exact(LANES)) {
+        let (Ok(yc), Ok(c1), Ok(c2)) =
+            (<&mut [Real; LANES]>::try_from(yc), <&[Real; LANES]>::try_from(c1), <&[Real; LANES]>::try_from(c2))
+        else {
+            continue;
+        };
+        let (v1, v2, mut yv) = (*c1, *c2, *yc);
+        for l in 0..LANES {
+            yv[l] = if fused { v2[l].mul_add(-s2, v1[l].mul_add(-s1, yv[l])) } else { yv[l] - v1[l] * s1 - v2[l] * s2 };
+        }
+        *yc = yv;
+    }
+}
+
+fn scale_lanes(x: &mut [Real], s: Real) {
+    for v in x.iter_mut() {
+        *v *= s;
+    }
+}
+
+/// The forward (`L y = b`) and, when `back`, backward (`L' x = y`) sweeps over `t`, two
+/// rows at a time (the pair is solved between themselves first, then both update every
+/// remaining row in one pass). With `lower_rhs` the right-hand sides are known to be
+/// lower triangular (column j zero above row j), so the forward sweep only touches the
+/// nonzero prefix of each row.
 #[inline(always)]
 fn sweeps_body(n: usize, l: &[Real], t: &mut Transposed, back: bool, lower_rhs: bool, fused: bool) {
     let rp = t.rp;
-    for k in 0..n {
-        let len = if lower_rhs { (k + 1).div_ceil(LANES) * LANES } else { rp }.min(rp);
-        let (head, tail) = t.data.split_at_mut((k + 1) * rp);
-        let xk = &mut head[k * rp..k * rp + len];
-        let inv = 1.0 / l[k * n + k];
-        for v in xk.iter_mut() {
-            *v *= inv;
-        }
-        for (i, xi) in tail.chunks_exact_mut(rp).enumerate() {
-            let f = l[k * n + k + 1 + i];
+    let prefix = |k: usize| if lower_rhs { (k + 1).div_ceil(LANES) * LANES } else { rp }.min(rp);
+    let mut k = 0;
+    while k < n {
+        let pair = k + 1 < n;
+        let rows = if pair { 2 } else { 1 };
+        let (head, tail) = t.data.split_at_mut((k + rows) * rp);
+        let (xa, xb) = head[k * rp..].split_at_mut(rp);
+        let (la, lb) = (prefix(k), prefix(k + 1));
+        scale_lanes(&mut xa[..la], 1.0 / l[k * n + k]);
+        if pair {
+            let f = l[k * n + k + 1];
             if f != 0.0 {
-                axpy_lanes(&mut xi[..len], xk, -f, fused);
+                axpy_lanes(&mut xb[..la], &xa[..la], -f, fused);
+            }
+            scale_lanes(&mut xb[..lb], 1.0 / l[(k + 1) * n + k + 1]);
+            for (i, xi) in (k + 2..n).zip(tail.chunks_exact_mut(rp)) {
+                let (fa, fb) = (l[k * n + i], l[(k + 1) * n + i]);
+                if fa != 0.0 || fb != 0.0 {
+                    axpy2_lanes(&mut xi[..lb], &xa[..lb], fa, &xb[..lb], fb, fused);
+                }
             }
         }
+        k += rows;
     }
     if !back {
         return;
     }
-    for k in (0..n).rev() {
-        let (head, tail) = t.data.split_at_mut(k * rp);
-        let xk = &mut tail[..rp];
-        let inv = 1.0 / l[k * n + k];
-        for v in xk.iter_mut() {
-            *v *= inv;
-        }
-        for (i, xi) in head.chunks_exact_mut(rp).enumerate() {
-            let f = l[i * n + k];
+    let mut k = n;
+    while k > 0 {
+        let pair = k >= 2;
+        let a = if pair { k - 2 } else { k - 1 };
+        let (head, tail) = t.data.split_at_mut(a * rp);
+        if pair {
+            // Rows a < b = a + 1: b first, then a, then both into every row above.
+            let b = a + 1;
+            let (xa, xb) = tail[..2 * rp].split_at_mut(rp);
+            scale_lanes(xb, 1.0 / l[b * n + b]);
+            let f = l[a * n + b];
             if f != 0.0 {
-                axpy_lanes(xi, xk, -f, fused);
+                axpy_lanes(xa, xb, -f, fused);
             }
+            scale_lanes(xa, 1.0 / l[a * n + a]);
+            for (i, xi) in head.chunks_exact_mut(rp).enumerate() {
+                let (fa, fb) = (l[i * n + a], l[i * n + b]);
+                if fa != 0.0 || fb != 0.0 {
+                    axpy2_lanes(xi, xa, fa, xb, fb, fused);
+                }
+            }
+        } else {
+            scale_lanes(&mut tail[..rp], 1.0 / l[a * n + a]);
         }
+        k = a;
     }
 }
 
@@ -285,7 +343,7 @@ impl Cholesky {
             return None;
         }
         // nalgebra's factorisation is already fast at these sizes; keep its factor.
-        let l = a.clone().cholesky()?.l_dirty().as_slice().to_vec();
+        let l: Vec<Real> = a.clone().cholesky()?.unpack_dirty().data.into();
         if (0..n).any(|i| !(l[i * n + i] > 0.0 && l[i * n + i].is_finite())) {
             return None;
         }
@@ -309,7 +367,10 @@ impl Cholesky {
         if self.n == 0 || b.ncols() == 0 {
             return Some(b.clone());
         }
-        let mut t = Transposed::of(b);
+        self.sweeps_transposed(Transposed::of(b), back, lower_rhs)
+    }
+
+    fn sweeps_transposed(&self, mut t: Transposed, back: bool, lower_rhs: bool) -> Option<Mat> {
         match isa() {
             // SAFETY: the CPU was checked to support AVX2 and FMA.
             #[cfg(target_arch = "x86_64")]
@@ -329,8 +390,10 @@ impl Cholesky {
         if d.len() != self.n {
             return None;
         }
-        let b = Mat::from_diagonal(&nalgebra::DVector::from_column_slice(d));
-        self.sweeps(&b, true, true)
+        if self.n == 0 {
+            return Some(Mat::zeros(0, 0));
+        }
+        self.sweeps_transposed(Transposed::diagonal(d), true, true)
     }
 
     /// `L^-1 b` (`b` n x r): with it `b' A^-1 b = (L^-1 b)' (L^-1 b)`, symmetric by
