@@ -1019,7 +1019,7 @@ fn build(points: &[Vec<Real>], d: usize, tol: Real) -> std::result::Result<Build
             order.extend(0..ridge_refs.len());
             order.sort_unstable_by(|&a, &b| ridge_keys[a * rk..(a + 1) * rk].cmp(&ridge_keys[b * rk..(b + 1) * rk]));
         }
-        if order.len() % 2 != 0 {
+        if !order.len().is_multiple_of(2) {
             return Err(HullFail::Numerical("unmatched ridge"));
         }
         for pair in order.chunks(2) {

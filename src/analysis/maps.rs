@@ -3,6 +3,7 @@
 
 use super::{spd_named, spd_solve, AResult, Options, Prepared, Singular};
 use crate::grasp::Grasp;
+use crate::math::dense::matmul;
 use crate::math::{max_abs, scale_cols, scale_rows, scale_rows_in_place, Mat, Real, Vector};
 
 /// Linear maps from the synergy reference variation `dzr` (nz) to the outputs.
@@ -49,31 +50,30 @@ pub fn quasistatic_maps_of(prepared: &Prepared, opts: &Options) -> AResult<Quasi
     let g = prepared.grasp;
     let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
     let (js, kc_diag, kq_diag) = (&prepared.j, &prepared.kc_diagonal, &prepared.kq_diagonal);
-    let gk = kc_diag.as_ref().map_or_else(|| gm * kc, |d| scale_cols(gm, d)); // 6 x nl
-    let gkgt = spd_named(&(&gk * &prepared.gt), "G Kc G'", opts)?;
+    let gk = kc_diag.as_ref().map_or_else(|| matmul(gm, kc), |d| scale_cols(gm, d)); // 6 x nl
+    let gkgt = spd_named(&matmul(&gk, &prepared.gt), "G Kc G'", opts)?;
     let vq = spd_solve(&gkgt, &sparse(js.left_mul(&gk), "G Kc J")?, "G Kc G'")?; // 6 x nq
                                                                                  // Pq = Kc J - Kc G' (G Kc G')^-1 G Kc J = Kc J - (G Kc)' Vq.
-    let mut pq = kc_diag.as_ref().map_or_else(|| kc * j, |d| scale_rows(d, j));
-    // (nalgebra's `gemm_tr` and `tr_mul` go through dot products, slower than its GEMM.)
-    pq.gemm(-1.0, &gk.transpose(), &vq, 1.0);
+    let mut pq = kc_diag.as_ref().map_or_else(|| matmul(kc, j), |d| scale_rows(d, j));
+    pq -= matmul(&gk.transpose(), &vq);
     let uq = sparse(js.transpose_mul(&pq), "J' Pq")?;
     let a = spd_named(&(&uq + kq), "Uq + Kq", opts)?;
     let x = solve_stiffness(&a, kq, kq_diag.as_ref(), "Uq + Kq")?;
-    let xs = &x * s;
+    let xs = matmul(&x, s);
     let uqxs = match kq_diag {
         Some(d) if max_abs(d.as_slice()) <= UQX_SHORTCUT_MAX_RATIO * max_abs(uq.as_slice()) => {
             let mut t = s - &xs;
             scale_rows_in_place(d, &mut t);
             t
         }
-        _ => &uq * &xs,
+        _ => matmul(&uq, &xs),
     };
-    let mut z = s.transpose() * &uqxs;
+    let mut z = matmul(&s.transpose(), &uqxs);
     z += kz;
     let name = "S' Uq X S + Kz";
     let y = solve_stiffness(&spd_named(&z, name, opts)?, kz, prepared.kz_diagonal.as_ref(), name)?;
-    let xsy = &xs * &y;
-    Ok(QuasistaticMaps { v: &vq * &xsy, p: &pq * &xsy, t: &uqxs * &y, q: xsy, y, vq, x, pq, uq })
+    let xsy = matmul(&xs, &y);
+    Ok(QuasistaticMaps { v: matmul(&vq, &xsy), p: matmul(&pq, &xsy), t: matmul(&uqxs, &y), q: xsy, y, vq, x, pq, uq })
 }
 
 /// `Kq / Uq` (largest entries) up to which `Uq X S = Kq (S - X S)` loses at most ~3 of

@@ -15,20 +15,21 @@ pub mod stiffness;
 pub mod subspaces;
 
 use crate::grasp::Grasp;
-use crate::math::dense::SparseColumns;
+use crate::math::dense::PreparedFactor;
 use crate::math::{exact_diagonal, Mat, Real, Vector};
 use std::fmt;
 
 /// A grasp prepared for the quasi-static maps, the grasp stiffness and the quality
-/// indices, with what they share worked out once: the hand Jacobian through its nonzeros
-/// (mostly structural zeros: a contact moves only its own finger's joints) and the
+/// indices, with what they share worked out once: the hand Jacobian as a factor of
+/// products (through its nonzeros where that is faster: a contact moves only its own
+/// finger's joints), `G'`, and the
 /// diagonal of each stiffness that is exactly diagonal (the usual `k I`, whose products
 /// are then scalings).
 pub struct Prepared<'a> {
     /// The grasp (its matrices are read, never changed).
     pub grasp: &'a Grasp,
-    /// `J` (nl x nq) by its nonzeros.
-    pub j: SparseColumns,
+    /// `J` (nl x nq) as a factor of products.
+    pub j: PreparedFactor,
     /// `G'` (nl x 6).
     pub gt: Mat,
     /// The diagonals of `Kc` (nl), `Kq` (nq) and `Kz` (nz), when diagonal.
@@ -41,7 +42,7 @@ impl<'a> Prepared<'a> {
     pub fn new(grasp: &'a Grasp) -> Prepared<'a> {
         Prepared {
             grasp,
-            j: SparseColumns::of(&grasp.j),
+            j: PreparedFactor::of(&grasp.j),
             gt: grasp.g.transpose(),
             kc_diagonal: exact_diagonal(&grasp.kc),
             kq_diagonal: exact_diagonal(&grasp.kq),

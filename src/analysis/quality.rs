@@ -15,7 +15,7 @@
 //! round-off product, or complex from a negative round-off determinant); and a singular
 //! `G G'` or `Ho` gives `None` instead of `Inf`/garbage.
 use super::Options;
-use crate::math::dense::{singular_values_from_gram, SparseColumns};
+use crate::math::dense::{singular_values_from_gram, PreparedFactor};
 use crate::math::{singular_values, Mat, Real};
 
 /// The indices; `None` where undefined (singular grasp or singular `Ho`).
@@ -94,7 +94,7 @@ fn small_singular_values(a: &Mat) -> Option<Vec<Real>> {
 
 /// The five indices of grasp matrix `g` (6 x nl) and Jacobian `j` (nl x n).
 pub fn quality_indices(g: &Mat, j: &Mat, opts: &Options) -> QualityIndices {
-    indices(g, &g.transpose(), &SparseColumns::of(j), opts)
+    indices(g, &g.transpose(), &PreparedFactor::of(j), opts)
 }
 
 /// [`quality_indices`] of a prepared grasp's `G` and hand Jacobian `J`.
@@ -103,7 +103,7 @@ pub fn quality_indices_of(prepared: &super::Prepared, opts: &Options) -> Quality
 }
 
 /// The indices of `g` (6 x nl, `gt` its transpose) and `j` (nl x n) by its nonzeros.
-fn indices(g: &Mat, gt: &Mat, j: &SparseColumns, opts: &Options) -> QualityIndices {
+fn indices(g: &Mat, gt: &Mat, j: &PreparedFactor, opts: &Options) -> QualityIndices {
     let mut out = QualityIndices::default();
     // G G' serves twice: its Cholesky factor has G's singular values, and it inverts
     // into Ho.

@@ -26,7 +26,7 @@ pub fn grasp_stiffness_of(prepared: &Prepared, opts: &Options) -> AResult<Mat> {
     };
     // J S Kz^-1, nl x nz
     let jskz = Compliance::of(&g.kz, prepared.kz_diagonal.as_ref(), opts, "Kz")?.times(&js)?;
-    let mut c = jskz * js.transpose();
+    let mut c = crate::math::dense::matmul(&jskz, &js.transpose());
     c += jkj;
     match Compliance::of(&g.kc, prepared.kc_diagonal.as_ref(), opts, "Kc")? {
         Compliance::Diagonal(inv) => {

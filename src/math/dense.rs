@@ -65,6 +65,174 @@ fn axpy_lanes(y: &mut [Real], x: &[Real], s: Real, fused: bool) {
     }
 }
 
+/// `a * b` (`a` m x k, `b` k x n; panics on mismatched shapes, as nalgebra's product).
+/// On x86-64 CPUs with AVX-512 and up to 24 rows, a register-blocked kernel: the result's
+/// columns four at a time, all its rows in up to three 8-wide accumulators each, so
+/// every entry of `a` is loaded once per four columns and nothing is packed (nalgebra's
+/// GEMM packs both factors, which at these sizes costs as much as the arithmetic).
+/// Elsewhere nalgebra's product. The sums run over `k` in order, as nalgebra's.
+pub fn matmul(a: &Mat, b: &Mat) -> Mat {
+    let (m, k, n) = (a.nrows(), a.ncols(), b.ncols());
+    assert_eq!(k, b.nrows(), "matmul: {}x{} times {}x{}", m, k, b.nrows(), n);
+    #[cfg(target_arch = "x86_64")]
+    if (1..=24).contains(&m) && k > 0 && n > 0 && has_avx512() {
+        let mut c = Mat::zeros(m, n);
+        let (sa, sb, sc) = (a.as_slice(), b.as_slice(), c.as_mut_slice());
+        // SAFETY: AVX-512F was detected; the slices are exactly m x k, k x n and m x n.
+        unsafe {
+            match m.div_ceil(8) {
+                1 => avx512::matmul::<1>(m, k, n, sa, sb, sc),
+                2 => avx512::matmul::<2>(m, k, n, sa, sb, sc),
+                _ => avx512::matmul::<3>(m, k, n, sa, sb, sc),
+            }
+        }
+        return c;
+    }
+    a * b
+}
+
+/// Rows up to which [`matmul`] runs its register-blocked kernel on this CPU (0 where it
+/// falls back to nalgebra).
+pub fn blocked_matmul_rows() -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512() {
+        return 24;
+    }
+    0
+}
+
+/// A matrix (a hand Jacobian) prepared to be a factor of many products, by whichever
+/// kernel is faster on this CPU: with the register-blocked [`matmul`] (AVX-512) the dense
+/// products beat skipping the structural zeros (J S of the benchmark grasp: 0.19 against
+/// 0.50 us), elsewhere (wasm, older x86) [`SparseColumns`] does.
+#[derive(Debug, Clone)]
+pub enum PreparedFactor {
+    /// The matrix and its transpose.
+    Dense {
+        a: Mat,
+        at: Mat,
+    },
+    Sparse(SparseColumns),
+}
+
+impl PreparedFactor {
+    pub fn of(a: &Mat) -> PreparedFactor {
+        let limit = blocked_matmul_rows();
+        if a.nrows() <= limit && a.ncols() <= limit {
+            PreparedFactor::Dense { a: a.clone(), at: a.transpose() }
+        } else {
+            PreparedFactor::Sparse(SparseColumns::of(a))
+        }
+    }
+
+    fn shape(&self) -> (usize, usize) {
+        match self {
+            PreparedFactor::Dense { a, .. } => a.shape(),
+            PreparedFactor::Sparse(s) => s.shape(),
+        }
+    }
+
+    /// `b * self` (`b` m x nrows); `None` on mismatched shapes.
+    pub fn left_mul(&self, b: &Mat) -> Option<Mat> {
+        match self {
+            PreparedFactor::Dense { a, .. } => (b.ncols() == a.nrows()).then(|| matmul(b, a)),
+            PreparedFactor::Sparse(s) => s.left_mul(b),
+        }
+    }
+
+    /// `self' * b` (`b` nrows x n); `None` on mismatched shapes.
+    pub fn transpose_mul(&self, b: &Mat) -> Option<Mat> {
+        match self {
+            PreparedFactor::Dense { at, .. } => (b.nrows() == at.ncols()).then(|| matmul(at, b)),
+            PreparedFactor::Sparse(s) => s.transpose_mul(b),
+        }
+    }
+
+    /// `self * b` (`b` ncols x n); `None` on mismatched shapes.
+    pub fn mul(&self, b: &Mat) -> Option<Mat> {
+        match self {
+            PreparedFactor::Dense { a, .. } => (b.nrows() == a.ncols()).then(|| matmul(a, b)),
+            PreparedFactor::Sparse(s) => s.mul(b),
+        }
+    }
+
+    /// `self diag(d) self'` (nrows x nrows); `None` when `d`'s length is not ncols.
+    pub fn scaled_gram(&self, d: &[Real]) -> Option<Mat> {
+        if d.len() != self.shape().1 {
+            return None;
+        }
+        match self {
+            PreparedFactor::Dense { a, at } => {
+                Some(matmul(&super::scale_cols(a, &nalgebra::DVector::from_column_slice(d)), at))
+            }
+            PreparedFactor::Sparse(s) => s.scaled_gram(d),
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+fn has_avx512() -> bool {
+    use std::sync::OnceLock;
+    static AVX512: OnceLock<bool> = OnceLock::new();
+    *AVX512.get_or_init(|| std::arch::is_x86_feature_detected!("avx512f"))
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use std::arch::x86_64::*;
+
+    /// `c = a b` with `a` m x k (`RB` = ceil(m / 8) row blocks), `b` k x n, `c` m x n,
+    /// column-major and exactly sized.
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn matmul<const RB: usize>(m: usize, k: usize, n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
+        debug_assert!(a.len() == m * k && b.len() == k * n && c.len() == m * n && m.div_ceil(8) == RB);
+        // The last row block is masked to the rows that exist (masked loads and stores
+        // do not touch the lanes beyond them).
+        let masks: [__mmask8; RB] =
+            std::array::from_fn(|r| if m >= 8 * (r + 1) { 0xff } else { ((1u16 << (m - 8 * r)) - 1) as __mmask8 });
+        let mut j = 0;
+        while j < n {
+            match n - j {
+                1 => block::<RB, 1>(m, k, j, &masks, a, b, c),
+                2 => block::<RB, 2>(m, k, j, &masks, a, b, c),
+                3 => block::<RB, 3>(m, k, j, &masks, a, b, c),
+                _ => block::<RB, 4>(m, k, j, &masks, a, b, c),
+            }
+            j += (n - j).min(4);
+        }
+    }
+
+    /// Columns `j..j + COLS` of `c`.
+    #[inline(always)]
+    unsafe fn block<const RB: usize, const COLS: usize>(
+        m: usize,
+        k: usize,
+        j: usize,
+        masks: &[__mmask8; RB],
+        a: &[f64],
+        b: &[f64],
+        c: &mut [f64],
+    ) {
+        let mut acc = [[_mm512_setzero_pd(); RB]; COLS];
+        let (pa, pb) = (a.as_ptr(), b.as_ptr());
+        for p in 0..k {
+            let av: [__m512d; RB] = std::array::from_fn(|r| _mm512_maskz_loadu_pd(masks[r], pa.add(p * m + 8 * r)));
+            for (cc, acc_c) in acc.iter_mut().enumerate() {
+                let bv = _mm512_set1_pd(*pb.add((j + cc) * k + p));
+                for (acc_cr, &a_r) in acc_c.iter_mut().zip(&av) {
+                    *acc_cr = _mm512_fmadd_pd(a_r, bv, *acc_cr);
+                }
+            }
+        }
+        let pc = c.as_mut_ptr();
+        for (cc, acc_c) in acc.iter().enumerate() {
+            for (r, (&acc_cr, &mask)) in acc_c.iter().zip(masks).enumerate() {
+                _mm512_mask_storeu_pd(pc.add((j + cc) * m + 8 * r), mask, acc_cr);
+            }
+        }
+    }
+}
+
 /// A matrix stored by its nonzero entries, column by column (compressed sparse columns).
 /// Hand Jacobians are mostly structural zeros: a contact only moves the joints of its
 /// own finger, up to its own link, so `J` of the paradigmatic hand with five fingertip
@@ -342,7 +510,9 @@ impl Cholesky {
         if a.ncols() != n || a.as_slice().iter().any(|x| !x.is_finite()) {
             return None;
         }
-        // nalgebra's factorisation is already fast at these sizes; keep its factor.
+        // nalgebra's factorisation is already fast at these sizes (a hand-written AVX-512
+        // one was not faster: the pivots' square roots and divisions are the critical
+        // path); keep its factor.
         let l: Vec<Real> = a.clone().cholesky()?.unpack_dirty().data.into();
         if (0..n).any(|i| !(l[i * n + i] > 0.0 && l[i * n + i].is_finite())) {
             return None;
@@ -649,6 +819,44 @@ mod tests {
 
     fn close(a: &Mat, b: &Mat, tol: Real) -> bool {
         a.shape() == b.shape() && (a - b).amax() <= tol * (1.0 + b.amax())
+    }
+
+    #[test]
+    fn matmul_matches_nalgebra() {
+        // Every row-block count and column remainder of the blocked kernel, the fallback
+        // beyond 24 rows, and empty factors.
+        for (m, k, n) in [(1, 1, 1), (6, 15, 6), (7, 3, 5), (8, 8, 8), (9, 20, 15), (15, 20, 15), (20, 20, 15)]
+            .into_iter()
+            .chain([(24, 5, 7), (25, 4, 3), (3, 0, 4), (0, 3, 2), (4, 2, 0)])
+        {
+            let a = sample(m, k, 11);
+            let b = sample(k, n, 12);
+            assert!(close(&matmul(&a, &b), &(&a * &b), 1e-14), "{m}x{k} * {k}x{n}");
+        }
+        assert!(blocked_matmul_rows() == 0 || blocked_matmul_rows() == 24);
+    }
+
+    #[test]
+    fn prepared_factor_products_match_dense() {
+        for (m, k) in [(15, 20), (3, 4), (30, 40)] {
+            let j = sample(m, k, 5);
+            let f = PreparedFactor::of(&j);
+            // Large factors go through their nonzeros on every CPU.
+            assert_eq!(matches!(f, PreparedFactor::Sparse(_)), m > blocked_matmul_rows() || k > blocked_matmul_rows());
+            for f in [f, PreparedFactor::Sparse(SparseColumns::of(&j))] {
+                let (a, b, c) = (sample(6, m, 6), sample(m, 7, 7), sample(k, 5, 8));
+                assert!(close(&f.left_mul(&a).unwrap(), &(&a * &j), 1e-14));
+                assert!(close(&f.transpose_mul(&b).unwrap(), &(j.transpose() * &b), 1e-14));
+                assert!(close(&f.mul(&c).unwrap(), &(&j * &c), 1e-14));
+                let d: Vec<Real> = (0..k).map(|i| 1.0 + i as Real).collect();
+                let want = &j * Mat::from_diagonal(&nalgebra::DVector::from_vec(d.clone())) * j.transpose();
+                assert!(close(&f.scaled_gram(&d).unwrap(), &want, 1e-13));
+                assert!(f.left_mul(&sample(2, m + 1, 1)).is_none());
+                assert!(f.transpose_mul(&sample(m + 1, 2, 1)).is_none());
+                assert!(f.mul(&sample(k + 1, 2, 1)).is_none());
+                assert!(f.scaled_gram(&[1.0]).is_none());
+            }
+        }
     }
 
     #[test]
