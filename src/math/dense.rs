@@ -573,9 +573,14 @@ impl Cholesky {
     }
 }
 
-/// `w' w` (`w` k x n), exactly symmetric: the upper triangle is computed and mirrored.
+/// `w' w` (`w` k x n), exactly symmetric: the upper triangle is computed and mirrored,
+/// or, where [`matmul`] is register-blocked, `matmul(w', w)`, whose entries `(i, j)` and
+/// `(j, i)` are the same products (`w_pi w_pj`, commuted exactly) summed in the same order.
 pub fn gram(w: &Mat) -> Mat {
     let (k, n) = w.shape();
+    if n <= blocked_matmul_rows() && k > 0 && n > 0 {
+        return matmul(&w.transpose(), w);
+    }
     let mut out = Mat::zeros(n, n);
     let cols: Vec<&[Real]> = w.as_slice().chunks_exact(k.max(1)).take(n).collect();
     for j in 0..n {
@@ -834,6 +839,12 @@ mod tests {
             assert!(close(&matmul(&a, &b), &(&a * &b), 1e-14), "{m}x{k} * {k}x{n}");
         }
         assert!(blocked_matmul_rows() == 0 || blocked_matmul_rows() == 24);
+        for (k, n) in [(15, 6), (20, 6), (3, 9), (30, 24), (2, 25)] {
+            let w = sample(k, n, 13);
+            let g = gram(&w);
+            assert_eq!(g, g.transpose(), "{k}x{n}: W'W is not exactly symmetric");
+            assert!(close(&g, &(w.transpose() * &w), 1e-14));
+        }
     }
 
     #[test]
