@@ -14,8 +14,24 @@ fn main() {
     let t = |name: &str, f: &mut dyn FnMut()| {
         println!("{name}: {:.1} us", syngrasp::bench::median_ms(&clock, 50, 500, f) * 1000.0)
     };
+    // The kernels of the timed work, at its sizes (nl = 15, nq = 20, nz = 15).
+    {
+        use syngrasp::math::dense::{matmul, singular_values_from_gram, singular_values_jacobi, Cholesky};
+        use syngrasp::math::Mat;
+        let a20 = g.j.transpose() * &g.j + Mat::identity(20, 20);
+        let b = Mat::from_fn(20, 15, |i, j| (i * j) as f64 * 0.1 + 1.0);
+        let f20 = Cholesky::new(&a20).unwrap();
+        let ggt = &g.g * g.g.transpose();
+        t("kernel: matmul 20x20x15", &mut || sink += matmul(&a20, &b)[(0, 0)]);
+        t("kernel: nalgebra 20x20x15", &mut || sink += (&a20 * &b)[(0, 0)]);
+        t("kernel: cholesky 20", &mut || sink += Cholesky::new(&a20).unwrap().size() as f64);
+        t("kernel: solve 20, diagonal rhs", &mut || sink += f20.solve_diagonal(&[1.0; 20]).unwrap()[(0, 0)]);
+        t("kernel: singular values of G (QR + Jacobi)", &mut || sink += singular_values_jacobi(&g.g).unwrap()[0]);
+        t("kernel: singular values of G (from G G')", &mut || sink += singular_values_from_gram(&ggt).unwrap()[0]);
+    }
     t("grasp", &mut || sink += Grasp::from_scene(&s).unwrap().g[(0, 0)]);
     t("maps", &mut || sink += maps::quasistatic_maps(&g, &o).unwrap().p[(0, 0)]);
+    t("maps + stiffness + quality (shared preparation)", &mut || sink += syngrasp::bench::maps_stiffness_quality(&g, &o));
     t("stiffness", &mut || sink += stiffness::grasp_stiffness(&g, &o).unwrap()[(0, 0)]);
     t("quality", &mut || sink += quality::quality_indices(&g.g, &g.j, &o).mev.unwrap());
     t("internal_forces", &mut || sink += subspaces::internal_forces(&g, &o).e.ncols() as f64);
