@@ -5,6 +5,7 @@
 //
 //   node e2e/bench.mjs            (serves www/ itself; or BASE_URL=http://127.0.0.1:8000/)
 //   BENCH_MOVES=60 BENCH_REPS=50  (slider moves per series, repetitions of the wasm bench)
+//   BENCH_RELEASES=12             (short drags of the `releases` series)
 //
 // Prints one JSON object (also written to target/e2e/bench.json). Times in ms unless the
 // key says us. The page records each frame that applied an edit (SyngraspApp.timings):
@@ -17,13 +18,16 @@
 //             (analysis to drawn), input_to_frame  from the first input event of the frame
 //             to the end of its rendering (including the waits).
 // Series: `mouse_drag` (real mouse on the z1 slider: analyses skip the wrench-space hull
-// while dragging, as the page does, and the frames are drafts: half-size drawing buffer,
-// coarser meshes, as the user sees them during the drag; `release_*`: the full-size frame
-// after the release), `keyboard` (arrow keys on the slider: every step is a full analysis,
-// as the CLI's, in full-size frames), each with and without the GPU synced; and
+// while dragging, as the page does, and the frames are drafts: drawn at half resolution
+// with coarser meshes, as the user sees them during the drag; `release_*`: the full-size
+// frame after the release), `keyboard` (arrow keys on the slider: light frames like a
+// drag's until the keys settle), each with and without the GPU synced;
 // `mouse_drag_full_size_gpu`, the same drag on a page opened with ?draft=1 (every frame
-// full size), for comparison. Each series lists the drawing-buffer sizes of its frames
-// and the share of draft frames.
+// full size), for comparison; and `releases`, BENCH_RELEASES short drags, for the frame
+// after each release (`release_*`, with the GPU not synced: the main thread's time, as
+// the user waits for it) and the first frame of each drag (`first_frame`). Each series
+// lists the resolutions its frames were drawn at (`drawn_at`), the drawing-buffer sizes
+// (`drawing_buffers`; the page never resizes it during a drag) and the share of drafts.
 
 import fs from 'node:fs';
 import net from 'node:net';
@@ -34,6 +38,7 @@ import { launch, frames, dragSlider } from './lib.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const MOVES = Number(process.env.BENCH_MOVES || 60);
+const RELEASES = Number(process.env.BENCH_RELEASES || 12);
 const REPS = Number(process.env.BENCH_REPS || 50);
 const OUT = path.resolve(ROOT, process.env.E2E_OUT || 'target/e2e');
 
@@ -111,20 +116,34 @@ async function series(drive, gpu) {
   const t = await page.evaluate(() => window.syngrasp.timings());
   const moves = t.filter((x) => x.keys.some((k) => k.startsWith('z')));
   const pick = (k) => stats(moves.map((x) => x[k]));
-  const sizes = [...new Set(moves.map((x) => String(x.size)))];
+  const sizes = (xs, k) => [...new Set(xs.map((x) => String(x[k])))];
+  const releases = t.filter((x) => x.keys.includes('~end'));
+  // The first frame of each drag: the first move after the start or after a release.
+  const firsts = t.filter((x, i) => !x.keys.includes('~end') && (i === 0 || t[i - 1].keys.includes('~end')));
   return {
-    gpu_synced: gpu, frames: moves.length, drawing_buffers: sizes, draft_share: moves.filter((x) => x.draft).length / Math.max(1, moves.length), analyses: moves.reduce((a, x) => a + x.analyses, 0),
+    gpu_synced: gpu, frames: moves.length, drawn_at: sizes(moves, 'size'), drawing_buffers: sizes(t, 'buffer'), draft_share: moves.filter((x) => x.draft).length / Math.max(1, moves.length), analyses: moves.reduce((a, x) => a + x.analyses, 0),
     gpu_wait: pick('gpuWait'), analysis: pick('analysis'), viewer: pick('viewer'), panels: pick('panels'), render: pick('render'), total: pick('total'),
     input_to_frame: pick('inputToFrame'), frames_per_second: (1000 * moves.length) / wall,
-    release_full_analysis: stats(t.filter((x) => x.keys.includes('~end')).map((x) => x.analysis)),
-    release_frame: stats(t.filter((x) => x.keys.includes('~end')).map((x) => x.total)),
-    release_drawing_buffer: t.filter((x) => x.keys.includes('~end')).map((x) => String(x.size))[0] ?? null,
+    release_full_analysis: stats(releases.map((x) => x.analysis)),
+    release_render: stats(releases.map((x) => x.render)),
+    release_frame: stats(releases.map((x) => x.total)),
+    release_input_to_frame: stats(releases.map((x) => x.inputToFrame)),
+    release_drawn_at: releases.map((x) => String(x.size))[0] ?? null,
+    first_frame: stats(firsts.map((x) => x.total)),
   };
 }
 
 const mouse = async () => {
   for (let k = 0; k < Math.ceil(MOVES / 20); k++) {
     await dragSlider(page, '#synergy-0', k % 2 ? 0.3 : 0.75, 20);
+  }
+};
+const shortDrags = async () => {
+  for (let k = 0; k < RELEASES; k++) {
+    await dragSlider(page, '#synergy-0', k % 2 ? 0.3 : 0.75, 10);
+    await frames(page);
+    await frames(page);
+    await new Promise((r) => setTimeout(r, 150));
   }
 };
 const keyboard = async () => {
@@ -140,6 +159,7 @@ out.mouse_drag = await series(mouse, false);
 out.mouse_drag_gpu = await series(mouse, true);
 out.keyboard = await series(keyboard, false);
 out.keyboard_gpu = await series(keyboard, true);
+out.releases = await series(shortDrags, false);
 out.wasm_bench = await page.evaluate((reps) => window.syngrasp.bench(reps), REPS);
 await page.close();
 page = await open('?draft=1');

@@ -740,25 +740,84 @@ test('choosing another hand and a custom hand file', async () => {
   await page.context().close();
 });
 
-test('while a slider or the camera is dragged the view draws smaller draft frames; at rest it is full size again', async () => {
+/**
+ * Where the view is drawn in a screenshot of the canvas element (what the user sees, after
+ * the page's compositing): the pixels away from the background colour, their count,
+ * centroid and bounding box (CSS pixels).
+ */
+async function seenPicture(page) {
+  const png = (await page.locator('#view').screenshot()).toString('base64');
+  return page.evaluate(async (data) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${data}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    [c.width, c.height] = [img.width, img.height];
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const bg = [246, 247, 249];
+    let n = 0;
+    let sx = 0;
+    let sy = 0;
+    const box = [Infinity, Infinity, -Infinity, -Infinity];
+    // Skip the toolbar along the top (the same in every screenshot) and the border.
+    for (let y = 48; y < c.height - 2; y++) {
+      for (let x = 2; x < c.width - 2; x++) {
+        const i = 4 * (y * c.width + x);
+        if (Math.max(Math.abs(d[i] - bg[0]), Math.abs(d[i + 1] - bg[1]), Math.abs(d[i + 2] - bg[2])) <= 24) continue;
+        n += 1;
+        sx += x;
+        sy += y;
+        [box[0], box[1], box[2], box[3]] = [Math.min(box[0], x), Math.min(box[1], y), Math.max(box[2], x), Math.max(box[3], y)];
+      }
+    }
+    return { n, centroid: [sx / Math.max(1, n), sy / Math.max(1, n)], box };
+  }, png);
+}
+
+/**
+ * The draft frames of a page opened at `query`: a slider drag, an orbit and the wheel draw
+ * half-resolution drafts, the drawing buffer is never resized (a resize makes the browser
+ * wait for the GPU, at the start and at the release), the frame after the release is full
+ * size, and a draft is seen where the full frame is, at the same scale (`inPlace`: the
+ * canvas shows the drawing buffer's corner the draft is drawn in).
+ */
+async function checkDrafts(query, { inPlace }) {
   // The wheel's drafts last 1.5 s here (150 ms by default), so that a slow machine still
   // draws one before they end.
-  const page = await openReady('?wheelsettle=1500');
+  const page = await openReady(`${query}${query ? '&' : '?'}wheelsettle=1500`);
+  await frames(page);
   const size = () => page.evaluate(() => {
     const c = document.getElementById('view');
-    return { width: c.width, height: c.height, css: [c.clientWidth, c.clientHeight], draft: window.syngrasp.draft() };
+    return { width: c.width, height: c.height, css: [c.clientWidth, c.clientHeight], draft: window.syngrasp.draft(), viewBox: getComputedStyle(c).objectViewBox };
+  });
+  const { css } = await size();
+  const half = css.map((v) => Math.round(v / 2));
+  // Every change of the canvas's width or height attribute (each resizes the drawing buffer).
+  await page.evaluate(() => {
+    window.bufferResizes = [];
+    new MutationObserver((records) => window.bufferResizes.push(...records.map((r) => r.attributeName)))
+      .observe(document.getElementById('view'), { attributes: true, attributeFilter: ['width', 'height'] });
   });
   const atRest = async (what) => {
     const s = await size();
     assert.equal(s.draft, false, `${what}: no draft frames at rest`);
-    assert.deepEqual([s.width, s.height], s.css, `${what}: the frame at rest is full size`);
+    assert.deepEqual([s.width, s.height], css, `${what}: the drawing buffer is full size`);
+    if (inPlace) assert.equal(s.viewBox, 'none', `${what}: the canvas shows its whole drawing buffer`);
   };
   const isDraft = async (what) => {
     const s = await size();
     assert.equal(s.draft, true, `${what}: draft frames`);
-    assert.deepEqual([s.width, s.height], s.css.map((v) => Math.round(v / 2)), `${what}: a draft frame is half size`);
+    assert.deepEqual([s.width, s.height], css, `${what}: the drawing buffer keeps its size during a draft`);
+    if (inPlace) {
+      const corner = `inset(${css[1] - half[1]}px ${css[0] - half[0]}px 0px 0px)`;
+      assert.equal(s.viewBox, corner, `${what}: the canvas shows the corner the half-size draft is drawn in`);
+    }
   };
   await atRest('after loading');
+  const rest = await seenPicture(page);
+  assert.ok(rest.n > 2000, `the hand is seen at rest (${rest.n} pixels)`);
   // A synergy slider, held down mid-drag.
   const slider = page.locator('#synergy-0');
   await slider.scrollIntoViewIfNeeded();
@@ -778,9 +837,11 @@ test('while a slider or the camera is dragged the view draws smaller draft frame
   const t = await page.evaluate(() => window.syngrasp.timings());
   const moves = t.filter((x) => !x.keys.includes('~end'));
   assert.ok(moves.length >= 2 && moves.every((x) => x.draft), `every frame of the drag was a draft (${moves.map((x) => x.draft)})`);
+  assert.ok(moves.every((x) => String(x.size) === String(half)), `the drafts were drawn at half size (${moves.map((x) => x.size).join(' ')})`);
   const release = t.find((x) => x.keys.includes('~end'));
   assert.ok(release && !release.draft, 'the release frame is not a draft');
-  assert.deepEqual(release.size, (await size()).css, 'the release frame is full size');
+  assert.deepEqual(release.size, css, 'the release frame is drawn full size');
+  assert.ok(t.every((x) => String(x.buffer) === String(css)), `every frame had the full-size drawing buffer (${t.map((x) => x.buffer).join(' ')})`);
   assertHandDrawn(await canvasStats(page), { contacts: true });
   // The camera, orbiting.
   const view = await page.locator('#view').boundingBox();
@@ -793,16 +854,33 @@ test('while a slider or the camera is dragged the view draws smaller draft frame
   await page.mouse.up();
   await frames(page);
   await atRest('after the orbit');
-  // The wheel: draft frames until it has been still for a moment.
-  await page.mouse.wheel(0, -200);
+  const home = await seenPicture(page);
+  // The wheel, barely turned: draft frames of (nearly) the view at rest, until it has been
+  // still for a moment. The draft is seen where the full frame was, as large.
+  await page.mouse.move(cx, cy);
+  await page.mouse.wheel(0, -1);
   await frames(page);
   await isDraft('wheel turning');
+  const draft = await seenPicture(page);
+  const off = Math.hypot(draft.centroid[0] - home.centroid[0], draft.centroid[1] - home.centroid[1]);
+  assert.ok(off < 4, `the draft is seen where the full frame is (centroids ${draft.centroid} and ${home.centroid})`);
+  assert.ok(draft.box.every((v, k) => Math.abs(v - home.box[k]) <= 6), `and as large (boxes ${draft.box} and ${home.box})`);
+  assert.ok(draft.n > 0.8 * home.n && draft.n < 1.25 * home.n, `with as many drawn pixels (${draft.n} and ${home.n})`);
   await page.waitForFunction(() => !window.syngrasp.draft(), null, { timeout: 10000 });
   await frames(page);
   await atRest('after the wheel');
   assertHandDrawn(await canvasStats(page), { contacts: true });
+  assert.deepEqual(await page.evaluate(() => window.bufferResizes), [], 'the drawing buffer was never resized');
   noErrors(page);
   await page.context().close();
+}
+
+test('while a slider or the camera is dragged the view draws half-resolution drafts in the same drawing buffer (never resized); at rest it is full size again', async () => {
+  await checkDrafts('', { inPlace: true });
+});
+
+test('without object-view-box (?draftfit=stretch) the viewer stretches each draft over the drawing buffer itself', async () => {
+  await checkDrafts('?draftfit=stretch', { inPlace: false });
 });
 
 test('the camera orbits (drag), zooms (wheel), pans (right-drag) and resets', async () => {

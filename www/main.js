@@ -63,11 +63,12 @@ window.syngrasp = Object.freeze({
   timings: () => need().timings(),
   clearTimings: () => need().clearTimings(),
   /**
-   * Draws the view now. The canvas keeps its pixels only until the frame is shown, so
-   * read it (drawImage, toDataURL) in the same task as this call.
+   * Draws the view now, over the whole drawing buffer (also during a drag). The canvas
+   * keeps its pixels only until the frame is shown, so read it (drawImage, toDataURL) in
+   * the same task as this call.
    */
-  draw: () => need().renderNow(),
-  /** Whether the view draws draft frames now (smaller drawing buffer, coarser meshes: during a drag). */
+  draw: () => need().renderNow({ fullSize: true }),
+  /** Whether the view draws draft frames now (lower resolution, coarser meshes: during a drag). */
   draft: () => need().draft,
   /** For measurements: each frame waits for the GPU (reads a pixel back) before it is timed. */
   syncFrames: (on) => { need().syncFrames = Boolean(on); },
@@ -218,7 +219,7 @@ function setupFiles() {
   });
   $('export-png').addEventListener('click', () => {
     try {
-      app.renderNow();
+      app.renderNow({ fullSize: true });
       download(canvas.toDataURL('image/png'), 'syngrasp-view.png');
     } catch (e) {
       onError(e);

@@ -49,16 +49,28 @@ function antialiasing() {
 }
 
 /**
- * Draft frames while the user drags a slider or the camera: the drawing buffer is this
- * fraction of the canvas's CSS size (times devicePixelRatio) and the viewer's meshes are
- * coarser; the frame after the drag is full size again. `?draft=0.5` in the address sets
- * the fraction, `?draft=1` turns draft frames off.
+ * Draft frames while the user drags a slider or the camera: the viewer draws them at this
+ * fraction of the drawing buffer's width and height, with coarser meshes; the frame after
+ * the drag is full resolution again. The drawing buffer keeps its size throughout
+ * (resizing it makes the browser wait for the GPU: at the drag's start and again at its
+ * release). `?draft=0.5` in the address sets the fraction, `?draft=1` turns drafts off.
  */
 function draftScale() {
   const forced = Number(new URLSearchParams(location.search).get('draft'));
   return forced > 0 && forced <= 1 ? forced : DRAFT_SCALE;
 }
 const DRAFT_SCALE = 0.5;
+
+/**
+ * Where a draft frame goes. Where CSS `object-view-box` works (Chromium), into the
+ * drawing buffer's lower-left corner, and the canvas shows only that corner, stretched by
+ * the compositor: no extra GPU work. Elsewhere, or with `?draftfit=stretch`, the viewer
+ * stretches it over the drawing buffer itself (a blit: a few ms on a software renderer).
+ */
+function draftInPlace() {
+  if (new URLSearchParams(location.search).get('draftfit') === 'stretch') return false;
+  return typeof CSS === 'object' && typeof CSS.supports === 'function' && CSS.supports('object-view-box', 'inset(1px 1px 0px 0px)');
+}
 
 /**
  * A wheel zoom stays a draft until the wheel has been still this long (ms); `?wheelsettle=ms`
@@ -104,6 +116,9 @@ export class SyngraspApp {
   #interacting = false;
   #draft = false;
   #draftScale = draftScale();
+  #draftInPlace = draftInPlace();
+  /** The canvas's object-view-box: '' (the whole drawing buffer) or the corner a draft is in. */
+  #viewBox = '';
   #keySettleMs = settleMs('keysettle', KEY_SETTLE_MS);
   #wheelSettleMs = settleMs('wheelsettle', WHEEL_SETTLE_MS);
   #wheelTimer = 0;
@@ -144,7 +159,11 @@ export class SyngraspApp {
     this.#onChange = onChange;
     this.#onPick = onPick;
     this.#onError = onError;
-    if (viewer) this.#listen();
+    if (viewer) {
+      viewer.set_draft_scale(this.#draftScale);
+      viewer.set_draft_in_place(this.#draftInPlace);
+      this.#listen();
+    }
   }
 
   /**
@@ -363,7 +382,7 @@ export class SyngraspApp {
       if (this.syncFrames) this.#sync();
       const drawn = performance.now();
       this.#timings.push({
-        keys, analyses: edits, draft: this.#draft, size: [this.#canvas.width, this.#canvas.height],
+        keys, analyses: edits, draft: this.#draft, size: this.#drawnSize(), buffer: [this.#canvas.width, this.#canvas.height],
         inputToFrame: drawn - since, wait: start - since, gpuWait: t0 - start,
         analysis: analysed - t0, viewer: shown - analysed, panels: panels - shown, render: drawn - panels, total: drawn - t0,
       });
@@ -371,6 +390,11 @@ export class SyngraspApp {
       return;
     }
     this.renderNow();
+  }
+
+  /** The resolution the last frame was drawn at ([width, height]). */
+  #drawnSize() {
+    return this.#viewer ? JSON.parse(this.#call(() => this.#viewer.drawn_size())) : [0, 0];
   }
 
   /** Waits for the GPU: reads one pixel back (only for measurements). */
@@ -383,7 +407,8 @@ export class SyngraspApp {
    * Frame timings of queued edits (ms): inputToFrame (from the first input of the frame to
    * the end of its drawing), wait (for the animation frame), gpuWait (with syncFrames: for
    * the GPU to finish earlier work), analysis, viewer, panels, render, total (this frame's
-   * own work, analysis to drawn); draft and size (drawing buffer) of the frame.
+   * own work, analysis to drawn); draft, size (the resolution it was drawn at: a draft's
+   * is smaller) and buffer (the drawing buffer's size, the same for every frame).
    */
   timings() {
     return this.#timings.map((t) => ({ ...t }));
@@ -576,18 +601,35 @@ export class SyngraspApp {
   }
 
   /**
-   * Draws a frame now, with the drawing buffer sized to the canvas's CSS size (a fraction
-   * of it for a draft frame). The drawing buffer is not preserved after the frame is
-   * shown: read the canvas (toDataURL, drawImage) in the same task as this call.
+   * Draws a frame now, with the drawing buffer sized to the canvas's CSS size. A draft
+   * frame is drawn at a fraction of it (into its lower-left corner, which the canvas then
+   * shows stretched, or stretched over it by the viewer; see draftInPlace), unless
+   * `fullSize`, which draws the whole drawing buffer (with the meshes of the moment).
+   * The drawing buffer is not preserved after the frame is shown: read the canvas
+   * (toDataURL, drawImage) in the same task as this call.
    */
-  renderNow() {
+  renderNow({ fullSize = false } = {}) {
     if (!this.#viewer) return;
-    const scale = (window.devicePixelRatio || 1) * (this.#draft ? this.#draftScale : 1);
+    const scale = window.devicePixelRatio || 1;
     const w = Math.max(1, Math.round(this.#canvas.clientWidth * scale));
     const h = Math.max(1, Math.round(this.#canvas.clientHeight * scale));
     if (this.#canvas.width !== w) this.#canvas.width = w;
     if (this.#canvas.height !== h) this.#canvas.height = h;
+    const whole = fullSize && this.#draft;
+    if (whole) this.#call(() => this.#viewer.set_draft_scale(1));
     this.#call(() => this.#viewer.render(w, h));
+    if (whole) this.#call(() => this.#viewer.set_draft_scale(this.#draftScale));
+    // The canvas shows the part of the drawing buffer this frame was drawn in (set with
+    // the frame, so the page composites them together).
+    let box = '';
+    if (this.#draftInPlace) {
+      const [dw, dh] = this.#drawnSize();
+      if (dw !== w || dh !== h) box = `inset(${h - dh}px ${w - dw}px 0px 0px)`;
+    }
+    if (box !== this.#viewBox) {
+      this.#viewBox = box;
+      this.#canvas.style.objectViewBox = box;
+    }
   }
 
   #listen() {

@@ -10,9 +10,10 @@
 use std::sync::Arc;
 
 use three_d::{
-    AmbientLight, Camera, ClearState, Context, CpuMaterial, CpuMesh, DirectionalLight, Gm, Indices, InnerSpace, Light,
-    Mat3, Mat4, Matrix, Mesh, MetricSpace, Object, PhysicalMaterial, Positions, Quat, Rad, RenderTarget, SquareMatrix,
-    Srgba, Vec3, Vec4, Viewport,
+    AmbientLight, Camera, ClearState, ColorTexture, Context, CopyEffect, CpuMaterial, CpuMesh, DepthTexture2D,
+    DirectionalLight, Gm, Indices, InnerSpace, Interpolation, Light, Mat3, Mat4, Matrix, Mesh, MetricSpace, Object,
+    PhysicalMaterial, Positions, Quat, Rad, RenderTarget, ScissorBox, SquareMatrix, Srgba, Texture2D, Vec3, Vec4,
+    Viewport, Wrapping, WriteMask,
 };
 use wasm_bindgen::{prelude::*, JsCast};
 
@@ -265,10 +266,63 @@ fn units(t: Tessellation) -> [Unit; SHAPES] {
     .map(Unit::new)
 }
 
+/// The fraction of the drawing buffer's width and height a draft frame is drawn at,
+/// unless the page sets another (see [`Viewer::set_draft_scale`]).
+const DRAFT_SCALE: f64 = 0.5;
+
+/// Where a draft frame is drawn before it is stretched over the drawing buffer: colour
+/// (sampled linearly when stretched) and depth, at the draft resolution. Kept from one
+/// draft to the next (made again only when the size changes).
+struct Offscreen {
+    color: Texture2D,
+    depth: DepthTexture2D,
+}
+
+impl Offscreen {
+    fn new(context: &Context, width: u32, height: u32) -> Offscreen {
+        let (linear, clamp) = (Interpolation::Linear, Wrapping::ClampToEdge);
+        Offscreen {
+            color: Texture2D::new_empty::<[u8; 4]>(context, width, height, linear, linear, None, clamp, clamp),
+            depth: DepthTexture2D::new::<f32>(context, width, height, clamp, clamp),
+        }
+    }
+
+    fn size(&self) -> (u32, u32) {
+        (self.color.width(), self.color.height())
+    }
+}
+
+/// Stretches the colour of `framebuffer` (`from` pixels) over the drawing buffer (`to`
+/// pixels), filtered linearly, and deletes the framebuffer. The drawing buffer must not be
+/// multisampled.
+fn blit_to_screen(context: &Context, framebuffer: three_d::context::Framebuffer, from: (u32, u32), to: (u32, u32)) {
+    use three_d::context::{HasContext, COLOR_BUFFER_BIT, DRAW_FRAMEBUFFER, FRAMEBUFFER, LINEAR, READ_FRAMEBUFFER};
+    // A blit is clipped by the scissor box, which three-d left at the draft's size.
+    context.set_scissor(ScissorBox::new_at_origo(to.0, to.1));
+    let [fw, fh, tw, th] = [from.0, from.1, to.0, to.1].map(|n| i32::try_from(n).unwrap_or(i32::MAX));
+    // SAFETY: glow marks every GL call unsafe; on WebGL2 the browser validates each one.
+    // `framebuffer` is live: three-d made it for this frame and handed it over.
+    unsafe {
+        context.bind_framebuffer(READ_FRAMEBUFFER, Some(framebuffer));
+        context.bind_framebuffer(DRAW_FRAMEBUFFER, None);
+        context.blit_framebuffer(0, 0, fw, fh, 0, 0, tw, th, COLOR_BUFFER_BIT, LINEAR);
+        context.bind_framebuffer(FRAMEBUFFER, None);
+    }
+    delete_framebuffer(context, framebuffer);
+}
+
+fn delete_framebuffer(context: &Context, framebuffer: three_d::context::Framebuffer) {
+    use three_d::context::HasContext;
+    // SAFETY: as in `blit_to_screen`; the framebuffer is not used after this.
+    unsafe { context.delete_framebuffer(framebuffer) }
+}
+
 /// A 3-D view of a scene on a canvas. JavaScript owns the event loop: it calls
 /// [`Viewer::render`] after a change (scene, camera, canvas size).
 #[wasm_bindgen]
 pub struct Viewer {
+    /// The page's WebGL2 context (to tell when the browser has lost it) and three-d's on it.
+    webgl: web_sys::WebGl2RenderingContext,
     context: Context,
     /// The shapes (see [`SHAPES`]), tessellated as `tessellation`.
     shapes: [Shape; SHAPES],
@@ -290,6 +344,15 @@ pub struct Viewer {
     layers: Layers,
     /// The links as drawn, for picking.
     lines: Vec<viz::LinkLine>,
+    /// Draft frames are drawn at this fraction of the drawing buffer's size (1: at full size).
+    draft_scale: f64,
+    /// Whether the drawing buffer was asked to be multisampled.
+    antialias: bool,
+    /// Draft frames go into the corner of the drawing buffer (see [`Viewer::set_draft_in_place`]).
+    draft_in_place: bool,
+    offscreen: Option<Offscreen>,
+    /// The resolution the last frame was drawn at (smaller than the drawing buffer for a draft).
+    drawn: (u32, u32),
 }
 
 #[wasm_bindgen]
@@ -317,6 +380,7 @@ impl Viewer {
             .flatten()
             .and_then(|c| c.dyn_into::<web_sys::WebGl2RenderingContext>().ok())
             .ok_or_else(|| JsError::new("WebGL2 is not available in this browser"))?;
+        let webgl = gl.clone();
         // three-d takes the GL context in an `Arc`; on the web it never leaves this thread.
         #[allow(clippy::arc_with_non_send_sync)]
         let gl = Arc::new(three_d::context::Context::from_webgl2_context(gl));
@@ -328,6 +392,7 @@ impl Viewer {
             Shape::new(unit, k > 3)
         });
         Ok(Viewer {
+            webgl,
             shapes,
             tessellation: FULL,
             object: None,
@@ -344,6 +409,11 @@ impl Viewer {
             height: 1,
             layers: Layers::default(),
             lines: Vec::new(),
+            draft_scale: DRAFT_SCALE,
+            antialias,
+            draft_in_place: false,
+            offscreen: None,
+            drawn: (1, 1),
         })
     }
 
@@ -518,39 +588,94 @@ impl Viewer {
     }
 
     /// Draws a frame on a `width` x `height` pixel drawing buffer (the canvas's `width`
-    /// and `height` attributes).
+    /// and `height` attributes). A draft frame (see [`Viewer::set_draft`]) is drawn at the
+    /// draft scale (see [`Viewer::set_draft_scale`]), either into the lower-left corner of
+    /// the drawing buffer, which the page then shows stretched over the canvas (see
+    /// [`Viewer::set_draft_in_place`]), or into an offscreen target that is stretched over
+    /// the drawing buffer. Either way the drawing buffer keeps its size: resizing it makes
+    /// the browser wait for the GPU. Draws nothing while the browser has lost the WebGL
+    /// context (three-d would fail to make the GPU objects a frame may need).
     pub fn render(&mut self, width: u32, height: u32) {
+        if self.webgl.is_context_lost() {
+            return;
+        }
         let (width, height) = (width.max(1), height.max(1));
         self.width = width;
         self.height = height;
-        let target = RenderTarget::screen(&self.context, width, height);
+        self.drawn = (width, height);
+        let screen = RenderTarget::screen(&self.context, width, height);
         let [r, g, b] = BACKGROUND;
-        target.clear(ClearState::color_and_depth(r, g, b, 1.0, 1.0));
-        let Some(view) = self.view else { return };
-        let (near, far) = view.clip();
-        let camera = Camera::new_perspective(
-            Viewport::new_at_origo(width, height),
-            v3(&view.eye()),
-            v3(&view.target),
-            v3(&view.up()),
-            Rad(view.fov_y as f32),
-            near as f32,
-            far as f32,
-        );
-        // Lights follow the camera: a key light from the upper left, a fill from the right.
-        let (d, right, up) = (v3(&view.direction()), v3(&view.right()), v3(&view.up()));
-        self.key.direction = -(d + 0.6 * up - 0.5 * right);
-        self.fill.direction = -(d - 0.3 * up + 0.8 * right);
-        let eye = camera.position();
-        let mut objects: Vec<&dyn Object> = Vec::with_capacity(SHAPES + 1);
-        for shape in &mut self.shapes {
-            objects.extend(shape.update(&self.context, eye).iter().map(|gm| gm as &dyn Object));
+        let background = ClearState::color_and_depth(r, g, b, 1.0, 1.0);
+        let Some(mut camera) = self.camera(width, height) else {
+            screen.clear(background);
+            return;
+        };
+        let scaled = |n: u32| ((f64::from(n) * self.draft_scale).round() as u32).clamp(1, n);
+        let draft = (scaled(width), scaled(height));
+        if !self.is_draft() || draft == (width, height) {
+            screen.clear(background);
+            self.draw(&screen, &camera);
+            return;
         }
-        if let Some((_, gm)) = self.object.as_ref().filter(|_| self.show_object) {
-            objects.push(gm);
+        self.drawn = draft;
+        camera.set_viewport(Viewport::new_at_origo(draft.0, draft.1));
+        if self.draft_in_place {
+            screen.clear_partially(ScissorBox::new_at_origo(draft.0, draft.1), background);
+            self.draw(&screen, &camera);
+            return;
         }
-        let lights: [&dyn Light; 3] = [&self.ambient, &self.key, &self.fill];
-        target.render(&camera, objects, &lights);
+        let offscreen = match self.offscreen.take() {
+            Some(o) if o.size() == draft => o,
+            _ => Offscreen::new(&self.context, draft.0, draft.1),
+        };
+        let framebuffer = {
+            let target = RenderTarget::new(offscreen.color.as_color_target(None), offscreen.depth.as_depth_target());
+            target.clear(background);
+            self.draw(&target, &camera);
+            target.into_framebuffer()
+        };
+        match framebuffer.filter(|_| !self.antialias) {
+            Some(framebuffer) => blit_to_screen(&self.context, framebuffer, draft, (width, height)),
+            None => {
+                // A multisampled drawing buffer cannot be blitted into: draw the draft as
+                // a textured quad instead.
+                if let Some(framebuffer) = framebuffer {
+                    delete_framebuffer(&self.context, framebuffer);
+                }
+                camera.set_viewport(Viewport::new_at_origo(width, height));
+                let copy = CopyEffect { write_mask: WriteMask::COLOR, ..Default::default() };
+                screen.apply_screen_effect(&copy, &camera, &[], Some(ColorTexture::Single(&offscreen.color)), None);
+            }
+        }
+        self.offscreen = Some(offscreen);
+    }
+
+    /// Where draft frames go. `true`: into the lower-left corner of the drawing buffer
+    /// ([`Viewer::drawn_size`] pixels), nothing else drawn; the page shows that corner
+    /// stretched over the canvas (CSS `object-view-box`), which costs the GPU nothing.
+    /// `false` (the default): drawn offscreen and stretched over the whole drawing buffer
+    /// (a blit, or a textured quad with antialiasing), so the canvas always holds the whole
+    /// picture; a software rasteriser pays several milliseconds for the stretch.
+    pub fn set_draft_in_place(&mut self, on: bool) {
+        self.draft_in_place = on;
+        if on {
+            self.offscreen = None;
+        }
+    }
+
+    /// The resolution the last frame was drawn at, as JSON `[width, height]`: the drawing
+    /// buffer's size, or the draft scale of it for a draft frame.
+    pub fn drawn_size(&self) -> String {
+        serde_json::json!([self.drawn.0, self.drawn.1]).to_string()
+    }
+
+    /// Draft frames are drawn at `scale` (0 < scale <= 1) of the drawing buffer's width
+    /// and height, and shown stretched over it (default 0.5; 1 draws them at full size).
+    /// Other values are ignored.
+    pub fn set_draft_scale(&mut self, scale: f64) {
+        if scale > 0.0 && scale <= 1.0 {
+            self.draft_scale = scale;
+        }
     }
 
     /// Draft frames while the user drags a slider or the camera: the spheres, cylinders,
@@ -620,4 +745,41 @@ impl Viewer {
     /// Releases the GPU resources now (instead of when JavaScript's garbage collector
     /// finalises the handle).
     pub fn destroy(self) {}
+}
+
+impl Viewer {
+    /// The camera of the current view for a `width` x `height` frame (`None` before a
+    /// scene); the lights turn with it.
+    fn camera(&mut self, width: u32, height: u32) -> Option<Camera> {
+        let view = self.view?;
+        let (near, far) = view.clip();
+        let camera = Camera::new_perspective(
+            Viewport::new_at_origo(width, height),
+            v3(&view.eye()),
+            v3(&view.target),
+            v3(&view.up()),
+            Rad(view.fov_y as f32),
+            near as f32,
+            far as f32,
+        );
+        // Lights follow the camera: a key light from the upper left, a fill from the right.
+        let (d, right, up) = (v3(&view.direction()), v3(&view.right()), v3(&view.up()));
+        self.key.direction = -(d + 0.6 * up - 0.5 * right);
+        self.fill.direction = -(d - 0.3 * up + 0.8 * right);
+        Some(camera)
+    }
+
+    /// Draws the scene onto `target` (cleared already) with `camera`.
+    fn draw(&mut self, target: &RenderTarget<'_>, camera: &Camera) {
+        let eye = camera.position();
+        let mut objects: Vec<&dyn Object> = Vec::with_capacity(SHAPES + 1);
+        for shape in &mut self.shapes {
+            objects.extend(shape.update(&self.context, eye).iter().map(|gm| gm as &dyn Object));
+        }
+        if let Some((_, gm)) = self.object.as_ref().filter(|_| self.show_object) {
+            objects.push(gm);
+        }
+        let lights: [&dyn Light; 3] = [&self.ambient, &self.key, &self.fill];
+        target.render(camera, objects, &lights);
+    }
 }
