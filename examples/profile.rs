@@ -31,7 +31,9 @@ fn main() {
     }
     t("grasp", &mut || sink += Grasp::from_scene(&s).unwrap().g[(0, 0)]);
     t("maps", &mut || sink += maps::quasistatic_maps(&g, &o).unwrap().p[(0, 0)]);
-    t("maps + stiffness + quality (shared preparation)", &mut || sink += syngrasp::bench::maps_stiffness_quality(&g, &o));
+    t("maps + stiffness + quality (shared preparation)", &mut || {
+        sink += syngrasp::bench::maps_stiffness_quality(&g, &o)
+    });
     t("stiffness", &mut || sink += stiffness::grasp_stiffness(&g, &o).unwrap()[(0, 0)]);
     t("quality", &mut || sink += quality::quality_indices(&g.g, &g.j, &o).mev.unwrap());
     t("internal_forces", &mut || sink += subspaces::internal_forces(&g, &o).e.ncols() as f64);
