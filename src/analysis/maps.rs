@@ -152,6 +152,49 @@ mod tests {
         (maps, gm * inv(&c) * gm.transpose())
     }
 
+    #[test]
+    fn sparse_and_dense_jacobian_products_agree() {
+        // On a CPU with AVX-512 the analyses take J's products densely, elsewhere (the
+        // page) through its nonzeros: both, on reference grasps with every contact type
+        // and a full stiffness, must give the same maps, stiffness and indices (to the
+        // textbook test's 1e-9: the two summation orders differ by round-off that the
+        // grasps' condition amplifies, up to ~1e-10 here).
+        use crate::analysis::quality::quality_indices_of;
+        use crate::analysis::stiffness::grasp_stiffness_of;
+        use crate::math::dense::{PreparedFactor, SparseColumns};
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/cases");
+        let mut seen = 0;
+        for name in ["P_qm_santello_tips5", "P_soft_tips3", "P_complete_tips2", "P_matrix_stiffness", "DLR_grasp_tips3"]
+        {
+            let Ok(text) = std::fs::read_to_string(dir.join(format!("{name}.json"))) else { continue };
+            let case: serde_json::Value = serde_json::from_str(&text).unwrap();
+            let scene = crate::scene::Scene::from_value(&case["scene"]).unwrap();
+            let g = Grasp::from_scene(&scene).unwrap();
+            let dense =
+                Prepared { j: PreparedFactor::Dense { a: g.j.clone(), at: g.j.transpose() }, ..Prepared::new(&g) };
+            let sparse = Prepared { j: PreparedFactor::Sparse(SparseColumns::of(&g.j)), ..Prepared::new(&g) };
+            let o = Options::default();
+            let (a, b) = (quasistatic_maps_of(&dense, &o).unwrap(), quasistatic_maps_of(&sparse, &o).unwrap());
+            for (x, y) in
+                [(&a.v, &b.v), (&a.p, &b.p), (&a.q, &b.q), (&a.t, &b.t), (&a.y, &b.y), (&a.x, &b.x), (&a.uq, &b.uq)]
+            {
+                assert!(close(x, y, 1e-9), "{name}: maps differ by {:e} of {:e}", (x - y).amax(), y.amax());
+            }
+            let (ka, kb) = (grasp_stiffness_of(&dense, &o).unwrap(), grasp_stiffness_of(&sparse, &o).unwrap());
+            assert!(close(&ka, &kb, 1e-9), "{name}: stiffness");
+            let (qa, qb) = (quality_indices_of(&dense, &o), quality_indices_of(&sparse, &o));
+            for q in crate::analysis::quality::QualityIndex::ALL {
+                let (x, y) = (qa.get(q), qb.get(q));
+                assert_eq!(x.is_some(), y.is_some(), "{name}: {}", q.name());
+                if let (Some(x), Some(y)) = (x, y) {
+                    assert!((x - y).abs() <= 1e-10 * x.abs().max(1e-300), "{name}: {} {x} vs {y}", q.name());
+                }
+            }
+            seen += 1;
+        }
+        assert!(seen >= 3, "the reference cases were not found in {}", dir.display());
+    }
+
     fn close(a: &Mat, b: &Mat, rtol: Real) -> bool {
         a.shape() == b.shape() && (a - b).amax() <= rtol * b.amax().max(1e-300)
     }

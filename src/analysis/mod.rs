@@ -28,14 +28,16 @@ use std::fmt;
 pub struct Prepared<'a> {
     /// The grasp (its matrices are read, never changed).
     pub grasp: &'a Grasp,
+    // Derived from `grasp` by `new` only, so that they always match it (a diagonal of
+    // the wrong length would be an out-of-range index).
     /// `J` (nl x nq) as a factor of products.
-    pub j: PreparedFactor,
+    pub(crate) j: PreparedFactor,
     /// `G'` (nl x 6).
-    pub gt: Mat,
+    pub(crate) gt: Mat,
     /// The diagonals of `Kc` (nl), `Kq` (nq) and `Kz` (nz), when diagonal.
-    pub kc_diagonal: Option<Vector>,
-    pub kq_diagonal: Option<Vector>,
-    pub kz_diagonal: Option<Vector>,
+    pub(crate) kc_diagonal: Option<Vector>,
+    pub(crate) kq_diagonal: Option<Vector>,
+    pub(crate) kz_diagonal: Option<Vector>,
 }
 
 impl<'a> Prepared<'a> {

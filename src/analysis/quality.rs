@@ -10,8 +10,10 @@
 //! - `uot  = sigma_max(Ho) / sigma_min(Ho)` (uniformity of transformation, as the
 //!   toolbox and the paper's Table II; the paper's text defines the reciprocal).
 //!
-//! Differences from the toolbox: singular values come from QR and one-sided Jacobi
-//! instead of `eigs`; `mev` of a rank-deficient `Ho` is 0 (the toolbox's is a tiny
+//! Differences from the toolbox: singular values come from one-sided Jacobi instead of
+//! `eigs`, on the pivoted Cholesky factor of `G G'` (`Ho Ho'`) while its condition is at
+//! most 1e4 (relative error ~1e-8 at worst), else on the R of a column-pivoted QR (as
+//! accurate as an SVD, so rank decisions are made there); `mev` of a rank-deficient `Ho` is 0 (the toolbox's is a tiny
 //! round-off product, or complex from a negative round-off determinant); and a singular
 //! `G G'` or `Ho` gives `None` instead of `Inf`/garbage.
 use super::Options;
@@ -102,7 +104,7 @@ pub fn quality_indices_of(prepared: &super::Prepared, opts: &Options) -> Quality
     indices(&prepared.grasp.g, &prepared.gt, &prepared.j, opts)
 }
 
-/// The indices of `g` (6 x nl, `gt` its transpose) and `j` (nl x n) by its nonzeros.
+/// The indices of `g` (6 x nl, `gt` its transpose) and `j` (nl x n).
 fn indices(g: &Mat, gt: &Mat, j: &PreparedFactor, opts: &Options) -> QualityIndices {
     let mut out = QualityIndices::default();
     // G G' serves twice: its Cholesky factor has G's singular values, and it inverts

@@ -1,14 +1,17 @@
 //! Kernels for the analysis hot path, for matrices of a few to a few tens of rows, where
 //! the cost of an analysis is allocation, short loops and structure a general routine
-//! cannot see, more than arithmetic (dense products stay with nalgebra's GEMM, which is
-//! faster than a hand-written one here, natively and in wasm):
+//! cannot see, more than arithmetic:
+//! - [`matmul`]: dense products, register-blocked with AVX-512 for up to 24 rows when
+//!   the CPU has it (detected at run time), nalgebra's GEMM elsewhere (wasm, older x86);
 //! - [`SparseColumns`]: products with the hand Jacobian through its nonzeros (a contact
-//!   moves only the joints of its own finger, up to its own link);
+//!   moves only the joints of its own finger, up to its own link), and
+//!   [`PreparedFactor`], which picks between that and dense [`matmul`] per CPU;
 //! - [`Cholesky`] solves on transposed, lane-padded right-hand sides, so that every step
 //!   is a whole-vector update of all of them (AVX2/FMA on x86-64 when the CPU has it,
 //!   detected at run time so that one binary runs everywhere; `simd128` in the page);
-//! - [`gram`] (`W' W`, exactly symmetric) and [`singular_values_jacobi`] (QR with column
-//!   pivoting, then one-sided Jacobi).
+//! - [`gram`] (`W' W`, exactly symmetric), [`singular_values_from_gram`] (pivoted
+//!   Cholesky of `A A'`, then one-sided Jacobi; declines beyond condition 1e4) and
+//!   [`singular_values_jacobi`] (QR with column pivoting, then one-sided Jacobi).
 //!
 //! The results agree with the textbook formulas to round-off; the `tests` below check each
 //! against nalgebra. Shapes are `rows x cols`; every matrix is column-major (nalgebra's
@@ -619,6 +622,9 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
     // `tall`, and its rows come out ordered by size, which makes Jacobi on R' converge in
     // two or three sweeps instead of six or seven (Drmac and Veselic's preconditioning).
     let mut q = tall.as_slice().to_vec();
+    // Brought to a safe range first: the squared norms below underflow for entries
+    // below ~1e-154 (a skipped reflection, a wrong R).
+    let e = normalize_pow2(&mut q);
     for j in 0..n {
         let tail_norm = |c: &[Real]| c[j..m].iter().map(|x| x * x).sum::<Real>();
         let (mut best, mut best_norm) = (j, -1.0);
@@ -660,7 +666,49 @@ pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
             r[j * n + i] = q[i * m + j];
         }
     }
-    jacobi_singular_values(&mut r, n)
+    let mut s = jacobi_singular_values(&mut r, n)?;
+    unscale_pow2(&mut s, e);
+    Some(s)
+}
+
+/// Magnitudes inside which [`normalize_pow2`] leaves a matrix alone: far enough from
+/// both ends of `f64` that the squares and products of squares in QR and Jacobi
+/// (`gamma^2`, `alpha beta`, `w^2 + h^2`) neither overflow nor underflow.
+const POW2_SAFE: (Real, Real) = (1.0 / 4294967296.0, 4294967296.0); // 2^-32, 2^32
+
+/// `2^e` for `e` in `-1022..=1023`.
+fn pow2(e: i32) -> Real {
+    Real::from_bits(((e + 1023) as u64) << 52)
+}
+
+/// Scales `x` by a power of two (exact, barring entries that become subnormal, so the
+/// later arithmetic gives the same bits as it would unscaled, only without underflow
+/// or overflow) so that its largest magnitude is in `[1, 2)`,
+/// when that magnitude is outside [`POW2_SAFE`] and finite; returns `e` with
+/// `x_before = x_after 2^e` (0 when unscaled).
+fn normalize_pow2(x: &mut [Real]) -> i32 {
+    let big = x.iter().fold(0.0, |m: Real, v| m.max(v.abs()));
+    if !(big.is_finite() && big > 0.0) || (POW2_SAFE.0..=POW2_SAFE.1).contains(&big) {
+        return 0;
+    }
+    let e = big.log2().floor() as i32;
+    // Two steps, each a normal power of two (2^-e alone may not be one).
+    let ne = -e;
+    let (s1, s2) = (pow2(ne / 2), pow2(ne - ne / 2));
+    for v in x.iter_mut() {
+        *v = *v * s1 * s2;
+    }
+    e
+}
+
+/// `x <- x 2^e`, undoing [`normalize_pow2`].
+fn unscale_pow2(x: &mut [Real], e: i32) {
+    if e != 0 {
+        let (s1, s2) = (pow2(e / 2), pow2(e - e / 2));
+        for v in x.iter_mut() {
+            *v = *v * s1 * s2;
+        }
+    }
 }
 
 /// Largest condition number `sigma_max / sigma_min` that [`singular_values_from_gram`]
@@ -679,6 +727,11 @@ pub const GRAM_SVD_MAX_CONDITION: Real = 1e4;
 pub fn singular_values_from_gram(g: &Mat) -> Option<Vec<Real>> {
     let k = g.nrows();
     if g.ncols() != k || k == 0 {
+        return None;
+    }
+    // A Gram matrix this small may have lost digits to underflow when it was formed (its
+    // entries are products): the caller's QR path, which scales first, is accurate.
+    if g.diagonal().iter().fold(0.0, |m: Real, &v| m.max(v)) < Real::MIN_POSITIVE.sqrt() {
         return None;
     }
     // The whole symmetric matrix is kept, so that a pivot swaps whole rows and columns.
@@ -743,6 +796,10 @@ fn jacobi_singular_values(r: &mut [Real], n: usize) -> Option<Vec<Real>> {
     // One-sided Jacobi: rotate pairs of columns until all are mutually orthogonal. The
     // squared column norms are refreshed each sweep and updated through each rotation
     // (`a' = a - t g`, `b' = b + t g`), so a pair costs one dot product, not three.
+    // The comparisons below square the squared norms, so the matrix is first brought
+    // to a range where that neither underflows (singular values below ~1e-77: every
+    // rotation skipped, the column norms returned) nor overflows (beyond ~1e77).
+    let e = normalize_pow2(r);
     const MAX_SWEEPS: usize = 60;
     let tol = (n as Real).sqrt() * Real::EPSILON;
     let mut converged = false;
@@ -763,8 +820,8 @@ fn jacobi_singular_values(r: &mut [Real], n: usize) -> Option<Vec<Real>> {
                 // Orthogonal to working accuracy: the threshold of LAPACK's dgesvj,
                 // sqrt(n) eps (plain eps is below the dot product's own round-off, and
                 // then a sweep can go on rotating noise).
-                // (Compared squared: a square root less per pair; the products only
-                // overflow for singular values beyond 1e77.)
+                // (Compared squared: a square root less per pair; the scaling above
+                // keeps the products in range.)
                 if gamma == 0.0 || gamma * gamma <= tol * tol * (alpha * beta) {
                     continue;
                 }
@@ -801,6 +858,7 @@ fn jacobi_singular_values(r: &mut [Real], n: usize) -> Option<Vec<Real>> {
     }
     let mut s: Vec<Real> = r.chunks_exact(n).map(|c| c.iter().map(|x| x * x).sum::<Real>().sqrt()).collect();
     s.sort_by(|a, b| b.total_cmp(a));
+    unscale_pow2(&mut s, e);
     Some(s)
 }
 
@@ -947,6 +1005,25 @@ mod tests {
         let got = singular_values_from_gram(&gram(&a.transpose())).unwrap();
         let want = singular_values_jacobi(&a).unwrap();
         assert!(got.iter().zip(&want).all(|(g, w)| (g - w).abs() <= 1e-12 * want[0]), "{got:?} vs {want:?}");
+    }
+
+    #[test]
+    fn singular_values_at_extreme_magnitudes_are_scaled_not_skipped() {
+        // Squared comparisons in Jacobi underflowed below ~1e-77 (every rotation
+        // skipped: column norms instead of singular values) and overflowed beyond 1e77.
+        let a = sample(6, 15, 21);
+        let want = singular_values_jacobi(&a).unwrap();
+        for scale in [1e-300, 1e-160, 1e-100, 1e-80, 1e80, 1e150, 1e300] {
+            let b = &a * scale;
+            let got = singular_values_jacobi(&b).unwrap();
+            assert!(got.iter().zip(&want).all(|(g, w)| (g / scale - w).abs() <= 1e-13 * w), "{scale:e}: {got:?}");
+            if let Some(got) = singular_values_from_gram(&gram(&b.transpose())) {
+                assert!(got.iter().zip(&want).all(|(g, w)| (g / scale - w).abs() <= 1e-10 * w), "{scale:e}: {got:?}");
+            }
+        }
+        // Declined where the Gram matrix has underflowed, accepted where it has not.
+        assert!(singular_values_from_gram(&gram(&(&a * 1e-100).transpose())).is_none());
+        assert!(singular_values_from_gram(&gram(&(&a * 1e100).transpose())).is_some());
     }
 
     #[test]
