@@ -68,7 +68,7 @@ pub fn quasistatic_maps_of(prepared: &Prepared, opts: &Options) -> AResult<Quasi
         }
         _ => matmul(&uq, &xs),
     };
-    let mut z = matmul(&s.transpose(), &uqxs);
+    let mut z = matmul(&prepared.st, &uqxs);
     z += kz;
     let name = "S' Uq X S + Kz";
     let y = solve_stiffness(&spd_named(&z, name, opts)?, kz, prepared.kz_diagonal.as_ref(), name)?;

@@ -32,8 +32,9 @@ pub struct Prepared<'a> {
     // the wrong length would be an out-of-range index).
     /// `J` (nl x nq) as a factor of products.
     pub(crate) j: PreparedFactor,
-    /// `G'` (nl x 6).
+    /// `G'` (nl x 6) and `S'` (nz x nq).
     pub(crate) gt: Mat,
+    pub(crate) st: Mat,
     /// The diagonals of `Kc` (nl), `Kq` (nq) and `Kz` (nz), when diagonal.
     pub(crate) kc_diagonal: Option<Vector>,
     pub(crate) kq_diagonal: Option<Vector>,
@@ -46,6 +47,7 @@ impl<'a> Prepared<'a> {
             grasp,
             j: PreparedFactor::of(&grasp.j),
             gt: grasp.g.transpose(),
+            st: grasp.s.transpose(),
             kc_diagonal: exact_diagonal(&grasp.kc),
             kq_diagonal: exact_diagonal(&grasp.kq),
             kz_diagonal: exact_diagonal(&grasp.kz),

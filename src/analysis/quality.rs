@@ -96,20 +96,20 @@ fn small_singular_values(a: &Mat) -> Option<Vec<Real>> {
 
 /// The five indices of grasp matrix `g` (6 x nl) and Jacobian `j` (nl x n).
 pub fn quality_indices(g: &Mat, j: &Mat, opts: &Options) -> QualityIndices {
-    indices(g, &g.transpose(), &PreparedFactor::of(j), opts)
+    indices(g, &PreparedFactor::of(j), opts)
 }
 
 /// [`quality_indices`] of a prepared grasp's `G` and hand Jacobian `J`.
 pub fn quality_indices_of(prepared: &super::Prepared, opts: &Options) -> QualityIndices {
-    indices(&prepared.grasp.g, &prepared.gt, &prepared.j, opts)
+    indices(&prepared.grasp.g, &prepared.j, opts)
 }
 
-/// The indices of `g` (6 x nl, `gt` its transpose) and `j` (nl x n).
-fn indices(g: &Mat, gt: &Mat, j: &PreparedFactor, opts: &Options) -> QualityIndices {
+/// The indices of `g` (6 x nl) and `j` (nl x n).
+fn indices(g: &Mat, j: &PreparedFactor, opts: &Options) -> QualityIndices {
     let mut out = QualityIndices::default();
     // G G' serves twice: its Cholesky factor has G's singular values, and it inverts
     // into Ho.
-    let ggt = crate::math::dense::gram(gt);
+    let ggt = crate::math::dense::gram_of_rows(g);
     let Some(sg) = singular_values_from_gram(&ggt).or_else(|| small_singular_values(g)) else {
         out.warnings.push("G has non-finite entries".into());
         return out;
@@ -132,7 +132,7 @@ fn indices(g: &Mat, gt: &Mat, j: &PreparedFactor, opts: &Options) -> QualityIndi
         out.warnings.push("G G' could not be inverted".into());
         return out;
     };
-    let hht = crate::math::dense::gram(&ho.transpose());
+    let hht = crate::math::dense::gram_of_rows(&ho);
     let Some(sh) = singular_values_from_gram(&hht).or_else(|| small_singular_values(&ho)) else {
         out.warnings.push("Ho has non-finite entries".into());
         return out;

@@ -596,6 +596,16 @@ pub fn gram(w: &Mat) -> Mat {
     out
 }
 
+/// `a a'` (`a` n x k), exactly symmetric: [`gram`] of `a'`, without transposing twice
+/// where [`matmul`] is register-blocked.
+pub fn gram_of_rows(a: &Mat) -> Mat {
+    let (n, k) = a.shape();
+    if n <= blocked_matmul_rows() && k > 0 && n > 0 {
+        return matmul(a, &a.transpose());
+    }
+    gram(&a.transpose())
+}
+
 /// Singular values of `a` (descending) by Householder QR of the taller orientation
 /// followed by one-sided (Hestenes) Jacobi on the small triangular factor. Jacobi
 /// computes small singular values to high relative accuracy, so rank decisions against
@@ -902,6 +912,9 @@ mod tests {
             let g = gram(&w);
             assert_eq!(g, g.transpose(), "{k}x{n}: W'W is not exactly symmetric");
             assert!(close(&g, &(w.transpose() * &w), 1e-14));
+            let r = gram_of_rows(&w.transpose());
+            assert_eq!(r, r.transpose(), "{k}x{n}: W'W by rows is not exactly symmetric");
+            assert!(close(&r, &g, 1e-14));
         }
     }
 
