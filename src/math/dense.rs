@@ -791,8 +791,16 @@ pub fn singular_values_from_gram(g: &Mat) -> Option<Vec<Real>> {
     if g.diagonal().iter().fold(0.0, |m: Real, &v| m.max(v)) < Real::MIN_POSITIVE.sqrt() {
         return None;
     }
-    // The whole symmetric matrix is kept, so that a pivot swaps whole rows and columns.
-    let mut w = g.as_slice().to_vec();
+    // The whole symmetric matrix is kept, so that a pivot swaps whole rows and columns
+    // (on the stack up to 8 x 8).
+    let (mut small, mut large) = ([0.0; 64], Vec::new());
+    let w: &mut [Real] = if k <= 8 {
+        &mut small[..k * k]
+    } else {
+        large.resize(k * k, 0.0);
+        &mut large
+    };
+    w.copy_from_slice(g.as_slice());
     for j in 0..k {
         let p = (j..k).max_by(|&a, &b| w[a * k + a].total_cmp(&w[b * k + b]))?;
         if !(w[p * k + p] > 0.0 && w[p * k + p].is_finite()) {
@@ -821,7 +829,7 @@ pub fn singular_values_from_gram(g: &Mat) -> Option<Vec<Real>> {
     for j in 1..k {
         w[j * k..j * k + j].fill(0.0);
     }
-    let s = jacobi_singular_values(&mut w, k)?;
+    let s = jacobi_singular_values(w, k)?;
     (s[k - 1] > 0.0 && s[0] <= GRAM_SVD_MAX_CONDITION * s[k - 1]).then_some(s)
 }
 
@@ -860,14 +868,30 @@ fn jacobi_singular_values(r: &mut [Real], n: usize) -> Option<Vec<Real>> {
     const MAX_SWEEPS: usize = 60;
     let tol = (n as Real).sqrt() * Real::EPSILON;
     let mut converged = false;
-    let mut norms = vec![0.0; n];
-    let pairs = round_robin_pairs(n);
+    // (Small orders, the quality indices' 6 x 6, allocate nothing here: the schedule is
+    // built once, the norms live on the stack.)
+    const SMALL: usize = 8;
+    static SCHEDULES: std::sync::OnceLock<Vec<Vec<(usize, usize)>>> = std::sync::OnceLock::new();
+    let owned;
+    let pairs: &[(usize, usize)] = if n <= SMALL {
+        &SCHEDULES.get_or_init(|| (0..=SMALL).map(round_robin_pairs).collect())[n]
+    } else {
+        owned = round_robin_pairs(n);
+        &owned
+    };
+    let (mut small_norms, mut large_norms) = ([0.0; SMALL], Vec::new());
+    let norms: &mut [Real] = if n <= SMALL {
+        &mut small_norms[..n]
+    } else {
+        large_norms.resize(n, 0.0);
+        &mut large_norms
+    };
     for _ in 0..MAX_SWEEPS {
         for (v, c) in norms.iter_mut().zip(r.chunks_exact(n)) {
             *v = c.iter().map(|x| x * x).sum::<Real>();
         }
         let mut rotated = false;
-        for &(p, qi) in &pairs {
+        for &(p, qi) in pairs {
             {
                 let (head, tail) = r.split_at_mut(qi * n);
                 let cp = &mut head[p * n..p * n + n];
