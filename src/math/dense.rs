@@ -430,6 +430,26 @@ fn axpy2_lanes(y: &mut [Real], x1: &[Real], s1: Real, x2: &[Real], s2: Real, fus
     }
 }
 
+/// `y -= sum_r s[r] x[r]` over equal lengths that are multiples of [`LANES`].
+#[inline(always)]
+fn axpy4_lanes(y: &mut [Real], x: [&[Real]; 4], s: [Real; 4], fused: bool) {
+    for (c, yc) in y.chunks_exact_mut(LANES).enumerate() {
+        let Ok(yc) = <&mut [Real; LANES]>::try_from(yc) else {
+            continue;
+        };
+        let mut yv = *yc;
+        for (xr, &sr) in x.iter().zip(&s) {
+            let Some(Ok(xv)) = xr.get(c * LANES..c * LANES + LANES).map(<[Real; LANES]>::try_from) else {
+                continue;
+            };
+            for l in 0..LANES {
+                yv[l] = if fused { xv[l].mul_add(-sr, yv[l]) } else { yv[l] - xv[l] * sr };
+            }
+        }
+        *yc = yv;
+    }
+}
+
 fn scale_lanes(x: &mut [Real], s: Real) {
     for v in x.iter_mut() {
         *v *= s;
@@ -437,8 +457,9 @@ fn scale_lanes(x: &mut [Real], s: Real) {
 }
 
 /// The forward (`L y = b`) and, when `back`, backward (`L' x = y`) sweeps over `t`, two
-/// rows at a time (the pair is solved between themselves first, then both update every
-/// remaining row in one pass). With `lower_rhs` the right-hand sides are known to be
+/// rows at a time forward and four backward (the block is solved among itself first,
+/// then updates every remaining row in one pass; four forward did not pay: the lower
+/// right-hand sides' prefixes grow row by row). With `lower_rhs` the right-hand sides are known to be
 /// lower triangular (column j zero above row j), so the forward sweep only touches the
 /// nonzero prefix of each row.
 #[inline(always)]
@@ -472,6 +493,32 @@ fn sweeps_body(n: usize, l: &[Real], t: &mut Transposed, back: bool, lower_rhs: 
         return;
     }
     let mut k = n;
+    // Four rows at a time while there are: the four are solved among themselves, then
+    // update every row above in one pass (a quarter of the loads and stores of one row
+    // at a time).
+    while k >= 4 {
+        let a = k - 4;
+        let (head, tail) = t.data.split_at_mut(a * rp);
+        let (x01, x23) = tail[..4 * rp].split_at_mut(2 * rp);
+        let (x0, x1) = x01.split_at_mut(rp);
+        let (x2, x3) = x23.split_at_mut(rp);
+        let ll = |r: usize, c: usize| l[(a + c) * n + a + r]; // L[a + r, a + c]
+        scale_lanes(x3, 1.0 / ll(3, 3));
+        axpy_lanes(x2, x3, -ll(3, 2), fused);
+        scale_lanes(x2, 1.0 / ll(2, 2));
+        axpy2_lanes(x1, x3, ll(3, 1), x2, ll(2, 1), fused);
+        scale_lanes(x1, 1.0 / ll(1, 1));
+        axpy2_lanes(x0, x3, ll(3, 0), x2, ll(2, 0), fused);
+        axpy_lanes(x0, x1, -ll(1, 0), fused);
+        scale_lanes(x0, 1.0 / ll(0, 0));
+        for (i, xi) in head.chunks_exact_mut(rp).enumerate() {
+            let f = [l[i * n + a], l[i * n + a + 1], l[i * n + a + 2], l[i * n + a + 3]];
+            if f != [0.0; 4] {
+                axpy4_lanes(xi, [&*x0, &*x1, &*x2, &*x3], f, fused);
+            }
+        }
+        k = a;
+    }
     while k > 0 {
         let pair = k >= 2;
         let a = if pair { k - 2 } else { k - 1 };
@@ -987,6 +1034,32 @@ mod tests {
         assert!(s.transpose_mul(&sample(3, 2, 1)).is_none());
         assert!(s.mul(&sample(4, 2, 1)).is_none());
         assert!(s.scaled_gram(&[1.0]).is_none());
+    }
+
+    #[test]
+    fn portable_sweeps_match_the_dispatched_ones() {
+        // The CPU running the tests takes the AVX2/FMA sweeps; the page (and older x86)
+        // the portable ones: both block sizes' remainders, every right-hand-side kind.
+        for n in [1usize, 2, 3, 5, 6, 7, 15, 20] {
+            let w = sample(n + 3, n, 3 * n as u64);
+            let f = Cholesky::new(&(w.transpose() * &w + Mat::identity(n, n) * 0.1)).unwrap();
+            let b = sample(n, 11, 4);
+            let d: Vec<Real> = (0..n).map(|i| 2.0 + i as Real).collect();
+            for (back, lower, rhs) in [
+                (true, false, Transposed::of(&b)),
+                (false, false, Transposed::of(&b)),
+                (true, true, Transposed::diagonal(&d)),
+            ] {
+                let mut portable = Transposed { data: rhs.data.clone(), ..rhs };
+                sweeps_body(n, &f.l, &mut portable, back, lower, false);
+                let want = match (back, lower) {
+                    (true, false) => f.solve(&b),
+                    (false, _) => f.solve_lower(&b),
+                    (true, true) => f.solve_diagonal(&d),
+                };
+                assert!(close(&portable.into_mat(), &want.unwrap(), 1e-13), "n = {n}, back {back}, lower {lower}");
+            }
+        }
     }
 
     #[test]
