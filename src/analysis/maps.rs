@@ -170,8 +170,7 @@ mod tests {
             let case: serde_json::Value = serde_json::from_str(&text).unwrap();
             let scene = crate::scene::Scene::from_value(&case["scene"]).unwrap();
             let g = Grasp::from_scene(&scene).unwrap();
-            let dense =
-                Prepared { j: PreparedFactor::Dense { a: g.j.clone(), at: g.j.transpose() }, ..Prepared::new(&g) };
+            let dense = Prepared { j: PreparedFactor::Dense { a: &g.j, at: g.j.transpose() }, ..Prepared::new(&g) };
             let sparse = Prepared { j: PreparedFactor::Sparse(SparseColumns::of(&g.j)), ..Prepared::new(&g) };
             let o = Options::default();
             let (a, b) = (quasistatic_maps_of(&dense, &o).unwrap(), quasistatic_maps_of(&sparse, &o).unwrap());

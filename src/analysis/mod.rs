@@ -31,7 +31,7 @@ pub struct Prepared<'a> {
     // Derived from `grasp` by `new` only, so that they always match it (a diagonal of
     // the wrong length would be an out-of-range index).
     /// `J` (nl x nq) as a factor of products.
-    pub(crate) j: PreparedFactor,
+    pub(crate) j: PreparedFactor<'a>,
     /// `G'` (nl x 6) and `S'` (nz x nq).
     pub(crate) gt: Mat,
     pub(crate) st: Mat,

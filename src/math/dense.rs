@@ -109,20 +109,20 @@ pub fn blocked_matmul_rows() -> usize {
 /// products beat skipping the structural zeros (J S of the benchmark grasp: 0.19 against
 /// 0.50 us), elsewhere (wasm, older x86) [`SparseColumns`] does.
 #[derive(Debug, Clone)]
-pub enum PreparedFactor {
-    /// The matrix and its transpose.
+pub enum PreparedFactor<'a> {
+    /// The matrix (borrowed) and its transpose.
     Dense {
-        a: Mat,
+        a: &'a Mat,
         at: Mat,
     },
     Sparse(SparseColumns),
 }
 
-impl PreparedFactor {
-    pub fn of(a: &Mat) -> PreparedFactor {
+impl<'a> PreparedFactor<'a> {
+    pub fn of(a: &'a Mat) -> PreparedFactor<'a> {
         let limit = blocked_matmul_rows();
         if a.nrows() <= limit && a.ncols() <= limit {
-            PreparedFactor::Dense { a: a.clone(), at: a.transpose() }
+            PreparedFactor::Dense { a, at: a.transpose() }
         } else {
             PreparedFactor::Sparse(SparseColumns::of(a))
         }
