@@ -73,7 +73,7 @@ pub struct FullSvd {
 /// Full SVD (see [`FullSvd`]). Returns `None` if the decomposition fails to converge
 /// or `a` holds a non-finite entry.
 pub fn full_svd(a: &Mat) -> Option<FullSvd> {
-    if a.as_slice().iter().any(|x| !x.is_finite()) {
+    if !all_finite(a) {
         return None;
     }
     let (m, n) = a.shape();
@@ -115,7 +115,7 @@ pub fn full_svd(a: &Mat) -> Option<FullSvd> {
 
 /// Singular values of `a`, decreasing.
 pub fn singular_values(a: &Mat) -> Option<Vec<Real>> {
-    if a.as_slice().iter().any(|x| !x.is_finite()) {
+    if !all_finite(a) {
         return None;
     }
     if a.nrows() == 0 || a.ncols() == 0 {
@@ -284,7 +284,7 @@ pub fn inverse(a: &Mat, rcond_min: Real) -> Option<Mat> {
 /// Eigen-decomposition of a symmetric matrix: eigenvalues ascending and the matching
 /// orthonormal eigenvectors as columns. `a` is symmetrised first.
 pub fn symmetric_eigen(a: &Mat) -> Option<(Vec<Real>, Mat)> {
-    if !a.is_square() || a.as_slice().iter().any(|x| !x.is_finite()) {
+    if !a.is_square() || !all_finite(a) {
         return None;
     }
     let n = a.nrows();

@@ -22,9 +22,8 @@ use std::fmt;
 /// A grasp prepared for the quasi-static maps, the grasp stiffness and the quality
 /// indices, with what they share worked out once: the hand Jacobian as a factor of
 /// products (through its nonzeros where that is faster: a contact moves only its own
-/// finger's joints), `G'`, and the
-/// diagonal of each stiffness that is exactly diagonal (the usual `k I`, whose products
-/// are then scalings).
+/// finger's joints), `G'`, `S'`, and the diagonal of each stiffness that is exactly
+/// diagonal (the usual `k I`, whose products are then scalings).
 pub struct Prepared<'a> {
     /// The grasp (its matrices are read, never changed).
     pub grasp: &'a Grasp,

@@ -34,7 +34,7 @@ pub fn grasp_stiffness_of(prepared: &Prepared, opts: &Options) -> AResult<Mat> {
                 c[(i, i)] += v;
             }
         }
-        factor => c += factor.dense()?,
+        Compliance::Factor(f, name) => c += spd_solve(&f, &Mat::identity(f.size(), f.size()), name)?,
     }
     let name = "Kc^-1 + J Kq^-1 J' + J S Kz^-1 S' J'";
     let w = spd_named(&c, name, opts)?
@@ -61,14 +61,6 @@ impl Compliance {
             return Ok(Compliance::Diagonal(d.map(|x| 1.0 / x)));
         }
         Ok(Compliance::Factor(spd_named(k, name, opts)?, name))
-    }
-
-    /// `k^-1` (n x n).
-    fn dense(&self) -> AResult<Mat> {
-        match self {
-            Compliance::Diagonal(inv) => Ok(Mat::from_diagonal(inv)),
-            Compliance::Factor(f, name) => spd_solve(f, &Mat::identity(f.size(), f.size()), name),
-        }
     }
 
     /// `a k^-1` (`a` r x n), as `(k^-1 a')'` for the symmetric `k`.

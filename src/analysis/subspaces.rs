@@ -23,26 +23,6 @@ pub fn orth_rel(a: &Mat, rtol: f64) -> Mat {
     }
 }
 
-/// Null-space basis: right singular vectors with `sigma <= rtol * ||a||_F`
-/// (the Basile-Marro `ker` criterion with `rtol = 1e6 eps`).
-pub fn null_rel_frobenius(a: &Mat, rtol: f64) -> Mat {
-    let n = a.ncols();
-    match full_svd(a) {
-        Some(svd) => {
-            let f = a.norm();
-            let r = svd.sigma.iter().filter(|&&s| s > rtol * f).count();
-            svd.v.columns(r, n - r).into_owned()
-        }
-        None => Mat::zeros(n, 0),
-    }
-}
-
-/// Rank with the Basile-Marro criterion `sigma > rtol ||a||_F`.
-pub fn rank_rel_frobenius(a: &Mat, rtol: f64) -> usize {
-    let f = a.norm();
-    crate::math::singular_values(a).map(|s| s.iter().filter(|&&x| x > rtol * f).count()).unwrap_or(0)
-}
-
 /// The outputs of `SGgraspAnalysis`.
 #[derive(Debug, Clone)]
 pub struct InternalForces {
@@ -84,33 +64,31 @@ pub fn internal_forces(g: &Grasp, opts: &Options) -> InternalForces {
     }
 }
 
-/// The rank of `P` (the force map), from its singular values (descending) and
-/// Frobenius norm: those above the Basile-Marro tolerance `1e6 eps ||P||_F` of
-/// `ima(P)`/`ker(P)` (`SGquasistaticHsolution`, `SGrbMotions`), raised to
-/// `subspace_rtol sigma_max` where that is larger. `P = Pq X S Y` is a product with
-/// cancellation, and its round-off singular values can reach the toolbox's threshold:
-/// in `DLR_grasp_tips3` the largest is at 0.62 of it in the toolbox's own `P` and at
-/// 0.94 in ours, so a change of summation order flips the rank (and the dimension of
-/// the rigid-body motions), while the genuine ones are 1e8 times above it. The raised
-/// tolerance (1e-9 sigma_max, as every other subspace here) leaves a margin of 5x
-/// below and ~1e7 above on every reference case.
-fn rank_of_p(sigma: &[f64], frobenius: f64, opts: &Options) -> usize {
-    let smax = sigma.first().copied().unwrap_or(0.0);
-    let tol = (opts.basile_marro_tol * EPS * frobenius).max(opts.subspace_rtol * smax);
-    sigma.iter().filter(|&&s| s > tol).count()
+/// The SVD of `P` (the force map) and its rank: the singular values above the
+/// Basile-Marro tolerance `1e6 eps ||P||_F` of `ima(P)`/`ker(P)`
+/// (`SGquasistaticHsolution`, `SGrbMotions`), raised to `subspace_rtol sigma_max` where
+/// that is larger. `P = Pq X S Y` is a product with cancellation, and its round-off
+/// singular values can reach the toolbox's threshold: in `DLR_grasp_tips3` the largest
+/// is at 0.62 of it in the toolbox's own `P` and at 0.94 in ours, so a change of
+/// summation order flips the rank (and the dimension of the rigid-body motions), while
+/// the genuine ones are 1e8 times above it. The raised tolerance (1e-9 sigma_max, as
+/// every other subspace here) leaves a margin of 5x below and ~1e7 above on every
+/// reference case. `None` when the SVD fails (non-finite data).
+fn svd_and_rank_of_p(p: &Mat, opts: &Options) -> Option<(crate::math::FullSvd, usize)> {
+    let svd = full_svd(p)?;
+    let smax = svd.sigma.first().copied().unwrap_or(0.0);
+    let tol = (opts.basile_marro_tol * EPS * p.norm()).max(opts.subspace_rtol * smax);
+    let rank = svd.sigma.iter().filter(|&&s| s > tol).count();
+    Some((svd, rank))
 }
 
 /// `E_s = R(P)` (nl x nh), eq. (9): the internal forces the synergy references can
-/// actually produce, given the compliance. `nh = cols(E_s)`; rank by [`rank_of_p`].
+/// actually produce, given the compliance. `nh = cols(E_s)`; rank by
+/// [`svd_and_rank_of_p`].
 pub fn controllable_internal_forces(maps: &QuasistaticMaps, opts: &Options) -> Mat {
-    let p = &maps.p;
-    let f = p.norm();
-    match full_svd(p) {
-        Some(svd) if f > 0.0 => {
-            let r = rank_of_p(svd.sigma.as_slice(), f, opts);
-            svd.u.columns(0, r).into_owned()
-        }
-        _ => Mat::zeros(p.nrows(), 0),
+    match svd_and_rank_of_p(&maps.p, opts) {
+        Some((svd, r)) => svd.u.columns(0, r).into_owned(),
+        None => Mat::zeros(maps.p.nrows(), 0),
     }
 }
 
@@ -135,13 +113,10 @@ pub struct RigidBodyMotions {
 
 /// `SGrbMotions` from the quasi-static maps.
 pub fn rigid_body_motions(maps: &QuasistaticMaps, opts: &Options) -> RigidBodyMotions {
-    // N(P), with the rank of `controllable_internal_forces` (see `rank_of_p`).
-    let (p, n) = (&maps.p, maps.p.ncols());
-    let zrb = match full_svd(p) {
-        Some(svd) => {
-            let r = rank_of_p(svd.sigma.as_slice(), p.norm(), opts);
-            svd.v.columns(r, n - r).into_owned()
-        }
+    // N(P), with the rank of `controllable_internal_forces`.
+    let n = maps.p.ncols();
+    let zrb = match svd_and_rank_of_p(&maps.p, opts) {
+        Some((svd, r)) => svd.v.columns(r, n - r).into_owned(),
         None => Mat::zeros(n, 0),
     };
     RigidBodyMotions {

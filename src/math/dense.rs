@@ -557,7 +557,7 @@ impl Cholesky {
     /// square, has a non-finite entry, or is not positive definite.
     pub fn new(a: &Mat) -> Option<Cholesky> {
         let n = a.nrows();
-        if a.ncols() != n || a.as_slice().iter().any(|x| !x.is_finite()) {
+        if a.ncols() != n || !super::all_finite(a) {
             return None;
         }
         // nalgebra's factorisation is already fast at these sizes (a hand-written AVX-512
@@ -660,7 +660,7 @@ pub fn gram_of_rows(a: &Mat) -> Mat {
 /// not finite or Jacobi has not converged in 60 sweeps (the caller then falls back to
 /// the SVD).
 pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
-    if a.as_slice().iter().any(|x| !x.is_finite()) {
+    if !super::all_finite(a) {
         return None;
     }
     // Work on the orientation with at least as many rows as columns.

@@ -597,7 +597,6 @@ impl Session {
         self.apply(scene)
     }
 
-    /// Sets the three stiffnesses as scalars (`k I`): contact, joint, synergy.
     /// The scene's `stiffness` as JSON text, as the scene format gives it (each of
     /// `contact`, `joint`, `synergy` a scalar or a full matrix).
     pub fn stiffness_json(&self) -> String {
@@ -608,14 +607,17 @@ impl Session {
     /// full matrices, e.g. `{"contact": 1000, "joint": [[...], ...], "synergy": 1}`); the
     /// error names what is wrong (`stiffness.joint: ...`), and the scene is kept.
     pub fn set_stiffness_json(&mut self, text: &str) -> Result<(), JsError> {
-        let v: Value = serde_json::from_str(text).map_err(|e| JsError::new(&format!("stiffness: not JSON ({e})")))?;
+        // The project's strict parser, as every other JSON input (it refuses repeated keys).
+        let v: Value =
+            crate::json::parse_text(text).map_err(|e| JsError::new(&format!("stiffness: not JSON ({e})")))?;
         if !v.is_object() {
             return Err(JsError::new("stiffness: expected an object with contact, joint and synergy"));
         }
         let scene = self.edited("stiffness", v)?;
-        self.apply_posture(scene)
+        self.apply(scene)
     }
 
+    /// Sets the three stiffnesses as scalars (`k I`): contact, joint, synergy.
     pub fn set_stiffness(&mut self, contact: f64, joint: f64, synergy: f64) -> Result<(), JsError> {
         let scene = self.edited("stiffness", json!({ "contact": contact, "joint": joint, "synergy": synergy }))?;
         self.apply(scene)
