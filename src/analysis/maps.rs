@@ -162,13 +162,28 @@ mod tests {
         use crate::analysis::quality::quality_indices_of;
         use crate::analysis::stiffness::grasp_stiffness_of;
         use crate::math::dense::{PreparedFactor, SparseColumns};
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/cases");
-        let mut seen = 0;
-        for name in ["P_qm_santello_tips5", "P_soft_tips3", "P_complete_tips2", "P_matrix_stiffness", "DLR_grasp_tips3"]
-        {
-            let Ok(text) = std::fs::read_to_string(dir.join(format!("{name}.json"))) else { continue };
-            let case: serde_json::Value = serde_json::from_str(&text).unwrap();
-            let scene = crate::scene::Scene::from_value(&case["scene"]).unwrap();
+        use crate::scene::{ContactPlace, ContactSpec, ContactType, HandSpec, Scene};
+        // Built-in grasps (no files): the benchmark's, soft and complete contacts on
+        // three fingers, and the human hand with two contacts on one finger.
+        let base = crate::bench::reference_scene().unwrap();
+        let mut scenes = vec![("paradigmatic, 5 hard tips".to_string(), base.clone())];
+        for kind in [ContactType::SoftFinger, ContactType::Complete] {
+            let mut s = base.clone();
+            s.contacts = (0..3).map(|f| ContactSpec { finger: f, place: ContactPlace::Tip, kind }).collect();
+            scenes.push((format!("paradigmatic, 3 {kind:?} tips"), s));
+        }
+        let mut human = Scene::new(HandSpec::Builtin("human24".into()));
+        human.contacts = [
+            (1, ContactPlace::Tip),
+            (1, ContactPlace::Link { link: 1, alpha: 0.5 }),
+            (0, ContactPlace::Tip),
+            (3, ContactPlace::Tip),
+        ]
+        .into_iter()
+        .map(|(finger, place)| ContactSpec { finger, place, kind: ContactType::HardFinger })
+        .collect();
+        scenes.push(("human24, two contacts on one finger".to_string(), human));
+        for (name, scene) in scenes {
             let g = Grasp::from_scene(&scene).unwrap();
             let dense = Prepared { j: PreparedFactor::Dense { a: &g.j, at: g.j.transpose() }, ..Prepared::new(&g) };
             let sparse = Prepared { j: PreparedFactor::Sparse(SparseColumns::of(&g.j)), ..Prepared::new(&g) };
@@ -189,9 +204,7 @@ mod tests {
                     assert!((x - y).abs() <= 1e-10 * x.abs().max(1e-300), "{name}: {} {x} vs {y}", q.name());
                 }
             }
-            seen += 1;
         }
-        assert!(seen >= 3, "the reference cases were not found in {}", dir.display());
     }
 
     fn close(a: &Mat, b: &Mat, rtol: Real) -> bool {
