@@ -441,7 +441,9 @@ pub fn frobenius(a: &Mat) -> Real {
 
 /// True when every entry is finite.
 pub fn all_finite(a: &Mat) -> bool {
-    a.as_slice().iter().all(|x| x.is_finite())
+    // Without the early exit of `all` the check vectorises (it runs on every factorised
+    // matrix and every solution of the analysis' hot path).
+    a.as_slice().iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
 /// Largest absolute entry of `a - a'` (0 for a symmetric matrix).

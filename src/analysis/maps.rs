@@ -50,18 +50,36 @@ pub fn quasistatic_maps_of(prepared: &Prepared, opts: &Options) -> AResult<Quasi
     let g = prepared.grasp;
     let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
     let (js, kc_diag, kq_diag) = (&prepared.j, &prepared.kc_diagonal, &prepared.kq_diagonal);
-    let gk = kc_diag.as_ref().map_or_else(|| matmul(gm, kc), |d| scale_cols(gm, d)); // 6 x nl
-    let gkgt = spd_named(&matmul(&gk, &prepared.gt), "G Kc G'", opts)?;
-    let vq = spd_solve(&gkgt, &sparse(js.left_mul(&gk), "G Kc J")?, "G Kc G'")?; // 6 x nq
-                                                                                 // Pq = Kc J - Kc G' (G Kc G')^-1 G Kc J = Kc J - (G Kc)' Vq.
-    let mut pq = kc_diag.as_ref().map_or_else(|| matmul(kc, j), |d| scale_rows(d, j));
-    pq -= matmul(&gk.transpose(), &vq);
+    // Pq = Kc J - Kc G' (G Kc G')^-1 G Kc J = Kc J - (G Kc)' Vq.
+    let (vq, pq) = match prepared.scalar_contact_stiffness() {
+        Some(k) => {
+            // Kc = k I: Vq = (G G')^-1 G J = Ho, shared with the quality indices, and
+            // Pq = k (J - G' Vq).
+            let og = prepared.object_gram();
+            if og.factor.as_ref().is_none_or(|f| f.rcond_estimate() <= opts.rcond_min) {
+                return Err(super::not_positive_definite("G Kc G'", opts));
+            }
+            let vq = og.ho.clone().ok_or_else(|| Singular::new("G Kc G'", "the solution is not finite"))?;
+            let mut pq = j - matmul(&prepared.gt, &vq);
+            pq *= k;
+            (vq, pq)
+        }
+        None => {
+            let gk = kc_diag.as_ref().map_or_else(|| matmul(gm, kc), |d| scale_cols(gm, d)); // 6 x nl
+            let gkgt = spd_named(&matmul(&gk, &prepared.gt), "G Kc G'", opts)?;
+            let vq = spd_solve(&gkgt, &sparse(js.left_mul(&gk), "G Kc J")?, "G Kc G'")?; // 6 x nq
+            let mut pq = kc_diag.as_ref().map_or_else(|| matmul(kc, j), |d| scale_rows(d, j));
+            pq -= matmul(&gk.transpose(), &vq);
+            (vq, pq)
+        }
+    };
     let uq = sparse(js.transpose_mul(&pq), "J' Pq")?;
     let a = spd_named(&(&uq + kq), "Uq + Kq", opts)?;
     let x = solve_stiffness(&a, kq, kq_diag.as_ref(), "Uq + Kq")?;
     let xs = matmul(&x, s);
     let uqxs = match kq_diag {
-        Some(d) if max_abs(d.as_slice()) <= UQX_SHORTCUT_MAX_RATIO * max_abs(uq.as_slice()) => {
+        // Uq is symmetric positive semi-definite, so its largest entry is on its diagonal.
+        Some(d) if max_abs(d.as_slice()) <= UQX_SHORTCUT_MAX_RATIO * max_abs(uq.diagonal().as_slice()) => {
             let mut t = s - &xs;
             scale_rows_in_place(d, &mut t);
             t
@@ -223,6 +241,15 @@ mod tests {
         type Edit = Box<dyn Fn(&mut Grasp)>;
         let cases: Vec<(&str, Edit)> = vec![
             ("unit stiffness", Box::new(|_| {})),
+            ("Kc = k I, k != 1: Vq through the shared Ho", Box::new(|g| g.kc *= 3.7)),
+            (
+                "diagonal Kc, not a multiple of I",
+                Box::new(|g| {
+                    for i in 0..g.kc.nrows() {
+                        g.kc[(i, i)] *= 1.0 + 0.1 * i as Real;
+                    }
+                }),
+            ),
             ("stiff joints: Uq X S formed directly", Box::new(|g| g.kq *= 1e9)),
             ("soft joints", Box::new(|g| g.kq *= 1e-3)),
             ("full Kc", Box::new(move |g| g.kc = full_kc.clone())),

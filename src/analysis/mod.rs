@@ -15,8 +15,9 @@ pub mod stiffness;
 pub mod subspaces;
 
 use crate::grasp::Grasp;
-use crate::math::dense::PreparedFactor;
-use crate::math::{exact_diagonal, Mat, Real, Vector};
+use crate::math::dense::{gram_of_rows, PreparedFactor};
+use crate::math::{exact_diagonal, Mat, Real, Spd, Vector};
+use std::cell::OnceCell;
 use std::fmt;
 
 /// A grasp prepared for the quasi-static maps, the grasp stiffness and the quality
@@ -38,6 +39,8 @@ pub struct Prepared<'a> {
     pub(crate) kc_diagonal: Option<Vector>,
     pub(crate) kq_diagonal: Option<Vector>,
     pub(crate) kz_diagonal: Option<Vector>,
+    /// `G G'`, its factor and `Ho`, formed by whichever analysis needs them first.
+    pub(crate) object_gram: OnceCell<ObjectGram>,
 }
 
 impl<'a> Prepared<'a> {
@@ -50,7 +53,47 @@ impl<'a> Prepared<'a> {
             kc_diagonal: exact_diagonal(&grasp.kc),
             kq_diagonal: exact_diagonal(&grasp.kq),
             kz_diagonal: exact_diagonal(&grasp.kz),
+            object_gram: OnceCell::new(),
         }
+    }
+
+    /// [`ObjectGram`] of `G` and the hand Jacobian `J`, formed on first use: the quality
+    /// indices need it, and when `Kc = k I` the maps' `Vq = (G Kc G')^-1 G Kc J` is its
+    /// `Ho` (the `k` cancels), so the two share one factorisation and one solve.
+    pub(crate) fn object_gram(&self) -> &ObjectGram {
+        self.object_gram.get_or_init(|| ObjectGram::of(&self.grasp.g, &self.j))
+    }
+
+    /// `k` when `Kc = k I` with `k > 0` (finite).
+    pub(crate) fn scalar_contact_stiffness(&self) -> Option<Real> {
+        let d = self.kc_diagonal.as_ref()?;
+        let k = *d.as_slice().first()?;
+        (k > 0.0 && k.is_finite() && d.iter().all(|&x| x == k)).then_some(k)
+    }
+}
+
+/// The grasp matrix's Gram matrix and what follows from it, for a Jacobian `J`.
+pub(crate) struct ObjectGram {
+    /// `G G'` (6 x 6), exactly symmetric.
+    pub ggt: Mat,
+    /// Its Cholesky factor, `None` when it is not positive definite.
+    pub factor: Option<Spd>,
+    /// `Ho = (G G')^-1 G J = (G^+)' J` (6 x n); `None` when `G G'` could not be inverted
+    /// (or the shapes do not match).
+    pub ho: Option<Mat>,
+}
+
+impl ObjectGram {
+    /// Of `g` (6 x nl) and `j` (nl x n).
+    pub(crate) fn of(g: &Mat, j: &PreparedFactor) -> ObjectGram {
+        let ggt = gram_of_rows(g);
+        let factor = Spd::new(&ggt, 0.0);
+        // J's structural zeros are skipped as the right-hand factor of G J.
+        let ho = j.left_mul(g).and_then(|gj| match &factor {
+            Some(f) => f.solve(&gj),
+            None => crate::math::solve(&ggt, &gj, 0.0),
+        });
+        ObjectGram { ggt, factor, ho }
     }
 }
 
@@ -120,12 +163,15 @@ pub type AResult<T> = std::result::Result<T, Singular>;
 
 /// Factorises a symmetric positive definite matrix or reports which (`name`) is singular.
 pub(crate) fn spd_named(a: &crate::math::Mat, name: &str, opts: &Options) -> AResult<crate::math::Spd> {
-    crate::math::Spd::new(a, opts.rcond_min).ok_or_else(|| {
-        Singular::new(
-            name,
-            format!("not positive definite to a reciprocal condition of {:.0e} (Cholesky pivots)", opts.rcond_min),
-        )
-    })
+    crate::math::Spd::new(a, opts.rcond_min).ok_or_else(|| not_positive_definite(name, opts))
+}
+
+/// The [`Singular`] of a matrix `name` that is not positive definite to `opts.rcond_min`.
+pub(crate) fn not_positive_definite(name: &str, opts: &Options) -> Singular {
+    Singular::new(
+        name,
+        format!("not positive definite to a reciprocal condition of {:.0e} (Cholesky pivots)", opts.rcond_min),
+    )
 }
 
 /// `f.solve(b)` or a [`Singular`] naming `name`.

@@ -96,21 +96,21 @@ fn small_singular_values(a: &Mat) -> Option<Vec<Real>> {
 
 /// The five indices of grasp matrix `g` (6 x nl) and Jacobian `j` (nl x n).
 pub fn quality_indices(g: &Mat, j: &Mat, opts: &Options) -> QualityIndices {
-    indices(g, &PreparedFactor::of(j), opts)
+    indices(g, &super::ObjectGram::of(g, &PreparedFactor::of(j)), opts)
 }
 
 /// [`quality_indices`] of a prepared grasp's `G` and hand Jacobian `J`.
 pub fn quality_indices_of(prepared: &super::Prepared, opts: &Options) -> QualityIndices {
-    indices(&prepared.grasp.g, &prepared.j, opts)
+    indices(&prepared.grasp.g, prepared.object_gram(), opts)
 }
 
-/// The indices of `g` (6 x nl) and `j` (nl x n).
-fn indices(g: &Mat, j: &PreparedFactor, opts: &Options) -> QualityIndices {
+/// The indices of `g` (6 x nl) from its [`ObjectGram`](super::ObjectGram) with a
+/// Jacobian.
+fn indices(g: &Mat, og: &super::ObjectGram, opts: &Options) -> QualityIndices {
     let mut out = QualityIndices::default();
     // G G' serves twice: its Cholesky factor has G's singular values, and it inverts
     // into Ho.
-    let ggt = crate::math::dense::gram_of_rows(g);
-    let Some(sg) = singular_values_from_gram(&ggt).or_else(|| small_singular_values(g)) else {
+    let Some(sg) = singular_values_from_gram(&og.ggt).or_else(|| small_singular_values(g)) else {
         out.warnings.push("G has non-finite entries".into());
         return out;
     };
@@ -123,17 +123,12 @@ fn indices(g: &Mat, j: &PreparedFactor, opts: &Options) -> QualityIndices {
     }
     out.msvg = Some(sg[5]);
     out.gii = Some(sg[5] / sg[0]);
-    // J's structural zeros are skipped as the right-hand factor of G J.
-    let ho = j.left_mul(g).and_then(|gj| match crate::math::Spd::new(&ggt, 0.0) {
-        Some(f) => f.solve(&gj),
-        None => crate::math::solve(&ggt, &gj, 0.0),
-    });
-    let Some(ho) = ho else {
+    let Some(ho) = &og.ho else {
         out.warnings.push("G G' could not be inverted".into());
         return out;
     };
-    let hht = crate::math::dense::gram_of_rows(&ho);
-    let Some(sh) = singular_values_from_gram(&hht).or_else(|| small_singular_values(&ho)) else {
+    let hht = crate::math::dense::gram_of_rows(ho);
+    let Some(sh) = singular_values_from_gram(&hht).or_else(|| small_singular_values(ho)) else {
         out.warnings.push("Ho has non-finite entries".into());
         return out;
     };
