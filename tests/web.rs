@@ -112,13 +112,13 @@ fn viewer_draws_the_hand_and_its_camera_moves_and_resets() {
     let canvas = canvas();
     let mut viewer = Viewer::new(canvas.clone()).map_err(message).unwrap();
 
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     let empty = pixels(&canvas);
     assert_eq!(distinct(&empty), 1, "before a scene only the background is drawn");
     assert_eq!(empty[0], [246, 247, 249], "background colour");
 
     viewer.set_scene(DEFAULT_SCENE, false).map_err(message).unwrap();
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     let home = pixels(&canvas);
     let drawn = home.iter().filter(|p| **p != empty[0]).count();
     assert!(distinct(&home) >= 20, "{} distinct colours", distinct(&home));
@@ -131,31 +131,31 @@ fn viewer_draws_the_hand_and_its_camera_moves_and_resets() {
     assert_eq!(labels, ["link", "joint", "fingertip"]);
 
     viewer.orbit(80.0, 20.0);
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     assert_ne!(pixels(&canvas), home, "orbit moves the camera");
     viewer.reset_view();
     viewer.zoom(0.5);
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     let zoomed = pixels(&canvas);
     assert!(zoomed.iter().filter(|p| **p != empty[0]).count() > drawn, "zooming in makes the hand larger");
     viewer.reset_view();
     viewer.pan(30.0, 0.0);
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     assert_ne!(pixels(&canvas), home, "pan moves the camera");
     viewer.reset_view();
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     assert_eq!(pixels(&canvas), home, "reset_view restores the home view");
 
     // A bad scene is an error that names the field; the viewer keeps the hand it had.
     let msg =
         message(viewer.set_scene(r#"{"version":1,"hand":{"model":"paradigmatic"},"q":[1,2]}"#, true).unwrap_err());
     assert!(msg.contains("q: expected 20 values, got 2"), "message: {msg}");
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     assert_eq!(pixels(&canvas), home);
 
     // Contacts appear in their own colour and in the legend.
     viewer.set_scene(GRASP_SCENE, false).map_err(message).unwrap();
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     let grasp = pixels(&canvas);
     let red = grasp.iter().filter(|[r, g, b]| *r > 150 && *g < 80 && *b < 80).count();
     assert!(red >= 5, "contacts are drawn ({red} red pixels)");
@@ -315,7 +315,7 @@ fn manipulability_ellipsoids_are_the_images_of_the_unit_sphere() {
     let canvas = canvas();
     let mut viewer = Viewer::new(canvas.clone()).map_err(message).unwrap();
     viewer.show(&s, false);
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     let legend = json(&viewer.legend());
     let entry = |role: &str| legend.as_array().unwrap().iter().find(|e| e["role"] == role).cloned();
     let kin = entry("KinematicEllipsoid").expect("the kinematic ellipsoid is drawn");
@@ -337,25 +337,32 @@ fn draft_frames_use_coarser_meshes_and_the_frame_at_rest_comes_back_identical() 
     let canvas = canvas();
     let mut viewer = Viewer::new(canvas.clone()).map_err(message).unwrap();
     viewer.show(&s, false);
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     let full = pixels(&canvas);
     assert!(!viewer.is_draft());
     viewer.set_draft(true);
     assert!(viewer.is_draft());
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     let draft = pixels(&canvas);
     assert_ne!(draft, full, "draft meshes are coarser");
     let red = draft.iter().filter(|[r, g, b]| *r > 150 && *g < 80 && *b < 80).count();
     assert!(red >= 5, "a draft still shows the contacts ({red} red pixels)");
+    assert_eq!((viewer.drawn_width(), viewer.drawn_height()), (W / 2, H / 2), "a draft is drawn at half size");
+    // `full_size`: this one frame covers the whole drawing buffer, still with the draft meshes.
+    viewer.render(W, H, true);
+    assert_eq!((viewer.drawn_width(), viewer.drawn_height()), (W, H), "full_size draws the whole buffer");
+    assert!(viewer.is_draft(), "full_size does not end the draft");
+    assert_ne!(pixels(&canvas), full, "with the draft meshes");
     // A drag: the scene changes while drafting; back at rest the full meshes draw the
     // same picture as a viewer that never drafted.
     viewer.orbit(40.0, 10.0);
     viewer.show(&s, true);
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     viewer.reset_view();
     viewer.set_draft(false);
     assert!(!viewer.is_draft());
-    viewer.render(W, H);
+    viewer.render(W, H, false);
+    assert_eq!((viewer.drawn_width(), viewer.drawn_height()), (W, H));
     assert_eq!(pixels(&canvas), full, "the frame at rest is the full one again");
     viewer.destroy();
 }
@@ -367,7 +374,7 @@ fn picking_a_link_finds_the_link_under_the_pixel() {
     let canvas = canvas();
     let mut viewer = Viewer::new(canvas.clone()).map_err(message).unwrap();
     viewer.show(&s, false);
-    viewer.render(W, H);
+    viewer.render(W, H, false);
     // Middle of the index finger's third link (finger 1: joints[1][3] .. joints[1][4]).
     let j = &report["joints"][1];
     let mid: Vec<f64> = (0..3).map(|k| 0.5 * (j[3][k].as_f64().unwrap() + j[4][k].as_f64().unwrap())).collect();

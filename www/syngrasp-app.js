@@ -91,6 +91,12 @@ function settleMs(name, fallback) {
   return forced > 0 ? forced : fallback;
 }
 
+/**
+ * A press on the view that moves less than this (CSS pixels, summed over the moves) is a
+ * click (it may pick a link); beyond it the press is a camera drag, drawn in drafts.
+ */
+const CLICK_SLOP = 4;
+
 /** How many frame timings are kept. */
 const TIMINGS_KEPT = 500;
 
@@ -104,8 +110,8 @@ export class SyngraspApp {
   #events = new AbortController();
   #resize = null;
   #drag = null;
+  /** The timer that ends arrow-key steps on a slider (keyStep): non-zero while stepping by keys. */
   #keyTimer = 0;
-  #byKeys = false;
   #panic = null;
   #onPanic;
   #onChange;
@@ -115,6 +121,8 @@ export class SyngraspApp {
   #planRun = null;
   #interacting = false;
   #draft = false;
+  /** The resolution the last frame was drawn at ([width, height]). */
+  #drawn = [0, 0];
   #draftScale = draftScale();
   #draftInPlace = draftInPlace();
   /** The canvas's object-view-box: '' (the whole drawing buffer) or the corner a draft is in. */
@@ -229,7 +237,7 @@ export class SyngraspApp {
     else this.#session = this.#call(() => new wasm.Session(text));
     this.#pending.clear();
     this.#interacting = false;
-    this.#setDraft(false);
+    this.#updateDraft();
     this.#show(keepView);
     this.renderNow();
     this.#onChange('structure');
@@ -276,7 +284,7 @@ export class SyngraspApp {
     this.#pending.delete('~end');
     this.#interacting = true;
     this.#session.begin_interaction();
-    this.#setDraft(true);
+    this.#updateDraft();
   }
 
   /**
@@ -288,14 +296,12 @@ export class SyngraspApp {
   keyStep() {
     if (!this.#session || this.#panic) return;
     // During a pointer drag the keys change nothing: its release ends it.
-    if (this.#interacting && !this.#byKeys) return;
+    if (this.#interacting && !this.#keyTimer) return;
     this.beginInteraction();
     if (!this.#interacting) return;
-    this.#byKeys = true;
     clearTimeout(this.#keyTimer);
     this.#keyTimer = setTimeout(() => {
       this.#keyTimer = 0;
-      this.#byKeys = false;
       this.endInteraction();
     }, this.#keySettleMs);
   }
@@ -316,22 +322,25 @@ export class SyngraspApp {
   #endKeySteps() {
     clearTimeout(this.#keyTimer);
     this.#keyTimer = 0;
-    this.#byKeys = false;
   }
 
   /** The drag ended: the next frame analyses the final posture in full (once), at full size. */
   endInteraction() {
-    if (!this.#interacting || this.#byKeys) return;
+    if (!this.#interacting || this.#keyTimer) return;
     this.#interacting = false;
-    this.#setDraft(this.#drag !== null);
+    this.#updateDraft();
     this.schedule('~end', (s) => s.end_interaction());
   }
 
   /**
-   * Draft frames on or off (see DRAFT_SCALE). Turning them off redraws at full size on
-   * the next animation frame.
+   * Turns draft frames (see DRAFT_SCALE) on or off from the app's state: they are on while
+   * a slider is dragged or stepped by keys, the camera is dragged (past CLICK_SLOP) or a
+   * wheel zoom has not settled. Called wherever that state changes. Turning them off
+   * redraws at full size on the next animation frame.
    */
-  #setDraft(on) {
+  #updateDraft() {
+    const cameraDrag = this.#drag !== null && this.#drag.moved >= CLICK_SLOP;
+    const on = this.#interacting || this.#keyTimer !== 0 || cameraDrag || this.#wheelTimer !== 0;
     const draft = on && this.#draftScale < 1;
     if (draft === this.#draft || !this.#viewer || this.#panic) return;
     this.#draft = draft;
@@ -382,7 +391,7 @@ export class SyngraspApp {
       if (this.syncFrames) this.#sync();
       const drawn = performance.now();
       this.#timings.push({
-        keys, analyses: edits, draft: this.#draft, size: this.#drawnSize(), buffer: [this.#canvas.width, this.#canvas.height],
+        keys, analyses: edits, draft: this.#draft, size: this.#drawn, buffer: [this.#canvas.width, this.#canvas.height],
         inputToFrame: drawn - since, wait: start - since, gpuWait: t0 - start,
         analysis: analysed - t0, viewer: shown - analysed, panels: panels - shown, render: drawn - panels, total: drawn - t0,
       });
@@ -390,11 +399,6 @@ export class SyngraspApp {
       return;
     }
     this.renderNow();
-  }
-
-  /** The resolution the last frame was drawn at ([width, height]). */
-  #drawnSize() {
-    return this.#viewer ? JSON.parse(this.#call(() => this.#viewer.drawn_size())) : [0, 0];
   }
 
   /** Waits for the GPU: reads one pixel back (only for measurements). */
@@ -604,7 +608,8 @@ export class SyngraspApp {
    * Draws a frame now, with the drawing buffer sized to the canvas's CSS size. A draft
    * frame is drawn at a fraction of it (into its lower-left corner, which the canvas then
    * shows stretched, or stretched over it by the viewer; see draftInPlace), unless
-   * `fullSize`, which draws the whole drawing buffer (with the meshes of the moment).
+   * `fullSize`, which draws this frame over the whole drawing buffer (with the meshes of
+   * the moment).
    * The drawing buffer is not preserved after the frame is shown: read the canvas
    * (toDataURL, drawImage) in the same task as this call.
    */
@@ -615,17 +620,14 @@ export class SyngraspApp {
     const h = Math.max(1, Math.round(this.#canvas.clientHeight * scale));
     if (this.#canvas.width !== w) this.#canvas.width = w;
     if (this.#canvas.height !== h) this.#canvas.height = h;
-    const whole = fullSize && this.#draft;
-    if (whole) this.#call(() => this.#viewer.set_draft_scale(1));
-    this.#call(() => this.#viewer.render(w, h));
-    if (whole) this.#call(() => this.#viewer.set_draft_scale(this.#draftScale));
+    const v = this.#viewer;
+    this.#call(() => v.render(w, h, fullSize));
+    this.#drawn = this.#call(() => [v.drawn_width(), v.drawn_height()]);
+    const [dw, dh] = this.#drawn;
     // The canvas shows the part of the drawing buffer this frame was drawn in (set with
     // the frame, so the page composites them together).
     let box = '';
-    if (this.#draftInPlace) {
-      const [dw, dh] = this.#drawnSize();
-      if (dw !== w || dh !== h) box = `inset(${h - dh}px ${w - dw}px 0px 0px)`;
-    }
+    if (this.#draftInPlace && (dw !== w || dh !== h)) box = `inset(${h - dh}px ${w - dw}px 0px 0px)`;
     if (box !== this.#viewBox) {
       this.#viewBox = box;
       this.#canvas.style.objectViewBox = box;
@@ -651,7 +653,7 @@ export class SyngraspApp {
       d.moved += Math.abs(e.clientX - d.x) + Math.abs(e.clientY - d.y);
       d.x = e.clientX;
       d.y = e.clientY;
-      if (d.moved >= 4) this.#setDraft(true);
+      this.#updateDraft();
       this.#handle(() => {
         if (d.pan || e.shiftKey) this.#call(() => this.#viewer.pan(dx, dy));
         else this.#call(() => this.#viewer.orbit(dx, dy));
@@ -662,8 +664,8 @@ export class SyngraspApp {
       const d = this.#drag;
       if (!d || d.id !== e.pointerId) return;
       this.#drag = null;
-      this.#setDraft(this.#interacting);
-      if (e.type === 'pointerup' && !d.pan && d.moved < 4 && this.pickMode) {
+      this.#updateDraft();
+      if (e.type === 'pointerup' && !d.pan && d.moved < CLICK_SLOP && this.pickMode) {
         const r = c.getBoundingClientRect();
         this.#handle(() => this.#onPick(this.pick(e.clientX - r.left, e.clientY - r.top)));
       }
@@ -674,9 +676,12 @@ export class SyngraspApp {
     c.addEventListener('wheel', (e) => {
       e.preventDefault();
       const step = e.deltaMode === 1 ? 0.05 : e.deltaMode === 2 ? 1 : 0.0015;
-      this.#setDraft(true);
       clearTimeout(this.#wheelTimer);
-      this.#wheelTimer = setTimeout(() => this.#setDraft(this.#interacting || this.#drag !== null), this.#wheelSettleMs);
+      this.#wheelTimer = setTimeout(() => {
+        this.#wheelTimer = 0;
+        this.#updateDraft();
+      }, this.#wheelSettleMs);
+      this.#updateDraft();
       this.#handle(() => {
         this.#call(() => this.#viewer.zoom(Math.exp(Math.max(-1, Math.min(1, e.deltaY * step)))));
         this.requestRender();
@@ -712,6 +717,7 @@ export class SyngraspApp {
     if (this.#frame) cancelAnimationFrame(this.#frame);
     this.#frame = 0;
     clearTimeout(this.#wheelTimer);
+    this.#wheelTimer = 0;
     this.#endKeySteps();
     this.#pending.clear();
     this.#events.abort();

@@ -53,32 +53,7 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     };
     match cmd.as_str() {
-        "analyze" => {
-            let mut path = None;
-            let mut pretty = false;
-            for a in &args[1..] {
-                if a == "--pretty" {
-                    pretty = true;
-                } else if let Err(e) = positional(&mut path, a, "analyze") {
-                    eprintln!("error: {e}\n{USAGE}");
-                    return ExitCode::from(2);
-                }
-            }
-            let scene = match scene_arg(path, "analyze") {
-                Ok(s) => s,
-                Err(code) => return code,
-            };
-            match syngrasp::analyze(&scene) {
-                Ok(r) => {
-                    println!("{}", if pretty { r.to_json_pretty() } else { r.to_json() });
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
-            }
-        }
+        "analyze" => cli_analyze(&args[1..]),
         "plan" => cli_plan(&args[1..]),
         "close" => cli_close(&args[1..]),
         "example" => {
@@ -229,6 +204,31 @@ fn finish(result: syngrasp::Result<serde_json::Value>, pretty: bool) -> ExitCode
         Err(e @ syngrasp::Error::Numerical { .. }) => {
             eprintln!("error: {e}");
             ExitCode::from(1)
+        }
+        Err(e) => bad_input(&e.to_string()),
+    }
+}
+
+/// `syngrasp analyze SCENE.json [--pretty]`. Every error, the analysis's included, is bad
+/// input (exit 2).
+fn cli_analyze(args: &[String]) -> ExitCode {
+    let mut path = None;
+    let mut pretty = false;
+    let parsed: Result<(), String> = args.iter().try_for_each(|a| match a.as_str() {
+        "--pretty" => {
+            pretty = true;
+            Ok(())
+        }
+        s => positional(&mut path, s, "analyze"),
+    });
+    let scene = match parsed_scene(parsed, path, "analyze") {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    match syngrasp::analyze(&scene) {
+        Ok(r) => {
+            println!("{}", if pretty { r.to_json_pretty() } else { r.to_json() });
+            ExitCode::SUCCESS
         }
         Err(e) => bad_input(&e.to_string()),
     }

@@ -593,9 +593,11 @@ impl Viewer {
     /// the drawing buffer, which the page then shows stretched over the canvas (see
     /// [`Viewer::set_draft_in_place`]), or into an offscreen target that is stretched over
     /// the drawing buffer. Either way the drawing buffer keeps its size: resizing it makes
-    /// the browser wait for the GPU. Draws nothing while the browser has lost the WebGL
-    /// context (three-d would fail to make the GPU objects a frame may need).
-    pub fn render(&mut self, width: u32, height: u32) {
+    /// the browser wait for the GPU. With `full_size` this one frame covers the whole
+    /// drawing buffer even while drafting (with the meshes of the moment: the page uses it
+    /// to export the view). Draws nothing while the browser has lost the WebGL context (three-d
+    /// would fail to make the GPU objects a frame may need).
+    pub fn render(&mut self, width: u32, height: u32, full_size: bool) {
         if self.webgl.is_context_lost() {
             return;
         }
@@ -612,7 +614,7 @@ impl Viewer {
         };
         let scaled = |n: u32| ((f64::from(n) * self.draft_scale).round() as u32).clamp(1, n);
         let draft = (scaled(width), scaled(height));
-        if !self.is_draft() || draft == (width, height) {
+        if full_size || !self.is_draft() || draft == (width, height) {
             screen.clear(background);
             self.draw(&screen, &camera);
             return;
@@ -651,8 +653,9 @@ impl Viewer {
     }
 
     /// Where draft frames go. `true`: into the lower-left corner of the drawing buffer
-    /// ([`Viewer::drawn_size`] pixels), nothing else drawn; the page shows that corner
-    /// stretched over the canvas (CSS `object-view-box`), which costs the GPU nothing.
+    /// ([`Viewer::drawn_width`] by [`Viewer::drawn_height`] pixels), nothing else drawn;
+    /// the page shows that corner stretched over the canvas (CSS `object-view-box`), which
+    /// costs the GPU nothing.
     /// `false` (the default): drawn offscreen and stretched over the whole drawing buffer
     /// (a blit, or a textured quad with antialiasing), so the canvas always holds the whole
     /// picture; a software rasteriser pays several milliseconds for the stretch.
@@ -663,10 +666,15 @@ impl Viewer {
         }
     }
 
-    /// The resolution the last frame was drawn at, as JSON `[width, height]`: the drawing
-    /// buffer's size, or the draft scale of it for a draft frame.
-    pub fn drawn_size(&self) -> String {
-        serde_json::json!([self.drawn.0, self.drawn.1]).to_string()
+    /// The width the last frame was drawn at (pixels): the drawing buffer's, or the draft
+    /// scale of it for a draft frame.
+    pub fn drawn_width(&self) -> u32 {
+        self.drawn.0
+    }
+
+    /// The height the last frame was drawn at (see [`Viewer::drawn_width`]).
+    pub fn drawn_height(&self) -> u32 {
+        self.drawn.1
     }
 
     /// Draft frames are drawn at `scale` (0 < scale <= 1) of the drawing buffer's width

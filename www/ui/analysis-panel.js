@@ -17,8 +17,11 @@ const QUALITY = [
  * The panel is redrawn on every slider frame. It is built once with h(); later updates
  * run the same code with element creation switched off, and every value that can change
  * goes through a slot (keyed, yesNo, text, shape) that writes into the node it made the
- * first time. A slot sequence that differs (another key or shape: a contact added, the
- * wrench space becoming stale, a warning) makes the panel rebuild.
+ * first time. A slot sequence that differs (another key or shape) makes the panel
+ * rebuild. Which values are shown is already in the sequence (a contact added adds its
+ * row's slots; a value that becomes undefined drops its slots), so a shape key holds only
+ * what changes the structure without a slot: the wrench space's stale note or its reason
+ * for being unavailable, an ellipsoid's colour swatch.
  */
 class Slots {
   building = true;
@@ -131,7 +134,8 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
           h('td', { class: 'note' }, better)))))));
 
     const w = summary.wrench ?? {};
-    cards.push(slots.shape(`wrench:${!!w.available}:${!!w.stale}:${w.epsilon_linf?.value !== null && w.epsilon_linf?.value !== undefined}:${!!w.epsilon_linf}:${w.reason ?? ''}`));
+    // `stale` is only set when the wrench space is available, `reason` only when it is not.
+    cards.push(slots.shape(`wrench:${!!w.stale}:${w.reason ?? ''}`));
     cards.push(card('Wrench space (Ferrari–Canny)', 'card-wrench', w.available
       ? [h('dl', {},
         h('dt', {}, 'force closure'), h('dd', {}, yesNo('wrench.force_closure', w.force_closure)),
@@ -150,7 +154,6 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
         h('dt', { title: 'object motions without contact-force change (SGrbMotions)' }, 'rigid-body motions'), h('dd', {}, keyed('rigid_body_motions', summary.rigid_body_motions)))));
 
     const cf = summary.contact_forces;
-    cards.push(slots.shape(`forces:${cf ? cf.contacts.length : -1}`));
     cards.push(card('Friction check and best internal forces', 'card-forces', cf
       ? [h('dl', {},
         h('dt', {}, 'every contact inside its cone and bounds'), h('dd', {}, yesNo('contact_forces.feasible', cf.feasible)),
@@ -173,7 +176,7 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
 
     const ellipsoid = (e, role, label, unit) => {
       const c = colors()[role];
-      slots.shape(`${role}:${!!e}:${c ?? ''}`);
+      slots.shape(`${role}:${c ?? ''}`);
       return [h('dt', {}, c ? h('span', { class: 'swatch', style: { backgroundColor: c } }) : null, label),
         h('dd', {}, e
           ? [keyed(`${role}.0`, e.semi_axes[0], 3), ', ', keyed(`${role}.1`, e.semi_axes[1], 3), ', ', keyed(`${role}.2`, e.semi_axes[2], 3), h('span', { class: 'note' }, ` ${unit}`)]
@@ -186,7 +189,6 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
       h('p', { class: 'note' }, 'Object translations (forces) reached by unit synergy motions (forces): the ellipsoid {T ξ : |ξ| = 1} of the translational rows T of ueig (weig), drawn at the object centre.')));
 
     const K = summary.grasp_stiffness;
-    cards.push(slots.shape(`stiffness:${!!K}`));
     // Entries below 1e-12 of the largest are round-off: shown (and kept) as 0.
     const kmax = K ? Math.max(...K.flat().map(Math.abs)) : 0;
     const axes = ['x', 'y', 'z', 'θx', 'θy', 'θz'];
