@@ -15,6 +15,9 @@ use three_d::{
     PhysicalMaterial, Positions, Quat, Rad, RenderTarget, ScissorBox, SquareMatrix, Srgba, Texture2D, Vec3, Vec4,
     Viewport, Wrapping, WriteMask,
 };
+use three_d::{
+    Blend, ColorMapping, EffectMaterialId, LightId, Material, MaterialType, Program, RenderStates, ToneMapping,
+};
 use wasm_bindgen::{prelude::*, JsCast};
 
 use super::Session;
@@ -42,7 +45,7 @@ struct Tessellation {
 const FULL: Tessellation = Tessellation { cylinder: 24, sphere: 20, cone: 32, ellipsoid: 40 };
 /// The meshes while the user drags (see [`Viewer::set_draft`]): a software rasteriser
 /// spends most of a frame on the spheres' triangles (a ball of `sphere(20)` has 1520).
-const DRAFT: Tessellation = Tessellation { cylinder: 12, sphere: 8, cone: 12, ellipsoid: 16 };
+const DRAFT: Tessellation = Tessellation { cylinder: 10, sphere: 6, cone: 10, ellipsoid: 16 };
 
 /// The colour of each role (sRGB), its opacity, and the words the legend uses for it.
 fn style(role: Role) -> ([u8; 3], u8, &'static str) {
@@ -123,14 +126,145 @@ impl Unit {
     }
 }
 
-/// The material of the shapes of one colour (as three-d's default lit material, with
-/// the colour as albedo).
-fn material(context: &Context, colour: Srgba, transparent: bool) -> PhysicalMaterial {
+/// The material of the shapes of one colour: three-d's default lit material with the
+/// colour as albedo, or for draft frames ([`Viewer::set_draft`]) the same colour under
+/// the same lights, diffuse only ([`DraftMaterial`]).
+fn material(context: &Context, colour: Srgba, transparent: bool, draft: bool) -> ShapeMaterial {
     let cpu = CpuMaterial { albedo: colour, roughness: 0.55, metallic: 0.0, ..Default::default() };
-    if transparent {
+    if draft {
+        return ShapeMaterial::Draft(DraftMaterial { albedo: colour, transparent });
+    }
+    ShapeMaterial::Full(Box::new(if transparent {
         PhysicalMaterial::new_transparent(context, &cpu)
     } else {
         PhysicalMaterial::new_opaque(context, &cpu)
+    }))
+}
+
+/// The material of a mesh in a full or a draft frame.
+#[derive(Clone)]
+enum ShapeMaterial {
+    Full(Box<PhysicalMaterial>),
+    Draft(DraftMaterial),
+}
+
+impl ShapeMaterial {
+    fn inner(&self) -> &dyn Material {
+        match self {
+            ShapeMaterial::Full(m) => m.as_ref(),
+            ShapeMaterial::Draft(m) => m,
+        }
+    }
+}
+
+impl Material for ShapeMaterial {
+    fn fragment_shader_source(&self, lights: &[&dyn Light]) -> String {
+        self.inner().fragment_shader_source(lights)
+    }
+    fn id(&self) -> EffectMaterialId {
+        self.inner().id()
+    }
+    fn use_uniforms(&self, program: &Program, viewer: &dyn three_d::Viewer, lights: &[&dyn Light]) {
+        self.inner().use_uniforms(program, viewer, lights)
+    }
+    fn render_states(&self) -> RenderStates {
+        self.inner().render_states()
+    }
+    fn material_type(&self) -> MaterialType {
+        self.inner().material_type()
+    }
+}
+
+/// The material of draft frames: the diffuse part of three-d's lit material under the
+/// same ambient and directional lights (no specular highlight), then the same tone and
+/// colour mapping. A software rasteriser (SwiftShader, the headless browser's) spends
+/// most of a frame in the fragment shader, and three-d's physically based one evaluates
+/// a Cook-Torrance specular term per light and pixel.
+#[derive(Clone)]
+struct DraftMaterial {
+    albedo: Srgba,
+    transparent: bool,
+}
+
+/// Diffuse share of three-d's lit material for a dielectric (`1 - F`, with F0 = 0.04 at
+/// normal incidence and the roughness used here), over pi as in its shader.
+const DRAFT_DIFFUSE: f32 = 0.96 / std::f32::consts::PI;
+
+impl DraftMaterial {
+    /// The lights the shader reads (ambient and shadowless directional ones: the ids
+    /// without their feature bit), with their index among `lights` (three-d names a
+    /// light's uniforms after it) and whether it is the ambient one.
+    fn used_lights(lights: &[&dyn Light]) -> Vec<(usize, bool)> {
+        lights
+            .iter()
+            .enumerate()
+            .filter_map(|(i, l)| {
+                let id = l.id();
+                if id == LightId::AmbientLightBase {
+                    Some((i, true))
+                } else if id == LightId::DirectionalLightBase {
+                    Some((i, false))
+                } else {
+                    None
+                }
+            })
+            .collect()
+    }
+}
+
+impl Material for DraftMaterial {
+    fn fragment_shader_source(&self, lights: &[&dyn Light]) -> String {
+        let mut uniforms = String::new();
+        let mut light = String::from("vec3(0.0)");
+        for (i, ambient) in Self::used_lights(lights) {
+            if ambient {
+                uniforms.push_str("uniform vec3 ambientColor;\n");
+                light.push_str(" + ambientColor");
+            } else {
+                uniforms.push_str(&format!("uniform vec3 color{i};\nuniform vec3 direction{i};\n"));
+                light.push_str(&format!(" + {DRAFT_DIFFUSE:?} * color{i} * max(0.001, dot(n, -direction{i}))"));
+            }
+        }
+        format!(
+            "{uniforms}uniform vec4 albedo;\nin vec3 nor;\nin vec4 col;\nlayout (location = 0) out vec4 outColor;\n{}{}\n\
+             void main() {{\n\
+             vec3 n = normalize(gl_FrontFacing ? nor : -nor);\n\
+             vec4 surface = albedo * col;\n\
+             outColor = vec4(color_mapping(tone_mapping(surface.rgb * ({light}))), surface.a);\n\
+             }}\n",
+            ToneMapping::fragment_shader_source(),
+            ColorMapping::fragment_shader_source(),
+        )
+    }
+
+    fn id(&self) -> EffectMaterialId {
+        // Outside the range three-d reserves for its own materials (the top bit).
+        EffectMaterialId(0x0d00)
+    }
+
+    fn use_uniforms(&self, program: &Program, viewer: &dyn three_d::Viewer, lights: &[&dyn Light]) {
+        viewer.tone_mapping().use_uniforms(program);
+        viewer.color_mapping().use_uniforms(program);
+        program.use_uniform("albedo", self.albedo.to_linear_srgb());
+        for (i, _) in Self::used_lights(lights) {
+            lights[i].use_uniforms(program, i as u32);
+        }
+    }
+
+    fn render_states(&self) -> RenderStates {
+        if self.transparent {
+            RenderStates { write_mask: WriteMask::COLOR, blend: Blend::TRANSPARENCY, ..Default::default() }
+        } else {
+            RenderStates::default()
+        }
+    }
+
+    fn material_type(&self) -> MaterialType {
+        if self.transparent {
+            MaterialType::Transparent
+        } else {
+            MaterialType::Opaque
+        }
     }
 }
 
@@ -140,7 +274,7 @@ struct Shape {
     unit: Unit,
     transparent: bool,
     instances: Batch,
-    meshes: Vec<Gm<Mesh, PhysicalMaterial>>,
+    meshes: Vec<Gm<Mesh, ShapeMaterial>>,
     /// The colour groups (colour, instance numbers in drawing order) `meshes` were built
     /// for; `None`: build them again.
     groups: Option<Vec<(Srgba, Vec<usize>)>>,
@@ -163,11 +297,12 @@ impl Shape {
         self.groups = None;
     }
 
-    /// Brings the meshes up to date for a camera at `eye`. When only the instances'
-    /// transforms changed (a slider move: same shapes, colours and drawing order), the
-    /// vertices are rewritten into the existing GPU buffers; otherwise the meshes are
-    /// built again.
-    fn update(&mut self, context: &Context, eye: Vec3) -> &[Gm<Mesh, PhysicalMaterial>] {
+    /// Brings the meshes up to date for a camera at `eye`, in draft frames' material or
+    /// not (`draft`; the meshes are built again when it changes, with the tessellation).
+    /// When the instances' transforms or drawing order changed but each colour has as many
+    /// instances (a slider move, an orbit around transparent shapes), the vertices are
+    /// rewritten into the existing GPU buffers; otherwise the meshes are built again.
+    fn update(&mut self, context: &Context, eye: Vec3, draft: bool) -> &[Gm<Mesh, ShapeMaterial>] {
         let mut order: Vec<usize> = (0..self.instances.t.len()).collect();
         if self.transparent {
             let d: Vec<f32> = self.instances.t.iter().map(|m| m.w.truncate().distance2(eye)).collect();
@@ -181,9 +316,19 @@ impl Shape {
                 None => groups.push((c, vec![k])),
             }
         }
-        if self.groups.as_ref() == Some(&groups) && self.meshes.len() == groups.len() {
-            if self.moved {
-                for (gm, (_, members)) in self.meshes.iter_mut().zip(&groups) {
+        // The meshes can be kept when each colour has as many members as when they were
+        // built: every member is the same unit mesh, so its triangles' indices stay the
+        // same, and only the vertices (their transforms, or their drawing order, which
+        // changes as the camera turns around transparent shapes) need rewriting.
+        let same_layout = self.meshes.len() == groups.len()
+            && self.groups.as_ref().is_some_and(|built| {
+                built.len() == groups.len()
+                    && built.iter().zip(&groups).all(|((c0, m0), (c1, m1))| c0 == c1 && m0.len() == m1.len())
+            });
+        if same_layout {
+            let built = self.groups.take().unwrap_or_default();
+            for (k, (gm, (_, members))) in self.meshes.iter_mut().zip(&groups).enumerate() {
+                if self.moved || built.get(k).is_none_or(|(_, was)| was != members) {
                     let (positions, normals) = self.unit.transformed(&self.instances, members);
                     // Same counts as when built, so these cannot fail; a failure would
                     // only leave last frame's vertices.
@@ -191,12 +336,13 @@ impl Shape {
                     let _ = gm.geometry.set_normals(&normals);
                 }
             }
+            self.groups = Some(groups);
         } else {
             self.meshes = groups
                 .iter()
                 .map(|(colour, members)| {
                     let cpu = self.unit.merged(&self.instances, members);
-                    Gm::new(Mesh::new(context, &cpu), material(context, *colour, self.transparent))
+                    Gm::new(Mesh::new(context, &cpu), material(context, *colour, self.transparent, draft))
                 })
                 .collect();
             self.groups = Some(groups);
@@ -327,9 +473,8 @@ pub struct Viewer {
     /// The shapes (see [`SHAPES`]), tessellated as `tessellation`.
     shapes: [Shape; SHAPES],
     tessellation: Tessellation,
-    object: Option<(Solid, Gm<Mesh, PhysicalMaterial>)>,
+    object: Option<(Solid, Gm<Mesh, ShapeMaterial>)>,
     show_object: bool,
-    transparent: PhysicalMaterial,
     ambient: AmbientLight,
     key: DirectionalLight,
     fill: DirectionalLight,
@@ -397,7 +542,6 @@ impl Viewer {
             tessellation: FULL,
             object: None,
             show_object: false,
-            transparent: material(&context, Srgba::WHITE, true),
             ambient: AmbientLight::new(&context, 0.45, Srgba::WHITE),
             key: DirectionalLight::new(&context, 1.6, Srgba::WHITE, Vec3::new(0.0, 0.0, -1.0)),
             fill: DirectionalLight::new(&context, 0.5, Srgba::WHITE, Vec3::new(0.0, 0.0, -1.0)),
@@ -494,7 +638,8 @@ impl Viewer {
                     colors: Some(vec![color(Role::Object); mesh.positions.len()]),
                     ..Default::default()
                 };
-                self.object = Some((solid.clone(), Gm::new(Mesh::new(&self.context, &cpu), self.transparent.clone())));
+                let m = material(&self.context, Srgba::WHITE, true, self.is_draft());
+                self.object = Some((solid.clone(), Gm::new(Mesh::new(&self.context, &cpu), m)));
             }
         }
         self.legend = geo
@@ -697,6 +842,9 @@ impl Viewer {
                 shape.set_unit(unit);
             }
             self.tessellation = t;
+            if let Some((_, gm)) = &mut self.object {
+                gm.material = material(&self.context, Srgba::WHITE, true, on);
+            }
         }
     }
 
@@ -779,10 +927,10 @@ impl Viewer {
 
     /// Draws the scene onto `target` (cleared already) with `camera`.
     fn draw(&mut self, target: &RenderTarget<'_>, camera: &Camera) {
-        let eye = camera.position();
+        let (eye, draft) = (camera.position(), self.is_draft());
         let mut objects: Vec<&dyn Object> = Vec::with_capacity(SHAPES + 1);
         for shape in &mut self.shapes {
-            objects.extend(shape.update(&self.context, eye).iter().map(|gm| gm as &dyn Object));
+            objects.extend(shape.update(&self.context, eye, draft).iter().map(|gm| gm as &dyn Object));
         }
         if let Some((_, gm)) = self.object.as_ref().filter(|_| self.show_object) {
             objects.push(gm);
