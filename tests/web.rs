@@ -368,6 +368,40 @@ fn draft_frames_use_coarser_meshes_and_the_frame_at_rest_comes_back_identical() 
 }
 
 #[wasm_bindgen_test]
+fn orbits_and_slider_moves_rewrite_vertices_without_building_meshes() {
+    let mut s = session();
+    let canvas = canvas();
+    let mut viewer = Viewer::new(canvas.clone()).map_err(message).unwrap();
+    viewer.set_layer("cones", true).map_err(message).unwrap();
+    viewer.show(&s, false);
+    viewer.render(W, H, false);
+    let built = viewer.mesh_builds();
+    assert!(built > 0);
+    let before = pixels(&canvas);
+    // Around the transparent friction cones: their back-to-front order changes.
+    for _ in 0..12 {
+        viewer.orbit(60.0, 5.0);
+        viewer.render(W, H, false);
+    }
+    assert_eq!(viewer.mesh_builds(), built, "orbits rewrite vertices only");
+    // Off the reference posture the ghost hand appears (new shapes, new meshes); moving
+    // on only moves them.
+    s.set_synergy(0, 0.5).map_err(message).unwrap();
+    viewer.show(&s, true);
+    viewer.render(W, H, false);
+    let built = viewer.mesh_builds();
+    s.set_synergy(0, 0.7).map_err(message).unwrap();
+    viewer.show(&s, true);
+    viewer.render(W, H, false);
+    assert_eq!(viewer.mesh_builds(), built, "a slider move rewrites vertices only");
+    assert_ne!(pixels(&canvas), before, "the view did change");
+    viewer.set_draft(true);
+    viewer.render(W, H, false);
+    assert!(viewer.mesh_builds() > built, "the draft tessellation builds its meshes");
+    viewer.destroy();
+}
+
+#[wasm_bindgen_test]
 fn picking_a_link_finds_the_link_under_the_pixel() {
     let mut s = session();
     let report = json(&s.report_json());

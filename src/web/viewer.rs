@@ -280,11 +280,21 @@ struct Shape {
     groups: Option<Vec<(Srgba, Vec<usize>)>>,
     /// The instances moved since the meshes' vertices were written.
     moved: bool,
+    /// How many meshes have been built (see [`Viewer::mesh_builds`]).
+    builds: u32,
 }
 
 impl Shape {
     fn new(unit: Unit, transparent: bool) -> Shape {
-        Shape { unit, transparent, instances: Batch::default(), meshes: Vec::new(), groups: None, moved: false }
+        Shape {
+            unit,
+            transparent,
+            instances: Batch::default(),
+            meshes: Vec::new(),
+            groups: None,
+            moved: false,
+            builds: 0,
+        }
     }
 
     fn set_instances(&mut self, instances: Batch) {
@@ -345,6 +355,7 @@ impl Shape {
                     Gm::new(Mesh::new(context, &cpu), material(context, *colour, self.transparent, draft))
                 })
                 .collect();
+            self.builds += self.meshes.len() as u32;
             self.groups = Some(groups);
         }
         self.moved = false;
@@ -846,6 +857,14 @@ impl Viewer {
                 gm.material = material(&self.context, Srgba::WHITE, true, on);
             }
         }
+    }
+
+    /// How many GPU meshes of the hand's shapes the viewer has built so far. For tests
+    /// and measurements: a slider move or an orbit rewrites the vertices of the meshes it
+    /// has; only a change of the shapes' colours or counts, or of the tessellation, builds
+    /// new ones.
+    pub fn mesh_builds(&self) -> u32 {
+        self.shapes.iter().map(|s| s.builds).sum()
     }
 
     /// Whether frames are drafts (see [`Viewer::set_draft`]).
