@@ -99,12 +99,22 @@ function legendColors() {
 }
 
 let legendKey = '';
+/** The legend's detail elements, by role (the ellipsoids' semi-axes, which change every slider frame). */
+let legendDetails = new Map();
 function showLegend() {
   const entries = app.legend();
   legendEntries = entries;
-  const key = JSON.stringify(entries);
-  if (key === legendKey) return;
+  // Rebuilt only when the entries themselves change; the details (text) are updated in place.
+  const key = JSON.stringify(entries.map(({ role, label, color, detail }) => [role, label, color, detail !== null]));
+  if (key === legendKey) {
+    for (const { role, detail } of entries) {
+      const d = legendDetails.get(role);
+      if (d && d.textContent !== detail) d.textContent = detail;
+    }
+    return;
+  }
   legendKey = key;
+  legendDetails = new Map();
   const list = $('legend');
   list.replaceChildren(...entries.map(({ role, label, color, detail }) => {
     const item = document.createElement('li');
@@ -118,6 +128,7 @@ function showLegend() {
       d.className = 'detail';
       d.textContent = detail;
       item.append(d);
+      legendDetails.set(role, d);
     }
     return item;
   }));
