@@ -109,6 +109,11 @@ export class SyngraspApp {
   #pendingSince = 0;
   #events = new AbortController();
   #resize = null;
+  /**
+   * The canvas's CSS size [width, height] as the ResizeObserver last saw it (null before):
+   * reading clientWidth in a frame would force a layout of the panels just updated.
+   */
+  #cssSize = null;
   #drag = null;
   /** The timer that ends arrow-key steps on a slider (keyStep): non-zero while stepping by keys. */
   #keyTimer = 0;
@@ -616,8 +621,9 @@ export class SyngraspApp {
   renderNow({ fullSize = false } = {}) {
     if (!this.#viewer) return;
     const scale = window.devicePixelRatio || 1;
-    const w = Math.max(1, Math.round(this.#canvas.clientWidth * scale));
-    const h = Math.max(1, Math.round(this.#canvas.clientHeight * scale));
+    const [cw, ch] = this.#cssSize ?? [this.#canvas.clientWidth, this.#canvas.clientHeight];
+    const w = Math.max(1, Math.round(cw * scale));
+    const h = Math.max(1, Math.round(ch * scale));
     if (this.#canvas.width !== w) this.#canvas.width = w;
     if (this.#canvas.height !== h) this.#canvas.height = h;
     const v = this.#viewer;
@@ -708,7 +714,11 @@ export class SyngraspApp {
       window.addEventListener(type, () => this.endInteraction(), { signal });
     }
     if (typeof ResizeObserver === 'function') {
-      this.#resize = new ResizeObserver(() => this.requestRender());
+      // The callback runs after layout, so these reads cost nothing.
+      this.#resize = new ResizeObserver(() => {
+        this.#cssSize = [c.clientWidth, c.clientHeight];
+        this.requestRender();
+      });
       this.#resize.observe(c);
     }
   }

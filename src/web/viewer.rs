@@ -44,8 +44,10 @@ struct Tessellation {
 /// The meshes of a frame at rest.
 const FULL: Tessellation = Tessellation { cylinder: 24, sphere: 20, cone: 32, ellipsoid: 40 };
 /// The meshes while the user drags (see [`Viewer::set_draft`]): a software rasteriser
-/// spends most of a frame on the spheres' triangles (a ball of `sphere(20)` has 1520).
-const DRAFT: Tessellation = Tessellation { cylinder: 10, sphere: 6, cone: 10, ellipsoid: 16 };
+/// spends most of a frame on triangles (a ball of `sphere(20)` has 1520, of `sphere(6)`
+/// 120), the transparent ones (ellipsoids, ghost hand, cones) most; in a half-size draft
+/// these coarse ones are a few pixels per segment.
+const DRAFT: Tessellation = Tessellation { cylinder: 10, sphere: 6, cone: 10, ellipsoid: 10 };
 
 /// The colour of each role (sRGB), its opacity, and the words the legend uses for it.
 fn style(role: Role) -> ([u8; 3], u8, &'static str) {
