@@ -825,11 +825,28 @@ async function checkDrafts(query, { inPlace }) {
   const y = box.y + box.height / 2;
   const at = (f) => box.x + 8 + f * (box.width - 16);
   await page.evaluate(() => window.syngrasp.clearTimings());
+  // The view now (drawn whole, with the meshes of the moment), as a hash of its pixels.
+  const drawnHash = () => page.evaluate(() => {
+    window.syngrasp.draw();
+    const src = document.getElementById('view');
+    const copy = document.createElement('canvas');
+    [copy.width, copy.height] = [src.width, src.height];
+    const ctx = copy.getContext('2d');
+    ctx.drawImage(src, 0, 0);
+    const d = ctx.getImageData(0, 0, copy.width, copy.height).data;
+    let hash = 2166136261;
+    for (let i = 0; i < d.length; i += 4) hash = Math.imul(hash ^ ((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]), 16777619) >>> 0;
+    return hash;
+  });
   await page.mouse.move(at(0.5), y);
   await page.mouse.down();
+  await page.mouse.move(at(0.52), y);
+  await frames(page);
+  const heldAt = await drawnHash();
   await page.mouse.move(at(0.75), y, { steps: 6 });
   await frames(page);
   await isDraft('slider held');
+  assert.notEqual(await drawnHash(), heldAt, 'the hand moves in the draft frames while the slider is dragged');
   await page.mouse.up();
   await frames(page);
   await frames(page);

@@ -370,19 +370,21 @@ fn draft_frames_use_coarser_meshes_and_the_frame_at_rest_comes_back_identical() 
 #[wasm_bindgen_test]
 fn orbits_and_slider_moves_rewrite_vertices_without_building_meshes() {
     let mut s = session();
-    let canvas = canvas();
-    let mut viewer = Viewer::new(canvas.clone()).map_err(message).unwrap();
+    let view = canvas();
+    let mut viewer = Viewer::new(view.clone()).map_err(message).unwrap();
     viewer.set_layer("cones", true).map_err(message).unwrap();
     viewer.show(&s, false);
     viewer.render(W, H, false);
     let built = viewer.mesh_builds();
     assert!(built > 0);
-    let before = pixels(&canvas);
     // Around the transparent friction cones: their back-to-front order changes.
-    for _ in 0..12 {
-        viewer.orbit(60.0, 5.0);
-        viewer.render(W, H, false);
-    }
+    let orbit = |v: &mut Viewer| {
+        for _ in 0..12 {
+            v.orbit(60.0, 5.0);
+            v.render(W, H, false);
+        }
+    };
+    orbit(&mut viewer);
     assert_eq!(viewer.mesh_builds(), built, "orbits rewrite vertices only");
     // Off the reference posture the ghost hand appears (new shapes, new meshes); moving
     // on only moves them.
@@ -394,7 +396,16 @@ fn orbits_and_slider_moves_rewrite_vertices_without_building_meshes() {
     viewer.show(&s, true);
     viewer.render(W, H, false);
     assert_eq!(viewer.mesh_builds(), built, "a slider move rewrites vertices only");
-    assert_ne!(pixels(&canvas), before, "the view did change");
+    // The rewritten vertices draw what meshes built afresh for this posture and camera do.
+    let fresh_canvas = canvas();
+    let mut fresh = Viewer::new(fresh_canvas.clone()).map_err(message).unwrap();
+    fresh.set_layer("cones", true).map_err(message).unwrap();
+    // The same camera: the home view of the posture at z = 0, orbited as above.
+    fresh.show(&session(), false);
+    fresh.show(&s, true);
+    orbit(&mut fresh);
+    assert_eq!(pixels(&view), pixels(&fresh_canvas), "the same picture as meshes built for it");
+    fresh.destroy();
     viewer.set_draft(true);
     viewer.render(W, H, false);
     assert!(viewer.mesh_builds() > built, "the draft tessellation builds its meshes");

@@ -105,7 +105,7 @@ function showLegend() {
   const entries = app.legend();
   legendEntries = entries;
   // Rebuilt only when the entries themselves change; the details (text) are updated in place.
-  const key = JSON.stringify(entries.map(({ role, label, color, detail }) => [role, label, color, detail !== null]));
+  const key = JSON.stringify(entries.map(({ role, label, color, detail }) => [role, label, color, detail != null]));
   if (key === legendKey) {
     for (const { role, detail } of entries) {
       const d = legendDetails.get(role);
@@ -123,7 +123,7 @@ function showLegend() {
     swatch.className = 'swatch';
     swatch.style.backgroundColor = color;
     item.append(swatch, document.createTextNode(label));
-    if (detail) {
+    if (detail != null) {
       const d = document.createElement('span');
       d.className = 'detail';
       d.textContent = detail;

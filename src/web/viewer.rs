@@ -16,7 +16,8 @@ use three_d::{
     Viewport, Wrapping, WriteMask,
 };
 use three_d::{
-    Blend, ColorMapping, EffectMaterialId, LightId, Material, MaterialType, Program, RenderStates, ToneMapping,
+    AxisAlignedBoundingBox, Blend, ColorMapping, DepthTexture, Effect, EffectMaterialId, Geometry, GeometryId, LightId,
+    Material, MaterialType, Program, RenderStates, ToneMapping,
 };
 use wasm_bindgen::{prelude::*, JsCast};
 
@@ -240,7 +241,7 @@ impl Material for DraftMaterial {
     }
 
     fn id(&self) -> EffectMaterialId {
-        // Outside the range three-d reserves for its own materials (the top bit).
+        // In the range three-d leaves to other crates' materials (below 0x5000).
         EffectMaterialId(0x0d00)
     }
 
@@ -270,13 +271,74 @@ impl Material for DraftMaterial {
     }
 }
 
+/// A mesh of one shape's instances whose vertices are rewritten in place from frame to
+/// frame. (three-d's `Mesh::set_positions` compares the new vertices' number with the
+/// mesh's index count, so on an indexed mesh it always fails; the partial update checks
+/// against the same count, which is larger, but only ever grows the bounding box, and
+/// three-d orders transparent objects by its centre. This keeps the box itself.)
+struct ShapeMesh {
+    mesh: Mesh,
+    /// The number of vertices (three-d's `Mesh::vertex_count` is the number of indices).
+    vertices: usize,
+    aabb: AxisAlignedBoundingBox,
+}
+
+impl ShapeMesh {
+    fn new(context: &Context, cpu: &CpuMesh) -> ShapeMesh {
+        ShapeMesh { mesh: Mesh::new(context, cpu), vertices: cpu.positions.len(), aabb: cpu.compute_aabb() }
+    }
+
+    /// Writes new vertices and normals (as many as the mesh was built with); false when
+    /// the counts do not match (nothing written).
+    fn rewrite(&mut self, positions: &[Vec3], normals: &[Vec3]) -> bool {
+        if positions.len() != self.vertices || normals.len() != self.vertices {
+            return false;
+        }
+        if self.mesh.set_positions_partially(0, positions).is_err()
+            || self.mesh.set_normals_partially(0, normals).is_err()
+        {
+            return false;
+        }
+        self.aabb = AxisAlignedBoundingBox::new_with_positions(positions);
+        true
+    }
+}
+
+impl Geometry for ShapeMesh {
+    fn draw(&self, viewer: &dyn three_d::Viewer, program: &Program, render_states: RenderStates) {
+        self.mesh.draw(viewer, program, render_states)
+    }
+    fn vertex_shader_source(&self) -> String {
+        self.mesh.vertex_shader_source()
+    }
+    fn id(&self) -> GeometryId {
+        self.mesh.id()
+    }
+    fn render_with_material(&self, material: &dyn Material, viewer: &dyn three_d::Viewer, lights: &[&dyn Light]) {
+        self.mesh.render_with_material(material, viewer, lights)
+    }
+    fn render_with_effect(
+        &self,
+        effect: &dyn Effect,
+        viewer: &dyn three_d::Viewer,
+        lights: &[&dyn Light],
+        color_texture: Option<ColorTexture>,
+        depth_texture: Option<DepthTexture>,
+    ) {
+        self.mesh.render_with_effect(effect, viewer, lights, color_texture, depth_texture)
+    }
+    fn aabb(&self) -> AxisAlignedBoundingBox {
+        self.aabb
+    }
+}
+
 /// One kind of shape: its instances, drawn as one mesh per colour built from them
 /// (transparent ones back to front from the camera, as three-d orders instances).
 struct Shape {
     unit: Unit,
     transparent: bool,
     instances: Batch,
-    meshes: Vec<Gm<Mesh, ShapeMaterial>>,
+    meshes: Vec<Gm<ShapeMesh, ShapeMaterial>>,
     /// The colour groups (colour, instance numbers in drawing order) `meshes` were built
     /// for; `None`: build them again.
     groups: Option<Vec<(Srgba, Vec<usize>)>>,
@@ -311,10 +373,12 @@ impl Shape {
 
     /// Brings the meshes up to date for a camera at `eye`, in draft frames' material or
     /// not (`draft`; the meshes are built again when it changes, with the tessellation).
-    /// When the instances' transforms or drawing order changed but each colour has as many
-    /// instances (a slider move, an orbit around transparent shapes), the vertices are
-    /// rewritten into the existing GPU buffers; otherwise the meshes are built again.
-    fn update(&mut self, context: &Context, eye: Vec3, draft: bool) -> &[Gm<Mesh, ShapeMaterial>] {
+    /// When the instances' transforms or drawing order changed but the colours come in the
+    /// same order, each with as many instances (a slider move, an orbit around transparent
+    /// shapes of one colour), the vertices are rewritten into the existing GPU buffers;
+    /// otherwise (e.g. an orbit swapping which of two transparent colours is further back)
+    /// the meshes are built again.
+    fn update(&mut self, context: &Context, eye: Vec3, draft: bool) -> &[Gm<ShapeMesh, ShapeMaterial>] {
         let mut order: Vec<usize> = (0..self.instances.t.len()).collect();
         if self.transparent {
             let d: Vec<f32> = self.instances.t.iter().map(|m| m.w.truncate().distance2(eye)).collect();
@@ -337,24 +401,25 @@ impl Shape {
                 built.len() == groups.len()
                     && built.iter().zip(&groups).all(|((c0, m0), (c1, m1))| c0 == c1 && m0.len() == m1.len())
             });
+        let mut rewritten = same_layout;
         if same_layout {
             let built = self.groups.take().unwrap_or_default();
             for (k, (gm, (_, members))) in self.meshes.iter_mut().zip(&groups).enumerate() {
                 if self.moved || built.get(k).is_none_or(|(_, was)| was != members) {
                     let (positions, normals) = self.unit.transformed(&self.instances, members);
-                    // Same counts as when built, so these cannot fail; a failure would
-                    // only leave last frame's vertices.
-                    let _ = gm.geometry.set_positions(&positions);
-                    let _ = gm.geometry.set_normals(&normals);
+                    // Same counts as when built, so this does not fail; if it did, the
+                    // meshes are built again below rather than left with stale vertices.
+                    rewritten &= gm.geometry.rewrite(&positions, &normals);
                 }
             }
-            self.groups = Some(groups);
-        } else {
+            self.groups = Some(groups.clone());
+        }
+        if !rewritten {
             self.meshes = groups
                 .iter()
                 .map(|(colour, members)| {
                     let cpu = self.unit.merged(&self.instances, members);
-                    Gm::new(Mesh::new(context, &cpu), material(context, *colour, self.transparent, draft))
+                    Gm::new(ShapeMesh::new(context, &cpu), material(context, *colour, self.transparent, draft))
                 })
                 .collect();
             self.builds += self.meshes.len() as u32;
@@ -756,13 +821,14 @@ impl Viewer {
     /// to export the view). Draws nothing while the browser has lost the WebGL context (three-d
     /// would fail to make the GPU objects a frame may need).
     pub fn render(&mut self, width: u32, height: u32, full_size: bool) {
+        let (width, height) = (width.max(1), height.max(1));
+        // Set even when nothing is drawn, so that the page does not keep a draft's crop.
+        self.drawn = (width, height);
         if self.webgl.is_context_lost() {
             return;
         }
-        let (width, height) = (width.max(1), height.max(1));
         self.width = width;
         self.height = height;
-        self.drawn = (width, height);
         let screen = RenderTarget::screen(&self.context, width, height);
         let [r, g, b] = BACKGROUND;
         let background = ClearState::color_and_depth(r, g, b, 1.0, 1.0);
