@@ -7,6 +7,8 @@
 // Native only: it reads files, spawns processes or is too slow for the wasm runner.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use serde_json::{json, Value};
 use std::process::Command;
 use syngrasp::{analyze, Error, Scene};
@@ -1197,17 +1199,11 @@ fn every_contact_type_and_solid_objects() {
 
 #[test]
 fn reference_scenes_give_clean_reports() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/cases");
-    let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "json") {
-            let doc: Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
-            report_of(&doc["scene"]);
-            n += 1;
-        }
+    let cases = common::cases();
+    for (_, doc) in &cases {
+        report_of(&doc["scene"]);
     }
-    assert!(n >= 20);
+    assert!(cases.len() >= 20);
 }
 
 #[test]

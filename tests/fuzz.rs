@@ -13,6 +13,8 @@
 // Native only: it reads files, spawns processes or is too slow for the wasm runner.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use serde_json::{json, Map, Value};
 use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
@@ -214,18 +216,7 @@ impl Stats {
 // ---------------------------------------------------------------------------------------
 
 fn reference_scenes() -> Vec<Value> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/cases");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
-    files.sort();
-    files
-        .iter()
-        .map(|p| serde_json::from_str::<Value>(&std::fs::read_to_string(p).unwrap()).unwrap()["scene"].clone())
-        .filter(|s| s.is_object())
-        .collect()
+    common::cases().into_iter().map(|(_, doc)| doc["scene"].clone()).filter(|s| s.is_object()).collect()
 }
 
 fn identity(n: usize) -> Value {

@@ -6,16 +6,26 @@ use serde_json::Value;
 use std::path::PathBuf;
 use syngrasp::math::{orth_default_tol, singular_values, Mat};
 
-/// `../shared/reference` beside the checkout.
+/// The reference cases made with the original toolbox: `SYNGRASP_REFERENCE` when set,
+/// else `../shared/reference` beside the checkout (where CI and the workspace keep them).
 pub fn reference_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference")
+    match std::env::var_os("SYNGRASP_REFERENCE") {
+        Some(dir) => PathBuf::from(dir),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference"),
+    }
 }
 
 /// Every `cases/*.json`, sorted by name, as `(name, document)`.
 pub fn cases() -> Vec<(String, Value)> {
     let dir = reference_dir().join("cases");
     let mut out: Vec<(String, Value)> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
+        .unwrap_or_else(|e| {
+            panic!(
+                "cannot read the reference cases in {}: {e} (they sit beside the checkout in ../shared/reference; \
+                 SYNGRASP_REFERENCE=DIR points elsewhere)",
+                dir.display()
+            )
+        })
         .filter_map(|e| e.ok())
         .map(|e| e.path())
         .filter(|p| p.extension().map(|x| x == "json").unwrap_or(false))
