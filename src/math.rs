@@ -222,11 +222,7 @@ pub fn solve(a: &Mat, b: &Mat, rcond_min: Real) -> Option<Mat> {
         return None;
     }
     let x = a.clone().lu().solve(b)?;
-    if x.iter().all(|v| v.is_finite()) {
-        Some(x)
-    } else {
-        None
-    }
+    all_finite(&x).then_some(x)
 }
 
 /// A Cholesky factorisation of a symmetric positive definite matrix, refused when its

@@ -159,7 +159,7 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
     }
     r.insert("quality".into(), quality_json(&qi));
     let js = &g.j * &g.s;
-    let qjs = quality::quality_indices(&g.g, &js, opts);
+    let qjs = quality::quality_indices_with(&prepared, &js, opts);
     for m in &qjs.warnings {
         w.add("quality_JS", format!("with J S: {m}"));
     }
@@ -202,12 +202,11 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
     }
     match &maps {
         Some(m) => {
-            let es = subspaces::controllable_internal_forces(m, opts);
+            let (es, rb) = subspaces::controllable_internal_forces_and_rigid_body_motions(m, opts);
             if es.ncols() > 0 {
                 force_basis = Some((es.clone(), "Es"));
             }
             r.insert("controllable_internal_forces".into(), json!({ "Es": mat_to_json(&es), "nh": es.ncols() }));
-            let rb = subspaces::rigid_body_motions(m, opts);
             r.insert(
                 "rigid_body_motions".into(),
                 json!({

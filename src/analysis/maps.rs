@@ -55,11 +55,10 @@ pub fn quasistatic_maps_of(prepared: &Prepared, opts: &Options) -> AResult<Quasi
         Some(k) => {
             // Kc = k I: Vq = (G G')^-1 G J = Ho, shared with the quality indices, and
             // Pq = k (J - G' Vq).
-            let og = prepared.object_gram();
-            if og.factor.as_ref().is_none_or(|f| f.rcond_estimate() <= opts.rcond_min) {
+            if prepared.object_gram().factor.as_ref().is_none_or(|f| f.rcond_estimate() <= opts.rcond_min) {
                 return Err(super::not_positive_definite("G Kc G'", opts));
             }
-            let vq = og.ho.clone().ok_or_else(|| Singular::new("G Kc G'", "the solution is not finite"))?;
+            let vq = prepared.ho().cloned().ok_or_else(|| Singular::new("G Kc G'", "the solution is not finite"))?;
             let mut pq = j - matmul(&prepared.gt, &vq);
             pq *= k;
             (vq, pq)
@@ -86,7 +85,7 @@ pub fn quasistatic_maps_of(prepared: &Prepared, opts: &Options) -> AResult<Quasi
         }
         _ => matmul(&uq, &xs),
     };
-    let mut z = matmul(&prepared.st, &uqxs);
+    let mut z = matmul(&s.transpose(), &uqxs);
     z += kz;
     let name = "S' Uq X S + Kz";
     let y = solve_stiffness(&spd_named(&z, name, opts)?, kz, prepared.kz_diagonal.as_ref(), name)?;

@@ -23,8 +23,9 @@ use std::fmt;
 /// A grasp prepared for the quasi-static maps, the grasp stiffness and the quality
 /// indices, with what they share worked out once: the hand Jacobian as a factor of
 /// products (through its nonzeros where that is faster: a contact moves only its own
-/// finger's joints), `G'`, `S'`, and the diagonal of each stiffness that is exactly
-/// diagonal (the usual `k I`, whose products are then scalings).
+/// finger's joints), `G'`, the diagonal of each stiffness that is exactly diagonal (the
+/// usual `k I`, whose products are then scalings), and on first use `G G'` with its factor
+/// and `Ho`.
 pub struct Prepared<'a> {
     /// The grasp (its matrices are read, never changed).
     pub grasp: &'a Grasp,
@@ -32,15 +33,16 @@ pub struct Prepared<'a> {
     // the wrong length would be an out-of-range index).
     /// `J` (nl x nq) as a factor of products.
     pub(crate) j: PreparedFactor<'a>,
-    /// `G'` (nl x 6) and `S'` (nz x nq).
+    /// `G'` (nl x 6).
     pub(crate) gt: Mat,
-    pub(crate) st: Mat,
     /// The diagonals of `Kc` (nl), `Kq` (nq) and `Kz` (nz), when diagonal.
     pub(crate) kc_diagonal: Option<Vector>,
     pub(crate) kq_diagonal: Option<Vector>,
     pub(crate) kz_diagonal: Option<Vector>,
-    /// `G G'`, its factor and `Ho`, formed by whichever analysis needs them first.
+    /// `G G'` and its factor, and `Ho` of the hand Jacobian, formed by whichever analysis
+    /// needs them first (see [`Prepared::object_gram`], [`Prepared::ho`]).
     pub(crate) object_gram: OnceCell<ObjectGram>,
+    pub(crate) ho: OnceCell<Option<Mat>>,
 }
 
 impl<'a> Prepared<'a> {
@@ -49,19 +51,25 @@ impl<'a> Prepared<'a> {
             grasp,
             j: PreparedFactor::of(&grasp.j),
             gt: grasp.g.transpose(),
-            st: grasp.s.transpose(),
             kc_diagonal: exact_diagonal(&grasp.kc),
             kq_diagonal: exact_diagonal(&grasp.kq),
             kz_diagonal: exact_diagonal(&grasp.kz),
             object_gram: OnceCell::new(),
+            ho: OnceCell::new(),
         }
     }
 
-    /// [`ObjectGram`] of `G` and the hand Jacobian `J`, formed on first use: the quality
-    /// indices need it, and when `Kc = k I` the maps' `Vq = (G Kc G')^-1 G Kc J` is its
-    /// `Ho` (the `k` cancels), so the two share one factorisation and one solve.
+    /// [`ObjectGram`] of `G`, formed on first use: the quality indices with every
+    /// Jacobian (`J`, `J S`) and the maps share it.
     pub(crate) fn object_gram(&self) -> &ObjectGram {
-        self.object_gram.get_or_init(|| ObjectGram::of(&self.grasp.g, &self.j))
+        self.object_gram.get_or_init(|| ObjectGram::of(&self.grasp.g))
+    }
+
+    /// `Ho = (G G')^-1 G J` (6 x nq) of the hand Jacobian, formed on first use: the
+    /// quality indices need it, and when `Kc = k I` the maps' `Vq = (G Kc G')^-1 G Kc J`
+    /// is it (the `k` cancels). `None` when `G G'` could not be inverted.
+    pub(crate) fn ho(&self) -> Option<&Mat> {
+        self.ho.get_or_init(|| self.j.left_mul(&self.grasp.g).and_then(|gj| self.object_gram().solve(&gj))).as_ref()
     }
 
     /// `k` when `Kc = k I` with `k > 0` (finite).
@@ -72,28 +80,29 @@ impl<'a> Prepared<'a> {
     }
 }
 
-/// The grasp matrix's Gram matrix and what follows from it, for a Jacobian `J`.
+/// The grasp matrix's Gram matrix and its factor.
 pub(crate) struct ObjectGram {
     /// `G G'` (6 x 6), exactly symmetric.
     pub ggt: Mat,
     /// Its Cholesky factor, `None` when it is not positive definite.
     pub factor: Option<Spd>,
-    /// `Ho = (G G')^-1 G J = (G^+)' J` (6 x n); `None` when `G G'` could not be inverted
-    /// (or the shapes do not match).
-    pub ho: Option<Mat>,
 }
 
 impl ObjectGram {
-    /// Of `g` (6 x nl) and `j` (nl x n).
-    pub(crate) fn of(g: &Mat, j: &PreparedFactor) -> ObjectGram {
+    /// Of `g` (6 x nl).
+    pub(crate) fn of(g: &Mat) -> ObjectGram {
         let ggt = gram_of_rows(g);
         let factor = Spd::new(&ggt, 0.0);
-        // J's structural zeros are skipped as the right-hand factor of G J.
-        let ho = j.left_mul(g).and_then(|gj| match &factor {
-            Some(f) => f.solve(&gj),
-            None => crate::math::solve(&ggt, &gj, 0.0),
-        });
-        ObjectGram { ggt, factor, ho }
+        ObjectGram { ggt, factor }
+    }
+
+    /// `(G G')^-1 gj` for `gj = G J` (6 x n), through the factor (a general solve when
+    /// there is none); `None` when `G G'` cannot be inverted.
+    pub(crate) fn solve(&self, gj: &Mat) -> Option<Mat> {
+        match &self.factor {
+            Some(f) => f.solve(gj),
+            None => crate::math::solve(&self.ggt, gj, 0.0),
+        }
     }
 }
 

@@ -16,9 +16,11 @@
 //! accurate as an SVD, so rank decisions are made there); `mev` of a rank-deficient `Ho` is 0 (the toolbox's is a tiny
 //! round-off product, or complex from a negative round-off determinant); and a singular
 //! `G G'` or `Ho` gives `None` instead of `Inf`/garbage.
+use super::ObjectGram;
 use super::Options;
-use crate::math::dense::{singular_values_from_gram, PreparedFactor};
+use crate::math::dense::{matmul, singular_values_from_gram, PreparedFactor};
 use crate::math::{singular_values, Mat, Real};
+use std::borrow::Cow;
 
 /// The indices; `None` where undefined (singular grasp or singular `Ho`).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -96,20 +98,30 @@ fn small_singular_values(a: &Mat) -> Option<Vec<Real>> {
 
 /// The five indices of grasp matrix `g` (6 x nl) and Jacobian `j` (nl x n).
 pub fn quality_indices(g: &Mat, j: &Mat, opts: &Options) -> QualityIndices {
-    indices(g, &super::ObjectGram::of(g, &PreparedFactor::of(j)), opts)
+    let og = ObjectGram::of(g);
+    // J's structural zeros are skipped as the right-hand factor of G J.
+    indices(g, &og, || PreparedFactor::of(j).left_mul(g).and_then(|gj| og.solve(&gj)).map(Cow::Owned), opts)
 }
 
 /// [`quality_indices`] of a prepared grasp's `G` and hand Jacobian `J`.
 pub fn quality_indices_of(prepared: &super::Prepared, opts: &Options) -> QualityIndices {
-    indices(&prepared.grasp.g, prepared.object_gram(), opts)
+    indices(&prepared.grasp.g, prepared.object_gram(), || prepared.ho().map(Cow::Borrowed), opts)
 }
 
-/// The indices of `g` (6 x nl) from its [`ObjectGram`](super::ObjectGram) with a
-/// Jacobian.
-fn indices(g: &Mat, og: &super::ObjectGram, opts: &Options) -> QualityIndices {
+/// [`quality_indices`] of a prepared grasp's `G` with another Jacobian (`j`, nl x n, e.g.
+/// `J S`), sharing the prepared `G G'` and its factor.
+pub fn quality_indices_with(prepared: &super::Prepared, j: &Mat, opts: &Options) -> QualityIndices {
+    let (g, og) = (&prepared.grasp.g, prepared.object_gram());
+    let ho = || (j.nrows() == g.ncols()).then(|| matmul(g, j)).and_then(|gj| og.solve(&gj)).map(Cow::Owned);
+    indices(g, og, ho, opts)
+}
+
+/// The indices of `g` (6 x nl) from its [`ObjectGram`] and `Ho = (G G')^-1 G J`, which
+/// `ho` forms (or lends) only when `G` has rank 6.
+fn indices<'a>(g: &Mat, og: &ObjectGram, ho: impl FnOnce() -> Option<Cow<'a, Mat>>, opts: &Options) -> QualityIndices {
     let mut out = QualityIndices::default();
-    // G G' serves twice: its Cholesky factor has G's singular values, and it inverts
-    // into Ho.
+    // G G' serves twice: a pivoted Cholesky factorisation of it gives G's singular values,
+    // and its factor inverts it into Ho.
     let Some(sg) = singular_values_from_gram(&og.ggt).or_else(|| small_singular_values(g)) else {
         out.warnings.push("G has non-finite entries".into());
         return out;
@@ -123,10 +135,11 @@ fn indices(g: &Mat, og: &super::ObjectGram, opts: &Options) -> QualityIndices {
     }
     out.msvg = Some(sg[5]);
     out.gii = Some(sg[5] / sg[0]);
-    let Some(ho) = &og.ho else {
+    let Some(ho) = ho() else {
         out.warnings.push("G G' could not be inverted".into());
         return out;
     };
+    let ho: &Mat = &ho;
     let hht = crate::math::dense::gram_of_rows(ho);
     let Some(sh) = singular_values_from_gram(&hht).or_else(|| small_singular_values(ho)) else {
         out.warnings.push("Ho has non-finite entries".into());

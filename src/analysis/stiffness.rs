@@ -34,7 +34,11 @@ pub fn grasp_stiffness_of(prepared: &Prepared, opts: &Options) -> AResult<Mat> {
                 c[(i, i)] += v;
             }
         }
-        Compliance::Factor(f, name) => c += spd_solve(&f, &Mat::identity(f.size(), f.size()), name)?,
+        Compliance::Factor(f, name) => {
+            c += f
+                .solve_diagonal(&vec![1.0; f.size()])
+                .ok_or_else(|| super::Singular::new(name, "the solution is not finite"))?
+        }
     }
     let name = "Kc^-1 + J Kq^-1 J' + J S Kz^-1 S' J'";
     let w = spd_named(&c, name, opts)?

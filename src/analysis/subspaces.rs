@@ -86,10 +86,27 @@ fn svd_and_rank_of_p(p: &Mat, opts: &Options) -> Option<(crate::math::FullSvd, u
 /// actually produce, given the compliance. `nh = cols(E_s)`; rank by
 /// [`svd_and_rank_of_p`].
 pub fn controllable_internal_forces(maps: &QuasistaticMaps, opts: &Options) -> Mat {
+    range_and_null_space_of_p(maps, opts).0
+}
+
+/// `R(P)` (nl x r) and `N(P)` (nz x (nz - r)) from one SVD and rank of `P`
+/// ([`svd_and_rank_of_p`]); both empty when the SVD fails.
+fn range_and_null_space_of_p(maps: &QuasistaticMaps, opts: &Options) -> (Mat, Mat) {
+    let (nl, nz) = maps.p.shape();
     match svd_and_rank_of_p(&maps.p, opts) {
-        Some((svd, r)) => svd.u.columns(0, r).into_owned(),
-        None => Mat::zeros(maps.p.nrows(), 0),
+        Some((svd, r)) => (svd.u.columns(0, r).into_owned(), svd.v.columns(r, nz - r).into_owned()),
+        None => (Mat::zeros(nl, 0), Mat::zeros(nz, 0)),
     }
+}
+
+/// [`controllable_internal_forces`] and [`rigid_body_motions`] from one SVD of `P` (the
+/// report needs both).
+pub fn controllable_internal_forces_and_rigid_body_motions(
+    maps: &QuasistaticMaps,
+    opts: &Options,
+) -> (Mat, RigidBodyMotions) {
+    let (es, zrb) = range_and_null_space_of_p(maps, opts);
+    (es, RigidBodyMotions::of(maps, zrb))
 }
 
 /// The outputs of `SGrbMotions`: rigid-body motions, i.e. the synergy reference changes
@@ -114,17 +131,19 @@ pub struct RigidBodyMotions {
 /// `SGrbMotions` from the quasi-static maps.
 pub fn rigid_body_motions(maps: &QuasistaticMaps, opts: &Options) -> RigidBodyMotions {
     // N(P), with the rank of `controllable_internal_forces`.
-    let n = maps.p.ncols();
-    let zrb = match svd_and_rank_of_p(&maps.p, opts) {
-        Some((svd, r)) => svd.v.columns(r, n - r).into_owned(),
-        None => Mat::zeros(n, 0),
-    };
-    RigidBodyMotions {
-        urb: &maps.v * &zrb,
-        qrb: &maps.q * &zrb,
-        zarb: &maps.y * &zrb,
-        lrb: &maps.p * &zrb,
-        trb: &maps.t * &zrb,
-        zrb,
+    RigidBodyMotions::of(maps, range_and_null_space_of_p(maps, opts).1)
+}
+
+impl RigidBodyMotions {
+    /// The motions along `zrb` (a basis of `N(P)`, nz x k) through the maps.
+    fn of(maps: &QuasistaticMaps, zrb: Mat) -> RigidBodyMotions {
+        RigidBodyMotions {
+            urb: &maps.v * &zrb,
+            qrb: &maps.q * &zrb,
+            zarb: &maps.y * &zrb,
+            lrb: &maps.p * &zrb,
+            trb: &maps.t * &zrb,
+            zrb,
+        }
     }
 }

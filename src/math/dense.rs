@@ -749,16 +749,12 @@ fn normalize_pow2(x: &mut [Real]) -> i32 {
         return 0;
     }
     let e = big.log2().floor() as i32;
-    // Two steps, each a normal power of two (2^-e alone may not be one).
-    let ne = -e;
-    let (s1, s2) = (pow2(ne / 2), pow2(ne - ne / 2));
-    for v in x.iter_mut() {
-        *v = *v * s1 * s2;
-    }
+    unscale_pow2(x, -e);
     e
 }
 
-/// `x <- x 2^e`, undoing [`normalize_pow2`].
+/// `x <- x 2^e`, undoing [`normalize_pow2`] (in two steps, each a normal power of two:
+/// `2^e` alone may not be one).
 fn unscale_pow2(x: &mut [Real], e: i32) {
     if e != 0 {
         let (s1, s2) = (pow2(e / 2), pow2(e - e / 2));

@@ -402,17 +402,15 @@ impl Shape {
                     && built.iter().zip(&groups).all(|((c0, m0), (c1, m1))| c0 == c1 && m0.len() == m1.len())
             });
         let mut rewritten = same_layout;
-        if same_layout {
-            let built = self.groups.take().unwrap_or_default();
-            for (k, (gm, (_, members))) in self.meshes.iter_mut().zip(&groups).enumerate() {
-                if self.moved || built.get(k).is_none_or(|(_, was)| was != members) {
+        if let (true, Some(built)) = (same_layout, &self.groups) {
+            for ((gm, (_, members)), (_, was)) in self.meshes.iter_mut().zip(&groups).zip(built) {
+                if self.moved || was != members {
                     let (positions, normals) = self.unit.transformed(&self.instances, members);
                     // Same counts as when built, so this does not fail; if it did, the
                     // meshes are built again below rather than left with stale vertices.
                     rewritten &= gm.geometry.rewrite(&positions, &normals);
                 }
             }
-            self.groups = Some(groups.clone());
         }
         if !rewritten {
             self.meshes = groups
@@ -423,8 +421,8 @@ impl Shape {
                 })
                 .collect();
             self.builds += self.meshes.len() as u32;
-            self.groups = Some(groups);
         }
+        self.groups = Some(groups);
         self.moved = false;
         &self.meshes
     }
