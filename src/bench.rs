@@ -85,6 +85,7 @@ pub fn planner_scene() -> Scene {
         center: crate::math::Vec3::new(-10.0, 60.0, -40.0),
         size: vec![50.0],
         rotation: crate::math::Mat3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c),
+        mesh: None,
     });
     scene
 }

@@ -44,6 +44,7 @@ pub mod kinematics;
 pub mod limits;
 pub mod mapping;
 pub mod math;
+pub mod mesh;
 pub mod objects;
 pub mod report;
 pub mod scene;

@@ -22,3 +22,7 @@ pub const MAX_PREGRASPS: usize = 10_000;
 /// Magnitude of any number of a scene. Far above any real length, angle, stiffness or
 /// load, and far enough below `f64::MAX` that products in the analysis stay finite.
 pub const MAX_MAGNITUDE: f64 = 1e15;
+/// Triangles of a mesh object (`shared/robot-hands.md`, "Limits").
+pub const MAX_MESH_TRIANGLES: usize = 200_000;
+/// Bytes of a mesh file (an ASCII STL of 200,000 triangles is about 50 MB).
+pub const MAX_MESH_BYTES: usize = 64 << 20;

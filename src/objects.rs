@@ -26,12 +26,31 @@ impl Solid {
                 let h = if self.size.len() == 2 { self.size[1] } else { 2.0 * r };
                 Vec3::new(r, r, h / 2.0)
             }
+            Shape::Mesh => self.mesh_geometry().map_or(Vec3::zeros(), |g| g.half_extents() * self.mesh_scale()),
         }
+    }
+
+    /// The geometry of a mesh object, once read (`None` for the other shapes).
+    pub fn mesh_geometry(&self) -> Option<&crate::mesh::MeshGeometry> {
+        self.mesh.as_ref().and_then(|m| m.geometry())
+    }
+
+    /// The scale of a mesh object (its `size[0]`; 1 when missing).
+    pub fn mesh_scale(&self) -> Real {
+        self.size.first().copied().unwrap_or(1.0)
+    }
+
+    /// A world point in a mesh object's file frame and units.
+    fn to_mesh(&self, p: &Vec3) -> Vec3 {
+        self.to_local(p) / self.mesh_scale()
     }
 
     /// A length scale of the object (radius of its bounding sphere), used as the default
     /// torque scale of wrench-space quality.
     pub fn radius(&self) -> Real {
+        if self.shape == Shape::Mesh {
+            return self.mesh_geometry().map_or(0.0, |g| g.radius() * self.mesh_scale());
+        }
         self.half_extents().norm().min(match self.shape {
             Shape::Sphere => self.size[0],
             _ => Real::INFINITY,
@@ -45,6 +64,11 @@ impl Solid {
 
     /// Signed distance of a world point to the surface (negative inside).
     pub fn signed_distance(&self, p: &Vec3) -> Real {
+        if self.shape == Shape::Mesh {
+            return self
+                .mesh_geometry()
+                .map_or(Real::INFINITY, |g| g.signed_distance(&self.to_mesh(p)) * self.mesh_scale());
+        }
         let l = self.to_local(p);
         let e = self.half_extents();
         match self.shape {
@@ -60,12 +84,15 @@ impl Solid {
                 let outside = (dr.max(0.0).powi(2) + dz.max(0.0).powi(2)).sqrt();
                 outside + dr.max(dz).min(0.0)
             }
+            Shape::Mesh => Real::INFINITY,
         }
     }
 
     /// The unit inward normal of the surface feature nearest to the world point `p`:
     /// sphere and cylinder side radial, cube the face whose plane is nearest (as
-    /// `SGfaceDetector`), cylinder caps axial.
+    /// `SGfaceDetector`), cylinder caps axial; a mesh the inward normal of its nearest
+    /// triangle (of the offset surface through `p` when `p` is off the surface, see
+    /// [`crate::mesh::MeshGeometry::inward_normal`]).
     pub fn inward_normal(&self, p: &Vec3) -> Vec3 {
         inward_normal(self, p)
     }
@@ -73,6 +100,9 @@ impl Solid {
 
 /// See [`Solid::inward_normal`].
 pub fn inward_normal(s: &Solid, p: &Vec3) -> Vec3 {
+    if s.shape == Shape::Mesh {
+        return s.rotation * s.mesh_geometry().map_or(Vec3::z(), |g| g.inward_normal(&s.to_mesh(p)));
+    }
     let l = s.to_local(p);
     let e = s.half_extents();
     let local = match s.shape {
@@ -108,6 +138,7 @@ pub fn inward_normal(s: &Solid, p: &Vec3) -> Vec3 {
                 Vec3::new(-l.x / rho, -l.y / rho, 0.0)
             }
         }
+        Shape::Mesh => Vec3::z(),
     };
     s.rotation * local
 }
@@ -122,8 +153,27 @@ pub fn normal_is_ambiguous(s: &Solid, p: &Vec3) -> bool {
     match s.shape {
         Shape::Sphere => l.norm() <= tol,
         Shape::Cylinder => (l.x * l.x + l.y * l.y).sqrt() <= tol && e.z - l.z.abs() > e.x,
-        Shape::Cube => false,
+        Shape::Cube | Shape::Mesh => false,
     }
+}
+
+/// Where the ray `origin + s dir` (`s >= 0`, world frame) first meets the surface of the
+/// solid (any shape, a mesh included): `(s in units of |dir|, point)`; `None` when it
+/// misses or starts inside. For picking the object, or telling whether the object hides a
+/// link behind it ([`crate::viz::pick_link`]'s `depth` is in the same units for a unit `dir`).
+pub fn ray_hit(s: &Solid, origin: &Vec3, dir: &Vec3) -> Option<(Real, Vec3)> {
+    let n = dir.norm();
+    if !(n.is_finite() && n > 0.0) {
+        return None;
+    }
+    let reach = (origin - s.center).norm() + 2.0 * s.radius() + 1.0;
+    let end = origin + dir * (reach / n);
+    let h = crate::synthesis::contact::segment_hit(origin, &end, s, 0.0)?;
+    if h.starts_inside {
+        return None;
+    }
+    let t = h.alpha * reach / n;
+    Some((t, origin + dir * t))
 }
 
 /// A triangle mesh (world frame) for drawing: positions and triangle indices.
@@ -145,6 +195,21 @@ pub fn surface_mesh(s: &Solid, res: usize) -> Mesh {
         m.normals.push(r * n);
     };
     match s.shape {
+        Shape::Mesh => {
+            // Flat shading: three vertices of its own per triangle, with the face's normal.
+            if let Some(g) = s.mesh_geometry() {
+                let sc = s.mesh_scale();
+                let v: Vec<Vec3> = g.vertices().collect();
+                for (i, t) in g.triangles().iter().enumerate() {
+                    let n = g.face_normal(i as u32);
+                    let base = m.positions.len() as u32;
+                    for &k in t {
+                        push(&mut m, v[k as usize] * sc, n);
+                    }
+                    m.triangles.push([base, base + 1, base + 2]);
+                }
+            }
+        }
         Shape::Sphere => {
             for i in 0..=res {
                 let th = std::f64::consts::PI * i as Real / res as Real;
@@ -224,7 +289,13 @@ mod tests {
     use super::*;
 
     fn cube() -> Solid {
-        Solid { shape: Shape::Cube, center: Vec3::new(1.0, 2.0, 3.0), size: vec![50.0], rotation: Mat3::identity() }
+        Solid {
+            shape: Shape::Cube,
+            center: Vec3::new(1.0, 2.0, 3.0),
+            size: vec![50.0],
+            rotation: Mat3::identity(),
+            mesh: None,
+        }
     }
 
     #[test]
@@ -237,7 +308,13 @@ mod tests {
 
     #[test]
     fn sphere_distance() {
-        let s = Solid { shape: Shape::Sphere, center: Vec3::zeros(), size: vec![10.0], rotation: Mat3::identity() };
+        let s = Solid {
+            shape: Shape::Sphere,
+            center: Vec3::zeros(),
+            size: vec![10.0],
+            rotation: Mat3::identity(),
+            mesh: None,
+        };
         assert!((s.signed_distance(&Vec3::new(0.0, 12.0, 0.0)) - 2.0).abs() < 1e-12);
         assert!((s.inward_normal(&Vec3::new(0.0, 12.0, 0.0)) - Vec3::new(0.0, -1.0, 0.0)).norm() < 1e-12);
     }

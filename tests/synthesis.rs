@@ -13,7 +13,7 @@ use syngrasp::synthesis::*;
 use syngrasp::Scene;
 
 fn solid(shape: Shape, center: Vec3, size: Vec<f64>, rotation: Mat3) -> Solid {
-    Solid { shape, center, size, rotation }
+    Solid { shape, center, size, rotation, mesh: None }
 }
 
 fn scene(hand: &str, object: &str) -> Scene {

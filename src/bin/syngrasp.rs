@@ -174,7 +174,14 @@ fn scene_arg(path: Option<String>, cmd: &str) -> Result<syngrasp::Scene, ExitCod
         return Err(bad_input(&format!("{cmd} needs a scene file\n{USAGE}")));
     };
     let text = read_input(&path).map_err(|e| bad_input(&e))?;
-    syngrasp::Scene::from_json(&text).map_err(|e| bad_input(&e.to_string()))
+    let mut scene = syngrasp::Scene::from_json(&text).map_err(|e| bad_input(&e.to_string()))?;
+    // A mesh object's file is relative to the scene file (standard input: the working directory).
+    let dir = match std::path::Path::new(&path).parent() {
+        Some(d) if path != "-" => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    scene.load_meshes_from_dir(&dir).map_err(|e| bad_input(&e.to_string()))?;
+    Ok(scene)
 }
 
 /// A non-flag argument: `cmd`'s one scene file. An unknown `--option` is an error.

@@ -400,7 +400,7 @@ pub fn close_scene(scene: &Scene, mode: &CloseMode, opts: &CloseOptions) -> Resu
         _ => {
             return Err(Error::field(
                 "object",
-                "closing the hand needs a solid object ({\"shape\": sphere|cube|cylinder, \"center\", \"size\"})",
+                "closing the hand needs a solid object ({\"shape\": sphere|cube|cylinder, \"center\", \"size\"} or {\"shape\": \"mesh\", \"file\"})",
             ))
         }
     };

@@ -20,6 +20,11 @@
 //!   reported as [`LinkHit::starts_inside`] with `alpha = 0`: it blocks its joint but is
 //!   not a new contact (the toolbox reports its exit point on the far face).
 //!
+//! A triangle mesh ([`Shape::Mesh`]) is hit where the segment first crosses its surface
+//! (a ray cast against its triangles, parry3d-f64), or with a margin where a ball of that
+//! radius moved along the segment first touches it (a shape cast); `starts_inside` when the
+//! start point is inside the mesh (by its pseudo-normals) or within the margin of it.
+//!
 //! [`HitSemantics::Toolbox`] reproduces the toolbox's tests instead (for replaying its
 //! pregrasps): sphere `alpha = 1` when the link end is inside, else the smaller root in
 //! `(0, 1)` or the larger one in `[0, 1]` (discriminant tolerance `1e-4`); cube the
@@ -63,7 +68,7 @@ impl ContactOptions {
     pub fn margin(&self, shape: Shape) -> Real {
         self.contact_margin.unwrap_or(match shape {
             Shape::Cube => TOOLBOX_CUBE_MARGIN,
-            Shape::Sphere | Shape::Cylinder => 0.0,
+            Shape::Sphere | Shape::Cylinder | Shape::Mesh => 0.0,
         })
     }
 
@@ -72,6 +77,16 @@ impl ContactOptions {
     pub fn validate(&self, solid: &Solid) -> Result<()> {
         validate_solid(solid)?;
         let m = self.margin(solid.shape);
+        if solid.shape == Shape::Mesh {
+            // A mesh can be grown (a ball cast), not shrunk.
+            if !(m.is_finite() && m >= 0.0) {
+                return Err(Error::field(
+                    "contact_margin",
+                    format!("must be a finite, non-negative length for a mesh object, got {m}"),
+                ));
+            }
+            return Ok(());
+        }
         let e = solid.half_extents();
         let smallest = e.x.min(e.y).min(e.z);
         if !m.is_finite() || m <= -smallest {
@@ -89,7 +104,7 @@ impl ContactOptions {
 /// a rotation matrix. Errors name the field under `object`.
 pub fn validate_solid(solid: &Solid) -> Result<()> {
     let ok_len = match solid.shape {
-        Shape::Sphere => solid.size.len() == 1,
+        Shape::Sphere | Shape::Mesh => solid.size.len() == 1,
         Shape::Cube => solid.size.len() == 1 || solid.size.len() == 3,
         Shape::Cylinder => solid.size.len() == 1 || solid.size.len() == 2,
     };
@@ -105,6 +120,18 @@ pub fn validate_solid(solid: &Solid) -> Result<()> {
     let r = &solid.rotation;
     if !r.iter().all(|x| x.is_finite()) || (r.transpose() * r - crate::math::Mat3::identity()).amax() > 1e-6 {
         return Err(Error::field("object.rotation", "must be a rotation matrix"));
+    }
+    if solid.shape == Shape::Mesh {
+        match &solid.mesh {
+            None => return Err(Error::field("object.file", "a mesh object needs its mesh")),
+            Some(m) if m.geometry().is_none() => {
+                return Err(Error::field(
+                    "object.file",
+                    format!("{}: the mesh file has not been read (the scene was read without its directory)", m.name()),
+                ))
+            }
+            Some(_) => {}
+        }
     }
     Ok(())
 }
@@ -135,6 +162,9 @@ pub struct LinkHit {
 /// every side: the first point where the segment enters it, or `None`. A zero-length
 /// segment never hits (the toolbox skips such links).
 pub fn segment_hit(p0: &Vec3, p1: &Vec3, solid: &Solid, margin: Real) -> Option<SegmentHit> {
+    if solid.shape == Shape::Mesh {
+        return mesh_segment_hit(p0, p1, solid, margin);
+    }
     let p = solid.to_local(p0);
     let d = solid.rotation.transpose() * (p1 - p0);
     if d.norm_squared() == 0.0 || !d.iter().chain(p.iter()).all(|x| x.is_finite()) {
@@ -143,6 +173,7 @@ pub fn segment_hit(p0: &Vec3, p1: &Vec3, solid: &Solid, margin: Real) -> Option<
     let e = solid.half_extents() + Vec3::repeat(margin);
     // The interval [t0, t1] of the (infinite) line inside the solid.
     let (t0, t1) = match solid.shape {
+        Shape::Mesh => return None,
         Shape::Sphere => {
             let r = e.x;
             let a = d.dot(&d);
@@ -184,6 +215,16 @@ pub fn segment_hit(p0: &Vec3, p1: &Vec3, solid: &Solid, margin: Real) -> Option<
         return Some(SegmentHit { alpha: 0.0, starts_inside: true });
     }
     Some(SegmentHit { alpha: t0, starts_inside: false })
+}
+
+/// [`segment_hit`] on a mesh object: the segment in the mesh's file frame and units, the
+/// margin divided by the scale ([`crate::mesh::MeshGeometry::segment_hit`]).
+fn mesh_segment_hit(p0: &Vec3, p1: &Vec3, solid: &Solid, margin: Real) -> Option<SegmentHit> {
+    let g = solid.mesh_geometry()?;
+    let s = solid.mesh_scale();
+    let local = |p: &Vec3| solid.to_local(p) / s;
+    let (alpha, starts_inside) = g.segment_hit(&local(p0), &local(p1), margin.max(0.0) / s)?;
+    Some(SegmentHit { alpha, starts_inside })
 }
 
 /// Roots of `a t^2 + b t + c = 0` as an interval (`a > 0`), `None` when there are none.
@@ -228,6 +269,8 @@ pub fn segment_hit_toolbox(p0: &Vec3, p1: &Vec3, solid: &Solid, margin: Real) ->
     let e = solid.half_extents() + Vec3::repeat(margin);
     let in01 = |t: Real| (0.0..=1.0).contains(&t);
     match solid.shape {
+        // The toolbox has no meshes: the entry point, nothing for a segment starting inside.
+        Shape::Mesh => segment_hit(p0, p1, solid, margin).filter(|h| !h.starts_inside).map(|h| h.alpha),
         Shape::Sphere => {
             let r = e.x;
             if (p + d).norm() <= r {

@@ -464,7 +464,7 @@ impl Planner {
             _ => {
                 return Err(Error::field(
                     "object",
-                    "the planner needs a solid object ({\"shape\": sphere|cube|cylinder, \"center\", \"size\"})",
+                    "the planner needs a solid object ({\"shape\": sphere|cube|cylinder, \"center\", \"size\"} or {\"shape\": \"mesh\", \"file\"})",
                 ))
             }
         };
@@ -857,6 +857,7 @@ pub fn paper_example(n: usize, seed: u64) -> Result<Value> {
         size: vec![50.0],
         // Roty(-pi/6).
         rotation: Mat3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c),
+        mesh: None,
     };
     let mut scene = Scene::new(HandSpec::Builtin("three_fingered".into()));
     scene.object = ObjectSpec::Solid(solid);

@@ -257,6 +257,8 @@ fn object_state(o: &ObjectSpec) -> Value {
                     let e = s.half_extents();
                     vec![e.x, 2.0 * e.z]
                 }
+                // The mesh's scale.
+                Shape::Mesh => vec![s.mesh_scale()],
             };
             json!({
                 "shape": s.shape.name(),

@@ -1,0 +1,177 @@
+//! Contact detection between posed collision primitives and the object: what a hand whose
+//! links carry collision geometry (URDF `<collision>`, MJCF collision geoms: box, cylinder,
+//! sphere, capsule, convex mesh) needs to close on an object, through parry3d-f64's
+//! contact query.
+//!
+//! Every shape is posed in the world frame by `world_from_shape` (a rigid 4x4 transform),
+//! in millimetres. The object is any [`Solid`]: a sphere, cube, cylinder or triangle mesh.
+//! A contact is reported where a shape is within `prediction` of the object's surface or
+//! penetrates it: the point on the object's surface, the object's inward normal there and
+//! the signed distance (negative when penetrating). Against a mesh, parry tests the shape
+//! with the mesh's triangles, so a shape that has gone wholly inside the mesh (touching no
+//! triangle) gives no contact; closing in small steps never gets there.
+
+use crate::error::{Error, Result};
+use crate::math::{rotation, translation, Mat3, Mat4, Real, Vec3};
+use crate::mesh::{from_p, to_p};
+use crate::scene::{Shape, Solid};
+use parry3d_f64::math::{Mat3 as PMat3, Pose, Rot3};
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Shape as PShape};
+
+/// A collision primitive in its own frame (millimetres). Axes of revolution are the
+/// shape's z axis, as URDF and MJCF give cylinders and capsules.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CollisionShape {
+    /// A box of the given half extents about the origin.
+    Box { half_extents: Vec3 },
+    /// A cylinder along z, centred on the origin: radius and half length.
+    Cylinder { radius: Real, half_length: Real },
+    /// A sphere about the origin.
+    Sphere { radius: Real },
+    /// A capsule along z (the segment from `-half_length` to `half_length`, swept by `radius`).
+    Capsule { radius: Real, half_length: Real },
+    /// The convex hull of these points.
+    ConvexMesh { points: Vec<Vec3> },
+}
+
+/// A collision shape posed in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PosedShape {
+    pub shape: CollisionShape,
+    /// `world_from_shape` (rigid).
+    pub pose: Mat4,
+}
+
+/// A contact between a posed shape and the object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShapeContact {
+    /// Index of the shape in the list given.
+    pub shape: usize,
+    /// The contact point on the object's surface (world frame).
+    pub point: Vec3,
+    /// The point of the shape nearest the object, or deepest in it (world frame).
+    pub shape_point: Vec3,
+    /// Unit inward normal of the object at `point` (world frame).
+    pub normal: Vec3,
+    /// Signed distance between the two (negative: penetration depth).
+    pub distance: Real,
+}
+
+fn check_rotation(r: &Mat3, what: &str) -> Result<()> {
+    if !r.iter().all(|x| x.is_finite()) || (r.transpose() * r - Mat3::identity()).amax() > 1e-6 || r.determinant() < 0.0
+    {
+        return Err(Error::field(what, "must be a rigid transform (a rotation and a translation)"));
+    }
+    Ok(())
+}
+
+fn quat(r: &Mat3) -> Rot3 {
+    let c = |j: usize| parry3d_f64::math::Vector::new(r[(0, j)], r[(1, j)], r[(2, j)]);
+    Rot3::from_mat3(&PMat3::from_cols(c(0), c(1), c(2))).normalize()
+}
+
+/// The parry shape of a collision primitive scaled by `1 / s`, with the rotation that takes
+/// parry's axis of revolution (y) to the primitive's (z).
+fn parry_shape(shape: &CollisionShape, s: Real, path: &str) -> Result<(Box<dyn PShape>, Mat3)> {
+    let pos = |x: Real, what: &str| -> Result<Real> {
+        if x.is_finite() && x > 0.0 {
+            Ok(x / s)
+        } else {
+            Err(Error::field(format!("{path}.{what}"), format!("must be a positive length, got {x}")))
+        }
+    };
+    let y_to_z = Mat3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0);
+    Ok(match shape {
+        CollisionShape::Box { half_extents: e } => (
+            Box::new(Cuboid::new(parry3d_f64::math::Vector::new(
+                pos(e.x, "half_extents")?,
+                pos(e.y, "half_extents")?,
+                pos(e.z, "half_extents")?,
+            ))),
+            Mat3::identity(),
+        ),
+        CollisionShape::Sphere { radius } => (Box::new(Ball::new(pos(*radius, "radius")?)), Mat3::identity()),
+        CollisionShape::Cylinder { radius, half_length } => {
+            (Box::new(Cylinder::new(pos(*half_length, "half_length")?, pos(*radius, "radius")?)), y_to_z)
+        }
+        CollisionShape::Capsule { radius, half_length } => {
+            (Box::new(Capsule::new_z(pos(*half_length, "half_length")?, pos(*radius, "radius")?)), Mat3::identity())
+        }
+        CollisionShape::ConvexMesh { points } => {
+            if points.len() > crate::limits::MAX_MESH_TRIANGLES
+                || points.iter().any(|p| !p.iter().all(|x| x.is_finite()))
+            {
+                return Err(Error::field(format!("{path}.points"), "must be finite (and not too many)"));
+            }
+            let pts: Vec<_> = points.iter().map(|p| to_p(&(p / s))).collect();
+            let hull = ConvexPolyhedron::from_convex_hull(&pts)
+                .ok_or_else(|| Error::field(format!("{path}.points"), "have no convex hull with volume"))?;
+            (Box::new(hull), Mat3::identity())
+        }
+    })
+}
+
+/// The object as a parry shape in its own frame, the scale of that frame (mesh: its
+/// `scale`; solids 1) and the rotation from the parry shape's frame to the object's.
+fn object_shape(object: &Solid) -> Result<(Box<dyn PShape>, Real, Mat3)> {
+    crate::synthesis::contact::validate_solid(object)?;
+    let e = object.half_extents();
+    Ok(match object.shape {
+        Shape::Sphere => (Box::new(Ball::new(e.x)), 1.0, Mat3::identity()),
+        Shape::Cube => (Box::new(Cuboid::new(to_p(&e))), 1.0, Mat3::identity()),
+        Shape::Cylinder => {
+            (Box::new(Cylinder::new(e.z, e.x)), 1.0, Mat3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0))
+        }
+        Shape::Mesh => {
+            let g = object
+                .mesh
+                .as_ref()
+                .and_then(|m| m.geometry())
+                .ok_or_else(|| Error::field("object.file", "the mesh has not been read"))?;
+            (Box::new(g.trimesh().clone()), object.size[0], Mat3::identity())
+        }
+    })
+}
+
+/// Contacts of every posed shape of `shapes` with `object`: those within `prediction`
+/// (mm, `>= 0`) of its surface or penetrating it, in the order of `shapes` (at most one
+/// per shape: its deepest or nearest point). Errors name the shape (`shapes[i]`).
+pub fn shape_contacts(shapes: &[PosedShape], object: &Solid, prediction: Real) -> Result<Vec<ShapeContact>> {
+    if !(prediction.is_finite() && prediction >= 0.0) {
+        return Err(Error::field("prediction", format!("must be a non-negative length, got {prediction}")));
+    }
+    let (obj, s, obj_rot) = object_shape(object)?;
+    // Everything in the object's frame divided by its scale (the parry shape's frame).
+    let obj_from_world_rot = object.rotation.transpose();
+    let obj_pose = Pose::from_rotation(quat(&obj_rot));
+    let mut out = vec![];
+    for (i, ps) in shapes.iter().enumerate() {
+        let path = format!("shapes[{i}]");
+        let r = rotation(&ps.pose);
+        let t = translation(&ps.pose);
+        check_rotation(&r, &format!("{path}.pose"))?;
+        if !t.iter().all(|x| x.is_finite()) || ps.pose.row(3).iter().zip([0.0, 0.0, 0.0, 1.0]).any(|(a, b)| *a != b) {
+            return Err(Error::field(format!("{path}.pose"), "must be a rigid transform with a finite translation"));
+        }
+        let (shape, shape_rot) = parry_shape(&ps.shape, s, &path)?;
+        let local_t = obj_from_world_rot * (t - object.center) / s;
+        let local_r = obj_from_world_rot * r * shape_rot;
+        let shape_pose = Pose::from_parts(to_p(&local_t), quat(&local_r));
+        let c = parry3d_f64::query::contact(&obj_pose, obj.as_ref(), &shape_pose, shape.as_ref(), prediction / s)
+            .map_err(|_| {
+                Error::numerical("contact detection", format!("{path}: this pair of shapes is not supported"))
+            })?;
+        if let Some(c) = c {
+            let world = |p: Vec3| object.center + object.rotation * (p * s);
+            let n = object.rotation * from_p(c.normal1);
+            out.push(ShapeContact {
+                shape: i,
+                point: world(from_p(c.point1)),
+                shape_point: world(from_p(c.point2)),
+                normal: -n,
+                distance: c.dist * s,
+            });
+        }
+    }
+    Ok(out)
+}
