@@ -529,3 +529,42 @@ fn fuzzed_mesh_files_never_panic() {
     eprintln!("mesh fuzz: {iters} inputs, {ok} accepted, {err} rejected");
     assert!(ok > 0 && err > 0);
 }
+
+// ---------------------------------------------------------------------------------------
+// Picking and drawing
+// ---------------------------------------------------------------------------------------
+
+#[test]
+fn rays_pick_a_mesh_where_they_pick_the_sphere_and_the_mesh_is_drawn_placed() {
+    let raw = icosphere(R, 4);
+    let eps = sagitta(&raw, R);
+    let center = Vec3::new(-4.0, 9.0, 2.0);
+    let rot = axis_angle(&Vec3::new(0.0, 1.0, 1.0).normalize(), 0.4);
+    let ball = sphere(center, R);
+    let mesh = mesh_solid(raw.clone(), center, 1.0, rot);
+    let eye = center + Vec3::new(30.0, -200.0, 55.0);
+    for target in [Vec3::zeros(), Vec3::new(10.0, 0.0, 25.0), Vec3::new(-30.0, 0.0, -20.0)] {
+        let dir = (center + target - eye).normalize();
+        let (sb, pb) = syngrasp::objects::ray_hit(&ball, &eye, &dir).unwrap();
+        let (sm, pm) = syngrasp::objects::ray_hit(&mesh, &eye, &dir).unwrap();
+        // The mesh is inside the sphere by at most eps: it is hit a little later.
+        assert!(sm >= sb - 1e-9, "{sm} {sb}");
+        assert!(mesh.signed_distance(&pm).abs() < 1e-9);
+        assert!(((pm - center).norm() - R).abs() <= eps + 1e-9);
+        // Along the ray, the mesh's hit is behind the sphere's by at most eps over the
+        // cosine of the incidence (here at most 60 degrees from the normal).
+        let cos = dir.dot(&(center - pb).normalize());
+        assert!(cos > 0.5 && sm - sb <= eps / cos + 1e-9, "{sm} {sb} {cos}");
+    }
+    // A ray that misses, and one from inside.
+    assert!(syngrasp::objects::ray_hit(&mesh, &eye, &(eye - center)).is_none());
+    assert!(syngrasp::objects::ray_hit(&mesh, &center, &Vec3::x()).is_none());
+    // Drawn: three vertices per triangle, at the placed positions, with outward normals.
+    let m = syngrasp::objects::surface_mesh(&mesh, 48);
+    assert_eq!(m.triangles.len(), raw.triangles.len());
+    assert_eq!(m.positions.len(), 3 * raw.triangles.len());
+    for (p, n) in m.positions.iter().zip(&m.normals) {
+        assert!(((p - center).norm() - R).abs() < 1e-9);
+        assert!(n.dot(&(p - center).normalize()) >= face_angle(&raw).cos() - 1e-12);
+    }
+}

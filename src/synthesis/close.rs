@@ -17,6 +17,10 @@
 //! subspace (as an adaptive/compliant synergy closure does). Stops when every joint has
 //! stopped, when no joint moves any more, or after `max_sweeps`.
 //!
+//! The object is any [`Solid`], a triangle mesh included (`"shape": "mesh"`): the link
+//! tests of [`super::contact`] find where a link's segment enters its surface, and the
+//! contacts' normals are the mesh's inward surface normals ([`crate::objects::inward_normal`]).
+//!
 //! Limits: the interval `[min, max]` of each joint is taken in order (an interval given
 //! inverted, as two joints of the toolbox's human24, is read as `[max, min]`).
 
