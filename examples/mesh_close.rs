@@ -54,10 +54,25 @@ fn main() {
         ("torus 100 x 50".into(), mesh_solid(torus(30.0, 15.0, 100, 50), center)),
         ("icosphere level 5".into(), mesh_solid(icosphere(r, 5), center)),
     ];
-    for hand in ["three_fingered", "paradigmatic"] {
+    for hand in ["three_fingered"] {
         let model = syngrasp::hands::builtin(hand).unwrap();
         let q0 = vec![0.0; model.nq()];
-        let pose: Mat4 = pregrasp_pose(&center, r + 30.0, 0.2, 0.3, 0.5);
+        // The first pose of a fixed list at which the hand closes on the sphere with at
+        // least three contacts (the same pose for every object).
+        let ball = &objects[0].1;
+        let mut pose: Mat4 = pregrasp_pose(&center, r + 30.0, 0.2, 0.3, 0.5);
+        'search: for k in 0..200 {
+            let a = k as f64 * 0.37;
+            for dist in [r + 30.0, r + 10.0, r - 10.0, r - 30.0, r - 50.0, r - 80.0, r - 110.0] {
+                let p = pregrasp_pose(&center, dist, a.sin(), (1.3 * a).cos(), a);
+                let act = default_active_joints(&model, &p, &q0).unwrap();
+                let c = close_hand(&model, &p, &q0, ball, &act, &CloseOptions::default()).unwrap();
+                if c.contacts.len() >= 3 {
+                    pose = p;
+                    break 'search;
+                }
+            }
+        }
         let active = default_active_joints(&model, &pose, &q0).unwrap();
         for refine in [0usize, 30] {
             let opts = CloseOptions { refine_bisections: refine, ..Default::default() };

@@ -237,6 +237,12 @@ impl MeshGeometry {
         if d.norm_squared() == 0.0 || !p0.iter().chain(d.iter()).all(|x| x.is_finite()) {
             return None;
         }
+        // A segment that stays outside the bounding sphere (about the file's origin, grown by
+        // the margin) misses: most links, most of the time, at the cost of a dot product.
+        let t_near = (-p0.dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+        if (p0 + d * t_near).norm() > self.radius + margin {
+            return None;
+        }
         let c = self.closest(p0);
         if c.inside || (margin > 0.0 && (c.point - p0).norm() <= margin) {
             return Some((0.0, true));

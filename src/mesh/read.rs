@@ -3,7 +3,7 @@
 //! The parsing is mesh-loader's (`mesh_loader::obj::from_slice`, `mesh_loader::stl::from_slice`:
 //! in memory, no file system, compiles to wasm32; binary STL is told from ASCII by its size,
 //! so a binary file whose header starts with `solid` reads correctly; OBJ polygons of more
-//! than three vertices become triangle fans; parse errors carry `file:line:column`). On top
+//! than three vertices become triangle fans; errors in text carry `file:line:column`). On top
 //! of it, this module bounds the input before parsing ([`crate::limits::MAX_MESH_BYTES`],
 //! [`crate::limits::MAX_MESH_TRIANGLES`], counted from the text so a hostile file cannot
 //! allocate first), welds the vertices mesh-loader emits per triangle (bit-identical
@@ -46,11 +46,12 @@ pub fn read_mesh(bytes: &[u8], format: MeshFormat, name: &str) -> Result<RawMesh
             // Materials are not needed (the object is geometry only); never read files.
             Err::<Vec<u8>, _>(std::io::Error::other("materials are not read"))
         }),
-        MeshFormat::Stl => mesh_loader::stl::from_slice(bytes),
+        // The loader's entry names the file in ASCII errors (`file:line:column`).
+        MeshFormat::Stl => mesh_loader::Loader::default().load_stl_from_slice(bytes, path),
     }
     .map_err(|e| {
         let msg = e.to_string();
-        // mesh-loader prefixes OBJ errors with the path and position; name STL ones.
+        // mesh-loader prefixes errors in text with the path and position; name the others.
         if msg.contains(name) {
             Error::parse(msg)
         } else {
@@ -71,7 +72,8 @@ pub fn read_mesh(bytes: &[u8], format: MeshFormat, name: &str) -> Result<RawMesh
                 let v = m.vertices.get(vi as usize).ok_or_else(|| {
                     err(format!("triangle {} refers to vertex {vi}, which does not exist", raw.triangles.len()))
                 })?;
-                let p = Vec3::new(v[0] as Real, v[1] as Real, v[2] as Real);
+                // `+ 0.0` makes -0 and 0 one vertex.
+                let p = Vec3::new(v[0] as Real + 0.0, v[1] as Real + 0.0, v[2] as Real + 0.0);
                 if !p.iter().all(|x| x.is_finite() && x.abs() <= limits::MAX_MAGNITUDE) {
                     return Err(err(format!(
                         "triangle {} has a vertex that is not a finite number of at most {:e}: [{}, {}, {}]",
@@ -129,7 +131,7 @@ pub fn validate(raw: &RawMesh, name: &str) -> Result<()> {
         };
         let (a, b, c) = (v(0)?, v(1)?, v(2)?);
         let twice_area = (b - a).cross(&(c - a)).norm();
-        if !(twice_area > 1e-12 * diag2) {
+        if twice_area.is_nan() || twice_area <= 1e-12 * diag2 {
             return Err(err(format!(
                 "triangle {i} is degenerate (zero area): [{}, {}, {}], [{}, {}, {}], [{}, {}, {}]",
                 a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z
