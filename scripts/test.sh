@@ -9,6 +9,9 @@ source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 
 export CHROMEDRIVER="${CHROMEDRIVER:-$(command -v chromedriver || echo /usr/bin/chromedriver)}"
 export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
+# A browser test that runs long blocks the page, and the runner's poll of its output then
+# times out (20 s by default) on a loaded machine.
+export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-300}"
 
 names=()
 results=()
