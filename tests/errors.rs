@@ -670,7 +670,7 @@ fn object_field() {
             "unknown shape",
             set(sphere(), "/object/shape", json!("torus")),
             "object.shape",
-            "unknown shape 'torus' (expected sphere, cube or cylinder)",
+            "unknown shape 'torus' (expected sphere, cube, cylinder or mesh)",
         ),
         case(
             "shape a number",
