@@ -568,3 +568,38 @@ fn rays_pick_a_mesh_where_they_pick_the_sphere_and_the_mesh_is_drawn_placed() {
         assert!(n.dot(&(p - center).normalize()) >= face_angle(&raw).cos() - 1e-12);
     }
 }
+
+#[test]
+fn a_mesh_written_as_obj_reads_back_to_the_same_geometry() {
+    let g = MeshGeometry::from_bytes(&to_binary_stl(&icosphere(R, 2)), MeshFormat::Stl, "ball.stl").unwrap();
+    let text = syngrasp::mesh::to_obj(&g);
+    let back = MeshGeometry::from_bytes(text.as_bytes(), MeshFormat::Obj, "ball.obj").unwrap();
+    assert_eq!(back.triangles(), g.triangles());
+    // OBJ coordinates are read as f32 by mesh-loader, and the STL's were f32: exact.
+    assert_eq!(back.vertices().collect::<Vec<_>>(), g.vertices().collect::<Vec<_>>());
+}
+
+#[test]
+fn a_contact_margin_grows_a_mesh_like_a_solid() {
+    let raw = icosphere(R, 4);
+    let eps = sagitta(&raw, R);
+    let center = Vec3::new(3.0, 1.0, -2.0);
+    let mesh = mesh_solid(raw, center, 2.0, Mat3::identity());
+    let ball = sphere(center, 2.0 * R);
+    let (a, b) = (center + Vec3::new(-200.0, 10.0, 5.0), center + Vec3::new(0.0, 10.0, 5.0));
+    for margin in [0.0, 3.0] {
+        let hm = segment_hit(&a, &b, &mesh, margin).unwrap();
+        let hb = segment_hit(&a, &b, &ball, margin).unwrap();
+        assert!(!hm.starts_inside && !hb.starts_inside);
+        let pm = a + (b - a) * hm.alpha;
+        // On the grown mesh: `margin` from its surface (the scale doubles the tessellation gap).
+        assert!((mesh.signed_distance(&pm) - margin).abs() < 1e-6 * R, "{margin}: {}", mesh.signed_distance(&pm));
+        assert!(hm.alpha >= hb.alpha - 1e-12);
+        assert!((pm - (a + (b - a) * hb.alpha)).norm() <= 2.0 * 2.0 * eps / 0.9, "{margin}");
+    }
+    // Starting within the margin blocks; a negative margin is refused for a mesh.
+    let near = center + Vec3::new(-2.0 * R - 1.0, 0.0, 0.0);
+    assert!(segment_hit(&near, &(near - Vec3::x()), &mesh, 3.0).unwrap().starts_inside);
+    let e = ContactOptions { contact_margin: Some(-1.0), ..Default::default() }.validate(&mesh).unwrap_err();
+    assert_eq!(e.path(), Some("contact_margin"));
+}

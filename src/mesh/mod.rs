@@ -437,6 +437,21 @@ pub fn icosphere(radius: Real, level: u32) -> RawMesh {
     RawMesh { vertices: v.into_iter().map(|p| p * radius).collect(), triangles: f }
 }
 
+/// The mesh as OBJ text (`v` lines with every digit of the coordinates, then `f` lines,
+/// 1-based): what the page can put inline (`"text"`, `"format": "obj"`) for a mesh read
+/// from a binary file, so a share link carries it.
+pub fn to_obj(g: &MeshGeometry) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    for v in g.vertices() {
+        let _ = writeln!(s, "v {} {} {}", v.x, v.y, v.z);
+    }
+    for t in g.triangles() {
+        let _ = writeln!(s, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    s
+}
+
 /// The mesh as binary STL bytes (80-byte header, count, 50 bytes per triangle with its
 /// outward normal), with `f32` coordinates. For tests and for saving a mesh.
 pub fn to_binary_stl(raw: &RawMesh) -> Vec<u8> {
