@@ -603,3 +603,23 @@ fn a_contact_margin_grows_a_mesh_like_a_solid() {
     let e = ContactOptions { contact_margin: Some(-1.0), ..Default::default() }.validate(&mesh).unwrap_err();
     assert_eq!(e.path(), Some("contact_margin"));
 }
+
+#[test]
+fn a_share_link_carries_an_inline_mesh() {
+    let g = MeshGeometry::from_bytes(&to_binary_stl(&icosphere(R, 3)), MeshFormat::Stl, "ball.stl").unwrap();
+    let text = serde_json::to_string(&syngrasp::mesh::to_obj(&g)).unwrap();
+    let sc = Scene::from_json(&mesh_scene_json(&format!(
+        r#"{{"shape": "mesh", "text": {text}, "format": "obj", "scale": 0.5, "center": [1, 2, 3]}}"#
+    )))
+    .unwrap();
+    let link = syngrasp::share::encode_fragment(&sc);
+    let back = syngrasp::share::decode_fragment(&link).unwrap();
+    assert_eq!(back, sc);
+    match &back.object {
+        ObjectSpec::Solid(s) => {
+            assert_eq!(s.mesh_geometry().unwrap().triangle_count(), 1280);
+            assert!((s.radius() - 0.5 * R).abs() < 1e-4);
+        }
+        _ => panic!(),
+    }
+}
