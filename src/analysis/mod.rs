@@ -6,6 +6,7 @@
 //! a singular grasp gives a [`Singular`] naming the matrix that could not be inverted,
 //! which the report turns into `null` plus a warning.
 
+pub mod epsilon_search;
 pub mod forces;
 pub mod hsolution;
 pub mod manipulability;
