@@ -548,9 +548,23 @@ impl Polytope {
     }
 
     /// Adds the facet through `verts` (sorted here), oriented away from the interior point.
-    fn add(&mut self, mut verts: [u32; D]) -> std::result::Result<usize, &'static str> {
+    /// `hint`: a candidate normal, used when every vertex lies on its plane to `tiny`
+    /// (otherwise, and without one, the plane is fitted to the vertices).
+    fn add(&mut self, mut verts: [u32; D], hint: Option<Wrench>) -> std::result::Result<usize, &'static str> {
         verts.sort_unstable();
-        let nrm = hyperplane(&self.pts, &verts, self.tiny).ok_or("degenerate facet")?;
+        let fits = |h: &Wrench| -> Option<Wrench> {
+            let n = dot(h, h).sqrt();
+            if !(n.is_finite() && n > 0.0) {
+                return None;
+            }
+            let h = h.map(|x| x / n);
+            let r0 = dot(&h, &self.pts[verts[0] as usize]);
+            verts[1..].iter().all(|&v| (dot(&h, &self.pts[v as usize]) - r0).abs() <= self.tiny).then_some(h)
+        };
+        let nrm = match hint.as_ref().and_then(fits) {
+            Some(h) => h,
+            None => hyperplane(&self.pts, &verts, self.tiny).ok_or("degenerate facet")?,
+        };
         let mut off = dot(&nrm, &self.pts[verts[0] as usize]);
         let side = dot(&nrm, &self.interior) - off;
         if side.abs() <= self.tiny {
@@ -669,7 +683,7 @@ fn search(
                 m += 1;
             }
         }
-        let id = poly.add(vs).map_err(numerical)?;
+        let id = poly.add(vs, None).map_err(numerical)?;
         poly.nbr[id] = poly.verts[id];
     }
     let mut heap: BinaryHeap<ByOffset> = (0..=D).map(|f| ByOffset(poly.offset[f], f as u32)).collect();
@@ -779,7 +793,11 @@ fn search(
             let g = poly.nbr[g0][k] as usize;
             let mut vs = poly.verts[g0];
             vs[k] = p;
-            let id = poly.add(vs).map_err(numerical)?;
+            // The plane through the ridge and p: hf n_g - hg n_f vanishes on both facets'
+            // common vertices and at p (hf, hg the heights of p above f and g).
+            let (hf, hg) = (poly.height(g0, &s), poly.height(g, &s));
+            let hint: Wrench = std::array::from_fn(|i| hf * poly.normal[g][i] - hg * poly.normal[g0][i]);
+            let id = poly.add(vs, Some(hint)).map_err(numerical)?;
             // p is the largest id: the last vertex after sorting.
             poly.nbr[id][D - 1] = g as u32;
             let slot = poly.nbr[g].iter().position(|&x| x == g0 as u32).ok_or_else(|| numerical("neighbour link"))?;
