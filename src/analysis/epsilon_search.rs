@@ -484,7 +484,7 @@ fn initial_simplex(pts: &[Wrench], tol: Real) -> std::result::Result<[usize; D +
     let mut simplex = [first; D + 1];
     let mut basis: Vec<Wrench> = Vec::with_capacity(D);
     let p0 = pts[first];
-    for m in 1..=D {
+    for (m, slot) in simplex.iter_mut().enumerate().skip(1) {
         let mut best = (0.0, usize::MAX, [0.0; D]);
         for (i, p) in pts.iter().enumerate() {
             let mut r = sub(p, &p0);
@@ -502,7 +502,7 @@ fn initial_simplex(pts: &[Wrench], tol: Real) -> std::result::Result<[usize; D +
         }
         let (nr, i, r) = best;
         basis.push(r.map(|x| x / nr));
-        simplex[m] = i;
+        *slot = i;
     }
     Ok(simplex)
 }
