@@ -1,4 +1,4 @@
-//! Golden tests: every case of `../shared/reference/cases`, produced by the original
+//! Golden tests: every case of `tests/reference/cases`, produced by the original
 //! SynGrasp 2.2 under GNU Octave, analysed by `syngrasp::analyze` and compared key by key
 //! (bases as subspaces, eigenvalues as sets). Keys where the toolbox failed or warned are
 //! checked against what the paper means instead (see `docs/DIFFERENCES.md`).

@@ -1,17 +1,18 @@
 //! Shared helpers of the integration tests: reading the reference cases of
-//! `../shared/reference` and comparing numbers, matrices and subspaces.
+//! `tests/reference` and comparing numbers, matrices and subspaces.
 #![allow(dead_code)]
 
 use serde_json::Value;
 use std::path::PathBuf;
 use syngrasp::math::{orth_default_tol, singular_values, Mat};
 
-/// The reference cases made with the original toolbox: `SYNGRASP_REFERENCE` when set,
-/// else `../shared/reference` beside the checkout (where CI and the workspace keep them).
+/// The reference cases made with the original toolbox: `SYNGRASP_REFERENCE` when set
+/// (and not empty), else `tests/reference` in the repository (its README says where they
+/// come from).
 pub fn reference_dir() -> PathBuf {
     match std::env::var_os("SYNGRASP_REFERENCE") {
-        Some(dir) => PathBuf::from(dir),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference"),
+        Some(dir) if !dir.is_empty() => PathBuf::from(dir),
+        _ => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference"),
     }
 }
 
@@ -21,7 +22,7 @@ pub fn cases() -> Vec<(String, Value)> {
     let mut out: Vec<(String, Value)> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| {
             panic!(
-                "cannot read the reference cases in {}: {e} (they sit beside the checkout in ../shared/reference; \
+                "cannot read the reference cases in {}: {e} (they are in the repository's tests/reference; \
                  SYNGRASP_REFERENCE=DIR points elsewhere)",
                 dir.display()
             )
