@@ -96,24 +96,95 @@ fn edit_distance(a: &[char], b: &[char]) -> usize {
 /// Parses JSON text into a value like `serde_json::from_str`, but rejects an object with
 /// a repeated key (which `serde_json` resolves silently by keeping the last one).
 pub fn parse_text(text: &str) -> std::result::Result<Value, serde_json::Error> {
-    let mut de = serde_json::Deserializer::from_str(text);
-    let v = serde::Deserialize::deserialize(&mut de).map(|StrictValue(v)| v)?;
-    de.end()?;
-    Ok(v)
+    parse_text_at(text).map_err(|e| e.error)
 }
 
-/// A `Value` whose objects have no repeated keys.
-struct StrictValue(Value);
+/// Parses a whole document (`what` names it in messages, e.g. `"scene"`) as [`parse_text`],
+/// with the errors of the core:
+///
+/// - a number beyond the range of `f64` (`1e400`, valid JSON but no `f64`) is an
+///   [`Error::Field`] at the JSON path of the value, like every other bad value
+///   (`q[0]: number out of range at line 1 column 57 (...)`);
+/// - anything else that is not JSON is an [`Error::Parse`]
+///   (`scene is not valid JSON: expected value at line 1 column 3`).
+pub fn parse_document(text: &str, what: &str) -> Result<Value> {
+    parse_text_at(text).map_err(|e| {
+        if e.is_number_out_of_range() && !e.path.is_empty() {
+            Error::field(
+                e.path,
+                format!(
+                    "{} (beyond the range of a 64-bit float; a value must be of magnitude at most {:e})",
+                    e.error,
+                    limits::MAX_MAGNITUDE
+                ),
+            )
+        } else {
+            Error::parse(format!("{what} is not valid JSON: {}", e.error))
+        }
+    })
+}
 
-impl<'de> serde::Deserialize<'de> for StrictValue {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        d.deserialize_any(StrictVisitor).map(StrictValue)
+/// A failure of [`parse_text_at`]: `serde_json`'s error and the JSON path of the value
+/// being read when it happened (`q[0]`, `contacts[1].alpha`; empty at the top level).
+#[derive(Debug)]
+pub struct TextError {
+    pub error: serde_json::Error,
+    pub path: String,
+}
+
+impl TextError {
+    /// The text is JSON, but a number in it has no `f64` (its magnitude exceeds
+    /// `f64::MAX`). `serde_json` reports this as a syntax error; it is recognised by its
+    /// message, which `parse_document_names_numbers_out_of_range` pins down.
+    pub fn is_number_out_of_range(&self) -> bool {
+        self.error.is_syntax() && self.error.to_string().starts_with("number out of range")
     }
 }
 
-struct StrictVisitor;
+/// [`parse_text`] that also says where in the document the error happened.
+pub fn parse_text_at(text: &str) -> std::result::Result<Value, TextError> {
+    let trail = std::cell::RefCell::new(Vec::new());
+    let mut de = serde_json::Deserializer::from_str(text);
+    let parsed = serde::de::DeserializeSeed::deserialize(StrictSeed { trail: &trail }, &mut de).and_then(|v| {
+        de.end()?;
+        Ok(v)
+    });
+    parsed.map_err(|error| {
+        // Each level pushed its own step on the way out, innermost first.
+        let mut path = String::new();
+        for step in trail.into_inner().into_iter().rev() {
+            path = match step {
+                Step::Index(i) => index(&path, i),
+                Step::Key(k) => join(&path, &k),
+            };
+        }
+        TextError { error, path }
+    })
+}
 
-impl<'de> serde::de::Visitor<'de> for StrictVisitor {
+/// One step of a JSON path.
+enum Step {
+    Index(usize),
+    Key(String),
+}
+
+/// Reads one value whose objects have no repeated keys. When reading fails inside an array
+/// or object, each enclosing level appends its step to `trail` (innermost first), so the
+/// path of the failing value is known without building a path for every value read.
+#[derive(Clone, Copy)]
+struct StrictSeed<'t> {
+    trail: &'t std::cell::RefCell<Vec<Step>>,
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for StrictSeed<'_> {
+    type Value = Value;
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> std::result::Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for StrictSeed<'_> {
     type Value = Value;
 
     fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
@@ -144,14 +215,20 @@ impl<'de> serde::de::Visitor<'de> for StrictVisitor {
         Ok(Value::Null)
     }
     fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> std::result::Result<Value, D::Error> {
-        serde::Deserialize::deserialize(d).map(|StrictValue(v)| v)
+        serde::de::DeserializeSeed::deserialize(self, d)
     }
     fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Value, A::Error> {
         let mut out = Vec::new();
-        while let Some(StrictValue(v)) = seq.next_element()? {
-            out.push(v);
+        loop {
+            match seq.next_element_seed(self) {
+                Ok(Some(v)) => out.push(v),
+                Ok(None) => return Ok(Value::Array(out)),
+                Err(e) => {
+                    self.trail.borrow_mut().push(Step::Index(out.len()));
+                    return Err(e);
+                }
+            }
         }
-        Ok(Value::Array(out))
     }
     fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> std::result::Result<Value, A::Error> {
         let mut out = Map::new();
@@ -159,8 +236,15 @@ impl<'de> serde::de::Visitor<'de> for StrictVisitor {
             if out.contains_key(&k) {
                 return Err(serde::de::Error::custom(format_args!("duplicate field `{k}`")));
             }
-            let StrictValue(v) = map.next_value()?;
-            out.insert(k, v);
+            match map.next_value_seed(self) {
+                Ok(v) => {
+                    out.insert(k, v);
+                }
+                Err(e) => {
+                    self.trail.borrow_mut().push(Step::Key(k));
+                    return Err(e);
+                }
+            }
         }
         Ok(Value::Object(out))
     }
@@ -338,4 +422,49 @@ pub fn vec3_to_json(v: &Vec3) -> Value {
 /// A 4x4 transform to JSON rows.
 pub fn mat4_to_json(m: &Mat4) -> Value {
     Value::Array((0..4).map(|i| Value::Array((0..4).map(|j| num(m[(i, j)])).collect())).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_document_names_numbers_out_of_range() {
+        let cases = [
+            (r#"{"q": [1e400, 0]}"#, "q[0]"),
+            (r#"{"q": [0, -1e400]}"#, "q[1]"),
+            (r#"{"pose": [[1, 0, 0, 0], [0, 1, 0, 1e999]]}"#, "pose[1][3]"),
+            (r#"{"contacts": [{"finger": 0}, {"finger": 1, "alpha": 2e308}]}"#, "contacts[1].alpha"),
+            (r#"{"object": {"size": 1e400}}"#, "object.size"),
+        ];
+        for (text, path) in cases {
+            let e = parse_document(text, "scene").unwrap_err();
+            assert_eq!(e.path(), Some(path), "{text}: {e}");
+            let msg = e.to_string();
+            assert!(msg.starts_with(&format!("{path}: number out of range at line 1 column")), "{msg}");
+        }
+        // At the top level there is no field to name.
+        let e = parse_document("1e400", "scene").unwrap_err();
+        assert!(matches!(e, Error::Parse { .. }) && e.to_string().contains("number out of range"), "{e}");
+        // Syntax errors stay parse errors, also inside a value.
+        for text in [r#"{"q": [1, 2,]}"#, r#"{"q": [1"#, r#"{"q": [NaN]}"#, r#"{"a": 1, "a": 2}"#] {
+            let e = parse_document(text, "scene").unwrap_err();
+            assert!(matches!(e, Error::Parse { .. }), "{text}: {e:?}");
+            assert!(e.to_string().starts_with("scene is not valid JSON: "), "{e}");
+        }
+        // Tiny numbers underflow to zero and large finite ones are read (rejected later by `number`).
+        let v = parse_document(r#"{"q": [1e-400, 1e300]}"#, "scene").unwrap();
+        assert_eq!(v["q"][0].as_f64(), Some(0.0));
+        assert_eq!(v["q"][1].as_f64(), Some(1e300));
+    }
+
+    #[test]
+    fn parse_text_at_reports_the_path_of_any_failure() {
+        let e = parse_text_at(r#"{"a": [0, {"b": [1, 2, tru]}]}"#).unwrap_err();
+        assert_eq!(e.path, "a[1].b[2]");
+        assert!(!e.is_number_out_of_range());
+        let e = parse_text_at(r#"{"a": 1, "a": 2}"#).unwrap_err();
+        assert_eq!(e.path, "");
+        assert!(e.error.to_string().contains("duplicate field `a`"));
+    }
 }

@@ -5,8 +5,12 @@
 //! z); cylinder `[radius, height]` (a single number `r` means radius `r`, height `2r`).
 //! The cylinder axis is the object's z axis. Normals point *into* the object, as in SynGrasp.
 
-use crate::math::{Mat3, Real, Vec3};
+use crate::error::Result;
+use crate::kinematics::{HandKinematics, HandModel};
+use crate::math::{rotation, translation, Mat3, Mat4, Real, Vec3};
 use crate::scene::{Shape, Solid};
+use crate::synthesis::default_active_joints;
+use crate::synthesis::planner::hand_size;
 
 impl Solid {
     /// Half extents along the object axes: sphere `(r, r, r)`, cube `(a/2, b/2, c/2)`,
@@ -217,6 +221,200 @@ pub fn surface_mesh(s: &Solid, res: usize) -> Mesh {
         }
     }
     m
+}
+
+// ---------------------------------------------------------------------------------------
+// Default placement: a solid given without a centre (or a size) in the scene
+// ---------------------------------------------------------------------------------------
+
+/// Where a solid goes, and how large it is, when the scene does not say (see
+/// [`default_placement`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    /// Centre (world frame, model units).
+    pub center: Vec3,
+    /// Size in the scene's convention: sphere `[r]`, cube `[a, a, a]`, cylinder `[r, h]`.
+    pub size: Vec<Real>,
+    /// `world_from_object`: the object's z axis along the hand's mean flexion axis.
+    pub rotation: Mat3,
+}
+
+/// The closing joints' axes agree (the fingers curl in parallel planes) when the length of
+/// their sign-aligned mean is at least this (1 = all parallel); see [`default_placement`].
+pub const AXES_AGREE: Real = 0.9;
+/// The open hand must clear a default solid by this fraction of its aperture radius.
+const CLEARANCE: Real = 0.02;
+/// A default solid that intersects the open hand shrinks by this factor until it clears.
+const SHRINK: Real = 0.9;
+/// Points tested per link for the clearance.
+const LINK_SAMPLES: usize = 16;
+
+/// The default placement of a `shape` for the hand `model` with the wrist at `pose`
+/// (`world_from_wrist`) and the hand open at posture `q` (nq; rad), placed so that
+/// closing the hand joint by joint ([`crate::synthesis::close_hand`] on
+/// [`crate::synthesis::default_active_joints`], the page's "Close hand") closes on it.
+///
+/// - **Half-closed hand**: every closing joint halfway from `q` to its limit in the
+///   closing direction (the planner's centring posture,
+///   [`crate::synthesis::planner::finger_centre`]); the other joints at `q`.
+/// - **Centre**: the centroid of the half-closed hand's link frame origins (every DH frame
+///   origin after the finger bases, fingertips included): the middle of the cage the
+///   curling links form, where they wrap around an object.
+/// - **Axis** (`rotation`'s z): when the closing joints' axes agree (their mean, each
+///   turned to agree with the sum so far, has length at least [`AXES_AGREE`]), the fingers
+///   curl in parallel planes (human-like hands) and the axis is that mean: a cylinder lies
+///   across the fingers, in a power grasp. Otherwise the fingers curl towards a common
+///   centre (tripod hands) and the axis is the approach direction, from the wrist to the
+///   centre. The object's x axis is perpendicular to the axis, towards the centre from the
+///   wrist where that is defined.
+/// - **Aperture** `r`: the mean distance of the half-closed fingertips from the axis through
+///   the centre (the fingertips reach the surface about halfway through their closing).
+///   Sphere radius `r`; cube side `2 r`; cylinder radius `r` and height `2 r` plus the
+///   fingertips' spread along the axis. A hand whose fingertips do not spread (one finger,
+///   no closing joint) gets `r` = 15 % of its reach
+///   ([`crate::synthesis::planner::hand_size`]).
+/// - **Clearance**: the solid may not touch the open hand (a link that starts inside blocks
+///   its joint without a contact): every link at `q`, sampled at [`LINK_SAMPLES`] points,
+///   must be outside it by 2 % of `r`; otherwise the solid shrinks by 10 % until it is
+///   (at most 60 times: a hand closed around the centre keeps a tiny solid).
+///
+/// Errors: `q` of the wrong length or non-finite (named `q`).
+pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
+    let h = HalfClosed::of(model, pose, q)?;
+    let center = h.cage.iter().fold(Vec3::zeros(), |a, b| a + b) / h.cage.len().max(1) as Real;
+    let toward = center - translation(pose);
+    let z = match h.axis {
+        Some(a) => a,
+        None => toward.try_normalize(1e-9).unwrap_or_else(|| rotation(pose).column(2).into_owned()),
+    };
+    let x = (toward - z * z.dot(&toward))
+        .try_normalize(1e-9)
+        .or_else(|| z.cross(&Vec3::x()).try_normalize(1e-9))
+        .unwrap_or_else(|| z.cross(&Vec3::y()).normalize());
+    let rotation = Mat3::from_columns(&[x, z.cross(&x), z]);
+    let size = h.fitted_size(model, pose, q, shape, &center, &rotation)?;
+    Ok(Placement { center, size, rotation })
+}
+
+/// The default size of a `shape` placed at `center` with `rotation` (`world_from_object`)
+/// by the hand `model` at `pose`, open at `q`: as [`default_placement`], with the aperture
+/// measured about `center` and perpendicular to the object's z axis, and the same
+/// clearance from the open hand. Errors: `q` of the wrong length or non-finite.
+pub fn default_size(
+    model: &HandModel,
+    pose: &Mat4,
+    q: &[Real],
+    shape: Shape,
+    center: &Vec3,
+    rotation: &Mat3,
+) -> Result<Vec<Real>> {
+    HalfClosed::of(model, pose, q)?.fitted_size(model, pose, q, shape, center, rotation)
+}
+
+/// The half-closed hand of [`default_placement`]: its fingertips, link frame origins and
+/// mean closing axis.
+struct HalfClosed {
+    tips: Vec<Vec3>,
+    /// Every DH frame origin after the finger bases (fingertips included).
+    cage: Vec<Vec3>,
+    /// Unit; `None` when the closing axes do not agree (or no joint closes).
+    axis: Option<Vec3>,
+}
+
+impl HalfClosed {
+    fn of(model: &HandModel, pose: &Mat4, q: &[Real]) -> Result<Self> {
+        model.check_q(q, "q")?;
+        let active = default_active_joints(model, pose, q)?;
+        let q_half: Vec<Real> = q
+            .iter()
+            .zip(&active)
+            .zip(&model.limits)
+            .map(|((&x, &a), &(l0, l1))| if a { x + 0.5 * (l0.max(l1) - x) } else { x })
+            .collect();
+        let kin = model.kinematics(pose, &q_half)?;
+        // The mean closing axis, each axis turned to agree with the sum so far.
+        let mut axis = Vec3::zeros();
+        let mut closing = 0;
+        let mut k = 0;
+        for (f, finger) in model.fingers.iter().enumerate() {
+            for (j, link) in finger.links.iter().enumerate() {
+                if active.get(k).copied().unwrap_or(false) {
+                    if let Some(frame) = kin.frames.get(f).and_then(|fr| fr.get(j)) {
+                        let a = (rotation(frame) * link.axis).normalize();
+                        axis += if axis.dot(&a) < 0.0 { -a } else { a };
+                        closing += 1;
+                    }
+                }
+                k += 1;
+            }
+        }
+        // Axes are unit (normalised: some built-in bases are orthonormal to a few digits).
+        let agree = closing > 0 && axis.norm() >= AXES_AGREE * closing as Real;
+        let axis = if agree { axis.try_normalize(1e-9) } else { None };
+        let cage = (0..model.fingers.len()).flat_map(|f| kin.joint_positions(f).into_iter().skip(1)).collect();
+        Ok(HalfClosed { tips: kin.fingertips(), cage, axis })
+    }
+
+    /// The aperture-sized solid about `center`, shrunk until the open hand clears it.
+    fn fitted_size(
+        &self,
+        model: &HandModel,
+        pose: &Mat4,
+        q: &[Real],
+        shape: Shape,
+        center: &Vec3,
+        rotation: &Mat3,
+    ) -> Result<Vec<Real>> {
+        let z: Vec3 = rotation.column(2).into_owned();
+        let n = self.tips.len().max(1) as Real;
+        let radial = |p: &Vec3| {
+            let d = p - center;
+            (d - z * z.dot(&d)).norm()
+        };
+        let along: Vec<Real> = self.tips.iter().map(|p| z.dot(&(p - center))).collect();
+        let spread = along.iter().fold(Real::NEG_INFINITY, |m, &v| m.max(v))
+            - along.iter().fold(Real::INFINITY, |m, &v| m.min(v));
+        let mut r = self.tips.iter().map(radial).sum::<Real>() / n;
+        let reach = hand_size(model);
+        if r.is_nan() || r <= 0.02 * reach {
+            r = 0.15 * reach;
+        }
+        let size_of = |r: Real| match shape {
+            Shape::Sphere => vec![r],
+            Shape::Cube => vec![2.0 * r; 3],
+            Shape::Cylinder => vec![r, 2.0 * r + spread.max(0.0)],
+        };
+        let open = model.kinematics(pose, q)?;
+        let mut solid = Solid { shape, center: *center, size: size_of(r), rotation: *rotation };
+        let need = CLEARANCE * r;
+        for _ in 0..60 {
+            if clearance(&open, model.fingers.len(), &solid) >= need {
+                break;
+            }
+            r *= SHRINK;
+            solid.size = size_of(r);
+        }
+        Ok(solid.size)
+    }
+}
+
+/// The smallest signed distance from `solid` of the links of the hand at `kin`
+/// (negative when a link is inside), sampled at [`LINK_SAMPLES`] points per link.
+fn clearance(kin: &HandKinematics, fingers: usize, solid: &Solid) -> Real {
+    let mut d = Real::INFINITY;
+    for f in 0..fingers {
+        let pts = kin.joint_positions(f);
+        for w in pts.windows(2) {
+            for i in 0..=LINK_SAMPLES {
+                let t = i as Real / LINK_SAMPLES as Real;
+                d = d.min(solid.signed_distance(&(w[0] + (w[1] - w[0]) * t)));
+            }
+        }
+        if let [only] = pts.as_slice() {
+            d = d.min(solid.signed_distance(only));
+        }
+    }
+    d
 }
 
 #[cfg(test)]

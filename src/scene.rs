@@ -250,7 +250,7 @@ impl Scene {
                 limits::MAX_SCENE_BYTES
             )));
         }
-        let v: Value = json::parse_text(text).map_err(|e| Error::parse(format!("scene is not valid JSON: {e}")))?;
+        let v: Value = json::parse_document(text, "scene")?;
         Self::from_value(&v)
     }
 
@@ -319,7 +319,10 @@ impl Scene {
                 arr.iter().enumerate().map(|(i, c)| parse_contact(c, &index("contacts", i))).collect::<Result<_>>()?;
         }
         if let Some(o) = non_null(obj.get("object")) {
-            scene.object = parse_object(o, "object")?;
+            // A solid without a centre or size is placed for the hand as parsed so far
+            // (hand, pose, q: all read above).
+            let object = parse_object(o, "object", &scene)?;
+            scene.object = object;
         }
         if let Some(s) = non_null(obj.get("stiffness")) {
             let so = json::object(s, "stiffness")?;
@@ -471,7 +474,17 @@ fn contact_to_json(c: &ContactSpec) -> Value {
     }
 }
 
-fn parse_object(v: &Value, path: &str) -> Result<ObjectSpec> {
+/// The hand of `scene` at its posture (zeros when `q` is absent), for placing a solid
+/// given without a centre or size ([`crate::objects::default_placement`]).
+fn placement_hand(scene: &Scene) -> Result<(crate::kinematics::HandModel, Vec<Real>)> {
+    let model = crate::grasp::resolve_hand(&scene.hand)?;
+    let q = scene.q.clone().unwrap_or_else(|| vec![0.0; model.nq()]);
+    model.check_q(&q, "q")?;
+    Ok((model, q))
+}
+
+/// `scene` supplies the hand, pose and posture for a solid's default centre and size.
+fn parse_object(v: &Value, path: &str, scene: &Scene) -> Result<ObjectSpec> {
     let obj = json::object(v, path)?;
     if let Some(shape) = obj.get("shape") {
         json::no_unknown_keys(obj, &["shape", "center", "size", "rotation"], path)?;
@@ -485,9 +498,40 @@ fn parse_object(v: &Value, path: &str) -> Result<ObjectSpec> {
             }
         };
         let cp = join(path, "center");
-        let center = json::vec3(obj.get("center").ok_or_else(|| Error::field(&cp, "is required for a solid"))?, &cp)?;
+        let center = match non_null(obj.get("center")) {
+            Some(c) => Some(json::vec3(c, &cp)?),
+            None => None,
+        };
         let zp = join(path, "size");
-        let size_v = obj.get("size").ok_or_else(|| Error::field(&zp, "is required for a solid"))?;
+        let rotation = match non_null(obj.get("rotation")) {
+            Some(r) => Some(json::rotation3(r, &join(path, "rotation"))?),
+            None => None,
+        };
+        let size_v = match non_null(obj.get("size")) {
+            Some(z) => z,
+            None => {
+                // Omitted centre and/or size: the default placement for the hand (the
+                // object's rotation too when neither centre nor rotation is given).
+                let (model, q) = placement_hand(scene)?;
+                let size_of = |center: &Vec3, rotation: &Mat3| {
+                    crate::objects::default_size(&model, &scene.pose, &q, shape, center, rotation)
+                };
+                let (center, size, rotation) = match (center, rotation) {
+                    (Some(c), r) => {
+                        let r = r.unwrap_or_else(Mat3::identity);
+                        (c, size_of(&c, &r)?, r)
+                    }
+                    (None, r) => {
+                        let p = crate::objects::default_placement(&model, &scene.pose, &q, shape)?;
+                        match r {
+                            None => (p.center, p.size, p.rotation),
+                            Some(r) => (p.center, size_of(&p.center, &r)?, r),
+                        }
+                    }
+                };
+                return Ok(ObjectSpec::Solid(Solid { shape, center, size, rotation }));
+            }
+        };
         let size = match size_v {
             Value::Array(_) => {
                 let n = match shape {
@@ -502,9 +546,14 @@ fn parse_object(v: &Value, path: &str) -> Result<ObjectSpec> {
         if let Some(i) = size.iter().position(|&s| s <= 0.0) {
             return Err(Error::field(if size.len() > 1 { index(&zp, i) } else { zp }, "must be positive"));
         }
-        let rotation = match non_null(obj.get("rotation")) {
-            Some(r) => json::rotation3(r, &join(path, "rotation"))?,
-            None => Mat3::identity(),
+        let (center, rotation) = match center {
+            Some(c) => (c, rotation.unwrap_or_else(Mat3::identity)),
+            None => {
+                // Omitted centre, given size: placed for the hand.
+                let (model, q) = placement_hand(scene)?;
+                let p = crate::objects::default_placement(&model, &scene.pose, &q, shape)?;
+                (p.center, rotation.unwrap_or(p.rotation))
+            }
         };
         return Ok(ObjectSpec::Solid(Solid { shape, center, size, rotation }));
     }

@@ -678,8 +678,21 @@ fn object_field() {
             "object.shape",
             "expected a string, got a number",
         ),
-        case("solid without center", del(sphere(), "/object/center"), "object.center", "is required for a solid"),
-        case("solid without size", del(sphere(), "/object/size"), "object.size", "is required for a solid"),
+        // Without a centre the solid is placed for the hand at its posture, which must fit.
+        case("solid without center, short q", set(del(sphere(), "/object/center"), "/q", zeros(3)), "q", "expected 20"),
+        case("solid without size, short q", set(del(sphere(), "/object/size"), "/q", zeros(3)), "q", "expected 20"),
+        case(
+            "solid without center, bad size",
+            set(del(sphere(), "/object/center"), "/object/size", json!(-1)),
+            "object.size",
+            "must be positive",
+        ),
+        case(
+            "solid without size, bad rotation",
+            set(del(sphere(), "/object/size"), "/object/rotation", identity(2)),
+            "object.rotation",
+            "3x3",
+        ),
         case("negative size", set(sphere(), "/object/size", json!(-5)), "object.size", "must be positive"),
         case("zero size", set(sphere(), "/object/size", json!(0)), "object.size", "must be positive"),
         case(
@@ -857,11 +870,7 @@ fn not_json_is_a_parse_error() {
         (valid[..valid.len() - 1].to_string(), "not valid JSON"),
         (format!("{valid} {{}}"), "not valid JSON"),
         (format!("{valid},"), "not valid JSON"),
-        ("{\"version\": 1, \"hand\": {\"model\": \"paradigmatic\"}, \"q\": [1e400]}".into(), "number out of range"),
-        (
-            "{\"version\": 1, \"hand\": {\"model\": \"paradigmatic\"}, \"load\": [-1e400, 0, 0, 0, 0, 0]}".into(),
-            "number out of range",
-        ),
+        ("1e400".into(), "number out of range"),
         ("{\"version\": 1, \"hand\": {\"model\": \"paradigmatic\"}, \"q\": [NaN]}".into(), "not valid JSON"),
         ("{\"version\": 1, \"hand\": {\"model\": \"paradigmatic\"}, \"q\": [Infinity]}".into(), "not valid JSON"),
         ("{\"version\": 1, \"version\": 2}".into(), "duplicate field"),
@@ -884,6 +893,76 @@ fn not_json_is_a_parse_error() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A number beyond the range of `f64` (`1e400`: valid JSON, but no `f64` holds it) is
+/// refused naming its field, like every other bad value, not as a bare parse error.
+#[test]
+fn numbers_out_of_range_name_their_field() {
+    let p = paradigmatic;
+    // The scene text with the value at `ptr` written as `literal`.
+    let text = |v: Value, ptr: &str, literal: &str| set(v, ptr, json!("@@")).to_string().replace("\"@@\"", literal);
+    let solid = |size: Value| json!({"shape": "cylinder", "center": [0, 0, 0], "size": size});
+    let cases = vec![
+        ("q", text(p(), "/q/0", "1e400"), "q[0]"),
+        ("q negative", text(p(), "/q/7", "-1e400"), "q[7]"),
+        ("pose", text(p(), "/pose/1/3", "1e999"), "pose[1][3]"),
+        ("contact alpha", text(p(), "/contacts/3/alpha", "2e308"), "contacts[3].alpha"),
+        (
+            "object size entry",
+            text(set(p(), "/object", solid(json!([20, 40]))), "/object/size/1", "1e400"),
+            "object.size[1]",
+        ),
+        (
+            "object size scalar",
+            text(
+                set(p(), "/object", json!({"shape": "sphere", "center": [0, 0, 0], "size": 1})),
+                "/object/size",
+                "1e400",
+            ),
+            "object.size",
+        ),
+        (
+            "object center",
+            text(set(p(), "/object", solid(json!([20, 40]))), "/object/center/2", "-1e400"),
+            "object.center[2]",
+        ),
+        ("load", text(p(), "/load/0", "-1e400"), "load[0]"),
+        (
+            "stiffness matrix",
+            text(set(p(), "/stiffness/joint", identity(20)), "/stiffness/joint/3/3", "1e400"),
+            "stiffness.joint[3][3]",
+        ),
+        ("custom hand", text(gripper(), "/hand/fingers/1/dh/0/1", "1e400"), "hand.fingers[1].dh[0][1]"),
+    ];
+    let mut failures = vec![];
+    for (name, t, path) in &cases {
+        assert!(t.contains("e400") || t.contains("e999") || t.contains("e308"), "{name}: {t}");
+        match Scene::from_json(t) {
+            Ok(_) => failures.push(format!("{name}: accepted")),
+            Err(e) => {
+                let msg = e.to_string();
+                if e.path() != Some(*path) {
+                    failures.push(format!("{name}: expected path '{path}', got {:?} ({msg})", e.path()));
+                } else if !msg.starts_with(&format!("{path}: number out of range at line 1 column ")) {
+                    failures.push(format!("{name}: message '{msg}'"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // The same scenes with a large but representable number are read, and the value is
+    // then refused by its magnitude at the same path.
+    let t = text(p(), "/q/0", "1e300");
+    let e = match Scene::from_json(&t) {
+        Err(e) => e,
+        Ok(s) => match analyze(&s) {
+            Err(e) => e,
+            Ok(_) => panic!("q[0] = 1e300 accepted"),
+        },
+    };
+    assert_eq!(e.path(), Some("q[0]"), "{e}");
+    assert!(e.to_string().contains("magnitude at most"), "{e}");
 }
 
 /// Values far outside any meaningful range (but finite) are rejected with their path

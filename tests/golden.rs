@@ -119,7 +119,13 @@ fn check_case(name: &str, doc: &Value) -> Check<'static> {
             let ours = &r[qk][idx];
             let theirs = &eq[idx];
             let key = format!("{qk}.{idx}");
-            if warned(e, qk, idx) || theirs.is_object() || complex(e, qk) && theirs.is_object() {
+            let of_g = reference.get(idx).filter(|x| x.is_number() && (idx == "gii" || idx == "msvg"));
+            if let (true, Some(eig)) = (warned(e, qk, idx), of_g) {
+                // The toolbox's eigs warned on a singular G G' (its gii and msvg are
+                // garbage): the case's eig-based recomputation of the same formulas (0 for
+                // a rank-deficient G) holds the value.
+                c.record(&key, close_json(ours, eig, RTOL));
+            } else if warned(e, qk, idx) || theirs.is_object() || complex(e, qk) && theirs.is_object() {
                 // The toolbox warned (eigs on a singular matrix) or returned a complex
                 // number: the index is undefined or ~0. Ours must be null or, for mev, ~0.
                 let ok = ours.is_null()

@@ -14,15 +14,20 @@
 //! `eigs`, on the pivoted Cholesky factor of `G G'` (`Ho Ho'`) while its condition is at
 //! most 1e4 (relative error ~1e-8 at worst), else on the R of a column-pivoted QR (as
 //! accurate as an SVD, so rank decisions are made there); `mev` of a rank-deficient `Ho` is 0 (the toolbox's is a tiny
-//! round-off product, or complex from a negative round-off determinant); and a singular
-//! `G G'` or `Ho` gives `None` instead of `Inf`/garbage.
+//! round-off product, or complex from a negative round-off determinant); a rank-deficient
+//! `G` (one or two contacts) gives `msvg = gii = mev = 0` (`sigma_min(G) = 0` exactly, and
+//! `Ho = (G^+)' J`, the paper's `G^+ J`, spans fewer than 6 dimensions) where the
+//! toolbox's `eigs` warns and returns garbage and its `inv(G G')` fails; and where `Ho`
+//! is rank-deficient (also whenever `G` is) `dtsc` and `uot` are `None` instead of
+//! `Inf`/garbage. A zero `G` (no contacts) leaves every index `None`.
 use super::ObjectGram;
 use super::Options;
 use crate::math::dense::{matmul, singular_values_from_gram, PreparedFactor};
 use crate::math::{singular_values, Mat, Real};
 use std::borrow::Cow;
 
-/// The indices; `None` where undefined (singular grasp or singular `Ho`).
+/// The indices; `None` where undefined (`dtsc`, `uot` for a rank-deficient `Ho`; all of
+/// them without contacts).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct QualityIndices {
     pub mev: Option<Real>,
@@ -126,9 +131,20 @@ fn indices<'a>(g: &Mat, og: &ObjectGram, ho: impl FnOnce() -> Option<Cow<'a, Mat
         out.warnings.push("G has non-finite entries".into());
         return out;
     };
-    if sg.len() < 6 || sg[0] <= 0.0 || sg[5] / sg[0] <= opts.quality_rcond_min {
+    if sg.first().is_none_or(|&s| s <= 0.0) {
+        out.warnings.push("G is zero (no contact constrains the object), so every index is undefined".into());
+        return out;
+    }
+    if sg.len() < 6 || sg[5] / sg[0] <= opts.quality_rcond_min {
+        // Rank-deficient G (one or two contacts, collinear contacts): sigma_min(G) is 0
+        // (the rank decision says the computed one is round-off), so msvg = gii = 0; and
+        // Ho = (G^+)' J maps into range(G), of dimension < 6, so the ellipsoid is flat
+        // and mev = 0. dtsc and uot stay undefined, as for any rank-deficient Ho.
+        out.msvg = Some(0.0);
+        out.gii = Some(0.0);
+        out.mev = Some(0.0);
         out.warnings.push(format!(
-            "G has rank < 6 ({} contact components cannot resist every wrench): G G' is singular, so every index is undefined",
+            "G has rank < 6 ({} contact components cannot resist every wrench): msvg, gii and mev are 0 (sigma_min(G) = 0, a flat ellipsoid); dtsc and uot are undefined",
             g.ncols()
         ));
         return out;
@@ -162,4 +178,60 @@ fn indices<'a>(g: &Mat, og: &ObjectGram, ho: impl FnOnce() -> Option<Cow<'a, Mat
     out.dtsc = Some(smin);
     out.uot = Some(smax / smin);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{skew, Vec3};
+
+    /// `G` (6 x 3n) of hard-finger contacts at `points` about the origin (eq. of `Gtilde`
+    /// with `H` selecting the forces): `[I3 ...; [c_i]x ...]`.
+    fn grasp_matrix(points: &[Vec3]) -> Mat {
+        let mut g = Mat::zeros(6, 3 * points.len());
+        for (i, c) in points.iter().enumerate() {
+            g.view_mut((0, 3 * i), (3, 3)).copy_from(&crate::math::Mat3::identity());
+            g.view_mut((3, 3 * i), (3, 3)).copy_from(&skew(c));
+        }
+        g
+    }
+
+    /// A full-rank hand Jacobian (3n x nq) with no structure.
+    fn jacobian(rows: usize, cols: usize) -> Mat {
+        Mat::from_fn(rows, cols, |i, j| ((i * 7 + j * 3) as Real * 0.37).sin() + if i == j { 2.0 } else { 0.0 })
+    }
+
+    #[test]
+    fn one_or_two_contacts_give_zero_msvg_gii_mev_and_no_dtsc_uot() {
+        let opts = Options::default();
+        let one = vec![Vec3::new(10.0, 0.0, 0.0)];
+        let two = vec![Vec3::new(10.0, 0.0, 0.0), Vec3::new(-10.0, 2.0, 1.0)];
+        for points in [one, two] {
+            let g = grasp_matrix(&points);
+            // G has rank 3 n < 6: its smallest singular value is 0 (to round-off).
+            let sv = singular_values(&g).unwrap();
+            let sigma_min = if sv.len() < 6 { 0.0 } else { sv[5] };
+            assert!(sigma_min <= 1e-12 * sv[0], "sigma_min(G) = {sigma_min}");
+            let q = quality_indices(&g, &jacobian(g.ncols(), 8), &opts);
+            assert_eq!((q.msvg, q.gii, q.mev), (Some(0.0), Some(0.0), Some(0.0)), "{} contacts", points.len());
+            assert_eq!((q.dtsc, q.uot), (None, None));
+            assert!(q.warnings.iter().any(|w| w.contains("rank < 6")), "{:?}", q.warnings);
+        }
+    }
+
+    #[test]
+    fn three_contacts_give_every_index_and_no_contacts_none() {
+        let opts = Options::default();
+        let g = grasp_matrix(&[Vec3::new(10.0, 0.0, 0.0), Vec3::new(-5.0, 8.0, 0.0), Vec3::new(-5.0, -8.0, 3.0)]);
+        let q = quality_indices(&g, &jacobian(9, 9), &opts);
+        let sv = singular_values(&g).unwrap();
+        assert!((q.msvg.unwrap() - sv[5]).abs() <= 1e-9 * sv[0] && q.msvg.unwrap() > 0.0);
+        assert!((q.gii.unwrap() - sv[5] / sv[0]).abs() <= 1e-9);
+        assert!(q.mev.unwrap() > 0.0 && q.dtsc.unwrap() > 0.0 && q.uot.unwrap() >= 1.0);
+        assert!(q.warnings.is_empty(), "{:?}", q.warnings);
+        // No contacts: nothing is defined.
+        let q = quality_indices(&Mat::zeros(6, 0), &Mat::zeros(0, 4), &opts);
+        assert_eq!(q, QualityIndices { warnings: q.warnings.clone(), ..Default::default() });
+        assert!(!q.warnings.is_empty());
+    }
 }
