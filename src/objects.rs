@@ -430,6 +430,12 @@ impl HalfClosed {
         center: &Vec3,
         rotation: &Mat3,
     ) -> Result<Vec<Real>> {
+        if shape == Shape::Mesh {
+            return Err(crate::error::Error::field(
+                "object.shape",
+                "a mesh object is placed by its center, rotation and scale, not by default",
+            ));
+        }
         let z: Vec3 = rotation.column(2).into_owned();
         let n = self.tips.len().max(1) as Real;
         let radial = |p: &Vec3| {
@@ -448,9 +454,11 @@ impl HalfClosed {
             Shape::Sphere => vec![r],
             Shape::Cube => vec![2.0 * r; 3],
             Shape::Cylinder => vec![r, 2.0 * r + spread.max(0.0)],
+            // Refused above.
+            Shape::Mesh => vec![1.0],
         };
         let open = model.kinematics(pose, q)?;
-        let mut solid = Solid { shape, center: *center, size: size_of(r), rotation: *rotation };
+        let mut solid = Solid { shape, center: *center, size: size_of(r), rotation: *rotation, mesh: None };
         let need = CLEARANCE * r;
         for _ in 0..60 {
             if clearance(&open, model.fingers.len(), &solid) >= need {

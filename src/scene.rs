@@ -541,7 +541,7 @@ fn parse_object(v: &Value, path: &str, scene: &Scene) -> Result<ObjectSpec> {
                         }
                     }
                 };
-                return Ok(ObjectSpec::Solid(Solid { shape, center, size, rotation }));
+                return Ok(ObjectSpec::Solid(Solid { shape, center, size, rotation, mesh: None }));
             }
         };
         let size = match size_v {

@@ -141,7 +141,7 @@ fn default_placement_clears_the_open_hand_and_handles_odd_hands() {
                 // The closed fingers cross the centroid: no size clears them.
                 continue;
             }
-            let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation };
+            let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
             let kin = model.kinematics(&pose, &q).unwrap();
             for f in 0..model.fingers.len() {
                 let pts = kin.joint_positions(f);
