@@ -29,12 +29,12 @@
 // lists the resolutions its frames were drawn at (`drawn_at`), the drawing-buffer sizes
 // (`drawing_buffers`; the page never resizes it during a drag) and the share of drafts.
 
+import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
-import { spawn } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { launch, frames, dragSlider } from './lib.mjs';
+import { dragSlider, frames, launch } from './lib.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const MOVES = Number(process.env.BENCH_MOVES || 60);
@@ -61,7 +61,11 @@ if (!base) {
     process.exit(1);
   }
   const port = await freePort();
-  server = spawn('python3', ['-m', 'http.server', String(port), '--bind', '127.0.0.1', '--directory', path.join(ROOT, 'www')], { stdio: 'ignore' });
+  server = spawn(
+    'python3',
+    ['-m', 'http.server', String(port), '--bind', '127.0.0.1', '--directory', path.join(ROOT, 'www')],
+    { stdio: 'ignore' },
+  );
   base = `http://127.0.0.1:${port}/`;
   for (let i = 0; i < 100; i++) {
     try {
@@ -80,7 +84,8 @@ const stats = (xs) => {
   const q = (p) => v[Math.min(v.length - 1, Math.floor(p * v.length))];
   return v.length ? { n: v.length, median: q(0.5), p90: q(0.9), min: v[0], max: v[v.length - 1] } : { n: 0 };
 };
-const round = (o) => JSON.parse(JSON.stringify(o, (k, x) => (typeof x === 'number' ? Math.round(x * 1000) / 1000 : x)));
+const round = (o) =>
+  JSON.parse(JSON.stringify(o, (_k, x) => (typeof x === 'number' ? Math.round(x * 1000) / 1000 : x)));
 
 const browser = await launch();
 const errors = [];
@@ -98,8 +103,13 @@ const setup = await page.evaluate(() => {
   const gl = document.getElementById('view').getContext('webgl2');
   const info = gl.getExtension('WEBGL_debug_renderer_info');
   return {
-    hand: r.hand.name, nq: r.nq, nz: r.nz, nc: r.nc, nl: r.nl,
-    canvas: [gl.drawingBufferWidth, gl.drawingBufferHeight], antialias: gl.getContextAttributes().antialias,
+    hand: r.hand.name,
+    nq: r.nq,
+    nz: r.nz,
+    nc: r.nc,
+    nl: r.nl,
+    canvas: [gl.drawingBufferWidth, gl.drawingBufferHeight],
+    antialias: gl.getContextAttributes().antialias,
     renderer: info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER),
     userAgent: navigator.userAgent,
   };
@@ -107,7 +117,10 @@ const setup = await page.evaluate(() => {
 
 /** Frame timings of `moves` slider moves done by `drive`. */
 async function series(drive, gpu) {
-  await page.evaluate((on) => { window.syngrasp.syncFrames(on); window.syngrasp.clearTimings(); }, gpu);
+  await page.evaluate((on) => {
+    window.syngrasp.syncFrames(on);
+    window.syngrasp.clearTimings();
+  }, gpu);
   const t0 = Date.now();
   await drive();
   await frames(page);
@@ -121,9 +134,20 @@ async function series(drive, gpu) {
   // The first frame of each drag: the first move after the start or after a release.
   const firsts = t.filter((x, i) => !x.keys.includes('~end') && (i === 0 || t[i - 1].keys.includes('~end')));
   return {
-    gpu_synced: gpu, frames: moves.length, drawn_at: sizes(moves, 'size'), drawing_buffers: sizes(t, 'buffer'), draft_share: moves.filter((x) => x.draft).length / Math.max(1, moves.length), analyses: moves.reduce((a, x) => a + x.analyses, 0),
-    gpu_wait: pick('gpuWait'), analysis: pick('analysis'), viewer: pick('viewer'), panels: pick('panels'), render: pick('render'), total: pick('total'),
-    input_to_frame: pick('inputToFrame'), frames_per_second: (1000 * moves.length) / wall,
+    gpu_synced: gpu,
+    frames: moves.length,
+    drawn_at: sizes(moves, 'size'),
+    drawing_buffers: sizes(t, 'buffer'),
+    draft_share: moves.filter((x) => x.draft).length / Math.max(1, moves.length),
+    analyses: moves.reduce((a, x) => a + x.analyses, 0),
+    gpu_wait: pick('gpuWait'),
+    analysis: pick('analysis'),
+    viewer: pick('viewer'),
+    panels: pick('panels'),
+    render: pick('render'),
+    total: pick('total'),
+    input_to_frame: pick('inputToFrame'),
+    frames_per_second: (1000 * moves.length) / wall,
     release_full_analysis: stats(releases.map((x) => x.analysis)),
     release_render: stats(releases.map((x) => x.render)),
     release_frame: stats(releases.map((x) => x.total)),

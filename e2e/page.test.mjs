@@ -12,7 +12,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { launch, frames, dragSlider } from './lib.mjs';
+import { dragSlider, frames, launch } from './lib.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const BASE_URL = process.env.BASE_URL;
@@ -28,7 +28,13 @@ if (!BASE_URL) {
 fs.mkdirSync(OUT, { recursive: true });
 
 const MINIMAL_SCENE = { version: 1, hand: { model: 'paradigmatic' } };
-const FLAT_TIPS = [[-37, 95, 0], [-24, 155, 0], [-8, 165, 0], [8, 155, 0], [24, 135, 0]];
+const FLAT_TIPS = [
+  [-37, 95, 0],
+  [-24, 155, 0],
+  [-8, 165, 0],
+  [8, 155, 0],
+  [24, 135, 0],
+];
 const GRASP_SCENE = {
   version: 1,
   hand: { model: 'paradigmatic' },
@@ -41,15 +47,49 @@ const GRASP_SCENE = {
   ],
 };
 // The keys `syngrasp analyze` prints for a grasp with contacts (shared/scene-format.md and extensions).
-const REPORT_KEYS = ['nq', 'nz', 'nc', 'nl', 'contacts', 'object_center', 'fingertips', 'joints', 'q', 'q_ref', 'S', 'hand', 'H', 'G', 'J',
-  'maps', 'internal_forces', 'grasp_analysis', 'controllable_internal_forces', 'rigid_body_motions', 'grasp_stiffness', 'quality', 'quality_JS',
-  'kinematic_manipulability', 'force_manipulability', 'quasistatic_hsolution', 'contact_forces', 'wrench_space', 'warnings'];
+const REPORT_KEYS = [
+  'nq',
+  'nz',
+  'nc',
+  'nl',
+  'contacts',
+  'object_center',
+  'fingertips',
+  'joints',
+  'q',
+  'q_ref',
+  'S',
+  'hand',
+  'H',
+  'G',
+  'J',
+  'maps',
+  'internal_forces',
+  'grasp_analysis',
+  'controllable_internal_forces',
+  'rigid_body_motions',
+  'grasp_stiffness',
+  'quality',
+  'quality_JS',
+  'kinematic_manipulability',
+  'force_manipulability',
+  'quasistatic_hsolution',
+  'contact_forces',
+  'wrench_space',
+  'warnings',
+];
 
 // Negative control: every WebGL draw call does nothing (clears still happen).
 const NO_DRAW_SCRIPT = () => {
   for (const proto of [WebGL2RenderingContext.prototype, WebGLRenderingContext.prototype]) {
-    for (const name of ['drawArrays', 'drawElements', 'drawArraysInstanced', 'drawElementsInstanced', 'drawRangeElements']) {
-      if (proto[name]) proto[name] = function () {};
+    for (const name of [
+      'drawArrays',
+      'drawElements',
+      'drawArraysInstanced',
+      'drawElementsInstanced',
+      'drawRangeElements',
+    ]) {
+      if (proto[name]) proto[name] = () => {};
     }
   }
 };
@@ -59,7 +99,8 @@ const browser = await launch();
 /** A fresh browser context and page, with page errors and console errors collected. */
 async function newPage(initScripts = [], { viewport = { width: 1024, height: 680 }, clipboard = false } = {}) {
   const context = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
-  if (clipboard) await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(BASE_URL).origin });
+  if (clipboard)
+    await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(BASE_URL).origin });
   if (NO_DRAW) await context.addInitScript(NO_DRAW_SCRIPT);
   for (const s of initScripts) await context.addInitScript(s);
   const page = await context.newPage();
@@ -93,7 +134,10 @@ const shown = async (page, key) => {
   const v = await page.locator(`[data-key="${key}"]`).first().getAttribute('data-value');
   return v === 'null' ? null : v === 'true' ? true : v === 'false' ? false : Number(v);
 };
-const shownQuality = async (page) => Object.fromEntries(await Promise.all(['mev', 'gii', 'msvg', 'dtsc', 'uot'].map(async (k) => [k, await shown(page, `quality.${k}`)])));
+const shownQuality = async (page) =>
+  Object.fromEntries(
+    await Promise.all(['mev', 'gii', 'msvg', 'dtsc', 'uot'].map(async (k) => [k, await shown(page, `quality.${k}`)])),
+  );
 
 /**
  * Waits until the view is at rest (no draft frames), draws it and, in the same task (the
@@ -132,8 +176,17 @@ async function canvasStats(page) {
     for (const [k, v] of counts) if (v > top) [top, background] = [v, k];
     const pixels = d.length / 4;
     return {
-      width: copy.width, height: copy.height, pixels, distinct: counts.size, hash, orange, dark, red, link,
-      background: [background >> 16, (background >> 8) & 255, background & 255], drawnShare: 1 - top / pixels,
+      width: copy.width,
+      height: copy.height,
+      pixels,
+      distinct: counts.size,
+      hash,
+      orange,
+      dark,
+      red,
+      link,
+      background: [background >> 16, (background >> 8) & 255, background & 255],
+      drawnShare: 1 - top / pixels,
     };
   });
 }
@@ -142,7 +195,10 @@ async function canvasStats(page) {
 function assertHandDrawn(stats, { tips = false, contacts = false } = {}) {
   assert.ok(stats.width >= 300 && stats.height >= 300, `canvas is ${stats.width}x${stats.height}`);
   assert.ok(stats.distinct >= 50, `only ${stats.distinct} distinct colours: the canvas is blank`);
-  assert.ok(stats.drawnShare > 0.01, `only ${(100 * stats.drawnShare).toFixed(2)}% of the canvas differs from the background`);
+  assert.ok(
+    stats.drawnShare > 0.01,
+    `only ${(100 * stats.drawnShare).toFixed(2)}% of the canvas differs from the background`,
+  );
   assert.ok(stats.dark >= 20, `only ${stats.dark} joint-coloured pixels`);
   assert.ok(stats.link >= 100, `only ${stats.link} link-coloured pixels`);
   if (tips) assert.ok(stats.orange >= 20, `only ${stats.orange} fingertip-coloured pixels`);
@@ -151,7 +207,11 @@ function assertHandDrawn(stats, { tips = false, contacts = false } = {}) {
 
 function assertTipsClose(actual, expected, tol = 1e-9) {
   assert.equal(actual.length, expected.length, 'number of fingertips');
-  actual.forEach((p, i) => p.forEach((x, k) => assert.ok(Math.abs(x - expected[i][k]) <= tol, `fingertip ${i}[${k}] = ${x}, expected ${expected[i][k]}`)));
+  actual.forEach((p, i) => {
+    p.forEach((x, k) => {
+      assert.ok(Math.abs(x - expected[i][k]) <= tol, `fingertip ${i}[${k}] = ${x}, expected ${expected[i][k]}`);
+    });
+  });
 }
 
 async function tab(page, name) {
@@ -170,7 +230,16 @@ test('the page loads the wasm, draws the default grasp and shows its analysis', 
   assertHandDrawn(stats, { contacts: true });
   assert.deepEqual(stats.background, [246, 247, 249], 'background colour');
   const legend = (await page.locator('#legend li').allTextContents()).join(' | ');
-  for (const item of ['link', 'joint', 'contact point', 'contact normal', 'contact force', 'friction cone', 'kinematic manipulability ellipsoid', 'force manipulability ellipsoid']) {
+  for (const item of [
+    'link',
+    'joint',
+    'contact point',
+    'contact normal',
+    'contact force',
+    'friction cone',
+    'kinematic manipulability ellipsoid',
+    'force manipulability ellipsoid',
+  ]) {
     assert.ok(legend.includes(item), `legend lists ${item}: ${legend}`);
   }
   assert.match(legend, /semi-axes [\d.]+ × [\d.]+ × [\d.]+ mm/, 'the ellipsoid’s true semi-axes are in the legend');
@@ -194,8 +263,17 @@ test('the page loads the wasm, draws the default grasp and shows its analysis', 
 
 test('the analysis panel follows every edit (its numbers are updated in place, not rebuilt)', async () => {
   const page = await openReady();
-  const stiffness = (page) => page.evaluate(() => [...document.querySelectorAll('[data-key^="grasp_stiffness."]')].map((el) => [el.dataset.key, Number(el.dataset.value)]));
-  const node0 = await page.evaluate(() => { window.__q0 = document.querySelector('[data-key="quality.gii"]'); return !!window.__q0; });
+  const stiffness = (page) =>
+    page.evaluate(() =>
+      [...document.querySelectorAll('[data-key^="grasp_stiffness."]')].map((el) => [
+        el.dataset.key,
+        Number(el.dataset.value),
+      ]),
+    );
+  const node0 = await page.evaluate(() => {
+    window.__q0 = document.querySelector('[data-key="quality.gii"]');
+    return !!window.__q0;
+  });
   assert.ok(node0, 'the panel shows gii');
   let previous = null;
   for (const z of [0.3, -0.2, 0.45]) {
@@ -213,7 +291,11 @@ test('the analysis panel follows every edit (its numbers are updated in place, n
     assert.notDeepEqual(r.quality, previous, 'each edit changed the indices');
     previous = r.quality;
   }
-  assert.equal(await page.evaluate(() => window.__q0.isConnected), true, 'the same node was updated (no rebuild for a same-shaped analysis)');
+  assert.equal(
+    await page.evaluate(() => window.__q0.isConnected),
+    true,
+    'the same node was updated (no rebuild for a same-shaped analysis)',
+  );
   noErrors(page);
   await page.context().close();
 });
@@ -224,22 +306,50 @@ test('the stiffness can be edited as full matrices (JSON); a wrong size is refus
   await page.click('#tab-hand');
   await page.click('#stiffness-editor summary');
   const text = page.locator('#stiffness-json');
-  assert.deepEqual(JSON.parse(await text.inputValue()), { contact: 1, joint: 1, synergy: 1 }, 'the editor starts from the scene’s stiffness');
+  assert.deepEqual(
+    JSON.parse(await text.inputValue()),
+    { contact: 1, joint: 1, synergy: 1 },
+    'the editor starts from the scene’s stiffness',
+  );
   // Kq: a full matrix (stiffer distal joints, coupled to their neighbours).
   const n = before.q.length;
-  const kq = Array.from({ length: n }, (_, i) => Array.from({ length: n }, (_, j) => (i === j ? 2 + (i % 4) : Math.abs(i - j) === 1 ? 0.25 : 0)));
+  const kq = Array.from({ length: n }, (_, i) =>
+    Array.from({ length: n }, (_, j) => (i === j ? 2 + (i % 4) : Math.abs(i - j) === 1 ? 0.25 : 0)),
+  );
   await text.fill(JSON.stringify({ contact: 1, joint: kq, synergy: 1 }));
   await page.click('#stiffness-json-apply');
   await frames(page);
   const after = await report(page);
   assert.equal(await isVisible(page, '#message'), false, 'no error');
-  assert.deepEqual(await page.evaluate(() => window.syngrasp.scene().stiffness.joint), kq, 'the scene holds the matrix');
+  assert.deepEqual(
+    await page.evaluate(() => window.syngrasp.scene().stiffness.joint),
+    kq,
+    'the scene holds the matrix',
+  );
   assert.notDeepEqual(after.grasp_stiffness, before.grasp_stiffness, 'K follows Kq');
-  assert.equal(await page.locator('#stiffness-inputs input').first().isDisabled(), true, 'the scalar inputs are off for a matrix');
-  assert.deepEqual(JSON.parse(await page.locator('#stiffness-json').inputValue()).joint, kq, 'the editor shows the matrix');
+  assert.equal(
+    await page.locator('#stiffness-inputs input').first().isDisabled(),
+    true,
+    'the scalar inputs are off for a matrix',
+  );
+  assert.deepEqual(
+    JSON.parse(await page.locator('#stiffness-json').inputValue()).joint,
+    kq,
+    'the editor shows the matrix',
+  );
   await shot(page, 'stiffness-matrix');
   // A 3 x 3 Kq for a 20-joint hand: refused, with the field named; the scene is kept.
-  await page.locator('#stiffness-json').fill(JSON.stringify({ contact: 1, joint: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], synergy: 1 }));
+  await page.locator('#stiffness-json').fill(
+    JSON.stringify({
+      contact: 1,
+      joint: [
+        [1, 0, 0],
+        [0, 1, 0],
+        [0, 0, 1],
+      ],
+      synergy: 1,
+    }),
+  );
   await page.click('#stiffness-json-apply');
   await page.waitForFunction(() => !document.getElementById('message').hidden);
   assert.match(await page.locator('#message-text').textContent(), /stiffness\.joint: expected a 20x20 matrix, got 3x3/);
@@ -283,24 +393,24 @@ test('report() has the CLI’s keys; scene() round trips through load(); a bad s
   assertHandDrawn(await canvasStats(page), { tips: true });
   // A bad scene: the core's message, and the scene stays.
   {
-  const s0 = await scene(page);
-  const messages = await page.evaluate(async () => {
-    const out = [];
-    for (const bad of [{ version: 1, hand: { model: 'paradigmatic' }, q: [1, 2] }, '{"version":1,', 42]) {
-      try {
-        await window.syngrasp.load(bad);
-        out.push(null);
-      } catch (e) {
-        out.push(e.message);
+    const s0 = await scene(page);
+    const messages = await page.evaluate(async () => {
+      const out = [];
+      for (const bad of [{ version: 1, hand: { model: 'paradigmatic' }, q: [1, 2] }, '{"version":1,', 42]) {
+        try {
+          await window.syngrasp.load(bad);
+          out.push(null);
+        } catch (e) {
+          out.push(e.message);
+        }
       }
-    }
-    return out;
-  });
-  assert.ok(messages[0] && messages[0].includes('q: expected 20 values, got 2'), `message: ${messages[0]}`);
-  assert.ok(messages[1], 'truncated JSON is rejected');
-  assert.ok(messages[2], 'a number is rejected');
-  assert.deepEqual(await scene(page), s0, 'the scene is unchanged');
-  assert.equal((await report(page)).nc, 0);
+      return out;
+    });
+    assert.ok(messages[0]?.includes('q: expected 20 values, got 2'), `message: ${messages[0]}`);
+    assert.ok(messages[1], 'truncated JSON is rejected');
+    assert.ok(messages[2], 'a number is rejected');
+    assert.deepEqual(await scene(page), s0, 'the scene is unchanged');
+    assert.equal((await report(page)).nc, 0);
   }
   noErrors(page);
   await page.context().close();
@@ -326,15 +436,30 @@ test('dragging a synergy slider with the mouse changes the indices shown and in 
   const state = await page.evaluate(() => window.syngrasp.state());
   assert.ok(Math.abs(state.synergies.z[0] - z) < 1e-12, 'the session holds the slider’s z');
   const qDiff = after.q.map((q, i) => q - state.synergies.reference[i]);
-  after.S.forEach((row, i) => assert.ok(Math.abs(qDiff[i] - row[0] * z) < 1e-9, `q[${i}] = q_ref + S z`));
+  after.S.forEach((row, i) => {
+    assert.ok(Math.abs(qDiff[i] - row[0] * z) < 1e-9, `q[${i}] = q_ref + S z`);
+  });
   // One analysis per frame that had an edit, plus one in full when the drag ended.
   const timings = await page.evaluate(() => window.syngrasp.timings());
   const count = (await page.evaluate(() => window.syngrasp.analysisCount())) - count0;
   assert.ok(timings.length >= 3, `${timings.length} frames`);
-  assert.equal(count, timings.reduce((a, t) => a + t.analyses, 0), 'every analysis happened in a frame');
-  assert.ok(timings.every((t) => t.analyses <= 1 + (t.keys.includes('~end') ? 1 : 0)), 'at most one analysis per slider frame');
-  assert.ok(timings.some((t) => t.keys.includes('~end')), 'the release re-analysed in full');
-  assert.ok(after.wrench_space && typeof after.wrench_space.epsilon_l1 === 'number', 'after the release the report has the wrench space');
+  assert.equal(
+    count,
+    timings.reduce((a, t) => a + t.analyses, 0),
+    'every analysis happened in a frame',
+  );
+  assert.ok(
+    timings.every((t) => t.analyses <= 1 + (t.keys.includes('~end') ? 1 : 0)),
+    'at most one analysis per slider frame',
+  );
+  assert.ok(
+    timings.some((t) => t.keys.includes('~end')),
+    'the release re-analysed in full',
+  );
+  assert.ok(
+    after.wrench_space && typeof after.wrench_space.epsilon_l1 === 'number',
+    'after the release the report has the wrench space',
+  );
   assert.equal(await page.locator('#wrench-stale').count(), 0, 'no stale note after the release');
   // The ghost of the reference posture is drawn and listed.
   assert.ok((await page.locator('#legend li').allTextContents()).some((t) => t.includes('reference posture')));
@@ -353,23 +478,47 @@ test('arrow keys step the sliders with light frames until they settle; report() 
   await frames(page);
   // Key steps are light frames like a drag's (no hull, drafts); report() then finishes
   // them, so it is the complete analysis.
-  const steps = (await page.evaluate(() => window.syngrasp.timings())).slice(seen).filter((t) => t.keys.some((k) => !k.startsWith('~')));
+  const steps = (await page.evaluate(() => window.syngrasp.timings()))
+    .slice(seen)
+    .filter((t) => t.keys.some((k) => !k.startsWith('~')));
   assert.ok(steps.length >= 1, 'the key steps were applied in frames');
-  assert.ok(steps.every((t) => t.draft && t.analyses === 1), `key-step frames are drafts with one analysis: ${JSON.stringify(steps)}`);
+  assert.ok(
+    steps.every((t) => t.draft && t.analyses === 1),
+    `key-step frames are drafts with one analysis: ${JSON.stringify(steps)}`,
+  );
   assert.equal(await page.evaluate(() => window.syngrasp.draft()), true, 'still stepping: draft frames');
-  assert.equal(await page.locator('#wrench-stale').count(), 1, 'still stepping: the wrench space is marked as from before');
+  assert.equal(
+    await page.locator('#wrench-stale').count(),
+    1,
+    'still stepping: the wrench space is marked as from before',
+  );
   const r = await report(page);
   assert.ok(r.q[5] > q0, `joint 5 moved: ${q0} -> ${r.q[5]}`);
-  assert.ok(r.wrench_space && typeof r.wrench_space.epsilon_l1 === 'number', 'report() after key steps is the full analysis');
-  assert.equal(await page.evaluate(() => window.syngrasp.draft()), false, 'full-size frames once the steps are finished');
+  assert.ok(
+    r.wrench_space && typeof r.wrench_space.epsilon_l1 === 'number',
+    'report() after key steps is the full analysis',
+  );
+  assert.equal(
+    await page.evaluate(() => window.syngrasp.draft()),
+    false,
+    'full-size frames once the steps are finished',
+  );
   assert.equal(await page.locator('#wrench-stale').count(), 0, 'no stale note once the steps are finished');
   // A rejected scene in the middle of key steps leaves a complete analysis behind.
   await page.focus('#joint-5');
   await page.keyboard.press('ArrowRight');
-  const rejected = await page.evaluate(() => window.syngrasp.load('{"version":1,"hand":{"model":"nope"}}').then(() => null, (e) => String(e.message ?? e)));
-  assert.ok(rejected && rejected.includes('nope'), `the bad scene is rejected: ${rejected}`);
+  const rejected = await page.evaluate(() =>
+    window.syngrasp.load('{"version":1,"hand":{"model":"nope"}}').then(
+      () => null,
+      (e) => String(e.message ?? e),
+    ),
+  );
+  assert.ok(rejected?.includes('nope'), `the bad scene is rejected: ${rejected}`);
   const after = await page.evaluate(() => window.syngrasp.setJoint(6, 0.1));
-  assert.ok(after.wrench_space && typeof after.wrench_space.epsilon_l1 === 'number', 'edits after the rejected scene analyse in full');
+  assert.ok(
+    after.wrench_space && typeof after.wrench_space.epsilon_l1 === 'number',
+    'edits after the rejected scene analyse in full',
+  );
   await page.focus('#tab-hand');
   await page.keyboard.press('ArrowRight');
   assert.equal(await isVisible(page, '#panel-grasp'), true, 'arrow keys move between tabs');
@@ -412,7 +561,9 @@ test('a share link round-trip gives the identical scene, numbers and picture; a 
     return url.slice(url.indexOf('#'));
   }, GRASP_SCENE);
   assert.equal((await report(other)).nc, 0);
-  await other.evaluate((f) => { location.hash = f; }, fragment);
+  await other.evaluate((f) => {
+    location.hash = f;
+  }, fragment);
   await other.waitForFunction(() => window.syngrasp.report().nc === 4);
   assert.deepEqual((await scene(other)).q, GRASP_SCENE.q);
   assert.equal(await isVisible(other, '#message'), false);
@@ -430,7 +581,23 @@ test('bad links (malformed, truncated, hostile) show a clear message and open th
     return window.syngrasp.shareUrl();
   }, GRASP_SCENE);
   const hostile = await probe.evaluate(async () => {
-    const hand = { name: '<img src=x onerror="window.__injected=1">', fingers: [{ dh: [[0, 40, 0, 0], [0, 30, 0, 0]], base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] }] };
+    const hand = {
+      name: '<img src=x onerror="window.__injected=1">',
+      fingers: [
+        {
+          dh: [
+            [0, 40, 0, 0],
+            [0, 30, 0, 0],
+          ],
+          base: [
+            [1, 0, 0, 0],
+            [0, 1, 0, 0],
+            [0, 0, 1, 0],
+            [0, 0, 0, 1],
+          ],
+        },
+      ],
+    };
     await window.syngrasp.load({ version: 1, hand, contacts: [{ finger: 0, link: 5 }] }).catch(() => {});
     return null;
   });
@@ -454,9 +621,13 @@ test('bad links (malformed, truncated, hostile) show a clear message and open th
       await page.evaluate(() => window.syngrasp.ready);
     } else {
       // ... or changing the fragment of the open page.
-      await page.evaluate(() => { document.getElementById('message').hidden = true; });
+      await page.evaluate(() => {
+        document.getElementById('message').hidden = true;
+      });
       await page.evaluate((s) => window.syngrasp.load(s), GRASP_SCENE);
-      await page.evaluate((h) => { location.hash = h; }, hash);
+      await page.evaluate((h) => {
+        location.hash = h;
+      }, hash);
       await page.waitForFunction(() => !document.getElementById('message').hidden);
     }
     assert.equal(await isVisible(page, '#message'), true, `the error is visible for ${hash.slice(0, 30)}`);
@@ -494,10 +665,16 @@ test('each of the paper’s examples loads and shows its numbers beside the pape
     const rows = await page.locator(`#example-${name} tbody tr`).count();
     assert.ok(rows >= 1, `${name}: ${rows} rows`);
     const ours = await page.locator(`#example-${name} td.ours`).allTextContents();
-    assert.ok(ours.some((t) => /\d/.test(t)), `${name}: our numbers are shown`);
+    assert.ok(
+      ours.some((t) => /\d/.test(t)),
+      `${name}: our numbers are shown`,
+    );
     if (want.paper) {
       const paper = await page.locator(`#example-${name} td.paper`).allTextContents();
-      assert.ok(paper.some((t) => /\d/.test(t)), `${name}: the paper's numbers are shown`);
+      assert.ok(
+        paper.some((t) => /\d/.test(t)),
+        `${name}: the paper's numbers are shown`,
+      );
     }
     const r = await report(page);
     if (want.hand) assert.equal(r.hand.name, want.hand, `${name} opened its scene`);
@@ -526,12 +703,18 @@ test('the inspector copies a matrix as CSV (and JSON)', async () => {
   await page.click('#copy-csv');
   await page.waitForFunction(() => /Copied/.test(document.getElementById('inspector-status').textContent));
   const csv = await page.evaluate(() => navigator.clipboard.readText());
-  const rows = csv.trim().split('\n').map((l) => l.split(',').map(Number));
+  const rows = csv
+    .trim()
+    .split('\n')
+    .map((l) => l.split(',').map(Number));
   assert.deepEqual(rows, (await report(page)).G, 'the CSV is G, full precision');
   await page.selectOption('#inspector-matrix', 'K');
   await page.click('#copy-json');
   await page.waitForFunction(() => /as JSON/.test(document.getElementById('inspector-status').textContent));
-  assert.deepEqual(JSON.parse(await page.evaluate(() => navigator.clipboard.readText())), (await report(page)).grasp_stiffness);
+  assert.deepEqual(
+    JSON.parse(await page.evaluate(() => navigator.clipboard.readText())),
+    (await report(page)).grasp_stiffness,
+  );
   await shot(page, 'inspector');
   noErrors(page);
   await page.context().close();
@@ -579,7 +762,11 @@ test('clicking a link in the view adds a contact there', async () => {
   const at = await page.evaluate((p) => window.syngrasp.project(p), mid);
   const box = await page.locator('#view').boundingBox();
   assert.ok(at && at[0] > 0 && at[1] > 0 && at[0] < box.width && at[1] < box.height, `on screen: ${at}`);
-  assert.equal((await page.evaluate(([x, y]) => window.syngrasp.pick(x, y), at))?.finger, 3, 'the link is under that pixel');
+  assert.equal(
+    (await page.evaluate(([x, y]) => window.syngrasp.pick(x, y), at))?.finger,
+    3,
+    'the link is under that pixel',
+  );
   await page.click('#pick-mode');
   assert.equal(await page.locator('#pick-mode').getAttribute('aria-pressed'), 'true');
   await page.mouse.click(box.x + at[0], box.y + at[1]);
@@ -635,30 +822,50 @@ test('a solid object is drawn, and closing the hand on it finds contacts', async
 
 test('the planner runs in chunks with progress, cancels, sorts, and a row loads its grasp', async () => {
   const page = await openReady();
-  await page.evaluate(() => window.syngrasp.load({ version: 1, hand: { model: 'three_fingered' }, object: { shape: 'cube', center: [-10, 60, -40], size: 50 } }));
+  await page.evaluate(() =>
+    window.syngrasp.load({
+      version: 1,
+      hand: { model: 'three_fingered' },
+      object: { shape: 'cube', center: [-10, 60, -40], size: 50 },
+    }),
+  );
   await tab(page, 'planner');
   await page.fill('#plan-n', '12');
   await page.selectOption('#plan-quality', 'uot');
   // The page keeps drawing frames while the planner runs.
   await page.evaluate(() => {
     window.__frames = 0;
-    const tick = () => { window.__frames += 1; if (window.__frames < 1e6) requestAnimationFrame(tick); };
+    const tick = () => {
+      window.__frames += 1;
+      if (window.__frames < 1e6) requestAnimationFrame(tick);
+    };
     requestAnimationFrame(tick);
   });
   await page.click('#plan-start');
   await page.waitForSelector('#plan-table', { timeout: 30_000 });
-  const progress = await page.evaluate(() => [document.getElementById('plan-progress').value, document.getElementById('plan-progress').max]);
+  const progress = await page.evaluate(() => [
+    document.getElementById('plan-progress').value,
+    document.getElementById('plan-progress').max,
+  ]);
   assert.deepEqual(progress, [12, 12], 'the progress bar is full');
-  assert.ok(await page.evaluate(() => window.__frames) > 1, 'frames were drawn while planning');
+  assert.ok((await page.evaluate(() => window.__frames)) > 1, 'frames were drawn while planning');
   assert.equal(await page.locator('#plan-table tbody tr').count(), 12);
   assert.match(await page.locator('#plan-status').textContent(), /Done: 12 pregrasps/);
   // Sort by UOT (smaller first) by clicking its header.
   await page.click('#plan-table th[data-key="uot"] button');
-  let uots = (await page.locator('#plan-table tbody tr td:nth-child(7)').evaluateAll((tds) => tds.map((t) => t.dataset.value))).filter((v) => v !== 'null').map(Number);
+  let uots = (
+    await page.locator('#plan-table tbody tr td:nth-child(7)').evaluateAll((tds) => tds.map((t) => t.dataset.value))
+  )
+    .filter((v) => v !== 'null')
+    .map(Number);
   const sortedUp = [...uots].sort((a, b) => a - b);
   assert.deepEqual(uots, sortedUp, 'ascending by UOT');
   await page.click('#plan-table th[data-key="uot"] button');
-  uots = (await page.locator('#plan-table tbody tr td:nth-child(7)').evaluateAll((tds) => tds.map((t) => t.dataset.value))).filter((v) => v !== 'null').map(Number);
+  uots = (
+    await page.locator('#plan-table tbody tr td:nth-child(7)').evaluateAll((tds) => tds.map((t) => t.dataset.value))
+  )
+    .filter((v) => v !== 'null')
+    .map(Number);
   assert.deepEqual(uots, [...sortedUp].reverse(), 'descending on a second click');
   // Click the row of rank 0: its grasp loads.
   const row = page.locator('#plan-table tbody tr[data-rank="0"]');
@@ -674,14 +881,24 @@ test('the planner runs in chunks with progress, cancels, sorts, and a row loads 
   const again = await page.evaluate(() => window.syngrasp.plan({ pregrasps: 12, quality: 'uot', seed: 1 }));
   assert.equal(again.hand.name, 'three_fingered (pregrasp offset)');
   assert.equal(again.candidates.length, 12);
-  assert.deepEqual(again.candidates.map((c) => c.quality.uot).sort(), (await page.locator('#plan-table tbody tr td:nth-child(7)').evaluateAll((tds) => tds.map((t) => (t.dataset.value === 'null' ? null : Number(t.dataset.value))))).sort(), 'the same grasps');
+  assert.deepEqual(
+    again.candidates.map((c) => c.quality.uot).sort(),
+    (
+      await page
+        .locator('#plan-table tbody tr td:nth-child(7)')
+        .evaluateAll((tds) => tds.map((t) => (t.dataset.value === 'null' ? null : Number(t.dataset.value))))
+    ).sort(),
+    'the same grasps',
+  );
   assert.equal(first.length, 12);
   // Cancel a long run.
   await page.fill('#plan-n', '2000');
   await page.click('#plan-start');
   await page.waitForFunction(() => /of 2000/.test(document.getElementById('plan-status').textContent));
   await page.click('#plan-cancel', { timeout: 5000 });
-  await page.waitForFunction(() => /Cancelled/.test(document.getElementById('plan-status').textContent), null, { timeout: 10_000 });
+  await page.waitForFunction(() => /Cancelled/.test(document.getElementById('plan-status').textContent), null, {
+    timeout: 10_000,
+  });
   const n = await page.locator('#plan-table tbody tr').count();
   assert.ok(n > 0 && n < 2000, `${n} candidates after cancelling`);
   // Through the API.
@@ -703,10 +920,18 @@ test('export and import the scene as JSON, export the view as PNG', async () => 
   assert.ok(bytes.length > 5000, `a picture (${bytes.length} bytes)`);
   fs.copyFileSync(await png.path(), path.join(OUT, 'exported-view.png'));
   await page.evaluate(() => window.syngrasp.load({ version: 1, hand: { model: 'modular' } }));
-  await page.setInputFiles('#import-file', { name: 'grasp.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+  await page.setInputFiles('#import-file', {
+    name: 'grasp.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from(text),
+  });
   await page.waitForFunction(() => window.syngrasp.report().nc === 4);
   assert.deepEqual(await scene(page), JSON.parse(text), 'the imported file is open');
-  await page.setInputFiles('#import-file', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 1, "hand": ') });
+  await page.setInputFiles('#import-file', {
+    name: 'broken.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from('{"version": 1, "hand": '),
+  });
   await page.waitForSelector('#message:not([hidden])');
   assert.match(await page.locator('#message-text').textContent(), /broken\.json could not be opened/);
   assert.equal((await report(page)).nc, 4, 'a broken file keeps the scene');
@@ -722,10 +947,40 @@ test('choosing another hand and a custom hand file', async () => {
   assert.equal(r.nc, 3, 'a fingertip contact per finger');
   assert.equal(await page.locator('#joint-sliders input[type=range]').count(), 8);
   assert.equal(await page.locator('#summary-nq').textContent(), '8');
-  const hand = { name: 'two-finger gripper', fingers: [
-    { dh: [[0, 40, 0, 0], [0, 30, 0, 0]], base: [[1, 0, 0, -20], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] },
-    { dh: [[0, 40, 0, 0], [0, 30, 0, 0]], base: [[-1, 0, 0, 20], [0, 1, 0, 0], [0, 0, -1, 0], [0, 0, 0, 1]] }] };
-  await page.setInputFiles('#hand-file', { name: 'gripper.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(hand)) });
+  const hand = {
+    name: 'two-finger gripper',
+    fingers: [
+      {
+        dh: [
+          [0, 40, 0, 0],
+          [0, 30, 0, 0],
+        ],
+        base: [
+          [1, 0, 0, -20],
+          [0, 1, 0, 0],
+          [0, 0, 1, 0],
+          [0, 0, 0, 1],
+        ],
+      },
+      {
+        dh: [
+          [0, 40, 0, 0],
+          [0, 30, 0, 0],
+        ],
+        base: [
+          [-1, 0, 0, 20],
+          [0, 1, 0, 0],
+          [0, 0, -1, 0],
+          [0, 0, 0, 1],
+        ],
+      },
+    ],
+  };
+  await page.setInputFiles('#hand-file', {
+    name: 'gripper.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from(JSON.stringify(hand)),
+  });
   await page.waitForFunction(() => window.syngrasp.report().nq === 4);
   r = await report(page);
   assert.equal(r.hand.name, 'two-finger gripper');
@@ -769,7 +1024,12 @@ async function seenPicture(page) {
         n += 1;
         sx += x;
         sy += y;
-        [box[0], box[1], box[2], box[3]] = [Math.min(box[0], x), Math.min(box[1], y), Math.max(box[2], x), Math.max(box[3], y)];
+        [box[0], box[1], box[2], box[3]] = [
+          Math.min(box[0], x),
+          Math.min(box[1], y),
+          Math.max(box[2], x),
+          Math.max(box[3], y),
+        ];
       }
     }
     return { n, centroid: [sx / Math.max(1, n), sy / Math.max(1, n)], box };
@@ -788,17 +1048,26 @@ async function checkDrafts(query, { inPlace }) {
   // draws one before they end.
   const page = await openReady(`${query}${query ? '&' : '?'}wheelsettle=1500`);
   await frames(page);
-  const size = () => page.evaluate(() => {
-    const c = document.getElementById('view');
-    return { width: c.width, height: c.height, css: [c.clientWidth, c.clientHeight], draft: window.syngrasp.draft(), viewBox: getComputedStyle(c).objectViewBox };
-  });
+  const size = () =>
+    page.evaluate(() => {
+      const c = document.getElementById('view');
+      return {
+        width: c.width,
+        height: c.height,
+        css: [c.clientWidth, c.clientHeight],
+        draft: window.syngrasp.draft(),
+        viewBox: getComputedStyle(c).objectViewBox,
+      };
+    });
   const { css } = await size();
   const half = css.map((v) => Math.round(v / 2));
   // Every change of the canvas's width or height attribute (each resizes the drawing buffer).
   await page.evaluate(() => {
     window.bufferResizes = [];
-    new MutationObserver((records) => window.bufferResizes.push(...records.map((r) => r.attributeName)))
-      .observe(document.getElementById('view'), { attributes: true, attributeFilter: ['width', 'height'] });
+    new MutationObserver((records) => window.bufferResizes.push(...records.map((r) => r.attributeName))).observe(
+      document.getElementById('view'),
+      { attributes: true, attributeFilter: ['width', 'height'] },
+    );
   });
   const atRest = async (what) => {
     const s = await size();
@@ -826,18 +1095,20 @@ async function checkDrafts(query, { inPlace }) {
   const at = (f) => box.x + 8 + f * (box.width - 16);
   await page.evaluate(() => window.syngrasp.clearTimings());
   // The view now (drawn whole, with the meshes of the moment), as a hash of its pixels.
-  const drawnHash = () => page.evaluate(() => {
-    window.syngrasp.draw();
-    const src = document.getElementById('view');
-    const copy = document.createElement('canvas');
-    [copy.width, copy.height] = [src.width, src.height];
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(src, 0, 0);
-    const d = ctx.getImageData(0, 0, copy.width, copy.height).data;
-    let hash = 2166136261;
-    for (let i = 0; i < d.length; i += 4) hash = Math.imul(hash ^ ((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]), 16777619) >>> 0;
-    return hash;
-  });
+  const drawnHash = () =>
+    page.evaluate(() => {
+      window.syngrasp.draw();
+      const src = document.getElementById('view');
+      const copy = document.createElement('canvas');
+      [copy.width, copy.height] = [src.width, src.height];
+      const ctx = copy.getContext('2d');
+      ctx.drawImage(src, 0, 0);
+      const d = ctx.getImageData(0, 0, copy.width, copy.height).data;
+      let hash = 2166136261;
+      for (let i = 0; i < d.length; i += 4)
+        hash = Math.imul(hash ^ ((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]), 16777619) >>> 0;
+      return hash;
+    });
   await page.mouse.move(at(0.5), y);
   await page.mouse.down();
   await page.mouse.move(at(0.52), y);
@@ -853,12 +1124,21 @@ async function checkDrafts(query, { inPlace }) {
   await atRest('after the slider is released');
   const t = await page.evaluate(() => window.syngrasp.timings());
   const moves = t.filter((x) => !x.keys.includes('~end'));
-  assert.ok(moves.length >= 2 && moves.every((x) => x.draft), `every frame of the drag was a draft (${moves.map((x) => x.draft)})`);
-  assert.ok(moves.every((x) => String(x.size) === String(half)), `the drafts were drawn at half size (${moves.map((x) => x.size).join(' ')})`);
+  assert.ok(
+    moves.length >= 2 && moves.every((x) => x.draft),
+    `every frame of the drag was a draft (${moves.map((x) => x.draft)})`,
+  );
+  assert.ok(
+    moves.every((x) => String(x.size) === String(half)),
+    `the drafts were drawn at half size (${moves.map((x) => x.size).join(' ')})`,
+  );
   const release = t.find((x) => x.keys.includes('~end'));
   assert.ok(release && !release.draft, 'the release frame is not a draft');
   assert.deepEqual(release.size, css, 'the release frame is drawn full size');
-  assert.ok(t.every((x) => String(x.buffer) === String(css)), `every frame had the full-size drawing buffer (${t.map((x) => x.buffer).join(' ')})`);
+  assert.ok(
+    t.every((x) => String(x.buffer) === String(css)),
+    `every frame had the full-size drawing buffer (${t.map((x) => x.buffer).join(' ')})`,
+  );
   assertHandDrawn(await canvasStats(page), { contacts: true });
   // The camera, orbiting.
   const view = await page.locator('#view').boundingBox();
@@ -881,7 +1161,10 @@ async function checkDrafts(query, { inPlace }) {
   const draft = await seenPicture(page);
   const off = Math.hypot(draft.centroid[0] - home.centroid[0], draft.centroid[1] - home.centroid[1]);
   assert.ok(off < 4, `the draft is seen where the full frame is (centroids ${draft.centroid} and ${home.centroid})`);
-  assert.ok(draft.box.every((v, k) => Math.abs(v - home.box[k]) <= 6), `and as large (boxes ${draft.box} and ${home.box})`);
+  assert.ok(
+    draft.box.every((v, k) => Math.abs(v - home.box[k]) <= 6),
+    `and as large (boxes ${draft.box} and ${home.box})`,
+  );
   assert.ok(draft.n > 0.8 * home.n && draft.n < 1.25 * home.n, `with as many drawn pixels (${draft.n} and ${home.n})`);
   await page.waitForFunction(() => !window.syngrasp.draft(), null, { timeout: 10000 });
   await frames(page);
@@ -951,7 +1234,21 @@ test('text from a scene is shown as text, never as HTML', async () => {
   const name = '<img src=x onerror="window.__injected=1">';
   const hand = {
     name,
-    fingers: [{ name, dh: [[0, 40, 0, 0], [0, 30, 0, 0]], base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] }],
+    fingers: [
+      {
+        name,
+        dh: [
+          [0, 40, 0, 0],
+          [0, 30, 0, 0],
+        ],
+        base: [
+          [1, 0, 0, 0],
+          [0, 1, 0, 0],
+          [0, 0, 1, 0],
+          [0, 0, 0, 1],
+        ],
+      },
+    ],
   };
   await page.evaluate((h) => window.syngrasp.load({ version: 1, hand: h, contacts: [{ finger: 0, tip: true }] }), hand);
   assert.equal(await page.locator('#summary-hand').textContent(), name);
@@ -976,7 +1273,9 @@ test('the layout: panels beside the view on a laptop, below it on a tablet', asy
   assert.ok(c2.y >= v2.y + v2.height - 1, 'controls below the view');
   assert.ok(a2.y >= c2.y + c2.height - 1, 'then the analysis');
   assert.ok(v2.width > 700, 'the view spans the width');
-  const overflow = await narrow.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+  const overflow = await narrow.evaluate(
+    () => document.documentElement.scrollWidth - document.documentElement.clientWidth,
+  );
   assert.ok(overflow <= 0, `no horizontal scrolling (${overflow} px)`);
   await shot(narrow, 'tablet', { fullPage: true });
   noErrors(narrow);
@@ -993,8 +1292,13 @@ test('without WebGL2 the page says so in plain words (and still analyses)', asyn
   const page = await newPage([noWebgl2]);
   await page.goto(BASE_URL);
   await page.waitForFunction(() => window.syngrasp);
-  const err = await page.evaluate(() => window.syngrasp.ready.then(() => null, (e) => e.message));
-  assert.ok(err && err.includes('WebGL2'), `ready rejects: ${err}`);
+  const err = await page.evaluate(() =>
+    window.syngrasp.ready.then(
+      () => null,
+      (e) => e.message,
+    ),
+  );
+  assert.ok(err?.includes('WebGL2'), `ready rejects: ${err}`);
   assert.equal(await isVisible(page, '#message'), true);
   assert.match(await page.locator('#message-text').textContent(), /needs WebGL2/);
   assert.equal((await report(page)).nq, 20);
@@ -1004,11 +1308,20 @@ test('without WebGL2 the page says so in plain words (and still analyses)', asyn
 });
 
 test('without WebAssembly the page says so in plain words', async () => {
-  const page = await newPage([() => { delete window.WebAssembly; }]);
+  const page = await newPage([
+    () => {
+      delete window.WebAssembly;
+    },
+  ]);
   await page.goto(BASE_URL);
   await page.waitForFunction(() => window.syngrasp);
-  const err = await page.evaluate(() => window.syngrasp.ready.then(() => null, (e) => e.message));
-  assert.ok(err && err.includes('WebAssembly'), `ready rejects: ${err}`);
+  const err = await page.evaluate(() =>
+    window.syngrasp.ready.then(
+      () => null,
+      (e) => e.message,
+    ),
+  );
+  assert.ok(err?.includes('WebAssembly'), `ready rejects: ${err}`);
   assert.equal(await isVisible(page, '#message'), true);
   assert.match(await page.locator('#message-text').textContent(), /needs WebAssembly/);
   await page.context().close();
@@ -1031,12 +1344,14 @@ for (const { name, fn } of tests.filter((t) => t.name.includes(FILTER))) {
     console.log(`ok   ${name} (${Date.now() - t0} ms)`);
   } catch (e) {
     failed += 1;
-    console.log(`FAIL ${name} (${Date.now() - t0} ms)\n     ${String(e && e.message).split('\n').join('\n     ')}`);
+    console.log(`FAIL ${name} (${Date.now() - t0} ms)\n     ${String(e?.message).split('\n').join('\n     ')}`);
   } finally {
     clearTimeout(timer);
   }
 }
 await browser.close();
-console.log(`screenshots in ${path.relative(process.cwd(), OUT) || '.'}; ${((Date.now() - started) / 1000).toFixed(1)} s${NO_DRAW ? ' (E2E_NO_DRAW=1: draw calls disabled)' : ''}`);
+console.log(
+  `screenshots in ${path.relative(process.cwd(), OUT) || '.'}; ${((Date.now() - started) / 1000).toFixed(1)} s${NO_DRAW ? ' (E2E_NO_DRAW=1: draw calls disabled)' : ''}`,
+);
 console.log(`${passed} passed, ${failed} failed`);
 process.exit(failed === 0 ? 0 : 1);

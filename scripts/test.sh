@@ -24,6 +24,7 @@ step() {
 }
 
 step fmt cargo fmt --check
+step js-lint tools/node_modules/.bin/biome ci --colors=off .
 step clippy cargo clippy --all-targets -- -D warnings
 step clippy-wasm cargo clippy --target "$WASM_TARGET" --all-targets -- -D warnings
 step test cargo test

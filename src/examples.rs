@@ -28,7 +28,8 @@ pub fn run(name: &str) -> Result<Value> {
     }
 }
 
-fn tips(n: usize) -> Vec<ContactSpec> {
+/// A hard-finger contact at the tip of each of the first `n` fingers (`SGaddFtipContact`).
+pub fn tips(n: usize) -> Vec<ContactSpec> {
     (0..n).map(|f| ContactSpec { finger: f, place: ContactPlace::Tip, kind: ContactType::HardFinger }).collect()
 }
 

@@ -3,13 +3,13 @@
 // Text that comes from a scene, a file or the engine is only ever set with textContent.
 
 import { SyngraspApp } from './syngrasp-app.js';
-import { h, fill, $, download } from './ui/dom.js';
-import { createHandPanel } from './ui/hand-panel.js';
-import { createGraspPanel } from './ui/grasp-panel.js';
 import { createAnalysisPanel } from './ui/analysis-panel.js';
+import { $, download, fill, h } from './ui/dom.js';
+import { createExamplesPanel } from './ui/examples-panel.js';
+import { createGraspPanel } from './ui/grasp-panel.js';
+import { createHandPanel } from './ui/hand-panel.js';
 import { createInspector } from './ui/inspector.js';
 import { createPlannerPanel } from './ui/planner-panel.js';
-import { createExamplesPanel } from './ui/examples-panel.js';
 
 const canvas = $('view');
 
@@ -57,8 +57,14 @@ window.syngrasp = Object.freeze({
   openHand: () => editNow((s) => s.open_hand()),
   setLayer: (name, on) => need().setLayer(name, on),
   layers: () => need().layers(),
-  runExample: (name) => (need(), panels.examples.run(name)),
-  plan: (opts = {}) => (need(), panels.planner.run(opts)),
+  runExample: (name) => {
+    need();
+    return panels.examples.run(name);
+  },
+  plan: (opts = {}) => {
+    need();
+    return panels.planner.run(opts);
+  },
   bench: (reps = 100) => need().bench(reps),
   timings: () => need().timings(),
   clearTimings: () => need().clearTimings(),
@@ -71,7 +77,9 @@ window.syngrasp = Object.freeze({
   /** Whether the view draws draft frames now (lower resolution, coarser meshes: during a drag). */
   draft: () => need().draft,
   /** For measurements: each frame waits for the GPU (reads a pixel back) before it is timed. */
-  syncFrames: (on) => { need().syncFrames = Boolean(on); },
+  syncFrames: (on) => {
+    need().syncFrames = Boolean(on);
+  },
   analysisCount: () => need().analysisCount(),
   pick: (x, y) => need().pick(x, y),
   project: (p) => need().project(p),
@@ -116,43 +124,45 @@ function showLegend() {
   legendKey = key;
   legendDetails = new Map();
   const list = $('legend');
-  list.replaceChildren(...entries.map(({ role, label, color, detail }) => {
-    const item = document.createElement('li');
-    item.dataset.role = role;
-    const swatch = document.createElement('span');
-    swatch.className = 'swatch';
-    swatch.style.backgroundColor = color;
-    item.append(swatch, document.createTextNode(label));
-    if (detail != null) {
-      const d = document.createElement('span');
-      d.className = 'detail';
-      d.textContent = detail;
-      item.append(d);
-      legendDetails.set(role, d);
-    }
-    return item;
-  }));
+  list.replaceChildren(
+    ...entries.map(({ role, label, color, detail }) => {
+      const item = document.createElement('li');
+      item.dataset.role = role;
+      const swatch = document.createElement('span');
+      swatch.className = 'swatch';
+      swatch.style.backgroundColor = color;
+      item.append(swatch, document.createTextNode(label));
+      if (detail != null) {
+        const d = document.createElement('span');
+        d.className = 'detail';
+        d.textContent = detail;
+        item.append(d);
+        legendDetails.set(role, d);
+      }
+      return item;
+    }),
+  );
   list.hidden = list.childElementCount === 0;
 }
 
-const LAYERS = [
-  ['object', 'object'], ['normals', 'contact normals'], ['forces', 'contact forces'], ['cones', 'friction cones'],
-  ['kinematic_ellipsoid', 'kinematic ellipsoid'], ['force_ellipsoid', 'force ellipsoid'], ['ghost', 'synergy reference (ghost)'], ['frames', 'link frames'],
-];
-
 function buildLayers() {
   const on = app.layers();
-  fill($('layers'), h('legend', {}, 'Show in the view'), LAYERS.map(([key, label]) => {
-    const box = h('input', { type: 'checkbox', id: `layer-${key}`, checked: Boolean(on[key]) });
-    box.addEventListener('change', () => {
-      try {
-        app.setLayer(key, box.checked);
-      } catch (e) {
-        onError(e);
-      }
-    });
-    return h('label', { class: 'check' }, box, label);
-  }));
+  // The layers' names and labels come from the engine (interaction::layers).
+  fill(
+    $('layers'),
+    h('legend', {}, 'Show in the view'),
+    app.layerList().map(({ name: key, label }) => {
+      const box = h('input', { type: 'checkbox', id: `layer-${key}`, checked: Boolean(on[key]) });
+      box.addEventListener('change', () => {
+        try {
+          app.setLayer(key, box.checked);
+        } catch (e) {
+          onError(e);
+        }
+      });
+      return h('label', { class: 'check' }, box, label);
+    }),
+  );
 }
 
 function setupTabs(onShow) {

@@ -1,104 +1,25 @@
 // SyngraspApp: the one JavaScript object that owns the wasm handles (the engine module,
-// the Session holding the scene and its analysis, the three-d Viewer, planner runs).
+// the Session holding the scene and its analysis, the three-d Viewer, planner runs) and
+// wires the page's parts: the address flags (url-flags.js), the interaction state
+// (interaction-state.js: what is dragged, whether frames are drafts), the view's input
+// (ui/camera-input.js), the frame timings (frame-timings.js) and the planner loop
+// (planner-loop.js).
 // Every edit goes through the Session, which analyses once; the Viewer draws from the
 // Session, so nothing is analysed twice. Slider edits are queued and applied once per
 // animation frame (the latest value wins), followed in the same frame by the panels'
 // update and the redraw. It never writes scene text into the page: callers show what it
 // returns with textContent.
 
+import { messageOf, PanicError, StartupError } from './errors.js';
+import { FrameTimings } from './frame-timings.js';
+import { InteractionState } from './interaction-state.js';
 import init, * as wasm from './pkg/syngrasp.js';
+import { stepPlanner } from './planner-loop.js';
+import { attachCameraInput } from './ui/camera-input.js';
+import { readUrlFlags } from './url-flags.js';
+import { antialiasing, draftInPlace, viewBox } from './view-setup.js';
 
-/** A startup failure, with `kind` = 'wasm' | 'webgl' and a plain-words message. */
-export class StartupError extends Error {
-  constructor(kind, message, cause) {
-    super(message, { cause });
-    this.name = 'StartupError';
-    this.kind = kind;
-  }
-}
-
-/** The Rust code panicked: the module is dead, the page has to be reloaded. */
-export class PanicError extends Error {
-  constructor(message) {
-    super(`The grasp engine crashed (${message}). Reload the page to start again.`);
-    this.name = 'PanicError';
-  }
-}
-
-function messageOf(e) {
-  return e instanceof Error ? e.message : String(e);
-}
-
-/**
- * Whether to antialias the view: yes, except on a software renderer (SwiftShader,
- * llvmpipe), where multisampling doubles the cost of every frame. `?aa=1` / `?aa=0` in
- * the address force it.
- */
-function antialiasing() {
-  const forced = new URLSearchParams(location.search).get('aa');
-  if (forced === '0' || forced === '1') return forced === '1';
-  try {
-    const gl = document.createElement('canvas').getContext('webgl2');
-    const info = gl?.getExtension('WEBGL_debug_renderer_info');
-    const renderer = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
-    gl?.getExtension('WEBGL_lose_context')?.loseContext();
-    return !/swiftshader|llvmpipe|software/i.test(renderer);
-  } catch {
-    return true;
-  }
-}
-
-/**
- * Draft frames while the user drags a slider or the camera: the viewer draws them at this
- * fraction of the drawing buffer's width and height, with coarser meshes; the frame after
- * the drag is full resolution again. The drawing buffer keeps its size throughout
- * (resizing it makes the browser wait for the GPU: at the drag's start and again at its
- * release). `?draft=0.5` in the address sets the fraction, `?draft=1` turns drafts off.
- */
-function draftScale() {
-  const forced = Number(new URLSearchParams(location.search).get('draft'));
-  return forced > 0 && forced <= 1 ? forced : DRAFT_SCALE;
-}
-const DRAFT_SCALE = 0.5;
-
-/**
- * Where a draft frame goes. Where CSS `object-view-box` works (Chromium), into the
- * drawing buffer's lower-left corner, and the canvas shows only that corner, stretched by
- * the compositor: no extra GPU work. Elsewhere, or with `?draftfit=stretch`, the viewer
- * stretches it over the drawing buffer itself (a blit: a few ms on a software renderer).
- */
-function draftInPlace() {
-  if (new URLSearchParams(location.search).get('draftfit') === 'stretch') return false;
-  return typeof CSS === 'object' && typeof CSS.supports === 'function' && CSS.supports('object-view-box', 'inset(1px 1px 0px 0px)');
-}
-
-/**
- * A wheel zoom stays a draft until the wheel has been still this long (ms); `?wheelsettle=ms`
- * in the address sets it (the tests lengthen it, to see the draft on a slow machine).
- */
-const WHEEL_SETTLE_MS = 150;
-
-/**
- * Arrow-key steps on a slider analyse and draw like a drag until the keys have been still
- * this long (ms); then one full analysis and a full-size frame. `?keysettle=ms` in the
- * address sets it (the tests lengthen it, to see the steps before they settle).
- */
-const KEY_SETTLE_MS = 300;
-
-/** A positive number of milliseconds from the address's `name` parameter, else `fallback`. */
-function settleMs(name, fallback) {
-  const forced = Number(new URLSearchParams(location.search).get(name));
-  return forced > 0 ? forced : fallback;
-}
-
-/**
- * A press on the view that moves less than this (CSS pixels, summed over the moves) is a
- * click (it may pick a link); beyond it the press is a camera drag, drawn in drafts.
- */
-const CLICK_SLOP = 4;
-
-/** How many frame timings are kept. */
-const TIMINGS_KEPT = 500;
+export { PanicError, StartupError };
 
 export class SyngraspApp {
   #canvas;
@@ -108,33 +29,31 @@ export class SyngraspApp {
   #pending = new Map();
   #pendingSince = 0;
   #events = new AbortController();
-  #resize = null;
-  /**
-   * The canvas's CSS size [width, height] as the ResizeObserver last saw it (null before):
-   * reading clientWidth in a frame would force a layout of the panels just updated.
-   */
-  #cssSize = null;
-  #drag = null;
-  /** The timer that ends arrow-key steps on a slider (keyStep): non-zero while stepping by keys. */
-  #keyTimer = 0;
+  /** The view's input (attachCameraInput), with the canvas's CSS size; null without a viewer. */
+  #input = null;
+  #flags = readUrlFlags();
+  /** What is dragged, the key and wheel timers, whether frames are drafts. */
+  #ix = new InteractionState({
+    draftScale: this.#flags.draftScale,
+    keySettleMs: this.#flags.keySettleMs,
+    wheelSettleMs: this.#flags.wheelSettleMs,
+    onDraft: (draft) => {
+      this.#handle(() => this.#call(() => this.#viewer.set_draft(draft)));
+      this.requestRender();
+    },
+  });
   #panic = null;
   #onPanic;
   #onChange;
   #onPick;
   #onError;
-  #timings = [];
+  #timings = new FrameTimings();
   #planRun = null;
-  #interacting = false;
-  #draft = false;
   /** The resolution the last frame was drawn at ([width, height]). */
   #drawn = [0, 0];
-  #draftScale = draftScale();
-  #draftInPlace = draftInPlace();
+  #draftInPlace = draftInPlace(this.#flags.draftStretch);
   /** The canvas's object-view-box: '' (the whole drawing buffer) or the corner a draft is in. */
   #viewBox = '';
-  #keySettleMs = settleMs('keysettle', KEY_SETTLE_MS);
-  #wheelSettleMs = settleMs('wheelsettle', WHEEL_SETTLE_MS);
-  #wheelTimer = 0;
   /** When set, a frame reads back one pixel so that its time includes the GPU's work. */
   syncFrames = false;
   /** When set, a click on the view picks a link (onPick) instead of only orbiting. */
@@ -147,7 +66,10 @@ export class SyngraspApp {
    */
   static async create(canvas, { onPanic = () => {}, onChange = () => {}, onPick = () => {}, onError = () => {} } = {}) {
     if (typeof WebAssembly !== 'object' || typeof WebAssembly.instantiate !== 'function') {
-      throw new StartupError('wasm', 'This page needs WebAssembly, which this browser does not support or has turned off.');
+      throw new StartupError(
+        'wasm',
+        'This page needs WebAssembly, which this browser does not support or has turned off.',
+      );
     }
     try {
       await init();
@@ -157,9 +79,13 @@ export class SyngraspApp {
     let viewer = null;
     let viewerError = null;
     try {
-      viewer = wasm.Viewer.with_antialias(canvas, antialiasing());
+      viewer = wasm.Viewer.with_antialias(canvas, antialiasing(readUrlFlags().antialias));
     } catch (e) {
-      viewerError = new StartupError('webgl', `The 3-D view needs WebGL2, which is not available here (${messageOf(e)}). The analysis still works.`, e);
+      viewerError = new StartupError(
+        'webgl',
+        `The 3-D view needs WebGL2, which is not available here (${messageOf(e)}). The analysis still works.`,
+        e,
+      );
     }
     return new SyngraspApp(canvas, viewer, viewerError, { onPanic, onChange, onPick, onError });
   }
@@ -173,7 +99,7 @@ export class SyngraspApp {
     this.#onPick = onPick;
     this.#onError = onError;
     if (viewer) {
-      viewer.set_draft_scale(this.#draftScale);
+      viewer.set_draft_scale(this.#flags.draftScale);
       viewer.set_draft_in_place(this.#draftInPlace);
       this.#listen();
     }
@@ -234,14 +160,14 @@ export class SyngraspApp {
     // Whatever is pending (key steps, a drag's last edit and its full analysis) finishes
     // first, so that a rejected scene leaves the session complete, not in drag mode.
     this.settle();
-    if (this.#interacting && this.#session) {
-      this.#interacting = false;
+    if (this.#ix.slider && this.#session) {
+      this.#ix.slider = false;
       this.#call(() => this.#session.end_interaction());
     }
     if (this.#session) this.#call(() => this.#session.load(text));
     else this.#session = this.#call(() => new wasm.Session(text));
     this.#pending.clear();
-    this.#interacting = false;
+    this.#ix.slider = false;
     this.#updateDraft();
     this.#show(keepView);
     this.renderNow();
@@ -283,32 +209,28 @@ export class SyngraspApp {
    * frame stays short.
    */
   beginInteraction() {
-    if (!this.#session || this.#interacting || this.#panic) return;
+    if (!this.#session || this.#ix.slider || this.#panic) return;
     // A previous drag's full analysis still queued would end this one: this drag's
     // release analyses in full instead.
     this.#pending.delete('~end');
-    this.#interacting = true;
+    this.#ix.slider = true;
     this.#session.begin_interaction();
     this.#updateDraft();
   }
 
   /**
    * An arrow-key step on a slider (called on its keydown): like a drag, analyses skip the
-   * hull and frames are drafts, until KEY_SETTLE_MS after the last step, when the posture
+   * hull and frames are drafts, until the key-settle time (url-flags.js) after the last step, when the posture
    * is analysed in full once and drawn at full size (a slider's own `change` events, which
    * every key step fires, do not end it).
    */
   keyStep() {
     if (!this.#session || this.#panic) return;
     // During a pointer drag the keys change nothing: its release ends it.
-    if (this.#interacting && !this.#keyTimer) return;
+    if (this.#ix.slider && !this.#ix.keyStepping) return;
     this.beginInteraction();
-    if (!this.#interacting) return;
-    clearTimeout(this.#keyTimer);
-    this.#keyTimer = setTimeout(() => {
-      this.#keyTimer = 0;
-      this.endInteraction();
-    }, this.#keySettleMs);
+    if (!this.#ix.slider) return;
+    this.#ix.restartKeyTimer(() => this.endInteraction());
   }
 
   /**
@@ -317,45 +239,33 @@ export class SyngraspApp {
    * complete analysis, as `syngrasp analyze` prints it).
    */
   settle() {
-    if (this.#keyTimer) {
-      this.#endKeySteps();
+    if (this.#ix.keyStepping) {
+      this.#ix.stopKeyTimer();
       this.endInteraction();
     }
     if (this.#pending.size > 0) this.#handle(() => this.#runFrame());
   }
 
-  #endKeySteps() {
-    clearTimeout(this.#keyTimer);
-    this.#keyTimer = 0;
-  }
-
   /** The drag ended: the next frame analyses the final posture in full (once), at full size. */
   endInteraction() {
-    if (!this.#interacting || this.#keyTimer) return;
-    this.#interacting = false;
+    if (!this.#ix.slider || this.#ix.keyStepping) return;
+    this.#ix.slider = false;
     this.#updateDraft();
     this.schedule('~end', (s) => s.end_interaction());
   }
 
   /**
-   * Turns draft frames (see DRAFT_SCALE) on or off from the app's state: they are on while
-   * a slider is dragged or stepped by keys, the camera is dragged (past CLICK_SLOP) or a
-   * wheel zoom has not settled. Called wherever that state changes. Turning them off
+   * Turns draft frames (see url-flags.js) on or off from the interaction state
+   * (InteractionState.wantsDraft). Called wherever that state changes. Turning them off
    * redraws at full size on the next animation frame.
    */
   #updateDraft() {
-    const cameraDrag = this.#drag !== null && this.#drag.moved >= CLICK_SLOP;
-    const on = this.#interacting || this.#keyTimer !== 0 || cameraDrag || this.#wheelTimer !== 0;
-    const draft = on && this.#draftScale < 1;
-    if (draft === this.#draft || !this.#viewer || this.#panic) return;
-    this.#draft = draft;
-    this.#handle(() => this.#call(() => this.#viewer.set_draft(draft)));
-    this.requestRender();
+    this.#ix.refresh(Boolean(this.#viewer) && !this.#panic);
   }
 
   /** Whether frames are drafts now (a slider or the camera is being dragged). */
   get draft() {
-    return this.#draft;
+    return this.#ix.draft;
   }
 
   #requestFrame() {
@@ -395,12 +305,20 @@ export class SyngraspApp {
       this.renderNow();
       if (this.syncFrames) this.#sync();
       const drawn = performance.now();
-      this.#timings.push({
-        keys, analyses: edits, draft: this.#draft, size: this.#drawn, buffer: [this.#canvas.width, this.#canvas.height],
-        inputToFrame: drawn - since, wait: start - since, gpuWait: t0 - start,
-        analysis: analysed - t0, viewer: shown - analysed, panels: panels - shown, render: drawn - panels, total: drawn - t0,
+      this.#timings.record({
+        keys,
+        analyses: edits,
+        draft: this.#ix.draft,
+        size: this.#drawn,
+        buffer: [this.#canvas.width, this.#canvas.height],
+        since,
+        start,
+        t0,
+        analysed,
+        shown,
+        panels,
+        drawn,
       });
-      if (this.#timings.length > TIMINGS_KEPT) this.#timings.shift();
       return;
     }
     this.renderNow();
@@ -420,11 +338,11 @@ export class SyngraspApp {
    * is smaller) and buffer (the drawing buffer's size, the same for every frame).
    */
   timings() {
-    return this.#timings.map((t) => ({ ...t }));
+    return this.#timings.list();
   }
 
   clearTimings() {
-    this.#timings = [];
+    this.#timings.clear();
   }
 
   /** Whether edits are waiting for the next frame. */
@@ -506,6 +424,38 @@ export class SyngraspApp {
     return JSON.parse(this.#call(() => wasm.bench(reps)));
   }
 
+  /** The view layers [{name, label}] in the page's order (interaction::layers::LAYERS). */
+  layerList() {
+    return JSON.parse(this.#call(() => wasm.layer_list()));
+  }
+
+  /**
+   * A solid of `shape` ('sphere', 'cube', 'cylinder') that fits inside the hand at its
+   * posture, centred at the object centre (page_defaults::default_solid): the object
+   * {shape, center, size, euler_deg} for Session.set_object.
+   */
+  defaultObject(shape) {
+    const s = this.#need();
+    const extent = JSON.parse(this.#call(() => s.state_json())).hand_extent;
+    return JSON.parse(this.#call(() => wasm.default_object(shape, s.report_json(), extent)));
+  }
+
+  /** The scene (JSON text) of built-in hand `name` with a contact at every fingertip. */
+  tipsScene(name) {
+    return this.#call(() => wasm.builtin_tips_scene(name));
+  }
+
+  /** The scene (JSON text) of a hand file's text (a hand or a scene), with a contact at every fingertip. */
+  handFileScene(text) {
+    return this.#call(() => wasm.hand_file_scene(text));
+  }
+
+  /** The sliders' ranges {joints: [[min, max, step]] (nq), synergies: [...] (nz)} of the current state. */
+  sliderRanges() {
+    const s = this.#need();
+    return JSON.parse(this.#call(() => wasm.slider_ranges(s.state_json())));
+  }
+
   /** Turns a view layer on or off and redraws. */
   setLayer(name, on) {
     if (!this.#viewer) return;
@@ -550,45 +500,12 @@ export class SyngraspApp {
     const previous = this.#planRun;
     this.#planRun = run;
     if (previous) previous.free();
-    let cancelled = false;
-    let finish;
-    let fail;
-    const promise = new Promise((resolve, reject) => {
-      finish = resolve;
-      fail = reject;
+    return stepPlanner(run, {
+      call: (f) => this.#call(f),
+      isCurrent: () => run === this.#planRun,
+      onProgress,
+      budgetMs,
     });
-    const done = (extra) => {
-      try {
-        finish(Object.assign(JSON.parse(this.#call(() => run.result_json())), extra));
-      } catch (e) {
-        fail(e);
-      }
-    };
-    const tick = () => {
-      if (run !== this.#planRun) {
-        finish({ candidates: [], cancelled: true, superseded: true });
-        return;
-      }
-      if (cancelled) {
-        done({ cancelled: true });
-        return;
-      }
-      let progress;
-      try {
-        progress = JSON.parse(this.#call(() => run.step(budgetMs)));
-      } catch (e) {
-        fail(e);
-        return;
-      }
-      onProgress(progress);
-      if (progress.done >= progress.total) done({ cancelled: false });
-      else next();
-    };
-    // One chunk per animation frame, so the page still draws and takes input (a hidden
-    // page gets no frames: then timeouts).
-    const next = () => (document.hidden ? setTimeout(tick, 0) : requestAnimationFrame(tick));
-    next();
-    return { promise, cancel: () => { cancelled = true; } };
   }
 
   /** The scene (object) of a candidate of the last planner run, by pregrasp number. */
@@ -621,7 +538,7 @@ export class SyngraspApp {
   renderNow({ fullSize = false } = {}) {
     if (!this.#viewer) return;
     const scale = window.devicePixelRatio || 1;
-    const [cw, ch] = this.#cssSize ?? [this.#canvas.clientWidth, this.#canvas.clientHeight];
+    const [cw, ch] = this.#input?.cssSize() ?? [this.#canvas.clientWidth, this.#canvas.clientHeight];
     const w = Math.max(1, Math.round(cw * scale));
     const h = Math.max(1, Math.round(ch * scale));
     if (this.#canvas.width !== w) this.#canvas.width = w;
@@ -629,11 +546,9 @@ export class SyngraspApp {
     const v = this.#viewer;
     this.#call(() => v.render(w, h, fullSize));
     this.#drawn = this.#call(() => [v.drawn_width(), v.drawn_height()]);
-    const [dw, dh] = this.#drawn;
     // The canvas shows the part of the drawing buffer this frame was drawn in (set with
     // the frame, so the page composites them together).
-    let box = '';
-    if (this.#draftInPlace && (dw !== w || dh !== h)) box = `inset(${h - dh}px ${w - dw}px 0px 0px)`;
+    const box = viewBox(this.#draftInPlace, this.#drawn, w, h);
     if (box !== this.#viewBox) {
       this.#viewBox = box;
       this.#canvas.style.objectViewBox = box;
@@ -641,97 +556,30 @@ export class SyngraspApp {
   }
 
   #listen() {
-    const c = this.#canvas;
-    const signal = this.#events.signal;
-    const dpr = () => window.devicePixelRatio || 1;
-    c.addEventListener('pointerdown', (e) => {
-      const pan = e.button === 1 || e.button === 2 || (e.button === 0 && e.shiftKey);
-      if (!pan && e.button !== 0) return;
-      this.#drag = { id: e.pointerId, x: e.clientX, y: e.clientY, pan, moved: 0 };
-      c.setPointerCapture(e.pointerId);
-      e.preventDefault();
-    }, { signal });
-    c.addEventListener('pointermove', (e) => {
-      const d = this.#drag;
-      if (!d || d.id !== e.pointerId) return;
-      const dx = (e.clientX - d.x) * dpr();
-      const dy = (e.clientY - d.y) * dpr();
-      d.moved += Math.abs(e.clientX - d.x) + Math.abs(e.clientY - d.y);
-      d.x = e.clientX;
-      d.y = e.clientY;
-      this.#updateDraft();
-      this.#handle(() => {
-        if (d.pan || e.shiftKey) this.#call(() => this.#viewer.pan(dx, dy));
-        else this.#call(() => this.#viewer.orbit(dx, dy));
-        this.requestRender();
-      });
-    }, { signal });
-    const end = (e) => {
-      const d = this.#drag;
-      if (!d || d.id !== e.pointerId) return;
-      this.#drag = null;
-      this.#updateDraft();
-      if (e.type === 'pointerup' && !d.pan && d.moved < CLICK_SLOP && this.pickMode) {
-        const r = c.getBoundingClientRect();
-        this.#handle(() => this.#onPick(this.pick(e.clientX - r.left, e.clientY - r.top)));
-      }
-    };
-    c.addEventListener('pointerup', end, { signal });
-    c.addEventListener('pointercancel', end, { signal });
-    c.addEventListener('contextmenu', (e) => e.preventDefault(), { signal });
-    c.addEventListener('wheel', (e) => {
-      e.preventDefault();
-      const step = e.deltaMode === 1 ? 0.05 : e.deltaMode === 2 ? 1 : 0.0015;
-      clearTimeout(this.#wheelTimer);
-      this.#wheelTimer = setTimeout(() => {
-        this.#wheelTimer = 0;
-        this.#updateDraft();
-      }, this.#wheelSettleMs);
-      this.#updateDraft();
-      this.#handle(() => {
-        this.#call(() => this.#viewer.zoom(Math.exp(Math.max(-1, Math.min(1, e.deltaY * step)))));
-        this.requestRender();
-      });
-    }, { signal, passive: false });
-    c.addEventListener('keydown', (e) => {
-      const k = 20 * dpr();
-      const moves = {
-        ArrowLeft: () => this.#viewer.orbit(-k, 0), ArrowRight: () => this.#viewer.orbit(k, 0),
-        ArrowUp: () => this.#viewer.orbit(0, -k), ArrowDown: () => this.#viewer.orbit(0, k),
-        '+': () => this.#viewer.zoom(0.9), '=': () => this.#viewer.zoom(0.9), '-': () => this.#viewer.zoom(1 / 0.9),
-        '0': () => this.#viewer.reset_view(),
-      };
-      const move = moves[e.key];
-      if (!move) return;
-      e.preventDefault();
-      this.#handle(() => {
-        this.#call(move);
-        this.requestRender();
-      });
-    }, { signal });
-    // A slider drag ends wherever the pointer is released.
-    for (const type of ['pointerup', 'pointercancel']) {
-      window.addEventListener(type, () => this.endInteraction(), { signal });
-    }
-    if (typeof ResizeObserver === 'function') {
-      // The callback runs after layout, so these reads cost nothing.
-      this.#resize = new ResizeObserver(() => {
-        this.#cssSize = [c.clientWidth, c.clientHeight];
-        this.requestRender();
-      });
-      this.#resize.observe(c);
-    }
+    this.#input = attachCameraInput(this.#canvas, {
+      ix: this.#ix,
+      signal: this.#events.signal,
+      act: (f) =>
+        this.#handle(() => {
+          this.#call(() => f(this.#viewer));
+          this.requestRender();
+        }),
+      refreshDraft: () => this.#updateDraft(),
+      isPickMode: () => this.pickMode,
+      onClick: (x, y) => this.#handle(() => this.#onPick(this.pick(x, y))),
+      onRelease: () => this.endInteraction(),
+      onResize: () => this.requestRender(),
+    });
   }
 
   #stop() {
     if (this.#frame) cancelAnimationFrame(this.#frame);
     this.#frame = 0;
-    clearTimeout(this.#wheelTimer);
-    this.#wheelTimer = 0;
-    this.#endKeySteps();
+    this.#ix.stopWheelTimer();
+    this.#ix.stopKeyTimer();
     this.#pending.clear();
     this.#events.abort();
-    this.#resize?.disconnect();
+    this.#input?.disconnect();
   }
 
   /** Stops drawing, removes the listeners and frees the wasm handles. */

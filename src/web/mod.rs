@@ -16,6 +16,7 @@
 //!   console and recorded, so the page can ask [`has_panicked`] / [`panic_message`] and
 //!   show a message instead of a dead canvas.
 
+mod page;
 mod planner;
 mod session;
 mod viewer;

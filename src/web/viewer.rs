@@ -752,35 +752,16 @@ impl Viewer {
         }
     }
 
-    /// Turns a layer on or off: `normals`, `forces`, `cones`, `kinematic_ellipsoid`,
-    /// `force_ellipsoid`, `frames`, `ghost`, `object`. Takes effect at the next
-    /// [`Viewer::show`].
+    /// Turns a layer on or off (a name of `interaction::layers::LAYERS`: `object`,
+    /// `normals`, `forces`, `cones`, `kinematic_ellipsoid`, `force_ellipsoid`, `ghost`,
+    /// `frames`). Takes effect at the next [`Viewer::show`].
     pub fn set_layer(&mut self, name: &str, on: bool) -> Result<(), JsError> {
-        let l = &mut self.layers;
-        let slot = match name {
-            "normals" => &mut l.normals,
-            "forces" => &mut l.forces,
-            "cones" => &mut l.cones,
-            "kinematic_ellipsoid" => &mut l.kinematic_ellipsoid,
-            "force_ellipsoid" => &mut l.force_ellipsoid,
-            "frames" => &mut l.frames,
-            "ghost" => &mut l.ghost,
-            "object" => &mut l.object,
-            other => return Err(JsError::new(&format!("unknown layer '{other}'"))),
-        };
-        *slot = on;
-        Ok(())
+        crate::interaction::layers::set(&mut self.layers, name, on).map_err(|e| JsError::new(&e.to_string()))
     }
 
-    /// The layers as JSON `{"normals": true, ...}`.
+    /// The layers as JSON `{"object": true, "normals": true, ...}`.
     pub fn layers_json(&self) -> String {
-        let l = &self.layers;
-        serde_json::json!({
-            "normals": l.normals, "forces": l.forces, "cones": l.cones,
-            "kinematic_ellipsoid": l.kinematic_ellipsoid, "force_ellipsoid": l.force_ellipsoid,
-            "frames": l.frames, "ghost": l.ghost, "object": l.object,
-        })
-        .to_string()
+        crate::interaction::layers::to_json(&self.layers).to_string()
     }
 
     /// The link under pixel `(x, y)` of the last frame (drawing-buffer pixels from the

@@ -3,7 +3,7 @@
 // manipulability ellipsoids' semi-axes. Numbers come from the session's summary (equal
 // to report()'s); every shown value keeps its exact number in data-value.
 
-import { h, fill, fmt, num, $ } from './dom.js';
+import { $, fill, fmt, h, num } from './dom.js';
 
 const QUALITY = [
   ['mev', 'MEV', 'manipulability ellipsoid volume, ∏σ(Ho)', 'larger'],
@@ -47,15 +47,20 @@ class Slots {
   /** A number shown with fmt() that keeps the exact value in data-value and data-key. */
   keyed(key, x, digits) {
     const value = x === null || x === undefined ? 'null' : String(x);
-    return this.#slot(key, 'num', () => {
-      const el = num(x, digits);
-      el.dataset.key = key;
-      return el;
-    }, (el) => {
-      if (el.dataset.value === value) return;
-      el.dataset.value = value;
-      el.textContent = fmt(x, digits);
-    });
+    return this.#slot(
+      key,
+      'num',
+      () => {
+        const el = num(x, digits);
+        el.dataset.key = key;
+        return el;
+      },
+      (el) => {
+        if (el.dataset.value === value) return;
+        el.dataset.value = value;
+        el.textContent = fmt(x, digits);
+      },
+    );
   }
 
   /** A ✓/✗ mark with data-key and data-value. */
@@ -66,25 +71,40 @@ class Slots {
       el.dataset.value = String(v);
       el.textContent = short ? (v ? '✓' : '✗') : v ? `✓ ${yes}` : `✗ ${no}`;
     };
-    return this.#slot(key, 'yesno', () => {
-      const el = h('span', { dataset: { key } });
-      show(el);
-      return el;
-    }, (el) => {
-      if (el.dataset.value !== String(v)) show(el);
-    });
+    return this.#slot(
+      key,
+      'yesno',
+      () => {
+        const el = h('span', { dataset: { key } });
+        show(el);
+        return el;
+      },
+      (el) => {
+        if (el.dataset.value !== String(v)) show(el);
+      },
+    );
   }
 
   /** Text that changes with the numbers (a text node). */
   text(key, t) {
-    return this.#slot(key, 'text', () => document.createTextNode(t), (node) => {
-      if (node.nodeValue !== t) node.nodeValue = t;
-    });
+    return this.#slot(
+      key,
+      'text',
+      () => document.createTextNode(t),
+      (node) => {
+        if (node.nodeValue !== t) node.nodeValue = t;
+      },
+    );
   }
 
   /** A structural fact (which parts are shown): when it changes, the panel rebuilds. */
   shape(key) {
-    return this.#slot(key, 'shape', () => null, () => {});
+    return this.#slot(
+      key,
+      'shape',
+      () => null,
+      () => {},
+    );
   }
 }
 
@@ -119,85 +139,271 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
     const keyed = (...a) => slots.keyed(...a);
     const yesNo = (...a) => slots.yesNo(...a);
     const text = (...a) => slots.text(...a);
-    const card = (title, id, ...body) => h('section', { class: 'card', id, 'aria-label': title }, h('h3', {}, title), ...body);
+    const card = (title, id, ...body) =>
+      h('section', { class: 'card', id, 'aria-label': title }, h('h3', {}, title), ...body);
     const cards = [];
 
     const q = summary.quality ?? {};
     const qjs = summary.quality_JS ?? {};
-    cards.push(card('Quality indices', 'card-quality',
-      h('table', { class: 'quality' },
-        h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'index'), h('th', { scope: 'col', title: 'with G and the hand Jacobian J (as the toolbox planner)' }, 'G, J'), h('th', { scope: 'col', title: 'with G and J S (through the synergies)' }, 'G, J S'), h('th', { scope: 'col' }, 'better'))),
-        h('tbody', {}, QUALITY.map(([k, name, what, better]) => h('tr', { title: what },
-          h('th', { scope: 'row' }, h('abbr', { title: what }, name)),
-          h('td', {}, keyed(`quality.${k}`, q[k])),
-          h('td', {}, keyed(`quality_JS.${k}`, qjs[k])),
-          h('td', { class: 'note' }, better)))))));
+    cards.push(
+      card(
+        'Quality indices',
+        'card-quality',
+        h(
+          'table',
+          { class: 'quality' },
+          h(
+            'thead',
+            {},
+            h(
+              'tr',
+              {},
+              h('th', { scope: 'col' }, 'index'),
+              h('th', { scope: 'col', title: 'with G and the hand Jacobian J (as the toolbox planner)' }, 'G, J'),
+              h('th', { scope: 'col', title: 'with G and J S (through the synergies)' }, 'G, J S'),
+              h('th', { scope: 'col' }, 'better'),
+            ),
+          ),
+          h(
+            'tbody',
+            {},
+            QUALITY.map(([k, name, what, better]) =>
+              h(
+                'tr',
+                { title: what },
+                h('th', { scope: 'row' }, h('abbr', { title: what }, name)),
+                h('td', {}, keyed(`quality.${k}`, q[k])),
+                h('td', {}, keyed(`quality_JS.${k}`, qjs[k])),
+                h('td', { class: 'note' }, better),
+              ),
+            ),
+          ),
+        ),
+      ),
+    );
 
     const w = summary.wrench ?? {};
     // `stale` is only set when the wrench space is available, `reason` only when it is not.
     cards.push(slots.shape(`wrench:${!!w.stale}:${w.reason ?? ''}`));
-    cards.push(card('Wrench space (Ferrari–Canny)', 'card-wrench', w.available
-      ? [h('dl', {},
-        h('dt', {}, 'force closure'), h('dd', {}, yesNo('wrench.force_closure', w.force_closure)),
-        h('dt', {}, 'ε (L1)'), h('dd', {}, keyed('wrench.epsilon', w.epsilon)),
-        h('dt', {}, 'ε (L∞)'), h('dd', {}, w.epsilon_linf?.value !== null && w.epsilon_linf?.value !== undefined
-          ? keyed('wrench.epsilon_linf', w.epsilon_linf.value)
-          : h('span', {}, text('wrench.epsilon_linf_range', w.epsilon_linf ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}` : '–'))),
-        h('dt', {}, 'cones'), h('dd', { class: 'note' }, text('wrench.cones', `μ = ${fmt(w.mu)}, ${w.cone_edges} edges, hard-finger; torque scale ${fmt(w.torque_scale)} mm`))),
-      w.stale ? h('p', { class: 'note', id: 'wrench-stale' }, 'From before this slider move: updated when it ends.') : null]
-      : h('p', { class: 'note' }, `Not available: ${w.reason ?? 'no contacts'}.`)));
+    cards.push(
+      card(
+        'Wrench space (Ferrari–Canny)',
+        'card-wrench',
+        w.available
+          ? [
+              h(
+                'dl',
+                {},
+                h('dt', {}, 'force closure'),
+                h('dd', {}, yesNo('wrench.force_closure', w.force_closure)),
+                h('dt', {}, 'ε (L1)'),
+                h('dd', {}, keyed('wrench.epsilon', w.epsilon)),
+                h('dt', {}, 'ε (L∞)'),
+                h(
+                  'dd',
+                  {},
+                  w.epsilon_linf?.value !== null && w.epsilon_linf?.value !== undefined
+                    ? keyed('wrench.epsilon_linf', w.epsilon_linf.value)
+                    : h(
+                        'span',
+                        {},
+                        text(
+                          'wrench.epsilon_linf_range',
+                          w.epsilon_linf ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}` : '–',
+                        ),
+                      ),
+                ),
+                h('dt', {}, 'cones'),
+                h(
+                  'dd',
+                  { class: 'note' },
+                  text(
+                    'wrench.cones',
+                    `μ = ${fmt(w.mu)}, ${w.cone_edges} edges, hard-finger; torque scale ${fmt(w.torque_scale)} mm`,
+                  ),
+                ),
+              ),
+              w.stale
+                ? h('p', { class: 'note', id: 'wrench-stale' }, 'From before this slider move: updated when it ends.')
+                : null,
+            ]
+          : h('p', { class: 'note' }, `Not available: ${w.reason ?? 'no contacts'}.`),
+      ),
+    );
 
-    cards.push(card('Subspaces', 'card-subspaces',
-      h('dl', {},
-        h('dt', { title: 'columns of E = R(N(G)) ∩ R([J, G′]) (SGgraspAnalysis)' }, 'internal forces, dim E'), h('dd', {}, keyed('internal_forces', summary.internal_forces)),
-        h('dt', { title: 'dim R(P): the internal forces the synergies control (eq. 9)' }, 'controllable internal forces, dim Es'), h('dd', {}, keyed('controllable_internal_forces', summary.controllable_internal_forces)),
-        h('dt', { title: 'object motions without contact-force change (SGrbMotions)' }, 'rigid-body motions'), h('dd', {}, keyed('rigid_body_motions', summary.rigid_body_motions)))));
+    cards.push(
+      card(
+        'Subspaces',
+        'card-subspaces',
+        h(
+          'dl',
+          {},
+          h('dt', { title: 'columns of E = R(N(G)) ∩ R([J, G′]) (SGgraspAnalysis)' }, 'internal forces, dim E'),
+          h('dd', {}, keyed('internal_forces', summary.internal_forces)),
+          h(
+            'dt',
+            { title: 'dim R(P): the internal forces the synergies control (eq. 9)' },
+            'controllable internal forces, dim Es',
+          ),
+          h('dd', {}, keyed('controllable_internal_forces', summary.controllable_internal_forces)),
+          h('dt', { title: 'object motions without contact-force change (SGrbMotions)' }, 'rigid-body motions'),
+          h('dd', {}, keyed('rigid_body_motions', summary.rigid_body_motions)),
+        ),
+      ),
+    );
 
     const cf = summary.contact_forces;
-    cards.push(card('Friction check and best internal forces', 'card-forces', cf
-      ? [h('dl', {},
-        h('dt', {}, 'every contact inside its cone and bounds'), h('dd', {}, yesNo('contact_forces.feasible', cf.feasible)),
-        h('dt', {}, 'cost (SGVcost)'), h('dd', {}, keyed('contact_forces.cost', cf.cost)),
-        h('dt', {}, 'joint effort |J′λ|'), h('dd', {}, keyed('contact_forces.joint_effort', cf.joint_effort))),
-      h('p', { class: 'note' }, text('contact_forces.note', `Internal forces from ${cf.basis}, μ = ${fmt(cf.mu)}, normal force ≥ ${fmt(cf.fmin)} N, |f| ≤ ${fmt(cf.fmax)} N.`)),
-      h('table', { class: 'forces' },
-        h('thead', {}, h('tr', {}, ['#', '|f| (N)', 'normal (N)', 'angle', 'cone', 'in cone'].map((t) => h('th', { scope: 'col' }, t)))),
-        h('tbody', {}, cf.contacts.map((c, i) => {
-          const fr = c.friction ?? {};
-          return h('tr', {},
-            h('td', {}, String(i)),
-            h('td', {}, keyed(`contact_forces.${i}.norm`, c.norm, 3)),
-            h('td', {}, keyed(`contact_forces.${i}.normal_force`, fr.normal_force, 3)),
-            h('td', {}, text(`contact_forces.${i}.angle`, `${fmt((fr.angle ?? NaN) * 180 / Math.PI, 3)}°`)),
-            h('td', {}, text(`contact_forces.${i}.cone`, `${fmt(Math.atan(cf.mu) * 180 / Math.PI, 3)}°`)),
-            h('td', {}, yesNo(`contact_forces.${i}.inside_cone`, fr.inside_cone, 'inside the friction cone', 'outside the friction cone', true)));
-        })))]
-      : h('p', { class: 'note' }, 'Not available (no contacts, or an undefined normal).')));
+    cards.push(
+      card(
+        'Friction check and best internal forces',
+        'card-forces',
+        cf
+          ? [
+              h(
+                'dl',
+                {},
+                h('dt', {}, 'every contact inside its cone and bounds'),
+                h('dd', {}, yesNo('contact_forces.feasible', cf.feasible)),
+                h('dt', {}, 'cost (SGVcost)'),
+                h('dd', {}, keyed('contact_forces.cost', cf.cost)),
+                h('dt', {}, 'joint effort |J′λ|'),
+                h('dd', {}, keyed('contact_forces.joint_effort', cf.joint_effort)),
+              ),
+              h(
+                'p',
+                { class: 'note' },
+                text(
+                  'contact_forces.note',
+                  `Internal forces from ${cf.basis}, μ = ${fmt(cf.mu)}, normal force ≥ ${fmt(cf.fmin)} N, |f| ≤ ${fmt(cf.fmax)} N.`,
+                ),
+              ),
+              h(
+                'table',
+                { class: 'forces' },
+                h(
+                  'thead',
+                  {},
+                  h(
+                    'tr',
+                    {},
+                    ['#', '|f| (N)', 'normal (N)', 'angle', 'cone', 'in cone'].map((t) => h('th', { scope: 'col' }, t)),
+                  ),
+                ),
+                h(
+                  'tbody',
+                  {},
+                  cf.contacts.map((c, i) => {
+                    const fr = c.friction ?? {};
+                    return h(
+                      'tr',
+                      {},
+                      h('td', {}, String(i)),
+                      h('td', {}, keyed(`contact_forces.${i}.norm`, c.norm, 3)),
+                      h('td', {}, keyed(`contact_forces.${i}.normal_force`, fr.normal_force, 3)),
+                      h('td', {}, text(`contact_forces.${i}.angle`, `${fmt(((fr.angle ?? NaN) * 180) / Math.PI, 3)}°`)),
+                      h('td', {}, text(`contact_forces.${i}.cone`, `${fmt((Math.atan(cf.mu) * 180) / Math.PI, 3)}°`)),
+                      h(
+                        'td',
+                        {},
+                        yesNo(
+                          `contact_forces.${i}.inside_cone`,
+                          fr.inside_cone,
+                          'inside the friction cone',
+                          'outside the friction cone',
+                          true,
+                        ),
+                      ),
+                    );
+                  }),
+                ),
+              ),
+            ]
+          : h('p', { class: 'note' }, 'Not available (no contacts, or an undefined normal).'),
+      ),
+    );
 
     const ellipsoid = (e, role, label, unit) => {
       const c = colors()[role];
       slots.shape(`${role}:${c ?? ''}`);
-      return [h('dt', {}, c ? h('span', { class: 'swatch', style: { backgroundColor: c } }) : null, label),
-        h('dd', {}, e
-          ? [keyed(`${role}.0`, e.semi_axes[0], 3), ', ', keyed(`${role}.1`, e.semi_axes[1], 3), ', ', keyed(`${role}.2`, e.semi_axes[2], 3), h('span', { class: 'note' }, ` ${unit}`)]
-          : h('span', { class: 'note' }, 'undefined'))];
+      return [
+        h('dt', {}, c ? h('span', { class: 'swatch', style: { backgroundColor: c } }) : null, label),
+        h(
+          'dd',
+          {},
+          e
+            ? [
+                keyed(`${role}.0`, e.semi_axes[0], 3),
+                ', ',
+                keyed(`${role}.1`, e.semi_axes[1], 3),
+                ', ',
+                keyed(`${role}.2`, e.semi_axes[2], 3),
+                h('span', { class: 'note' }, ` ${unit}`),
+              ]
+            : h('span', { class: 'note' }, 'undefined'),
+        ),
+      ];
     };
-    cards.push(card('Manipulability ellipsoids (semi-axes)', 'card-manipulability',
-      h('dl', {},
-        ellipsoid(summary.kinematic_ellipsoid, 'KinematicEllipsoid', 'kinematic', 'mm per unit synergy motion'),
-        ellipsoid(summary.force_ellipsoid, 'ForceEllipsoid', 'force', 'N per unit synergy force')),
-      h('p', { class: 'note' }, 'Object translations (forces) reached by unit synergy motions (forces): the ellipsoid {T ξ : |ξ| = 1} of the translational rows T of ueig (weig), drawn at the object centre.')));
+    cards.push(
+      card(
+        'Manipulability ellipsoids (semi-axes)',
+        'card-manipulability',
+        h(
+          'dl',
+          {},
+          ellipsoid(summary.kinematic_ellipsoid, 'KinematicEllipsoid', 'kinematic', 'mm per unit synergy motion'),
+          ellipsoid(summary.force_ellipsoid, 'ForceEllipsoid', 'force', 'N per unit synergy force'),
+        ),
+        h(
+          'p',
+          { class: 'note' },
+          'Object translations (forces) reached by unit synergy motions (forces): the ellipsoid {T ξ : |ξ| = 1} of the translational rows T of ueig (weig), drawn at the object centre.',
+        ),
+      ),
+    );
 
     const K = summary.grasp_stiffness;
     // Entries below 1e-12 of the largest are round-off: shown (and kept) as 0.
     const kmax = K ? Math.max(...K.flat().map(Math.abs)) : 0;
     const axes = ['x', 'y', 'z', 'θx', 'θy', 'θz'];
-    cards.push(card('Grasp stiffness K (eq. 11)', 'card-stiffness', K
-      ? h('table', { class: 'matrix', 'aria-label': 'grasp stiffness, 6 by 6' },
-        h('thead', {}, h('tr', {}, h('th', {}, ''), axes.map((a) => h('th', { scope: 'col' }, a)))),
-        h('tbody', {}, K.map((r, i) => h('tr', {}, h('th', { scope: 'row' }, axes[i]), r.map((x, j) => h('td', {}, keyed(`grasp_stiffness.${i}.${j}`, Math.abs(x) < 1e-12 * kmax ? 0 : x, 3)))))))
-      : h('p', { class: 'note' }, 'Undefined for this grasp (see the notes).'),
-    K ? h('p', { class: 'note' }, 'w = K du: N/mm for forces per translation, N·mm/rad for torques per rotation.') : null));
+    cards.push(
+      card(
+        'Grasp stiffness K (eq. 11)',
+        'card-stiffness',
+        K
+          ? h(
+              'table',
+              { class: 'matrix', 'aria-label': 'grasp stiffness, 6 by 6' },
+              h(
+                'thead',
+                {},
+                h(
+                  'tr',
+                  {},
+                  h('th', {}, ''),
+                  axes.map((a) => h('th', { scope: 'col' }, a)),
+                ),
+              ),
+              h(
+                'tbody',
+                {},
+                K.map((r, i) =>
+                  h(
+                    'tr',
+                    {},
+                    h('th', { scope: 'row' }, axes[i]),
+                    r.map((x, j) =>
+                      h('td', {}, keyed(`grasp_stiffness.${i}.${j}`, Math.abs(x) < 1e-12 * kmax ? 0 : x, 3)),
+                    ),
+                  ),
+                ),
+              ),
+            )
+          : h('p', { class: 'note' }, 'Undefined for this grasp (see the notes).'),
+        K
+          ? h('p', { class: 'note' }, 'w = K du: N/mm for forces per translation, N·mm/rad for torques per rotation.')
+          : null,
+      ),
+    );
 
     return cards;
   }
@@ -209,7 +415,10 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
     const key = JSON.stringify(warnings);
     if (key === shownWarnings) return;
     shownWarnings = key;
-    fill($('summary-warnings'), warnings.map((t) => h('li', {}, t)));
+    fill(
+      $('summary-warnings'),
+      warnings.map((t) => h('li', {}, t)),
+    );
     $('summary-warnings-block').hidden = warnings.length === 0;
   }
   return { update };

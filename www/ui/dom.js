@@ -38,7 +38,7 @@ export const $ = (id) => document.getElementById(id);
 export function fmt(x, digits = 4) {
   if (x === null || x === undefined) return '–';
   if (typeof x !== 'number') return String(x);
-  if (!Number.isFinite(x)) return Number.isNaN(x) ? 'NaN' : (x > 0 ? '∞' : '−∞');
+  if (!Number.isFinite(x)) return Number.isNaN(x) ? 'NaN' : x > 0 ? '∞' : '−∞';
   if (x === 0) return '0';
   const a = Math.abs(x);
   if (a >= 1e6 || a < 1e-4) return x.toExponential(digits - 1).replace('e+', 'e');
@@ -47,7 +47,11 @@ export function fmt(x, digits = 4) {
 
 /** A <span> showing fmt(x) that keeps the exact number in data-value (for tests and copying). */
 export function num(x, digits = 4) {
-  return h('span', { class: 'num', dataset: { value: x === null || x === undefined ? 'null' : String(x) } }, fmt(x, digits));
+  return h(
+    'span',
+    { class: 'num', dataset: { value: x === null || x === undefined ? 'null' : String(x) } },
+    fmt(x, digits),
+  );
 }
 
 let uid = 0;
@@ -62,12 +66,24 @@ export function row(labelText, control, ...rest) {
 
 /** A number input. */
 export function numberInput(value, { min, max, step = 'any', label } = {}) {
-  return h('input', { type: 'number', value: String(value), min, max, step, 'aria-label': label, inputmode: 'decimal' });
+  return h('input', {
+    type: 'number',
+    value: String(value),
+    min,
+    max,
+    step,
+    'aria-label': label,
+    inputmode: 'decimal',
+  });
 }
 
 /** A <select> with [value, label] options. */
 export function select(options, value, props = {}) {
-  const el = h('select', props, options.map(([v, l]) => h('option', { value: v }, l)));
+  const el = h(
+    'select',
+    props,
+    options.map(([v, l]) => h('option', { value: v }, l)),
+  );
   el.value = value;
   return el;
 }

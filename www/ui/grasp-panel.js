@@ -2,11 +2,24 @@
 // orientation), closing the hand on it, the list of contacts (add, edit, remove; or add
 // by clicking a link in the view) and friction.
 
-import { h, fill, fmt, row, numberInput, select } from './dom.js';
+import { fill, fmt, h, numberInput, row, select } from './dom.js';
 
-const TYPES = [['hard_finger', 'hard finger'], ['soft_finger', 'soft finger'], ['complete', 'complete']];
-const SHORT_TYPES = [['hard_finger', 'hard'], ['soft_finger', 'soft'], ['complete', 'complete']];
-const SHAPES = [['none', 'none (through the contacts)'], ['sphere', 'sphere'], ['cube', 'cube'], ['cylinder', 'cylinder']];
+const TYPES = [
+  ['hard_finger', 'hard finger'],
+  ['soft_finger', 'soft finger'],
+  ['complete', 'complete'],
+];
+const SHORT_TYPES = [
+  ['hard_finger', 'hard'],
+  ['soft_finger', 'soft'],
+  ['complete', 'complete'],
+];
+const SHAPES = [
+  ['none', 'none (through the contacts)'],
+  ['sphere', 'sphere'],
+  ['cube', 'cube'],
+  ['cylinder', 'cylinder'],
+];
 const SIZE_LABELS = { sphere: ['radius'], cube: ['side x', 'side y', 'side z'], cylinder: ['radius', 'height'] };
 
 export function createGraspPanel(root, app, { onError, onStatus }) {
@@ -23,16 +36,35 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
   let centerInputs = [];
   let rotInputs = [];
 
-  const closeMode = select([['joints', 'joint by joint (SGcloseHand)'], ['synergy', 'along synergy 1 (+z1)'], ['synergy-', 'along synergy 1 (−z1)']], 'joints', { id: 'close-mode' });
+  const closeMode = select(
+    [
+      ['joints', 'joint by joint (SGcloseHand)'],
+      ['synergy', 'along synergy 1 (+z1)'],
+      ['synergy-', 'along synergy 1 (−z1)'],
+    ],
+    'joints',
+    { id: 'close-mode' },
+  );
   const closeButton = h('button', { type: 'button', id: 'close-hand' }, 'Close hand');
   const openButton = h('button', { type: 'button', id: 'open-hand' }, 'Open hand');
   const closeNote = h('p', { class: 'note', id: 'close-note', role: 'status' });
 
   const contactsBody = h('tbody', { id: 'contacts-body' });
-  const contactsTable = h('table', { class: 'contacts', id: 'contacts-table' },
+  const contactsTable = h(
+    'table',
+    { class: 'contacts', id: 'contacts-table' },
     h('caption', {}, 'Contacts (0-based finger and link; alpha = position along the link, 1 = its end)'),
-    h('thead', {}, h('tr', {}, ['#', 'finger', 'link', 'alpha', 'type', ''].map((t) => h('th', { scope: 'col' }, t)))),
-    contactsBody);
+    h(
+      'thead',
+      {},
+      h(
+        'tr',
+        {},
+        ['#', 'finger', 'link', 'alpha', 'type', ''].map((t) => h('th', { scope: 'col' }, t)),
+      ),
+    ),
+    contactsBody,
+  );
 
   const addFinger = select([], '0', { id: 'add-finger', 'aria-label': 'finger of the new contact' });
   const addPlace = select([], 'tip', { id: 'add-place', 'aria-label': 'link of the new contact' });
@@ -45,37 +77,61 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
   const mu = numberInput(0.5, { min: 0, step: 0.05, label: 'friction coefficient mu' });
   const fmin = numberInput(1, { min: 0, step: 0.5, label: 'minimum normal force' });
   const fmax = numberInput(30, { min: 0, step: 1, label: 'maximum contact force' });
-  [mu, fmin, fmax].forEach((el, k) => { el.id = ['friction-mu', 'friction-fmin', 'friction-fmax'][k]; });
+  [mu, fmin, fmax].forEach((el, k) => {
+    el.id = ['friction-mu', 'friction-fmin', 'friction-fmax'][k];
+  });
 
   fill(
     root,
     h('h2', {}, 'Object'),
     row('Shape', shapeSelect),
-    h('div', { id: 'object-fields' },
-      h('p', { class: 'label' }, 'Size (mm)'), sizeBox,
-      h('p', { class: 'label' }, 'Centre (mm)'), centerBox,
-      h('p', { class: 'label' }, 'Rotation (degrees about x, then y, then z)'), rotBox),
+    h(
+      'div',
+      { id: 'object-fields' },
+      h('p', { class: 'label' }, 'Size (mm)'),
+      sizeBox,
+      h('p', { class: 'label' }, 'Centre (mm)'),
+      centerBox,
+      h('p', { class: 'label' }, 'Rotation (degrees about x, then y, then z)'),
+      rotBox,
+    ),
     objectNote,
     h('div', { class: 'buttons' }, row('Close', closeMode), closeButton, openButton),
     closeNote,
     h('h2', {}, 'Contacts'),
     contactsTable,
-    h('fieldset', { class: 'add-contact' },
+    h(
+      'fieldset',
+      { class: 'add-contact' },
       h('legend', {}, 'Add a contact'),
-      h('div', { class: 'grid4' },
+      h(
+        'div',
+        { class: 'grid4' },
         h('label', { class: 'cell' }, h('span', {}, 'finger'), addFinger),
         h('label', { class: 'cell' }, h('span', {}, 'link'), addPlace),
         h('label', { class: 'cell' }, h('span', {}, 'alpha'), addAlpha),
-        h('label', { class: 'cell' }, h('span', {}, 'type'), addType)),
+        h('label', { class: 'cell' }, h('span', {}, 'type'), addType),
+      ),
       h('div', { class: 'buttons' }, addButton, clearButton),
-      h('p', { class: 'note' }, 'Or press “Add contact by clicking” above the view and click a link of the hand.')),
-    h('fieldset', {},
+      h('p', { class: 'note' }, 'Or press “Add contact by clicking” above the view and click a link of the hand.'),
+    ),
+    h(
+      'fieldset',
+      {},
       h('legend', {}, 'Friction and force bounds'),
-      h('div', { class: 'grid3' },
+      h(
+        'div',
+        { class: 'grid3' },
         h('label', { class: 'cell' }, h('span', {}, 'μ'), mu),
         h('label', { class: 'cell' }, h('span', {}, 'f min (N)'), fmin),
-        h('label', { class: 'cell' }, h('span', {}, 'f max (N)'), fmax)),
-      h('p', { class: 'note' }, 'Friction cones have half-angle atan(μ); the best internal forces keep the normal force above f min and every force below f max.')),
+        h('label', { class: 'cell' }, h('span', {}, 'f max (N)'), fmax),
+      ),
+      h(
+        'p',
+        { class: 'note' },
+        'Friction cones have half-angle atan(μ); the best internal forces keep the normal force above f min and every force below f max.',
+      ),
+    ),
   );
 
   const run = (f, kind = 'structure') => {
@@ -86,32 +142,6 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       return undefined;
     }
   };
-
-  /**
-   * A default solid for the current grasp: centred at the object centre (the contacts'
-   * centroid, else the fingertips'), as large as fits inside the hand at its posture
-   * (98 % of the distance to the nearest link), so that closing the hand finds contacts.
-   */
-  function defaultObject(shape, state) {
-    const report = app.report();
-    const tips = report.fingertips;
-    const mean = (pts) => [0, 1, 2].map((k) => pts.reduce((a, p) => a + p[k], 0) / Math.max(1, pts.length));
-    const c = report.contacts.length ? report.object_center : mean(tips);
-    const dist = (p, a, b) => {
-      const ab = [0, 1, 2].map((k) => b[k] - a[k]);
-      const ap = [0, 1, 2].map((k) => p[k] - a[k]);
-      const l = ab.reduce((x, y) => x + y * y, 0);
-      const t = l > 0 ? Math.max(0, Math.min(1, ab.reduce((x, y, k) => x + y * ap[k], 0) / l)) : 0;
-      return Math.hypot(...[0, 1, 2].map((k) => p[k] - (a[k] + t * ab[k])));
-    };
-    let clear = Infinity;
-    for (const pts of report.joints) for (let k = 0; k + 1 < pts.length; k++) clear = Math.min(clear, dist(c, pts[k], pts[k + 1]));
-    let r = 0.98 * clear;
-    if (!(r > 0.02 * state.hand_extent) || !Number.isFinite(r)) r = 0.15 * state.hand_extent;
-    const round = (x) => Number(x.toFixed(1));
-    const size = shape === 'sphere' ? [round(r)] : shape === 'cube' ? Array(3).fill(round(1.6 * r)) : [round(0.9 * r), round(2.5 * r)];
-    return { shape, center: c.map((x) => Number(x.toFixed(2))), size, euler_deg: [0, 0, 0] };
-  }
 
   function readObject() {
     const shape = shapeSelect.value;
@@ -132,8 +162,13 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
 
   shapeSelect.addEventListener('change', () => {
     const shape = shapeSelect.value;
-    const o = shape === 'none' ? { shape } : defaultObject(shape, last);
-    run((s) => s.set_object(JSON.stringify(o)));
+    // A solid that fits inside the hand at its posture (computed by the engine).
+    try {
+      const o = shape === 'none' ? { shape } : app.defaultObject(shape);
+      run((s) => s.set_object(JSON.stringify(o)));
+    } catch (e) {
+      onError(e);
+    }
   });
 
   closeButton.addEventListener('click', () => {
@@ -156,12 +191,17 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
 
   function refreshAddPlaces() {
     const v = addPlace.value;
-    fill(addPlace, placesOf(Number(addFinger.value)).map(([a, b]) => h('option', { value: a }, b)));
+    fill(
+      addPlace,
+      placesOf(Number(addFinger.value)).map(([a, b]) => h('option', { value: a }, b)),
+    );
     addPlace.value = [...addPlace.options].some((o) => o.value === v) ? v : 'tip';
     addAlpha.disabled = addPlace.value === 'tip';
   }
   addFinger.addEventListener('change', refreshAddPlaces);
-  addPlace.addEventListener('change', () => { addAlpha.disabled = addPlace.value === 'tip'; });
+  addPlace.addEventListener('change', () => {
+    addAlpha.disabled = addPlace.value === 'tip';
+  });
 
   function contactSpec(finger, place, alpha, type) {
     return place === 'tip' ? { finger, tip: true, type } : { finger, link: Number(place), alpha, type };
@@ -173,7 +213,9 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       onError(new Error('alpha must be between 0 and 1'));
       return;
     }
-    run((s) => s.add_contact(JSON.stringify(contactSpec(Number(addFinger.value), addPlace.value, alpha, addType.value))));
+    run((s) =>
+      s.add_contact(JSON.stringify(contactSpec(Number(addFinger.value), addPlace.value, alpha, addType.value))),
+    );
   });
   clearButton.addEventListener('click', () => run((s) => s.clear_contacts()));
 
@@ -182,7 +224,7 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
     if (v.some((x) => !Number.isFinite(x))) return;
     run((s) => s.set_friction(...v), 'analysis');
   };
-  [mu, fmin, fmax].forEach((el) => el.addEventListener('change', applyFriction));
+  for (const el of [mu, fmin, fmax]) el.addEventListener('change', applyFriction);
 
   /** Adds the contact a click in the view picked (the add form's type). */
   function addPicked(pick) {
@@ -192,14 +234,28 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
     }
     const alpha = Math.round(pick.alpha * 1000) / 1000;
     run((s) => s.add_contact(JSON.stringify({ finger: pick.finger, link: pick.link, alpha, type: addType.value })));
-    onStatus?.(`Added a ${addType.value.replace('_', ' ')} contact on finger ${pick.finger}, link ${pick.link}, alpha ${fmt(alpha, 3)}.`);
+    onStatus?.(
+      `Added a ${addType.value.replace('_', ' ')} contact on finger ${pick.finger}, link ${pick.link}, alpha ${fmt(alpha, 3)}.`,
+    );
     return true;
   }
 
   function contactRow(c, i, state) {
-    const fingerSel = select(state.hand.fingers.map((f, k) => [String(k), `${k} ${f.name}`]), String(c.finger), { 'aria-label': `finger of contact ${i}`, class: 'contact-finger' });
-    const placeSel = select(placesOf(c.finger), c.tip ? 'tip' : String(c.link), { 'aria-label': `link of contact ${i}`, class: 'contact-link' });
-    const alpha = numberInput(Number(c.alpha.toFixed(4)), { min: 0, max: 1, step: 0.05, label: `alpha of contact ${i}` });
+    const fingerSel = select(
+      state.hand.fingers.map((f, k) => [String(k), `${k} ${f.name}`]),
+      String(c.finger),
+      { 'aria-label': `finger of contact ${i}`, class: 'contact-finger' },
+    );
+    const placeSel = select(placesOf(c.finger), c.tip ? 'tip' : String(c.link), {
+      'aria-label': `link of contact ${i}`,
+      class: 'contact-link',
+    });
+    const alpha = numberInput(Number(c.alpha.toFixed(4)), {
+      min: 0,
+      max: 1,
+      step: 0.05,
+      label: `alpha of contact ${i}`,
+    });
     alpha.disabled = c.tip;
     const type = select(SHORT_TYPES, c.type, { 'aria-label': `type of contact ${i}`, class: 'contact-type' });
     const apply = () => {
@@ -211,13 +267,35 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       run((s) => s.set_contact(i, JSON.stringify(contactSpec(Number(fingerSel.value), placeSel.value, a, type.value))));
     };
     fingerSel.addEventListener('change', () => {
-      fill(placeSel, placesOf(Number(fingerSel.value)).map(([a, b]) => h('option', { value: a }, b)));
+      fill(
+        placeSel,
+        placesOf(Number(fingerSel.value)).map(([a, b]) => h('option', { value: a }, b)),
+      );
       placeSel.value = 'tip';
       apply();
     });
-    [placeSel, alpha, type].forEach((el) => el.addEventListener('change', apply));
-    const remove = h('button', { type: 'button', class: 'remove', 'aria-label': `remove contact ${i}`, title: 'Remove this contact', onclick: () => run((s) => s.remove_contact(i)) }, '×');
-    return h('tr', { dataset: { index: String(i) } }, h('td', {}, String(i)), h('td', {}, fingerSel), h('td', {}, placeSel), h('td', {}, alpha), h('td', {}, type), h('td', {}, remove));
+    for (const el of [placeSel, alpha, type]) el.addEventListener('change', apply);
+    const remove = h(
+      'button',
+      {
+        type: 'button',
+        class: 'remove',
+        'aria-label': `remove contact ${i}`,
+        title: 'Remove this contact',
+        onclick: () => run((s) => s.remove_contact(i)),
+      },
+      '×',
+    );
+    return h(
+      'tr',
+      { dataset: { index: String(i) } },
+      h('td', {}, String(i)),
+      h('td', {}, fingerSel),
+      h('td', {}, placeSel),
+      h('td', {}, alpha),
+      h('td', {}, type),
+      h('td', {}, remove),
+    );
   }
 
   function numberCells(values, labels, box, step, onInput) {
@@ -226,7 +304,10 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       el.addEventListener('input', onInput);
       return el;
     });
-    fill(box, inputs.map((el, k) => h('label', { class: 'cell' }, h('span', {}, labels[k]), el)));
+    fill(
+      box,
+      inputs.map((el, k) => h('label', { class: 'cell' }, h('span', {}, labels[k]), el)),
+    );
     return inputs;
   }
 
@@ -238,7 +319,9 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
     fields.hidden = o.shape === 'none';
     closeButton.disabled = o.shape === 'none';
     closeMode.disabled = o.shape === 'none';
-    closeMode.querySelectorAll('option[value^="synergy"]').forEach((opt) => { opt.disabled = state.synergies.kind === 'identity'; });
+    closeMode.querySelectorAll('option[value^="synergy"]').forEach((opt) => {
+      opt.disabled = state.synergies.kind === 'identity';
+    });
     if (state.synergies.kind === 'identity' && closeMode.value !== 'joints') closeMode.value = 'joints';
     // Rebuild the object's inputs, except under the user's fingers while they type.
     const typing = [sizeBox, centerBox, rotBox].some((b) => b.contains(document.activeElement));
@@ -248,23 +331,50 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       rotInputs = numberCells(o.euler_deg, ['about x', 'about y', 'about z'], rotBox, 5, applyObject);
     }
     lastShape = o.shape;
-    objectNote.textContent = o.shape === 'none'
-      ? `The object is defined by the contacts: centre at their centroid${o.normals_given ? ', normals from the scene' : ', normals toward it'}. Choose a solid to close the hand on it or to plan grasps.`
-      : `Contact normals are the ${o.shape}'s inward surface normals; its centre is the object centre of G.`;
+    objectNote.textContent =
+      o.shape === 'none'
+        ? `The object is defined by the contacts: centre at their centroid${o.normals_given ? ', normals from the scene' : ', normals toward it'}. Choose a solid to close the hand on it or to plan grasps.`
+        : `Contact normals are the ${o.shape}'s inward surface normals; its centre is the object centre of G.`;
 
-    fill(addFinger, state.hand.fingers.map((f, k) => h('option', { value: String(k) }, `${k} ${f.name}`)));
+    fill(
+      addFinger,
+      state.hand.fingers.map((f, k) => h('option', { value: String(k) }, `${k} ${f.name}`)),
+    );
     refreshAddPlaces();
 
     const ckey = JSON.stringify([state.contacts, state.hand.name]);
     if (ckey !== contactsKey) {
       contactsKey = ckey;
-      fill(contactsBody, state.contacts.length
-        ? state.contacts.map((c, i) => contactRow(c, i, state))
-        : h('tr', {}, h('td', { colspan: '6', class: 'note' }, 'No contacts yet: add one below, click a link in the view, or close the hand on an object.')));
+      fill(
+        contactsBody,
+        state.contacts.length
+          ? state.contacts.map((c, i) => contactRow(c, i, state))
+          : h(
+              'tr',
+              {},
+              h(
+                'td',
+                { colspan: '6', class: 'note' },
+                'No contacts yet: add one below, click a link in the view, or close the hand on an object.',
+              ),
+            ),
+      );
     }
     const f = state.friction;
-    [[mu, f.mu], [fmin, f.fmin], [fmax, f.fmax]].forEach(([el, v]) => { if (document.activeElement !== el) el.value = String(v); });
+    [
+      [mu, f.mu],
+      [fmin, f.fmin],
+      [fmax, f.fmax],
+    ].forEach(([el, v]) => {
+      if (document.activeElement !== el) el.value = String(v);
+    });
   }
 
-  return { rebuild, update: (state) => { last = state; }, addPicked };
+  return {
+    rebuild,
+    update: (state) => {
+      last = state;
+    },
+    addPicked,
+  };
 }

@@ -2,7 +2,7 @@
 // (q = q_ref + S z, with the reference posture drawn as a ghost hand), joint sliders
 // grouped by finger within their limits, wrist pose and compliance.
 
-import { h, fill, fmt, row, numberInput, select } from './dom.js';
+import { fill, fmt, h, numberInput, row, select } from './dom.js';
 
 const DEG = 180 / Math.PI;
 
@@ -11,7 +11,15 @@ const STEP_KEYS = new Set(['ArrowLeft', 'ArrowRight', 'ArrowUp', 'ArrowDown', 'P
 
 /** A range slider with an <output>; calls onInput(value) on every input event. */
 function slider({ label, min, max, step, value, onInput, unit = '', id, app }) {
-  const input = h('input', { type: 'range', min: String(min), max: String(max), step: String(step), value: String(value), id, 'aria-valuetext': `${fmt(value, 3)} ${unit}`.trim() });
+  const input = h('input', {
+    type: 'range',
+    min: String(min),
+    max: String(max),
+    step: String(step),
+    value: String(value),
+    id,
+    'aria-valuetext': `${fmt(value, 3)} ${unit}`.trim(),
+  });
   const out = h('output', { for: input.id }, fmt(value, 3));
   input.addEventListener('input', () => {
     const v = Number(input.value);
@@ -41,16 +49,6 @@ function setSlider(s, v, unit = '') {
   s.input.setAttribute('aria-valuetext', `${text} ${unit}`.trim());
 }
 
-/** Fingertip contacts on every finger: a grasp to analyse as soon as a hand is chosen. */
-function tipsScene(model, nFingers, synergies = 'identity') {
-  return {
-    version: 1,
-    hand: { model },
-    synergies,
-    contacts: Array.from({ length: nFingers }, (_, f) => ({ finger: f, tip: true, type: 'hard_finger' })),
-  };
-}
-
 export function createHandPanel(root, app, { onError }) {
   let joints = [];
   let synergies = [];
@@ -59,44 +57,57 @@ export function createHandPanel(root, app, { onError }) {
   let residualNote;
   let last = null;
 
-  const handSelect = select(app.hands().map((n) => [n, n]).concat([['custom', 'custom hand (loaded)']]), 'paradigmatic', { id: 'hand-model' });
+  const handSelect = select(
+    app
+      .hands()
+      .map((n) => [n, n])
+      .concat([['custom', 'custom hand (loaded)']]),
+    'paradigmatic',
+    { id: 'hand-model' },
+  );
   handSelect.addEventListener('change', () => {
     const name = handSelect.value;
     if (name === 'custom') return;
     try {
-      if (name === 'paradigmatic') app.load(app.defaultScene());
-      else {
-        app.load({ version: 1, hand: { model: name } });
-        app.load(tipsScene(name, app.state().hand.fingers.length));
-      }
+      // The default scene, or the hand with a contact at every fingertip (from the engine).
+      app.load(name === 'paradigmatic' ? app.defaultScene() : app.tipsScene(name));
     } catch (e) {
       onError(e);
     }
   });
-  const fileInput = h('input', { type: 'file', accept: '.json,application/json', id: 'hand-file', class: 'visually-hidden' });
+  const fileInput = h('input', {
+    type: 'file',
+    accept: '.json,application/json',
+    id: 'hand-file',
+    class: 'visually-hidden',
+  });
   fileInput.addEventListener('change', async () => {
     const file = fileInput.files?.[0];
     fileInput.value = '';
     if (!file) return;
     try {
       const text = await file.text();
-      let v;
       try {
-        v = JSON.parse(text);
+        JSON.parse(text);
       } catch (e) {
         throw new Error(`${file.name} is not valid JSON: ${e.message}`);
       }
-      // A hand ({"fingers": ...}) or a scene carrying one.
-      const hand = v && typeof v === 'object' && v.version !== undefined ? v.hand : v;
-      const n = Array.isArray(hand?.fingers) ? hand.fingers.length : 0;
-      app.load({ version: 1, hand, contacts: Array.from({ length: n }, (_, f) => ({ finger: f, tip: true })) });
+      // A hand ({"fingers": ...}) or a scene carrying one, with a contact at every fingertip.
+      app.load(app.handFileScene(text));
     } catch (e) {
       onError(new Error(`The hand could not be loaded: ${e.message}`));
     }
   });
   const fileButton = h('label', { class: 'button', for: 'hand-file' }, 'Load hand JSON…');
 
-  const synSelect = select([['identity', 'none (fully actuated, S = I)'], ['santello', 'Santello (paradigmatic hand)']], 'identity', { id: 'synergy-kind' });
+  const synSelect = select(
+    [
+      ['identity', 'none (fully actuated, S = I)'],
+      ['santello', 'Santello (paradigmatic hand)'],
+    ],
+    'identity',
+    { id: 'synergy-kind' },
+  );
   synSelect.addEventListener('change', () => {
     try {
       app.edit((s) => s.set_synergies(synSelect.value));
@@ -110,51 +121,73 @@ export function createHandPanel(root, app, { onError }) {
   const poseBox = h('div', { class: 'grid3', id: 'pose-inputs' });
   const stiffBox = h('div', { class: 'grid3', id: 'stiffness-inputs' });
 
-  const resetZ = h('button', {
-    type: 'button',
-    onclick: () => {
-      try {
-        app.edit((s) => s.set_z(JSON.stringify(synergies.map(() => 0))), 'analysis');
-      } catch (e) {
-        onError(e);
-      }
+  const resetZ = h(
+    'button',
+    {
+      type: 'button',
+      onclick: () => {
+        try {
+          app.edit((s) => s.set_z(JSON.stringify(synergies.map(() => 0))), 'analysis');
+        } catch (e) {
+          onError(e);
+        }
+      },
     },
-  }, 'All z = 0');
-  const openButton = h('button', {
-    type: 'button',
-    title: 'The open posture the planner starts from, and no contacts',
-    onclick: () => {
-      try {
-        app.edit((s) => s.open_hand());
-      } catch (e) {
-        onError(e);
-      }
+    'All z = 0',
+  );
+  const openButton = h(
+    'button',
+    {
+      type: 'button',
+      title: 'The open posture the planner starts from, and no contacts',
+      onclick: () => {
+        try {
+          app.edit((s) => s.open_hand());
+        } catch (e) {
+          onError(e);
+        }
+      },
     },
-  }, 'Open hand');
+    'Open hand',
+  );
 
   fill(
     root,
     h('h2', {}, 'Hand'),
     row('Hand model', handSelect, fileButton, fileInput),
     h('p', { class: 'note', id: 'hand-name' }),
-    h('fieldset', {},
+    h(
+      'fieldset',
+      {},
       h('legend', {}, 'Synergies'),
       row('Synergy matrix S', synSelect),
-      h('p', { class: 'note' }, 'q = q_ref + S z. The pale hand is the reference posture q_ref (z = 0), the solid hand the moved one, as SGplotSyn draws them.'),
+      h(
+        'p',
+        { class: 'note' },
+        'q = q_ref + S z. The pale hand is the reference posture q_ref (z = 0), the solid hand the moved one, as SGplotSyn draws them.',
+      ),
       synBox,
-      h('div', { class: 'buttons' }, resetZ)),
-    h('fieldset', {},
-      h('legend', {}, 'Joints (rad)'),
-      jointBox,
-      h('div', { class: 'buttons' }, openButton)),
-    h('fieldset', {},
+      h('div', { class: 'buttons' }, resetZ),
+    ),
+    h('fieldset', {}, h('legend', {}, 'Joints (rad)'), jointBox, h('div', { class: 'buttons' }, openButton)),
+    h(
+      'fieldset',
+      {},
       h('legend', {}, 'Wrist pose'),
       h('p', { class: 'note' }, 'Position (mm) and rotation (degrees, about the world x, then y, then z).'),
-      poseBox),
-    h('fieldset', {},
+      poseBox,
+    ),
+    h(
+      'fieldset',
+      {},
       h('legend', {}, 'Compliance'),
-      h('p', { class: 'note' }, 'Stiffness of the contacts Kc (N/mm), the joints Kq (N·mm/rad) and the synergies Kz, as k·I.'),
-      stiffBox),
+      h(
+        'p',
+        { class: 'note' },
+        'Stiffness of the contacts Kc (N/mm), the joints Kq (N·mm/rad) and the synergies Kz, as k·I.',
+      ),
+      stiffBox,
+    ),
   );
 
   function rebuild(state) {
@@ -168,63 +201,113 @@ export function createHandPanel(root, app, { onError }) {
     const opts = [['identity', 'none (fully actuated, S = I)']];
     if (syn.santello_available) opts.push(['santello', 'Santello (paradigmatic hand)']);
     if (syn.kind === 'matrix') opts.push(['matrix', `from the scene (${state.nq} × ${state.nz})`]);
-    fill(synSelect, opts.map(([v, l]) => h('option', { value: v }, l)));
+    fill(
+      synSelect,
+      opts.map(([v, l]) => h('option', { value: v }, l)),
+    );
     synSelect.value = syn.kind;
+
+    // The sliders' ranges and steps (from the engine).
+    const ranges = app.sliderRanges();
 
     // Synergy sliders.
     synergies = [];
     resetZ.hidden = syn.kind === 'identity';
     if (syn.kind === 'identity') {
-      fill(synBox, h('p', { class: 'note' }, 'Fully actuated: every joint is its own input. Choose synergies above to move the joints together.'));
+      fill(
+        synBox,
+        h(
+          'p',
+          { class: 'note' },
+          'Fully actuated: every joint is its own input. Choose synergies above to move the joints together.',
+        ),
+      );
     } else {
       const list = syn.z.map((z, k) => {
-        const [lo, hi] = syn.ranges[k];
+        const [min, max, step] = ranges.synergies[k];
         const s = slider({
-          app, label: `z${k + 1}`, id: `synergy-${k}`, min: lo, max: hi, step: (hi - lo) / 400, value: z,
+          app,
+          label: `z${k + 1}`,
+          id: `synergy-${k}`,
+          min,
+          max,
+          step,
+          value: z,
           onInput: (v) => app.schedule(`z${k}`, (session) => session.set_synergy(k, v)),
         });
         return s;
       });
       synergies = list;
       residualNote = h('p', { class: 'note', id: 'synergy-residual' });
-      fill(synBox, list.map((s) => s.row), residualNote);
+      fill(
+        synBox,
+        list.map((s) => s.row),
+        residualNote,
+      );
     }
 
     // Joint sliders grouped by finger.
     joints = [];
-    fill(jointBox, hand.fingers.map((f, fi) => {
-      const rows = [];
-      for (let k = 0; k < f.n_joints; k++) {
-        const i = f.first_joint + k;
-        const [lo, hi] = f.limits[k];
-        const span = Math.max(hi - lo, 1e-6);
-        const s = slider({
-          app, label: `${k + 1}`, id: `joint-${i}`, min: Math.min(lo, state.q[i]), max: Math.max(hi, state.q[i]), step: span / 400, value: state.q[i], unit: 'rad',
-          onInput: (v) => app.schedule(`q${i}`, (session) => session.set_joint(i, v)),
-        });
-        s.input.setAttribute('aria-label', `${f.name || `finger ${fi + 1}`} joint ${k + 1} (rad)`);
-        joints[i] = s;
-        rows.push(s.row);
-      }
-      return h('details', { open: fi < 2 || hand.fingers.length <= 3, class: 'finger' }, h('summary', {}, `${fi + 1}. ${f.name || 'finger'} (${f.n_joints} joints)`), rows);
-    }));
+    fill(
+      jointBox,
+      hand.fingers.map((f, fi) => {
+        const rows = [];
+        for (let k = 0; k < f.n_joints; k++) {
+          const i = f.first_joint + k;
+          const [min, max, step] = ranges.joints[i];
+          const s = slider({
+            app,
+            label: `${k + 1}`,
+            id: `joint-${i}`,
+            min,
+            max,
+            step,
+            value: state.q[i],
+            unit: 'rad',
+            onInput: (v) => app.schedule(`q${i}`, (session) => session.set_joint(i, v)),
+          });
+          s.input.setAttribute('aria-label', `${f.name || `finger ${fi + 1}`} joint ${k + 1} (rad)`);
+          joints[i] = s;
+          rows.push(s.row);
+        }
+        return h(
+          'details',
+          { open: fi < 2 || hand.fingers.length <= 3, class: 'finger' },
+          h('summary', {}, `${fi + 1}. ${f.name || 'finger'} (${f.n_joints} joints)`),
+          rows,
+        );
+      }),
+    );
 
     // Wrist pose.
     const pose = [...state.pose.position, ...state.pose.euler_deg];
     const labels = ['x', 'y', 'z', 'about x', 'about y', 'about z'];
-    poseInputs = pose.map((v, k) => numberInput(Number(v.toFixed(6)), { step: k < 3 ? 1 : 5, label: `wrist ${labels[k]}` }));
+    poseInputs = pose.map((v, k) =>
+      numberInput(Number(v.toFixed(6)), { step: k < 3 ? 1 : 5, label: `wrist ${labels[k]}` }),
+    );
     const applyPose = () => {
       const vals = poseInputs.map((el) => Number(el.value));
       if (vals.some((v, k) => !Number.isFinite(v) || poseInputs[k].value === '')) return;
       app.schedule('pose', (session) => session.set_pose(...vals));
     };
-    poseInputs.forEach((el) => el.addEventListener('input', applyPose));
-    fill(poseBox, poseInputs.map((el, k) => h('label', { class: 'cell' }, h('span', {}, k < 3 ? `${labels[k]} (mm)` : `${labels[k]} (°)`), el)));
+    for (const el of poseInputs) el.addEventListener('input', applyPose);
+    fill(
+      poseBox,
+      poseInputs.map((el, k) =>
+        h('label', { class: 'cell' }, h('span', {}, k < 3 ? `${labels[k]} (mm)` : `${labels[k]} (°)`), el),
+      ),
+    );
 
     // Compliance.
     const st = state.stiffness;
     const values = [st.contact, st.joint, st.synergy];
-    stiffInputs = values.map((v, k) => numberInput(v ?? '', { min: 0, step: 'any', label: ['contact stiffness', 'joint stiffness', 'synergy stiffness'][k] }));
+    stiffInputs = values.map((v, k) =>
+      numberInput(v ?? '', {
+        min: 0,
+        step: 'any',
+        label: ['contact stiffness', 'joint stiffness', 'synergy stiffness'][k],
+      }),
+    );
     const scalar = values.every((v) => v !== null);
     stiffInputs.forEach((el) => {
       el.disabled = !scalar;
@@ -243,7 +326,12 @@ export function createHandPanel(root, app, { onError }) {
     });
     // Scalars or full matrices, as the scene format writes them (validated by the core,
     // whose message names the field).
-    const matrixText = h('textarea', { id: 'stiffness-json', rows: '4', spellcheck: 'false', 'aria-label': 'stiffness as JSON: contact, joint and synergy, each a number or a full matrix' });
+    const matrixText = h('textarea', {
+      id: 'stiffness-json',
+      rows: '4',
+      spellcheck: 'false',
+      'aria-label': 'stiffness as JSON: contact, joint and synergy, each a number or a full matrix',
+    });
     matrixText.value = app.stiffnessJson();
     const applyMatrix = h('button', { type: 'button', id: 'stiffness-json-apply' }, 'Apply');
     applyMatrix.addEventListener('click', () => {
@@ -253,28 +341,46 @@ export function createHandPanel(root, app, { onError }) {
         onError(e);
       }
     });
-    const editor = h('details', { id: 'stiffness-editor', open: !scalar },
+    const editor = h(
+      'details',
+      { id: 'stiffness-editor', open: !scalar },
       h('summary', {}, 'Edit as JSON (scalars or full matrices)'),
-      h('p', { class: 'note' }, `Kc is nl x nl (${state.contacts.length} contacts), Kq nq x nq, Kz nz x nz; a number k means k I.`),
-      matrixText, applyMatrix);
-    fill(stiffBox, stiffInputs.map((el, k) => h('label', { class: 'cell' }, h('span', {}, ['Kc', 'Kq', 'Kz'][k]), el)),
-      scalar ? null : h('p', { class: 'note' }, 'This scene gives a stiffness as a full matrix: edit it below.'), editor);
+      h(
+        'p',
+        { class: 'note' },
+        `Kc is nl x nl (${state.contacts.length} contacts), Kq nq x nq, Kz nz x nz; a number k means k I.`,
+      ),
+      matrixText,
+      applyMatrix,
+    );
+    fill(
+      stiffBox,
+      stiffInputs.map((el, k) => h('label', { class: 'cell' }, h('span', {}, ['Kc', 'Kq', 'Kz'][k]), el)),
+      scalar ? null : h('p', { class: 'note' }, 'This scene gives a stiffness as a full matrix: edit it below.'),
+      editor,
+    );
     update(state);
   }
 
   function update(state) {
     last = state;
-    state.q.forEach((v, i) => joints[i] && setSlider(joints[i], v, 'rad'));
-    state.synergies.z.forEach((v, k) => synergies[k] && setSlider(synergies[k], v));
+    state.q.forEach((v, i) => {
+      if (joints[i]) setSlider(joints[i], v, 'rad');
+    });
+    state.synergies.z.forEach((v, k) => {
+      if (synergies[k]) setSlider(synergies[k], v);
+    });
     if (residualNote) {
       const r = state.synergies.residual;
-      residualNote.textContent = r > 1e-6
-        ? `The posture is ${fmt(r, 3)} rad off the synergy subspace (a joint was moved on its own); moving a synergy slider puts it back on q = q_ref + S z.`
-        : '';
+      residualNote.textContent =
+        r > 1e-6
+          ? `The posture is ${fmt(r, 3)} rad off the synergy subspace (a joint was moved on its own); moving a synergy slider puts it back on q = q_ref + S z.`
+          : '';
     }
     const pose = [...state.pose.position, ...state.pose.euler_deg];
     poseInputs.forEach((el, k) => {
-      if (document.activeElement !== el && Math.abs(Number(el.value) - pose[k]) > 1e-9) el.value = String(Number(pose[k].toFixed(6)));
+      if (document.activeElement !== el && Math.abs(Number(el.value) - pose[k]) > 1e-9)
+        el.value = String(Number(pose[k].toFixed(6)));
     });
   }
 

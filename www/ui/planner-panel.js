@@ -3,9 +3,15 @@
 // progress bar and a Cancel button; a results table sortable by every index; a row loads
 // its grasp.
 
-import { h, fill, fmt, numberInput, select } from './dom.js';
+import { fill, fmt, h, numberInput, select } from './dom.js';
 
-const INDICES = [['gii', 'GII (grasp isotropy)'], ['mev', 'MEV (manipulability volume)'], ['msvg', 'MSVG (min. singular value of G)'], ['dtsc', 'DTSC (distance from singularity)'], ['uot', 'UOT (uniformity; smaller is better)']];
+const INDICES = [
+  ['gii', 'GII (grasp isotropy)'],
+  ['mev', 'MEV (manipulability volume)'],
+  ['msvg', 'MSVG (min. singular value of G)'],
+  ['dtsc', 'DTSC (distance from singularity)'],
+  ['uot', 'UOT (uniformity; smaller is better)'],
+];
 const COLUMNS = [
   ['rank', 'rank', (c) => c.rank],
   ['pregrasp', 'pregr.', (c) => c.pregrasp],
@@ -35,15 +41,25 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
   let base = null;
   let sort = { key: 'rank', dir: 1 };
 
-  fill(root,
+  fill(
+    root,
     h('h2', {}, 'Grasp planner'),
-    h('p', { class: 'note' }, 'Random wrist poses around the solid object (SGgraspPlanner); the hand closes from each and the grasps are ranked by the index, force-closure grasps first. Choose the object in “Object & contacts”.'),
-    h('div', { class: 'grid3' },
+    h(
+      'p',
+      { class: 'note' },
+      'Random wrist poses around the solid object (SGgraspPlanner); the hand closes from each and the grasps are ranked by the index, force-closure grasps first. Choose the object in “Object & contacts”.',
+    ),
+    h(
+      'div',
+      { class: 'grid3' },
       h('label', { class: 'cell' }, h('span', {}, 'pregrasps N'), n),
       h('label', { class: 'cell' }, h('span', {}, 'quality index'), quality),
-      h('label', { class: 'cell' }, h('span', {}, 'seed'), seed)),
+      h('label', { class: 'cell' }, h('span', {}, 'seed'), seed),
+    ),
     h('div', { class: 'buttons' }, start, cancel, progress),
-    status, results);
+    status,
+    results,
+  );
 
   function sorted() {
     const col = COLUMNS.find(([k]) => k === sort.key) ?? COLUMNS[0];
@@ -64,8 +80,10 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
   function loadCandidate(c) {
     try {
       app.load(app.candidateScene(c.pregrasp));
-      onStatus(`Loaded pregrasp ${c.pregrasp} (rank ${c.rank}): ${c.contacts.length} contacts, ${c.force_closure ? 'force closure' : 'not force closure'}.`);
-      results.querySelectorAll('tr.selected').forEach((r) => r.classList.remove('selected'));
+      onStatus(
+        `Loaded pregrasp ${c.pregrasp} (rank ${c.rank}): ${c.contacts.length} contacts, ${c.force_closure ? 'force closure' : 'not force closure'}.`,
+      );
+      for (const r of results.querySelectorAll('tr.selected')) r.classList.remove('selected');
       results.querySelector(`tr[data-pregrasp="${c.pregrasp}"]`)?.classList.add('selected');
     } catch (e) {
       onError(e);
@@ -79,33 +97,77 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
     }
     const header = COLUMNS.map(([key, label]) => {
       const active = sort.key === key;
-      const b = h('button', {
-        type: 'button', class: 'sort',
-        onclick: () => {
-          sort = { key, dir: active ? -sort.dir : key === 'uot' || key === 'rank' || key === 'pregrasp' ? 1 : -1 };
-          renderTable();
+      const b = h(
+        'button',
+        {
+          type: 'button',
+          class: 'sort',
+          onclick: () => {
+            sort = { key, dir: active ? -sort.dir : key === 'uot' || key === 'rank' || key === 'pregrasp' ? 1 : -1 };
+            renderTable();
+          },
         },
-      }, label, active ? (sort.dir > 0 ? ' ▲' : ' ▼') : '');
-      return h('th', { scope: 'col', 'aria-sort': active ? (sort.dir > 0 ? 'ascending' : 'descending') : 'none', dataset: { key } }, b);
+        label,
+        active ? (sort.dir > 0 ? ' ▲' : ' ▼') : '',
+      );
+      return h(
+        'th',
+        { scope: 'col', 'aria-sort': active ? (sort.dir > 0 ? 'ascending' : 'descending') : 'none', dataset: { key } },
+        b,
+      );
     });
     const rows = sorted().map((c) => {
       // The rank is a button: the keyboard way to load a row's grasp.
-      const load = h('button', { type: 'button', class: 'load', title: 'Load this grasp', 'aria-label': `load the grasp of rank ${c.rank} (pregrasp ${c.pregrasp})`, onclick: (e) => { e.stopPropagation(); loadCandidate(c); } }, String(c.rank));
-      const tr = h('tr', { dataset: { pregrasp: String(c.pregrasp), rank: String(c.rank) }, class: c.usable ? '' : 'unusable', onclick: () => loadCandidate(c) },
+      const load = h(
+        'button',
+        {
+          type: 'button',
+          class: 'load',
+          title: 'Load this grasp',
+          'aria-label': `load the grasp of rank ${c.rank} (pregrasp ${c.pregrasp})`,
+          onclick: (e) => {
+            e.stopPropagation();
+            loadCandidate(c);
+          },
+        },
+        String(c.rank),
+      );
+      const tr = h(
+        'tr',
+        {
+          dataset: { pregrasp: String(c.pregrasp), rank: String(c.rank) },
+          class: c.usable ? '' : 'unusable',
+          onclick: () => loadCandidate(c),
+        },
         COLUMNS.map(([key, , get]) => {
           const v = get(c);
           if (key === 'rank') return h('td', {}, load);
-          if (key === 'force_closure') return h('td', { title: c.force_closure ? 'force closure' : 'not force closure' }, c.force_closure ? '✓' : '–');
+          if (key === 'force_closure')
+            return h(
+              'td',
+              { title: c.force_closure ? 'force closure' : 'not force closure' },
+              c.force_closure ? '✓' : '–',
+            );
           if (key === 'pregrasp' || key === 'contacts') return h('td', {}, String(v));
           return h('td', { dataset: { value: v === null ? 'null' : String(v) } }, fmt(v, 3));
-        }));
+        }),
+      );
       return tr;
     });
-    fill(results,
-      h('table', { class: 'plan', id: 'plan-table' },
-        h('caption', {}, `${plan.candidates.length} grasps, ranked by ${plan.quality.toUpperCase()} (${plan.better} is better), force closure first. Click a row (or its rank) to load its grasp.`),
+    fill(
+      results,
+      h(
+        'table',
+        { class: 'plan', id: 'plan-table' },
+        h(
+          'caption',
+          {},
+          `${plan.candidates.length} grasps, ranked by ${plan.quality.toUpperCase()} (${plan.better} is better), force closure first. Click a row (or its rank) to load its grasp.`,
+        ),
         h('thead', {}, h('tr', {}, header)),
-        h('tbody', {}, rows)));
+        h('tbody', {}, rows),
+      ),
+    );
   }
 
   /** Starts a run with the inputs' settings; returns its promise, throws on bad input. */
@@ -121,7 +183,11 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
     // A loaded result carries the planner's hand (with the pregrasp offset applied):
     // planning again from it would offset it twice, so start from the scene planned before.
     let scene = app.scene();
-    if (base && /\(pregrasp offset\)$/.test(scene.hand?.name ?? '') && JSON.stringify(scene.object) === JSON.stringify(base.object)) {
+    if (
+      base &&
+      /\(pregrasp offset\)$/.test(scene.hand?.name ?? '') &&
+      JSON.stringify(scene.object) === JSON.stringify(base.object)
+    ) {
       scene = base;
     }
     let handle;
@@ -135,7 +201,9 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
         },
       });
     } catch (e) {
-      throw new Error(`${e.message}${/^object/.test(e.message) ? ' — choose a sphere, cube or cylinder in “Object & contacts” first.' : ''}`);
+      throw new Error(
+        `${e.message}${/^object/.test(e.message) ? ' — choose a sphere, cube or cylinder in “Object & contacts” first.' : ''}`,
+      );
     }
     running = handle;
     base = scene;
@@ -144,22 +212,27 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
     status.textContent = 'Planning…';
     progress.value = 0;
     const t0 = performance.now();
-    return handle.promise.then((p) => {
-      if (p.superseded) return;
-      plan = p;
-      sort = { key: 'rank', dir: 1 };
-      const fc = p.candidates.filter((c) => c.force_closure).length;
-      status.textContent = `${p.cancelled ? 'Cancelled after' : 'Done:'} ${p.candidates.length} pregrasps in ${fmt((performance.now() - t0) / 1000, 2)} s; ${fc} force-closure grasps.${p.warnings?.length ? ` ${p.warnings.join(' ')}` : ''}`;
-      renderTable();
-      return p;
-    }, (e) => {
-      status.textContent = '';
-      throw e;
-    }).finally(() => {
-      running = null;
-      start.disabled = false;
-      cancel.disabled = true;
-    });
+    return handle.promise
+      .then(
+        (p) => {
+          if (p.superseded) return;
+          plan = p;
+          sort = { key: 'rank', dir: 1 };
+          const fc = p.candidates.filter((c) => c.force_closure).length;
+          status.textContent = `${p.cancelled ? 'Cancelled after' : 'Done:'} ${p.candidates.length} pregrasps in ${fmt((performance.now() - t0) / 1000, 2)} s; ${fc} force-closure grasps.${p.warnings?.length ? ` ${p.warnings.join(' ')}` : ''}`;
+          renderTable();
+          return p;
+        },
+        (e) => {
+          status.textContent = '';
+          throw e;
+        },
+      )
+      .finally(() => {
+        running = null;
+        start.disabled = false;
+        cancel.disabled = true;
+      });
   }
   start.addEventListener('click', () => {
     try {
