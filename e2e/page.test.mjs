@@ -941,10 +941,16 @@ test('export and import the scene as JSON, export the view as PNG', async () => 
 
 test('choosing another hand and a custom hand file', async () => {
   const page = await openReady();
+  const count0 = await page.evaluate(() => window.syngrasp.analysisCount());
   await page.selectOption('#hand-model', 'three_fingered');
   let r = await report(page);
   assert.equal(r.nq, 8);
   assert.equal(r.nc, 3, 'a fingertip contact per finger');
+  assert.equal(
+    (await page.evaluate(() => window.syngrasp.analysisCount())) - count0,
+    1,
+    'the hand opens with its fingertip contacts in one analysis',
+  );
   assert.equal(await page.locator('#joint-sliders input[type=range]').count(), 8);
   assert.equal(await page.locator('#summary-nq').textContent(), '8');
   const hand = {
