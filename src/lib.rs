@@ -46,6 +46,7 @@ pub mod mapping;
 pub mod math;
 pub mod objects;
 pub mod report;
+pub mod robot;
 pub mod scene;
 pub mod share;
 pub mod synergies;

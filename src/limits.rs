@@ -22,3 +22,13 @@ pub const MAX_PREGRASPS: usize = 10_000;
 /// Magnitude of any number of a scene. Far above any real length, angle, stiffness or
 /// load, and far enough below `f64::MAX` that products in the analysis stay finite.
 pub const MAX_MAGNITUDE: f64 = 1e15;
+/// Bytes of a robot description (URDF or MJCF text).
+pub const MAX_DESCRIPTION_BYTES: usize = 2 << 20;
+/// Movable joints of a robot description.
+pub const MAX_ROBOT_JOINTS: usize = 64;
+/// Links (URDF) or bodies (MJCF) of a robot description.
+pub const MAX_ROBOT_LINKS: usize = 256;
+/// Triangles of one mesh.
+pub const MAX_MESH_TRIANGLES: usize = 200_000;
+/// Nesting depth of MJCF `<default>` classes and `<include>` files.
+pub const MAX_MJCF_NESTING: usize = 64;

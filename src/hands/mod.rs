@@ -119,7 +119,7 @@ pub fn parse_hand(v: &Value, path: &str, strict: bool) -> Result<HandModel> {
             (0..nq).map(|i| (m[(i, 0)], m[(i, 1)])).collect()
         }
     };
-    Ok(HandModel { name, kind, fingers, limits })
+    Ok(HandModel { name, kind, fingers, limits, ..HandModel::default() })
 }
 
 fn parse_finger(v: &Value, path: &str, i: usize, strict: bool) -> Result<Finger> {
@@ -186,7 +186,7 @@ fn parse_finger(v: &Value, path: &str, i: usize, strict: bool) -> Result<Finger>
         }
     };
     let links =
-        (0..dh.nrows()).map(|k| Link { alpha: dh[(k, 0)], a: dh[(k, 1)], d: dh[(k, 3)], axis: axes[k] }).collect();
+        (0..dh.nrows()).map(|k| Link { axis: axes[k], ..Link::dh(dh[(k, 0)], dh[(k, 1)], dh[(k, 3)]) }).collect();
     Ok(Finger { name, base, links })
 }
 

@@ -4,7 +4,7 @@ use crate::math::{rotation, translation, Mat4, Real, Vec3};
 
 /// A hand model: fingers and joint limits. It never changes while analysing; everything
 /// that depends on the posture lives in [`HandKinematics`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct HandModel {
     /// Model name (`paradigmatic`, ... or the custom hand's name).
     pub name: String,
@@ -15,6 +15,34 @@ pub struct HandModel {
     /// `[q_min, q_max]` per joint (rad), `nq` entries, in `q` order. An inverted interval
     /// (as two joints of SynGrasp's human24) is kept as given.
     pub limits: Vec<(Real, Real)>,
+    /// Joint names in `q` order (robot descriptions; empty for the DH hands).
+    pub joint_names: Vec<String>,
+    /// Where each joint of the chains (finger by finger, joint by joint) sits in `q`; empty
+    /// when `q` is already finger by finger (every DH hand). A robot description's `q` is in
+    /// the document order of its joints, which need not follow the fingers.
+    pub q_map: Vec<usize>,
+    /// The named links of a robot description (empty for the DH hands).
+    pub links: Vec<NamedLink>,
+    /// The default synergy matrix `S` (nq x nz) of coupled joints (URDF `mimic`, MJCF
+    /// `<equality><joint>`): `None` when every joint is independent.
+    pub coupling: Option<crate::math::Mat>,
+}
+
+/// A named link (URDF link, MJCF body) of a robot description, rigidly attached to the
+/// moving frame of one finger link or to the palm, with its geometry (mm).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedLink {
+    /// The description's name of the link (body).
+    pub name: String,
+    /// `(finger, link)` whose moving frame `F_link Rot(q_link)` carries the link; `None`
+    /// for a link fixed to the palm (the root).
+    pub attach: Option<(usize, usize)>,
+    /// The link's frame in the carrying frame (the palm's: the wrist frame `pose`).
+    pub local: Mat4,
+    /// Collision geometry in the link's frame.
+    pub collision: Vec<crate::robot::Geom>,
+    /// Visual geometry in the link's frame.
+    pub visual: Vec<crate::robot::Geom>,
 }
 
 /// How joint columns of the Jacobian are oriented in a finger whose base frame is a
@@ -52,7 +80,17 @@ impl HandModel {
         off
     }
 
-    /// The finger and joint of global joint index `i`.
+    /// The index in `q` of joint `e` of the chains (finger by finger, joint by joint).
+    pub fn q_index(&self, e: usize) -> usize {
+        self.q_map.get(e).copied().unwrap_or(e)
+    }
+
+    /// The index of a named link, if the hand has one by that name.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// The finger and joint of global joint index `i` (an index of the chains).
     pub fn joint_ref(&self, i: usize) -> Option<JointRef> {
         let mut acc = 0;
         for (fi, f) in self.fingers.iter().enumerate() {
@@ -84,21 +122,30 @@ impl HandModel {
     pub fn kinematics(&self, world_from_wrist: &Mat4, q: &[Real]) -> Result<HandKinematics> {
         self.check_q(q, "q")?;
         let offsets = self.joint_offsets();
+        let q_chain: Vec<Real> = if self.q_map.is_empty() {
+            q.to_vec()
+        } else {
+            (0..q.len()).map(|e| q.get(self.q_index(e)).copied().unwrap_or(0.0)).collect()
+        };
         let frames = self
             .fingers
             .iter()
             .zip(&offsets)
-            .map(|(f, &o)| f.frames(world_from_wrist, &q[o..o + f.n_joints()]))
+            .map(|(f, &o)| f.frames(world_from_wrist, &q_chain[o..o + f.n_joints()]))
             .collect();
-        Ok(HandKinematics { q: q.to_vec(), offsets, frames })
+        Ok(HandKinematics { q: q.to_vec(), q_chain, offsets, frames, pose: *world_from_wrist })
     }
 }
 
 /// Posture-dependent kinematic data of a hand: every finger frame in the world frame.
 #[derive(Debug, Clone)]
 pub struct HandKinematics {
-    /// The posture (length `nq`).
+    /// The posture (length `nq`), in `q` order.
     pub q: Vec<Real>,
+    /// The posture finger by finger, joint by joint (= `q` unless the model has a `q_map`).
+    pub q_chain: Vec<Real>,
+    /// `world_from_wrist`.
+    pub pose: Mat4,
     /// Index in `q` of each finger's first joint.
     pub offsets: Vec<usize>,
     /// Per finger, frames `F_0 .. F_n` (world frame): `F_0` is the finger base and
@@ -124,9 +171,24 @@ impl HandKinematics {
     pub fn link_point_frame(&self, model: &HandModel, finger: usize, link: usize, alpha: Real) -> Option<Mat4> {
         let f = model.fingers.get(finger)?;
         let l = f.links.get(link)?;
-        let q = *self.q.get(self.offsets.get(finger)? + link)?;
+        let q = *self.q_chain.get(self.offsets.get(finger)? + link)?;
         let frame = self.frames.get(finger)?.get(link)?;
         Some(frame * l.joint_transform(q) * l.fixed_transform(alpha))
+    }
+
+    /// World frame of named link `i` of a robot description (its `local` frame in the
+    /// moving frame of its finger link, or in the wrist frame for a palm link).
+    pub fn named_link_frame(&self, model: &HandModel, i: usize) -> Option<Mat4> {
+        let nl = model.links.get(i)?;
+        match nl.attach {
+            None => Some(self.pose * nl.local),
+            Some((finger, link)) => {
+                let l = model.fingers.get(finger)?.links.get(link)?;
+                let q = *self.q_chain.get(self.offsets.get(finger)? + link)?;
+                let frame = self.frames.get(finger)?.get(link)?;
+                Some(frame * l.joint_transform(q) * nl.local)
+            }
+        }
     }
 
     /// Jacobian columns of a point `p` (world) rigidly attached to link `link` of finger
@@ -171,9 +233,14 @@ impl HandKinematics {
                     JacobianConvention::Derivative if r.determinant() < 0.0 => -1.0,
                     _ => 1.0,
                 };
-                let z = r * f.links[k].axis * sign;
-                let o = translation(fr);
-                Some((off + k, z.cross(&(p - o)), z))
+                let lk = &f.links[k];
+                let col = model.q_index(off + k);
+                if lk.motion == crate::kinematics::Motion::Prismatic {
+                    return Some((col, r * lk.axis, Vec3::zeros()));
+                }
+                let z = r * lk.axis * sign;
+                let o = translation(fr) + r * lk.pivot;
+                Some((col, z.cross(&(p - o)), z))
             })
             .collect()
     }

@@ -10,5 +10,5 @@
 mod finger;
 mod hand;
 
-pub use finger::{Finger, Link};
-pub use hand::{HandKinematics, HandModel, JacobianConvention, JointRef};
+pub use finger::{Finger, Link, Motion};
+pub use hand::{HandKinematics, HandModel, JacobianConvention, JointRef, NamedLink};

@@ -168,7 +168,10 @@ fn check_inputs(model: &HandModel, q0: &[Real], solid: &Solid, opts: &CloseOptio
 
 fn finger_joints(model: &HandModel, pose: &Mat4, q: &[Real], f: usize, off: usize) -> Vec<Vec3> {
     match model.fingers.get(f) {
-        Some(fg) => fg.frames(pose, &q[off..off + fg.n_joints()]).iter().map(translation).collect(),
+        Some(fg) => {
+            let qf: Vec<Real> = (0..fg.n_joints()).map(|j| q.get(model.q_index(off + j)).copied().unwrap_or(0.0)).collect();
+            fg.frames(pose, &qf).iter().map(translation).collect()
+        }
         None => vec![],
     }
 }
@@ -230,7 +233,7 @@ pub fn close_hand(
         for (f, finger) in model.fingers.iter().enumerate() {
             let off = offsets[f];
             for j in 0..finger.n_joints() {
-                let k = off + j;
+                let k = model.q_index(off + j);
                 if !active[k] {
                     continue;
                 }
@@ -269,8 +272,10 @@ pub fn close_hand(
                     hits = best;
                 }
                 if let Some(m) = record_hits(&hits, f, &mut contacts, &mut blocked) {
-                    for flag in active.iter_mut().skip(off).take(m + 1) {
-                        *flag = false;
+                    for j in 0..=m {
+                        if let Some(flag) = active.get_mut(model.q_index(off + j)) {
+                            *flag = false;
+                        }
                     }
                 }
             }
@@ -368,7 +373,8 @@ pub fn close_hand_synergies(
             let off = offsets[f];
             let hits = finger_hits(&finger_joints(model, pose, &q, f, off), solid, &opts.contact);
             if let Some(m) = record_hits(&hits, f, &mut contacts, &mut blocked) {
-                for flag in stopped.iter_mut().skip(off).take((m + 1).min(finger.n_joints())) {
+                for j in 0..(m + 1).min(finger.n_joints()) {
+                    let Some(flag) = stopped.get_mut(model.q_index(off + j)) else { continue };
                     *flag = true;
                 }
             }

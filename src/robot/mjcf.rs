@@ -1,0 +1,605 @@
+//! MJCF reader (MuJoCo's format, <https://mujoco.readthedocs.io/en/stable/XMLreference.html>).
+//!
+//! Read as MuJoCo's compiler reads it: `<default>` classes and `childclass` resolved first
+//! ([`defaults`]); `<compiler angle>` (degrees unless it says `radian`), `eulerseq`
+//! (default `xyz`; lowercase = rotating axes, uppercase = fixed axes), `meshdir`,
+//! `assetdir`, `autolimits`; bodies with `pos` and one of `quat` (w x y z), `axisangle`,
+//! `euler`, `xyaxes`, `zaxis`; `hinge` and `slide` joints with `pos` (the axis passes
+//! through it), `axis` (default z), `range`, `limited`, `ref`; several joints in one body
+//! act in document order, each in the frame left by the ones before; `<frame>` elements;
+//! `<equality><joint>` couplings. Lengths are metres in the file and millimetres here.
+
+mod defaults;
+
+pub use defaults::Defaults;
+
+use super::{
+    numbers, position, quat_wxyz, rot_x, rot_y, rot_z, vec3, Coupling, Description, Geom, GeomKind, ImportOptions,
+    JointDesc, JointKind, LinkDesc, MM_PER_M,
+};
+use crate::limits;
+use crate::math::{homogeneous, Mat3, Mat4, Real, Vec3};
+use defaults::{Resolved, MAIN};
+use roxmltree::{Document, Node};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+type R<T> = std::result::Result<T, String>;
+
+/// The `<compiler>` settings that change how numbers are read.
+#[derive(Debug, Clone)]
+pub struct Compiler {
+    /// Angles in degrees (MuJoCo's default) or radians.
+    pub degrees: bool,
+    /// Euler sequence, three of `xyzXYZ`.
+    pub eulerseq: [u8; 3],
+    pub meshdir: Option<String>,
+    pub assetdir: Option<String>,
+    /// A `range` makes a joint limited when `limited` is `auto` (MuJoCo's default true).
+    pub autolimits: bool,
+}
+
+impl Default for Compiler {
+    fn default() -> Self {
+        Compiler { degrees: true, eulerseq: *b"xyz", meshdir: None, assetdir: None, autolimits: true }
+    }
+}
+
+impl Compiler {
+    fn angle(&self, a: Real) -> Real {
+        if self.degrees {
+            a.to_radians()
+        } else {
+            a
+        }
+    }
+}
+
+struct Reader<'a, 'i> {
+    doc: &'a Document<'i>,
+    file: &'a str,
+    opts: &'a ImportOptions<'a>,
+    compiler: Compiler,
+    defaults: Defaults,
+    /// Mesh asset name -> (file, scale).
+    meshes: HashMap<String, (String, Vec3)>,
+    links: Vec<LinkDesc>,
+    joints: Vec<JointDesc>,
+    names: HashMap<String, usize>,
+    joint_names: HashMap<String, ()>,
+    movable: usize,
+    couplings: Option<Vec<Coupling>>,
+    warnings: Vec<String>,
+}
+
+/// Reads an MJCF document into a description (lengths in mm).
+pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
+    let file = opts.file;
+    let doc = super::parse_xml(text, file)?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "mujoco" {
+        return Err(format!(
+            "{}: the root element is <{}>, an MJCF's is <mujoco>",
+            position(&doc, root, file),
+            root.tag_name().name()
+        ));
+    }
+    if let Some(inc) = root.descendants().find(|n| n.has_tag_name("include")) {
+        return Err(format!(
+            "{}: <include> is not supported; merge the included file into the description",
+            position(&doc, inc, file)
+        ));
+    }
+    let mut compiler = Compiler::default();
+    for c in root.children().filter(|n| n.has_tag_name("compiler")) {
+        let at = position(&doc, c, file);
+        if let Some(a) = c.attribute("angle") {
+            compiler.degrees = match a {
+                "degree" => true,
+                "radian" => false,
+                other => return Err(format!("{at}: <compiler angle='{other}'> (expected degree or radian)")),
+            };
+        }
+        if let Some(s) = c.attribute("eulerseq") {
+            let b = s.as_bytes();
+            if b.len() != 3 || !b.iter().all(|c| b"xyzXYZ".contains(c)) {
+                return Err(format!("{at}: <compiler eulerseq='{s}'> (expected three of x y z X Y Z)"));
+            }
+            compiler.eulerseq = [b[0], b[1], b[2]];
+        }
+        if let Some(s) = c.attribute("meshdir") {
+            compiler.meshdir = Some(s.to_string());
+        }
+        if let Some(s) = c.attribute("assetdir") {
+            compiler.assetdir = Some(s.to_string());
+        }
+        if let Some(s) = c.attribute("autolimits") {
+            compiler.autolimits = s == "true";
+        }
+    }
+    let defaults = Defaults::read(root, file)?;
+    let mut r = Reader {
+        doc: &doc,
+        file,
+        opts,
+        compiler,
+        defaults,
+        meshes: HashMap::new(),
+        links: vec![],
+        joints: vec![],
+        names: HashMap::new(),
+        joint_names: HashMap::new(),
+        movable: 0,
+        couplings: None,
+        warnings: vec![],
+    };
+    r.read_assets(root)?;
+    let world = root
+        .children()
+        .filter(|n| n.has_tag_name("worldbody"))
+        .collect::<Vec<_>>();
+    let bodies: Vec<Node> = world.iter().flat_map(|w| w.children().filter(|n| n.has_tag_name("body"))).collect();
+    let Some(&first) = bodies.first() else {
+        return Err(format!("{file}: no <body> under <worldbody>"));
+    };
+    for extra in &bodies[1..] {
+        r.warnings.push(format!(
+            "{}: body '{}' under <worldbody> is not part of the hand (the hand is the first body, '{}')",
+            position(&doc, *extra, file),
+            extra.attribute("name").unwrap_or("?"),
+            first.attribute("name").unwrap_or("?")
+        ));
+    }
+    let what = format!("{}: body '{}'", position(&doc, first, file), first.attribute("name").unwrap_or("?"));
+    let placement = r.frame(first, MAIN, &what)?;
+    let childclass = first.attribute("childclass").unwrap_or(MAIN).to_string();
+    let root_link = r.body(first, None, Mat4::identity(), &childclass, 0)?;
+    r.read_equality(root)?;
+    let couplings = r.couplings.take().unwrap_or_default();
+    Ok(Description {
+        name: root.attribute("model").unwrap_or("mjcf").to_string(),
+        links: r.links,
+        joints: r.joints,
+        couplings,
+        placement,
+        root: root_link,
+        warnings: r.warnings,
+    })
+}
+
+impl<'a, 'i> Reader<'a, 'i> {
+    fn at(&self, n: Node) -> String {
+        position(self.doc, n, self.file)
+    }
+
+    fn read_assets(&mut self, root: Node) -> R<()> {
+        for m in root.children().filter(|n| n.has_tag_name("asset")).flat_map(|a| a.children()) {
+            if !m.has_tag_name("mesh") {
+                continue;
+            }
+            let what = format!("{}: <mesh>", self.at(m));
+            let el = Resolved::new(m, MAIN, &self.defaults, &what)?;
+            let Some(f) = el.attr("file") else { continue };
+            let name = match m.attribute("name") {
+                Some(n) => n.to_string(),
+                None => {
+                    let stem = f.rsplit('/').next().unwrap_or(f);
+                    stem.rsplit_once('.').map(|(s, _)| s).unwrap_or(stem).to_string()
+                }
+            };
+            let scale = match el.attr("scale") {
+                Some(s) => vec3(&numbers(s, 3, &format!("{what} scale"))?) * MM_PER_M,
+                None => Vec3::repeat(MM_PER_M),
+            };
+            let dir = self.compiler.meshdir.as_deref().or(self.compiler.assetdir.as_deref()).unwrap_or("");
+            let rel = if dir.is_empty() || f.starts_with('/') {
+                f.to_string()
+            } else {
+                format!("{}/{}", dir.trim_end_matches('/'), f)
+            };
+            let path = super::urdf::resolve_mesh(&rel, self.opts.base_dir);
+            let path = path.replace("/./", "/");
+            if let Some(exists) = self.opts.mesh_exists {
+                if !exists(&path) {
+                    self.warnings
+                        .push(format!("{what} '{name}': file '{path}' not found; the hand is drawn without it"));
+                }
+            }
+            self.meshes.insert(name, (path, scale));
+        }
+        Ok(())
+    }
+
+    /// A body's (geom's, frame's) placement `parent_from_self`: `pos` (mm) and its
+    /// orientation attribute.
+    fn frame(&self, n: Node, class_of: &str, what: &str) -> R<Mat4> {
+        let get = |k: &str| -> Option<String> {
+            n.attribute(k).map(|s| s.to_string()).or_else(|| {
+                if n.has_tag_name("geom") {
+                    self.defaults.get("geom", class_of, k).map(|s| s.to_string())
+                } else {
+                    None
+                }
+            })
+        };
+        let pos = match get("pos") {
+            Some(s) => vec3(&numbers(&s, 3, &format!("{what} pos"))?) * MM_PER_M,
+            None => Vec3::zeros(),
+        };
+        Ok(homogeneous(&self.orientation(&get, what)?, &pos))
+    }
+
+    /// The orientation attributes (at most one of them).
+    fn orientation(&self, get: &dyn Fn(&str) -> Option<String>, what: &str) -> R<Mat3> {
+        let given: Vec<&str> =
+            ["quat", "axisangle", "euler", "xyaxes", "zaxis"].into_iter().filter(|k| get(k).is_some()).collect();
+        if given.len() > 1 {
+            return Err(format!("{what}: orientation given twice ({})", given.join(", ")));
+        }
+        let Some(&k) = given.first() else { return Ok(Mat3::identity()) };
+        let s = get(k).unwrap_or_default();
+        let w = format!("{what} {k}");
+        match k {
+            "quat" => {
+                let v = numbers(&s, 4, &w)?;
+                quat_wxyz(v[0], v[1], v[2], v[3]).ok_or_else(|| format!("{w}: a zero quaternion"))
+            }
+            "axisangle" => {
+                let v = numbers(&s, 4, &w)?;
+                let a = vec3(&v);
+                let n = a.norm();
+                if !(n > 1e-12) {
+                    return Err(format!("{w}: the axis is zero"));
+                }
+                Ok(crate::math::axis_angle(&(a / n), self.compiler.angle(v[3])))
+            }
+            "euler" => {
+                let v = numbers(&s, 3, &w)?;
+                Ok(euler(&self.compiler.eulerseq, [
+                    self.compiler.angle(v[0]),
+                    self.compiler.angle(v[1]),
+                    self.compiler.angle(v[2]),
+                ]))
+            }
+            "xyaxes" => {
+                let v = numbers(&s, 6, &w)?;
+                xyaxes(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]))
+                    .ok_or_else(|| format!("{w}: the axes are zero or parallel"))
+            }
+            _ => {
+                let v = numbers(&s, 3, &w)?;
+                zaxis(vec3(&v)).ok_or_else(|| format!("{w}: the axis is zero"))
+            }
+        }
+    }
+
+    fn add_link(&mut self, name: String, virtual_link: bool, at: &str) -> R<usize> {
+        if self.links.len() >= limits::MAX_ROBOT_LINKS {
+            return Err(format!("{at}: more than {} bodies, the most allowed", limits::MAX_ROBOT_LINKS));
+        }
+        if !virtual_link && self.names.insert(name.clone(), self.links.len()).is_some() {
+            return Err(format!("{at}: body '{name}' is defined twice"));
+        }
+        self.links.push(LinkDesc { name, collision: vec![], visual: vec![], virtual_link });
+        Ok(self.links.len() - 1)
+    }
+
+    /// Reads a body and its subtree; `parent` = (parent link, `parent_from_body`).
+    fn body(&mut self, b: Node, parent: Option<usize>, origin: Mat4, childclass: &str, depth: usize) -> R<usize> {
+        let at = self.at(b);
+        if depth > limits::MAX_ROBOT_LINKS {
+            return Err(format!("{at}: bodies nested too deep"));
+        }
+        let name = match b.attribute("name") {
+            Some(n) => n.to_string(),
+            None => format!("body{}", self.links.len()),
+        };
+        let what = format!("{at}: body '{name}'");
+        let class = b.attribute("childclass").unwrap_or(childclass).to_string();
+        if !self.defaults.has(&class) {
+            return Err(format!("{what}: unknown childclass '{class}'"));
+        }
+        // Joints of this body, in document order.
+        let mut joint_nodes = vec![];
+        for j in b.children().filter(|n| n.is_element()) {
+            match j.tag_name().name() {
+                "freejoint" => {
+                    return Err(format!(
+                        "{}: body '{name}' has a free joint; a hand's joints are hinges and slides",
+                        self.at(j)
+                    ))
+                }
+                "joint" => joint_nodes.push(j),
+                _ => {}
+            }
+        }
+        let mut link_parent = parent;
+        let mut link_origin = origin;
+        let n_joints = joint_nodes.len();
+        if parent.is_none() && n_joints > 0 {
+            self.warnings.push(format!(
+                "{what}: the joints of the root body are not part of the hand (it is placed by pose)"
+            ));
+        }
+        let mut this = None;
+        for (k, j) in joint_nodes.iter().enumerate() {
+            let jd = self.joint(*j, &class)?;
+            let Some(p) = link_parent else { continue };
+            let child = if k + 1 == n_joints {
+                self.add_link(name.clone(), false, &at)?
+            } else {
+                self.add_link(format!("{name}#{k}"), true, &at)?
+            };
+            let mut jd = jd;
+            jd.parent = p;
+            jd.child = child;
+            jd.origin = link_origin;
+            self.joints.push(jd);
+            link_parent = Some(child);
+            link_origin = Mat4::identity();
+            this = Some(child);
+        }
+        let this = match this {
+            Some(t) => t,
+            None => {
+                let t = self.add_link(name.clone(), false, &at)?;
+                if let Some(p) = parent {
+                    self.joints.push(JointDesc {
+                        name: format!("{name} (fixed)"),
+                        kind: JointKind::Fixed,
+                        parent: p,
+                        child: t,
+                        origin,
+                        axis: Vec3::z(),
+                        pivot: Vec3::zeros(),
+                        q_ref: 0.0,
+                        limits: (0.0, 0.0),
+                        at: at.clone(),
+                    });
+                }
+                t
+            }
+        };
+        self.contents(b, this, Mat4::identity(), &class, depth)?;
+        Ok(this)
+    }
+
+    /// Geoms, frames and child bodies of a body (or frame) at `body_from_here`.
+    fn contents(&mut self, n: Node, this: usize, here: Mat4, class: &str, depth: usize) -> R<()> {
+        for c in n.children().filter(|c| c.is_element()) {
+            match c.tag_name().name() {
+                "geom" => self.geom(c, this, &here, class)?,
+                "body" => {
+                    let what = format!("{}: body '{}'", self.at(c), c.attribute("name").unwrap_or("?"));
+                    let o = here * self.frame(c, class, &what)?;
+                    self.body(c, Some(this), o, class, depth + 1)?;
+                }
+                "frame" => {
+                    let what = format!("{}: frame", self.at(c));
+                    let o = here * self.frame(c, class, &what)?;
+                    let cc = c.attribute("childclass").unwrap_or(class).to_string();
+                    if let Some(j) = c.children().find(|x| x.has_tag_name("joint") || x.has_tag_name("freejoint")) {
+                        return Err(format!("{}: a joint inside a <frame> is not supported", self.at(j)));
+                    }
+                    self.contents(c, this, o, &cc, depth + 1)?;
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    fn joint(&mut self, j: Node, class: &str) -> R<JointDesc> {
+        let at = self.at(j);
+        let jname = j.attribute("name").map(|s| s.to_string()).unwrap_or_else(|| format!("joint{}", self.joints.len()));
+        let what = format!("{at}: joint '{jname}'");
+        let el = Resolved::new(j, class, &self.defaults, &what)?;
+        let kind = match el.attr("type").unwrap_or("hinge") {
+            "hinge" => JointKind::Revolute,
+            "slide" => JointKind::Prismatic,
+            t @ ("ball" | "free") => {
+                return Err(format!("{what}: a {t} joint is not supported (a hand's joints are hinges and slides)"))
+            }
+            other => return Err(format!("{what}: unknown joint type '{other}' (MJCF has hinge, slide, ball, free)")),
+        };
+        if self.joint_names.insert(jname.clone(), ()).is_some() {
+            return Err(format!("{what} is defined twice"));
+        }
+        self.movable += 1;
+        if self.movable > limits::MAX_ROBOT_JOINTS {
+            return Err(format!("{what}: more than {} joints, the most allowed", limits::MAX_ROBOT_JOINTS));
+        }
+        let axis = vec3(&numbers(el.attr("axis").unwrap_or("0 0 1"), 3, &format!("{what} axis"))?);
+        let n = axis.norm();
+        if !(n > 1e-12) {
+            return Err(format!("{what}: the axis is zero"));
+        }
+        let pivot = vec3(&numbers(el.attr("pos").unwrap_or("0 0 0"), 3, &format!("{what} pos"))?) * MM_PER_M;
+        let unit = |x: Real| if kind == JointKind::Revolute { self.compiler.angle(x) } else { x * MM_PER_M };
+        let q_ref = match el.attr("ref") {
+            Some(s) => unit(numbers(s, 1, &format!("{what} ref"))?[0]),
+            None => 0.0,
+        };
+        let range = match el.attr("range") {
+            Some(s) => {
+                let v = numbers(s, 2, &format!("{what} range"))?;
+                Some((unit(v[0]), unit(v[1])))
+            }
+            None => None,
+        };
+        let limited = match el.attr("limited").unwrap_or("auto") {
+            "true" => true,
+            "false" => false,
+            _ => self.compiler.autolimits && range.is_some(),
+        };
+        let limits = match (limited, range) {
+            (true, Some(r)) => r,
+            (true, None) => (0.0, 0.0),
+            (false, _) if kind == JointKind::Revolute => (-PI, PI),
+            (false, _) => (-MM_PER_M, MM_PER_M),
+        };
+        Ok(JointDesc {
+            name: jname,
+            kind,
+            parent: 0,
+            child: 0,
+            origin: Mat4::identity(),
+            axis: axis / n,
+            pivot,
+            q_ref,
+            limits,
+            at,
+        })
+    }
+
+    fn geom(&mut self, g: Node, this: usize, here: &Mat4, class: &str) -> R<()> {
+        let at = self.at(g);
+        let what = format!("{at}: geom '{}'", g.attribute("name").unwrap_or("?"));
+        let el = Resolved::new(g, class, &self.defaults, &what)?;
+        let cls = el.class.clone();
+        let ty = el.attr("type").unwrap_or("sphere").to_string();
+        let kind = match ty.as_str() {
+            "box" => GeomKind::Box,
+            "sphere" => GeomKind::Sphere,
+            "cylinder" => GeomKind::Cylinder,
+            "capsule" => GeomKind::Capsule,
+            "mesh" => GeomKind::Mesh,
+            other => {
+                self.warnings.push(format!("{what}: a {other} geom is not recorded"));
+                return Ok(());
+            }
+        };
+        let size: Vec<Real> = match el.attr("size") {
+            Some(s) => s
+                .split_whitespace()
+                .map(|t| t.parse::<Real>().map_err(|_| format!("{what} size: '{t}' is not a number")))
+                .collect::<R<_>>()?,
+            None => vec![],
+        };
+        let sz = |i: usize| size.get(i).copied().unwrap_or(0.0) * MM_PER_M;
+        let mut origin = *here * self.frame(g, &cls, &what)?;
+        let mut size3 = match kind {
+            GeomKind::Box => [sz(0), sz(1), sz(2)],
+            GeomKind::Sphere => [sz(0), 0.0, 0.0],
+            GeomKind::Cylinder | GeomKind::Capsule => [sz(0), sz(1), 0.0],
+            GeomKind::Mesh => [0.0; 3],
+        };
+        if let Some(ft) = el.attr("fromto") {
+            let v = numbers(ft, 6, &format!("{what} fromto"))?;
+            let (a, b) = (Vec3::new(v[0], v[1], v[2]) * MM_PER_M, Vec3::new(v[3], v[4], v[5]) * MM_PER_M);
+            let r = zaxis(b - a).unwrap_or_else(Mat3::identity);
+            origin = *here * homogeneous(&r, &((a + b) / 2.0));
+            let half = (b - a).norm() / 2.0;
+            size3 = match kind {
+                GeomKind::Box => [sz(0), sz(0), half],
+                _ => [sz(0), half, 0.0],
+            };
+        }
+        let (mut mesh, mut scale) = (None, Vec3::repeat(MM_PER_M));
+        if kind == GeomKind::Mesh {
+            let m = el.attr("mesh").ok_or_else(|| format!("{what}: a mesh geom without mesh"))?;
+            match self.meshes.get(m) {
+                Some((p, s)) => {
+                    mesh = Some(p.clone());
+                    scale = *s;
+                }
+                None => {
+                    self.warnings.push(format!("{what}: mesh '{m}' is not an <asset> mesh; not recorded"));
+                    return Ok(());
+                }
+            }
+        }
+        let int = |k: &str| el.attr(k).and_then(|s| s.trim().parse::<i64>().ok()).unwrap_or(1);
+        let collides = !(int("contype") == 0 && int("conaffinity") == 0);
+        let geom = Geom { kind, origin, size: size3, mesh, scale };
+        let link = &mut self.links[this];
+        if collides {
+            link.collision.push(geom);
+        } else {
+            link.visual.push(geom);
+        }
+        Ok(())
+    }
+
+    fn read_equality(&mut self, root: Node) -> R<()> {
+        let mut out = vec![];
+        for e in root.children().filter(|n| n.has_tag_name("equality")).flat_map(|e| e.children()) {
+            if !e.has_tag_name("joint") {
+                continue;
+            }
+            let what = format!("{}: <equality><joint>", self.at(e));
+            let el = Resolved::new(e, MAIN, &self.defaults, &what)?;
+            if el.attr("active") == Some("false") {
+                continue;
+            }
+            let j1 = el.attr("joint1").ok_or_else(|| format!("{what} without joint1"))?.to_string();
+            let j2 = el.attr("joint2").map(|s| s.to_string());
+            let c = numbers(el.attr("polycoef").unwrap_or("0 1 0 0 0"), 5, &format!("{what} polycoef"))?;
+            if c[2..].iter().any(|&x| x != 0.0) {
+                self.warnings.push(format!(
+                    "{what}: polycoef '{}' is not linear; the coupling uses its linear term {} (the slope at the reference posture)",
+                    el.attr("polycoef").unwrap_or(""),
+                    c[1]
+                ));
+            }
+            for j in std::iter::once(&j1).chain(j2.iter()) {
+                if !self.joint_names.contains_key(j) {
+                    return Err(format!("{what}: '{j}' is not a joint of the hand"));
+                }
+            }
+            out.push(Coupling { joint: j1, other: j2.clone(), multiplier: if j2.is_some() { c[1] } else { 0.0 }, offset: c[0] });
+        }
+        self.couplings = Some(out);
+        Ok(())
+    }
+}
+
+/// Euler angles (rad) in MuJoCo's `eulerseq` convention: for each of the three axes in
+/// turn, a lowercase letter turns about the rotated (moving) axis, `R = R Rk(a)`, an
+/// uppercase one about the fixed axis, `R = Rk(a) R`.
+pub fn euler(seq: &[u8; 3], a: [Real; 3]) -> Mat3 {
+    let mut r = Mat3::identity();
+    for (c, &x) in seq.iter().zip(&a) {
+        let rk = match c.to_ascii_lowercase() {
+            b'x' => rot_x(x),
+            b'y' => rot_y(x),
+            _ => rot_z(x),
+        };
+        r = if c.is_ascii_lowercase() { r * rk } else { rk * r };
+    }
+    r
+}
+
+/// MJCF `xyaxes`: x normalised, y made orthogonal to x and normalised, z = x × y.
+pub fn xyaxes(x: Vec3, y: Vec3) -> Option<Mat3> {
+    let nx = x.norm();
+    if !(nx > 1e-12) {
+        return None;
+    }
+    let x = x / nx;
+    let y = y - x * x.dot(&y);
+    let ny = y.norm();
+    if !(ny > 1e-12) {
+        return None;
+    }
+    let y = y / ny;
+    Some(Mat3::from_columns(&[x, y, x.cross(&y)]))
+}
+
+/// MJCF `zaxis`: the smallest rotation taking `(0, 0, 1)` to the given direction.
+pub fn zaxis(z: Vec3) -> Option<Mat3> {
+    let n = z.norm();
+    if !(n > 1e-12) {
+        return None;
+    }
+    let z = z / n;
+    let e = Vec3::z();
+    let c = e.cross(&z);
+    let s = c.norm();
+    let d = e.dot(&z);
+    if s < 1e-12 {
+        // Parallel: identity, or a half turn about x for -z (as MuJoCo).
+        return Some(if d > 0.0 { Mat3::identity() } else { rot_x(PI) });
+    }
+    Some(crate::math::axis_angle(&(c / s), s.atan2(d)))
+}

@@ -1,0 +1,342 @@
+//! Hands from robot descriptions: URDF (ROS) and MJCF (MuJoCo) files imported into the
+//! engine's hand model (`shared/robot-hands.md`).
+//!
+//! The readers (`urdf`, `mjcf`) turn a document into a [`Description`]: links (bodies) with
+//! their geometry and joints, each joint "a fixed transform, then a motion about (along)
+//! an axis", everything in millimetres and radians. [`tree`] then builds the
+//! [`HandModel`]: fingers are the root-to-leaf chains of movable joints, fixed joints are
+//! merged into the transform that follows them (as Pinocchio's URDF reader merges fixed
+//! joints into frames), and `q` keeps the document order of the movable joints.
+//! [`export`] writes a hand model (the DH hands included) back as URDF or MJCF.
+
+pub mod export;
+pub mod mjcf;
+pub mod tree;
+pub mod urdf;
+
+use crate::error::{Error, Result};
+use crate::kinematics::HandModel;
+use crate::math::{Mat3, Mat4, Real, Vec3};
+
+/// Metres (the descriptions' unit) to millimetres (the engine's).
+pub const MM_PER_M: Real = 1000.0;
+
+/// The two description formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Urdf,
+    Mjcf,
+}
+
+impl Format {
+    /// The scene field naming a description of this format (`urdf`, `mjcf`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Format::Urdf => "urdf",
+            Format::Mjcf => "mjcf",
+        }
+    }
+}
+
+/// A primitive of link geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GeomKind {
+    Box,
+    Cylinder,
+    Sphere,
+    Capsule,
+    Mesh,
+}
+
+impl GeomKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            GeomKind::Box => "box",
+            GeomKind::Cylinder => "cylinder",
+            GeomKind::Sphere => "sphere",
+            GeomKind::Capsule => "capsule",
+            GeomKind::Mesh => "mesh",
+        }
+    }
+}
+
+/// One piece of a link's collision or visual geometry, in the link's frame, in mm.
+///
+/// `size` is in one convention for both formats: box = half extents `[x, y, z]`; sphere =
+/// `[radius, 0, 0]`; cylinder and capsule = `[radius, half length, 0]` along the geom's z
+/// axis (capsule: of the cylindrical part); mesh = `[0, 0, 0]` (see `scale`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Geom {
+    pub kind: GeomKind,
+    /// `link_from_geom`.
+    pub origin: Mat4,
+    pub size: [Real; 3],
+    /// The mesh file as the description names it, resolved against the description's
+    /// directory and MJCF `meshdir`/`assetdir` (mesh geoms only).
+    pub mesh: Option<String>,
+    /// The mesh's scale (metres to mm included: a mesh in metres has `scale` 1000).
+    pub scale: Vec3,
+}
+
+/// A link (URDF `<link>`, MJCF `<body>`, or the frame between two joints of one MJCF body).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkDesc {
+    pub name: String,
+    pub collision: Vec<Geom>,
+    pub visual: Vec<Geom>,
+    /// A frame made by the importer (between two joints of one MJCF body), not a named link.
+    pub virtual_link: bool,
+}
+
+/// How a joint of a description moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    Fixed,
+    Revolute,
+    Prismatic,
+}
+
+/// A joint: `parent_from_child = origin * motion(q)`; the motion turns about (slides
+/// along) `axis` (unit, joint frame) through `pivot` (joint frame, mm), by `q - q_ref`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointDesc {
+    pub name: String,
+    pub kind: JointKind,
+    /// Link indices.
+    pub parent: usize,
+    pub child: usize,
+    pub origin: Mat4,
+    pub axis: Vec3,
+    pub pivot: Vec3,
+    pub q_ref: Real,
+    /// `[lower, upper]` (rad or mm).
+    pub limits: (Real, Real),
+    /// Where the joint is in its file (`file:line:column`), for messages.
+    pub at: String,
+}
+
+/// A linear coupling `q[joint] = multiplier * q[other] + offset` (URDF `mimic`, MJCF
+/// `<equality><joint>`), by joint name; `other = None` locks the joint at `offset`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coupling {
+    pub joint: String,
+    pub other: Option<String>,
+    pub multiplier: Real,
+    pub offset: Real,
+}
+
+/// A robot description read from a file, before the tree is built.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Description {
+    pub name: String,
+    pub links: Vec<LinkDesc>,
+    /// Every joint in document order (movable and fixed).
+    pub joints: Vec<JointDesc>,
+    pub couplings: Vec<Coupling>,
+    /// The root link's frame in the world as the file places it (MJCF: the root body's
+    /// placement under `worldbody`; URDF: the identity).
+    pub placement: Mat4,
+    /// Index of the default root link.
+    pub root: usize,
+    /// Things that do not stop the import (a missing mesh, an ignored element).
+    pub warnings: Vec<String>,
+}
+
+/// What the importer needs besides the text.
+pub struct ImportOptions<'a> {
+    /// The file name used in messages (`allegro_hand_right.urdf`).
+    pub file: &'a str,
+    /// The description's directory, to resolve mesh files (`""` = relative names kept).
+    pub base_dir: &'a str,
+    /// Whether a mesh file exists (the CLI looks at the file system; `None` = not checked).
+    pub mesh_exists: Option<&'a dyn Fn(&str) -> bool>,
+    /// The link (body) the hand hangs from, instead of the tree's root.
+    pub root: Option<&'a str>,
+    /// `(finger index or leaf link name, tip link name)`: a finger's tip where it is not
+    /// its leaf link's origin.
+    pub tips: &'a [(String, String)],
+}
+
+impl Default for ImportOptions<'_> {
+    fn default() -> Self {
+        ImportOptions { file: "description", base_dir: "", mesh_exists: None, root: None, tips: &[] }
+    }
+}
+
+/// A hand imported from a description: the model and the notes of the import.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedHand {
+    pub model: HandModel,
+    /// The root link's placement in the world given by the file (applied when the scene
+    /// has no `pose`).
+    pub placement: Mat4,
+    pub warnings: Vec<String>,
+}
+
+/// Imports a description of either format into a hand model.
+pub fn import(format: Format, text: &str, opts: &ImportOptions) -> Result<ImportedHand> {
+    let field = format!("hand.{}", format.key());
+    if text.len() > crate::limits::MAX_DESCRIPTION_BYTES {
+        return Err(Error::field(
+            field,
+            format!(
+                "{}: the description is {} bytes, at most {} allowed",
+                opts.file,
+                text.len(),
+                crate::limits::MAX_DESCRIPTION_BYTES
+            ),
+        ));
+    }
+    let desc = match format {
+        Format::Urdf => urdf::read(text, opts),
+        Format::Mjcf => mjcf::read(text, opts),
+    }
+    .map_err(|m| Error::field(&field, m))?;
+    tree::build(desc, opts).map_err(|m| Error::field(&field, m))
+}
+
+/// Parses XML, or says where it is malformed (`file:line:column: message`).
+pub(crate) fn parse_xml<'a>(text: &'a str, file: &str) -> std::result::Result<roxmltree::Document<'a>, String> {
+    let opts = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: 1 << 20 };
+    roxmltree::Document::parse_with_options(text, opts).map_err(|e| {
+        let p = e.pos();
+        format!("{file}:{}:{}: malformed XML: {e}", p.row, p.col)
+    })
+}
+
+/// `file:line:column` of a node.
+pub(crate) fn position(doc: &roxmltree::Document, node: roxmltree::Node, file: &str) -> String {
+    let p = doc.text_pos_at(node.range().start);
+    format!("{file}:{}:{}", p.row, p.col)
+}
+
+/// Reads `n` whitespace-separated numbers.
+pub(crate) fn numbers(s: &str, n: usize, what: &str) -> std::result::Result<Vec<Real>, String> {
+    let v: Vec<Real> = s
+        .split_whitespace()
+        .map(|t| t.parse::<Real>().map_err(|_| format!("{what}: '{t}' is not a number")))
+        .collect::<std::result::Result<_, _>>()?;
+    if v.len() != n {
+        return Err(format!("{what}: expected {n} numbers, got {} ('{s}')", v.len()));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite() || x.abs() > crate::limits::MAX_MAGNITUDE) {
+        return Err(format!("{what}: {x} is not a finite number of a sensible size"));
+    }
+    Ok(v)
+}
+
+pub(crate) fn vec3(v: &[Real]) -> Vec3 {
+    Vec3::new(v[0], v[1], v[2])
+}
+
+/// Rotation about x by `a` (rad).
+pub fn rot_x(a: Real) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+/// Rotation about y by `a` (rad).
+pub fn rot_y(a: Real) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+/// Rotation about z by `a` (rad).
+pub fn rot_z(a: Real) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// URDF roll-pitch-yaw: fixed axes x, y, z, `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+pub fn rpy(roll: Real, pitch: Real, yaw: Real) -> Mat3 {
+    rot_z(yaw) * rot_y(pitch) * rot_x(roll)
+}
+
+/// A unit quaternion `w x y z` (normalised; MuJoCo normalises `quat`) as a rotation.
+pub fn quat_wxyz(w: Real, x: Real, y: Real, z: Real) -> Option<Mat3> {
+    let n = (w * w + x * x + y * y + z * z).sqrt();
+    if !(n > 1e-12) {
+        return None;
+    }
+    let (w, x, y, z) = (w / n, x / n, y / n, z / n);
+    Some(Mat3::new(
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y - w * z),
+        2.0 * (x * z + w * y),
+        2.0 * (x * y + w * z),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z - w * x),
+        2.0 * (x * z - w * y),
+        2.0 * (y * z + w * x),
+        1.0 - 2.0 * (x * x + y * y),
+    ))
+}
+
+/// The rotation as a unit quaternion `w x y z` (for the exporters).
+pub fn rotation_to_quat(r: &Mat3) -> [Real; 4] {
+    let q = nalgebra::UnitQuaternion::from_matrix(r);
+    [q.w, q.i, q.j, q.k]
+}
+
+/// The rotation as URDF `rpy` (`R = Rz(y) Ry(p) Rx(r)`).
+pub fn rotation_to_rpy(r: &Mat3) -> [Real; 3] {
+    let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
+    if r[(2, 0)].abs() < 1.0 - 1e-12 {
+        [r[(2, 1)].atan2(r[(2, 2)]), pitch, r[(1, 0)].atan2(r[(0, 0)])]
+    } else {
+        // Gimbal lock: roll and yaw turn about the same axis; put it all in yaw.
+        [0.0, pitch, (-r[(0, 1)]).atan2(r[(1, 1)])]
+    }
+}
+
+/// The bundled robot hands (`models/hands/`): `(name, format, path in the repository,
+/// text)`. Their texts are embedded, so scenes can name them in the page too.
+pub const BUNDLED: [(&str, Format, &str, &str); 4] = [
+    (
+        "allegro_right",
+        Format::Urdf,
+        "models/hands/allegro_hand_urdf/allegro_hand_right.urdf",
+        include_str!("../../models/hands/allegro_hand_urdf/allegro_hand_right.urdf"),
+    ),
+    (
+        "barrett",
+        Format::Urdf,
+        "models/hands/barrett_hand_urdf/bhand_model.urdf",
+        include_str!("../../models/hands/barrett_hand_urdf/bhand_model.urdf"),
+    ),
+    (
+        "leap_right_urdf",
+        Format::Urdf,
+        "models/hands/leap_hand_urdf/leap_hand_right.urdf",
+        include_str!("../../models/hands/leap_hand_urdf/leap_hand_right.urdf"),
+    ),
+    (
+        "leap_right_mjcf",
+        Format::Mjcf,
+        "models/hands/leap_hand_mjcf/right_hand.xml",
+        include_str!("../../models/hands/leap_hand_mjcf/right_hand.xml"),
+    ),
+];
+
+/// The bundled description a scene path names: `models/hands/X` or any path ending in
+/// `hands/X` (as `third_party/hands/X`), for a bundled `X`.
+pub fn bundled_by_path(path: &str) -> Option<(&'static str, Format, &'static str, &'static str)> {
+    let p = path.replace('\\', "/");
+    let tail = |full: &str| full.strip_prefix("models/hands/").map(|t| t.to_string());
+    BUNDLED.iter().copied().find(|(name, _, full, _)| {
+        p == *full || p == *name || tail(full).is_some_and(|t| p.ends_with(&format!("hands/{t}")) || p == t)
+    })
+}
+
+/// The name nearest to `name` among `names` (edit distance), for "did you mean" hints.
+pub fn nearest<'a>(name: &str, names: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    let key: Vec<char> = name.chars().take(crate::limits::MAX_NAME_LEN).collect();
+    names
+        .map(|n| {
+            let b: Vec<char> = n.chars().take(crate::limits::MAX_NAME_LEN).collect();
+            (crate::json::edit_distance(&key, &b), n)
+        })
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, n)| n)
+}
+
+#[cfg(test)]
+mod tests;
