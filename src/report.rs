@@ -110,6 +110,8 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
             "limits": g.model.limits.iter().map(|&(a, b)| json!([num(a), num(b)])).collect::<Vec<_>>(),
         }),
     );
+    // Robot-hand additions (robot-hands.md): hand.joints, hand.links, contacts[i].link_name, units.
+    crate::robot::report::add_to(&g, &mut r);
 
     // Quasi-static maps.
     let prepared = crate::analysis::Prepared::new(&g);

@@ -840,9 +840,10 @@ fn random_valid_scene(rng: &mut Rng) -> Value {
         let norm = |c: &syngrasp::scene::ContactSpec| match c.place {
             syngrasp::scene::ContactPlace::Tip => (c.finger, model.fingers[c.finger].n_joints() - 1, 1.0, c.kind),
             syngrasp::scene::ContactPlace::Link { link, alpha } => (c.finger, link, alpha, c.kind),
+            syngrasp::scene::ContactPlace::Named { .. } => unreachable!("the generator makes finger contacts"),
         };
         if !distinct.iter().any(|d| norm(d) == norm(c)) {
-            distinct.push(*c);
+            distinct.push(c.clone());
         }
     }
     let nl: usize = distinct.iter().map(|c| c.kind.components()).sum();

@@ -69,7 +69,7 @@ pub fn hand_jacobian_tilde(
 ) -> Mat {
     let nc = contacts.len();
     let mut j = Mat::zeros(6 * nc, model.nq());
-    for (i, c) in contacts.iter().enumerate() {
+    for (i, c) in contacts.iter().enumerate().filter(|(_, c)| !c.palm) {
         for (col, lin, ang) in kin.point_jacobian_columns_with(model, c.finger, c.link, &c.point, convention) {
             for r in 0..3 {
                 j[(3 * i + r, col)] = lin[r];

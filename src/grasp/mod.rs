@@ -25,6 +25,12 @@ pub struct Contact {
     pub kind: ContactType,
     /// Contact point, world frame.
     pub point: Vec3,
+    /// The named link of a robot description the contact is on (`{"link": NAME}`
+    /// contacts; for a finger-link contact of a robot hand, the link that joint moves).
+    pub link_name: Option<String>,
+    /// A contact on the palm (a link no joint moves): its rows of `J` are zero and
+    /// `finger`, `link` are not used.
+    pub palm: bool,
 }
 
 /// Everything about one grasp at one posture (all in the world frame).
@@ -92,6 +98,9 @@ impl Grasp {
     /// [`Grasp::from_scene`] with an explicit Jacobian convention for reflected finger bases.
     pub fn from_scene_with(scene: &Scene, convention: JacobianConvention) -> Result<Grasp> {
         let model = resolve_hand(&scene.hand)?;
+        if model.fingers.is_empty() {
+            return Err(Error::field("hand", "the hand has no finger"));
+        }
         let nq = model.nq();
         let q = match &scene.q {
             Some(q) => {
@@ -115,9 +124,19 @@ impl Grasp {
                     format!("the hand has {} fingers (0..{})", model.fingers.len(), model.fingers.len() - 1),
                 )
             })?;
-            let (link, alpha) = match c.place {
+            let (link, alpha) = match &c.place {
+                ContactPlace::Named { link: name, point } => {
+                    let contact = named_contact(&model, &kin, name, point, c.kind, &path)?;
+                    if contacts.iter().any(|o| o.link_name == contact.link_name && o.point == contact.point && o.kind == contact.kind) {
+                        warnings.push(format!("{path}: the same contact is already defined; it is not added twice (as SGaddContact)"));
+                        continue;
+                    }
+                    contacts.push(contact);
+                    kept.push(i);
+                    continue;
+                }
                 ContactPlace::Tip => (finger.n_joints() - 1, 1.0),
-                ContactPlace::Link { link, alpha } => {
+                &ContactPlace::Link { link, alpha } => {
                     if link >= finger.n_joints() {
                         return Err(Error::field(
                             format!("{path}.link"),
@@ -135,9 +154,16 @@ impl Grasp {
             let frame = kin
                 .link_point_frame(&model, c.finger, link, alpha)
                 .ok_or_else(|| Error::field(&path, "contact could not be placed"))?;
-            let contact = Contact { finger: c.finger, link, alpha, kind: c.kind, point: translation(&frame) };
+            let link_name = model
+                .links
+                .iter()
+                .find(|l| l.attach == Some((c.finger, link)) && l.local == Mat4::identity())
+                .map(|l| l.name.clone());
+            let contact =
+                Contact { finger: c.finger, link, alpha, kind: c.kind, point: translation(&frame), link_name, palm: false };
             if contacts.iter().any(|o| {
-                o.finger == contact.finger
+                !o.palm
+                    && o.finger == contact.finger
                     && o.link == contact.link
                     && o.alpha == contact.alpha
                     && o.kind == contact.kind
@@ -213,13 +239,53 @@ pub fn resolve_hand(spec: &HandSpec) -> Result<HandModel> {
     match spec {
         HandSpec::Builtin(name) => crate::hands::builtin(name),
         HandSpec::Custom(v) => crate::hands::parse_hand(v, "hand", true),
+        HandSpec::Robot(r) => match &r.imported {
+            Some(h) => Ok(h.model.clone()),
+            None => Err(Error::field(
+                format!("hand.{}", r.format.key()),
+                format!(
+                    "the description '{}' was not read (the command-line tool reads it relative to the scene file; elsewhere give hand.text)",
+                    r.path.as_deref().unwrap_or("")
+                ),
+            )),
+        },
     }
+}
+
+/// A contact `{"link": NAME, "point": p}`: `p` (mm) in the named link's frame.
+fn named_contact(
+    model: &HandModel,
+    kin: &HandKinematics,
+    name: &str,
+    point: &Vec3,
+    kind: ContactType,
+    path: &str,
+) -> Result<Contact> {
+    let i = model.link_index(name).ok_or_else(|| {
+        let hint = crate::robot::nearest(name, model.links.iter().map(|l| l.name.as_str()))
+            .map(|s| format!(" (did you mean '{s}'?)"))
+            .unwrap_or_default();
+        let what = if model.links.is_empty() { " (only robot descriptions have named links)" } else { "" };
+        Error::field(format!("{path}.link"), format!("the hand has no link '{name}'{hint}{what}"))
+    })?;
+    let frame = kin.named_link_frame(model, i).ok_or_else(|| Error::field(path, "contact could not be placed"))?;
+    let p = (frame * point.push(1.0)).xyz();
+    let nl = &model.links[i];
+    let (finger, link, palm) = match nl.attach {
+        Some((f, k)) => (f, k, false),
+        None => (0, 0, true),
+    };
+    Ok(Contact { finger, link, alpha: 0.0, kind, point: p, link_name: Some(nl.name.clone()), palm })
 }
 
 fn resolve_synergies(spec: &SynergySpec, hand: &HandSpec, model: &HandModel, q: &[Real]) -> Result<(Mat, Vec<Real>)> {
     let nq = model.nq();
     match spec {
-        SynergySpec::Identity => Ok((Mat::identity(nq, nq), q.to_vec())),
+        SynergySpec::Identity => match &model.coupling {
+            // Coupled joints (URDF mimic, MJCF equality): the coupling is the default S.
+            Some(s) => Ok((s.clone(), q.to_vec())),
+            None => Ok((Mat::identity(nq, nq), q.to_vec())),
+        },
         SynergySpec::Santello => {
             if !matches!(hand, HandSpec::Builtin(n) if n == "paradigmatic") {
                 return Err(Error::field(

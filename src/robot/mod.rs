@@ -11,6 +11,7 @@
 
 pub mod export;
 pub mod mjcf;
+pub mod report;
 pub mod tree;
 pub mod urdf;
 

@@ -818,6 +818,7 @@ impl Plan {
         let hand = match &self.hand {
             HandSpec::Builtin(n) => json!({ "model": n }),
             HandSpec::Custom(v) => v.clone(),
+            HandSpec::Robot(r) => r.to_value(),
         };
         json!({
             "candidates": self.candidates.iter().enumerate().map(|(i, c)| candidate_to_json(c, i, self.quality, fcf)).collect::<Vec<_>>(),
