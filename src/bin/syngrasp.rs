@@ -32,7 +32,8 @@ commands:
   example NAME                    run one of the paper's examples and print its numbers
                                   (tendon, fourbar, writing, mapping, planner)
   bench [--reps N]                time the engine (median over N repetitions) and print JSON
-  hands                           list the built-in hands
+  hands                           list the built-in hands and the bundled robot hands
+  export-hand NAME --urdf|--mjcf  print a built-in or bundled hand as URDF or MJCF
   help                            this text";
 
 fn read_input(path: &str) -> Result<String, String> {
@@ -112,8 +113,21 @@ fn main() -> ExitCode {
                     Err(e) => println!("{n}\terror: {e}"),
                 }
             }
+            for (n, format, path, text) in syngrasp::robot::BUNDLED {
+                let opts = syngrasp::robot::ImportOptions { file: path, ..Default::default() };
+                match syngrasp::robot::import(format, text, &opts) {
+                    Ok(h) => println!(
+                        "{n}\t{} fingers\t{} joints\t{{\"{}\": \"{path}\"}}",
+                        h.model.fingers.len(),
+                        h.model.nq(),
+                        format.key()
+                    ),
+                    Err(e) => println!("{n}\terror: {e}"),
+                }
+            }
             ExitCode::SUCCESS
         }
+        "export-hand" => cli_export_hand(&args[1..]),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             ExitCode::SUCCESS
@@ -174,7 +188,49 @@ fn scene_arg(path: Option<String>, cmd: &str) -> Result<syngrasp::Scene, ExitCod
         return Err(bad_input(&format!("{cmd} needs a scene file\n{USAGE}")));
     };
     let text = read_input(&path).map_err(|e| bad_input(&e))?;
-    syngrasp::Scene::from_json(&text).map_err(|e| bad_input(&e.to_string()))
+    let mut scene = syngrasp::Scene::from_json(&text).map_err(|e| bad_input(&e.to_string()))?;
+    // Paths in the scene (robot descriptions) are relative to the scene file.
+    let dir = if path == "-" {
+        std::path::PathBuf::from(".")
+    } else {
+        std::path::Path::new(&path).parent().map(|d| d.to_path_buf()).unwrap_or_default()
+    };
+    scene.load_files(&dir).map_err(|e| bad_input(&e.to_string()))?;
+    Ok(scene)
+}
+
+/// `export-hand NAME --urdf|--mjcf`: a built-in or bundled hand as a description.
+fn cli_export_hand(args: &[String]) -> ExitCode {
+    let (mut name, mut format) = (None, None);
+    for a in args {
+        match a.as_str() {
+            "--urdf" => format = Some(syngrasp::robot::Format::Urdf),
+            "--mjcf" => format = Some(syngrasp::robot::Format::Mjcf),
+            other if !other.starts_with("--") && name.is_none() => name = Some(other.to_string()),
+            other => return bad_input(&format!("export-hand: unexpected argument {other}\n{USAGE}")),
+        }
+    }
+    let (Some(name), Some(format)) = (name, format) else {
+        return bad_input(&format!("export-hand needs a hand name and --urdf or --mjcf\n{USAGE}"));
+    };
+    let model = match syngrasp::hands::builtin(&name) {
+        Ok(m) => m,
+        Err(e) => match syngrasp::robot::BUNDLED.iter().find(|b| b.0 == name) {
+            Some(&(_, f, path, text)) => {
+                let opts = syngrasp::robot::ImportOptions { file: path, ..Default::default() };
+                match syngrasp::robot::import(f, text, &opts) {
+                    Ok(h) => h.model,
+                    Err(e) => return bad_input(&e.to_string()),
+                }
+            }
+            None => return bad_input(&format!("{e} (or a bundled hand: see `syngrasp hands`)")),
+        },
+    };
+    match format {
+        syngrasp::robot::Format::Urdf => print!("{}", syngrasp::robot::export::to_urdf(&model)),
+        syngrasp::robot::Format::Mjcf => print!("{}", syngrasp::robot::export::to_mjcf(&model)),
+    }
+    ExitCode::SUCCESS
 }
 
 /// A non-flag argument: `cmd`'s one scene file. An unknown `--option` is an error.

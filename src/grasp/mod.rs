@@ -113,6 +113,11 @@ impl Grasp {
         let (s, q_ref) = resolve_synergies(&scene.synergies, &scene.hand, &model, &q)?;
 
         let mut warnings = vec![];
+        if let HandSpec::Robot(r) = &scene.hand {
+            if let Some(h) = &r.imported {
+                warnings.extend(h.warnings.iter().map(|w| format!("hand: {w}")));
+            }
+        }
         let mut contacts: Vec<Contact> = Vec::with_capacity(scene.contacts.len());
         // Scene index of every kept contact (a repeated contact is dropped).
         let mut kept: Vec<usize> = Vec::with_capacity(scene.contacts.len());
