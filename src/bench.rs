@@ -183,3 +183,48 @@ pub fn analysis_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value
         "checksum": sink.is_finite(),
     }))
 }
+
+/// Robot-hand figures (`syngrasp bench --robot`): the import of the Allegro URDF (parse,
+/// tree, model), and the whole analysis (`report::analyze`) of a 16-joint robot hand
+/// (Allegro, four fingertip contacts) against the paradigmatic hand's with four fingertip
+/// contacts, median ms over `reps` samples.
+pub fn robot_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+    use crate::robot::{import, Format, ImportOptions, BUNDLED};
+    let (_, _, path, text) = BUNDLED[0];
+    let opts = ImportOptions { file: path, ..Default::default() };
+    let mut n = 0usize;
+    let import_ms = median_ms(clock, 3, reps.max(1), &mut || {
+        n += import(Format::Urdf, text, &opts).map(|h| h.model.nq()).unwrap_or(0);
+    });
+    std::hint::black_box(n);
+    let tips: Vec<Value> = ["link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip"]
+        .iter()
+        .map(|l| json!({ "link": l, "point": [0, 0, 0] }))
+        .collect();
+    let allegro = Scene::from_value(&json!({
+        "version": 1,
+        "hand": { "urdf": path },
+        "q": [0.0, 0.3, 0.3, 0.3, 0.0, 0.3, 0.3, 0.3, 0.0, 0.3, 0.3, 0.3, 0.5, 0.3, 0.3, 0.3],
+        "contacts": tips,
+    }))?;
+    let mut para = Scene::new(HandSpec::Builtin("paradigmatic".into()));
+    para.q = Some(vec![0.3; 20]);
+    para.contacts =
+        (0..4).map(|f| ContactSpec { finger: f, place: ContactPlace::Tip, kind: ContactType::HardFinger }).collect();
+    let time = |s: &Scene| -> Result<f64> {
+        crate::report::analyze(s)?;
+        let mut sink = 0usize;
+        let ms = median_ms(clock, 2, reps.max(1), &mut || {
+            sink += crate::report::analyze(s).map(|r| r.grasp.nq()).unwrap_or(0);
+        });
+        std::hint::black_box(sink);
+        Ok(ms)
+    };
+    let allegro_ms = time(&allegro)?;
+    let para_ms = time(&para)?;
+    Ok(json!({
+        "robot_import_allegro_urdf_ms": import_ms,
+        "robot_analyze_allegro_4tips_ms": allegro_ms,
+        "robot_analyze_paradigmatic_4tips_ms": para_ms,
+    }))
+}

@@ -42,8 +42,15 @@ pub struct RobotHandSpec {
 
 impl RobotHandSpec {
     /// Imports `text` (read from `file`, whose directory is `base_dir`).
-    pub fn import_text(&mut self, text: &str, file: &str, base_dir: &str, mesh_exists: Option<&dyn Fn(&str) -> bool>) -> Result<()> {
-        let opts = crate::robot::ImportOptions { file, base_dir, mesh_exists, root: self.root.as_deref(), tips: &self.tips };
+    pub fn import_text(
+        &mut self,
+        text: &str,
+        file: &str,
+        base_dir: &str,
+        mesh_exists: Option<&dyn Fn(&str) -> bool>,
+    ) -> Result<()> {
+        let opts =
+            crate::robot::ImportOptions { file, base_dir, mesh_exists, root: self.root.as_deref(), tips: &self.tips };
         self.imported = Some(std::sync::Arc::new(crate::robot::import(self.format, text, &opts)?));
         Ok(())
     }
@@ -556,10 +563,8 @@ fn parse_robot_spec(obj: &Map<String, Value>) -> Result<RobotHandSpec> {
         if p.len() > limits::MAX_LINK_CHARS {
             return Err(Error::field(&field, "the path is too long"));
         }
-        if p.starts_with("http:") || p.starts_with("https:") {
-            if text.is_none() {
-                return Err(Error::field(&field, "a URL is fetched by the page only; give a file path"));
-            }
+        if (p.starts_with("http:") || p.starts_with("https:")) && text.is_none() {
+            return Err(Error::field(&field, "a URL is fetched by the page only; give a file path"));
         }
     }
     let root = match non_null(obj.get("root")) {
@@ -578,7 +583,10 @@ fn parse_robot_spec(obj: &Map<String, Value>) -> Result<RobotHandSpec> {
         spec.import_text(t, &file, "", None)?;
     } else if let Some((_, f, full, t)) = path.as_deref().and_then(crate::robot::bundled_by_path) {
         if f != format {
-            return Err(Error::field(&field, format!("'{full}' is not a{} description", if format == Format::Urdf { " URDF" } else { "n MJCF" })));
+            return Err(Error::field(
+                &field,
+                format!("'{full}' is not a{} description", if format == Format::Urdf { " URDF" } else { "n MJCF" }),
+            ));
         }
         let dir = full.rsplit_once('/').map(|(d, _)| d).unwrap_or("");
         spec.import_text(t, full, dir, None)?;

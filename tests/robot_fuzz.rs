@@ -19,9 +19,30 @@ impl Rng {
 }
 
 const PIECES: [&str; 24] = [
-    "<", ">", "/>", "\"", "=", " ", "0", "-1", "1e308", "nan", "inf", "1.5", "<joint name=\"x\"/>",
-    "<body>", "</body>", "<link name=\"l\"/>", "type=\"ball\"", "axis=\"0 0 0\"", "class=\"c\"", "<default>",
-    "&amp;", "<!--", "quat=\"0 0 0 0\"", "<freejoint/>",
+    "<",
+    ">",
+    "/>",
+    "\"",
+    "=",
+    " ",
+    "0",
+    "-1",
+    "1e308",
+    "nan",
+    "inf",
+    "1.5",
+    "<joint name=\"x\"/>",
+    "<body>",
+    "</body>",
+    "<link name=\"l\"/>",
+    "type=\"ball\"",
+    "axis=\"0 0 0\"",
+    "class=\"c\"",
+    "<default>",
+    "&amp;",
+    "<!--",
+    "quat=\"0 0 0 0\"",
+    "<freejoint/>",
 ];
 
 fn mutate(rng: &mut Rng, text: &str) -> String {
@@ -78,7 +99,11 @@ fn generated_documents_never_panic() {
     for i in 0..400 {
         let mut s = String::new();
         let mjcf = i % 2 == 0;
-        s.push_str(if mjcf { "<mujoco><default><joint axis=\"1 0 0\"/></default><worldbody><body name=\"p\">" } else { "<robot name=\"r\"><link name=\"l0\"/>" });
+        s.push_str(if mjcf {
+            "<mujoco><default><joint axis=\"1 0 0\"/></default><worldbody><body name=\"p\">"
+        } else {
+            "<robot name=\"r\"><link name=\"l0\"/>"
+        });
         for k in 0..rng.below(8) {
             if mjcf {
                 s.push_str(&format!("<body name=\"b{k}\" pos=\"0.01 0 0\"><joint name=\"j{k}\"/>"));
@@ -102,7 +127,8 @@ fn oversized_and_deep_documents_are_errors() {
     let big = format!("<robot name=\"r\">{}</robot>", " ".repeat(3 << 20));
     let e = import(Format::Urdf, &big, &ImportOptions::default()).unwrap_err();
     assert!(e.to_string().contains("bytes, at most"), "{e}");
-    let deep = format!("<mujoco><worldbody>{}{}</worldbody></mujoco>", "<body><joint/>".repeat(300), "</body>".repeat(300));
+    let deep =
+        format!("<mujoco><worldbody>{}{}</worldbody></mujoco>", "<body><joint/>".repeat(300), "</body>".repeat(300));
     assert!(import(Format::Mjcf, &deep, &ImportOptions::default()).is_err());
     let many: String = (0..300).map(|i| format!("<link name=\"l{i}\"/>")).collect();
     let e = import(Format::Urdf, &format!("<robot name=\"r\">{many}</robot>"), &ImportOptions::default()).unwrap_err();

@@ -47,9 +47,26 @@ fn exported_scene(doc: &Value, model: &HandModel, format: Format, text: &str) ->
 /// The keys of the report of `scene-format.md` (the iterative extensions, e.g. the
 /// best contact forces, are left out: their iteration counts may change with the last bit).
 const KEYS: [&str; 20] = [
-    "nq", "nz", "nc", "nl", "contacts", "object_center", "fingertips", "joints", "H", "G", "J", "S", "maps",
-    "internal_forces", "rigid_body_motions", "grasp_stiffness", "quality", "kinematic_manipulability",
-    "force_manipulability", "quasistatic",
+    "nq",
+    "nz",
+    "nc",
+    "nl",
+    "contacts",
+    "object_center",
+    "fingertips",
+    "joints",
+    "H",
+    "G",
+    "J",
+    "S",
+    "maps",
+    "internal_forces",
+    "rigid_body_motions",
+    "grasp_stiffness",
+    "quality",
+    "kinematic_manipulability",
+    "force_manipulability",
+    "quasistatic",
 ];
 
 /// The report's keys that do not depend on how the hand is written.
@@ -99,7 +116,8 @@ fn close_numbers(ours: &Value, theirs: &Value, rtol: f64) -> Result<(), String> 
         if x.is_nan() && y.is_nan() {
             continue;
         }
-        if !((x - y).abs() <= rtol * scale) {
+        let d = (x - y).abs();
+        if d.is_nan() || d > rtol * scale {
             return Err(format!("entry {i}: exported {x}, built-in {y} (> {rtol:.0e} * {scale:.3e})"));
         }
     }
@@ -174,7 +192,9 @@ fn builtin_hands_exported_and_imported_back_give_the_same_report() {
                         failures.push(format!("{label} {what}: {e}"));
                     }
                 }
-                let pts = |g: &Grasp| g.contacts.iter().flat_map(|c| c.point.iter().copied().collect::<Vec<_>>()).collect::<Vec<_>>();
+                let pts = |g: &Grasp| {
+                    g.contacts.iter().flat_map(|c| c.point.iter().copied().collect::<Vec<_>>()).collect::<Vec<_>>()
+                };
                 if let Err(e) = common::close(&pts(&ours), &pts(&theirs), 1e-9, 1e-12) {
                     failures.push(format!("{label} contact points: {e}"));
                 }
@@ -312,8 +332,9 @@ fn unknown_link_names_the_field_and_suggests() {
 #[test]
 fn leap_urdf_q_is_document_order() {
     // LEAP's joint "0" is the index finger's second joint and "1" its first.
-    let s = Scene::from_value(&json!({"version": 1, "hand": {"urdf": "models/hands/leap_hand_urdf/leap_hand_right.urdf"}}))
-        .unwrap();
+    let s =
+        Scene::from_value(&json!({"version": 1, "hand": {"urdf": "models/hands/leap_hand_urdf/leap_hand_right.urdf"}}))
+            .unwrap();
     let m = resolve_hand(&s.hand).unwrap();
     assert_eq!(m.joint_names[..4], ["0", "1", "2", "3"]);
     assert_eq!(m.q_index(0), 1, "the first joint of the first finger is q[1]");

@@ -31,7 +31,8 @@ commands:
       --pretty                    indented JSON
   example NAME                    run one of the paper's examples and print its numbers
                                   (tendon, fourbar, writing, mapping, planner)
-  bench [--reps N]                time the engine (median over N repetitions) and print JSON
+  bench [--reps N] [--robot]      time the engine (median over N repetitions) and print JSON
+                                  (--robot: import and analysis of a robot hand)
   hands                           list the built-in hands and the bundled robot hands
   export-hand NAME --urdf|--mjcf  print a built-in or bundled hand as URDF or MJCF
   help                            this text";
@@ -75,8 +76,13 @@ fn main() -> ExitCode {
         }
         "bench" => {
             let mut reps = 300usize;
+            let mut robot = false;
             let mut it = args[1..].iter();
             while let Some(a) = it.next() {
+                if a == "--robot" {
+                    robot = true;
+                    continue;
+                }
                 match (a.as_str(), it.next().map(|v| v.parse::<usize>())) {
                     ("--reps", Some(Ok(n))) if n > 0 => reps = n,
                     _ => {
@@ -87,6 +93,19 @@ fn main() -> ExitCode {
             }
             let start = std::time::Instant::now();
             let clock = move || start.elapsed().as_secs_f64() * 1000.0;
+            if robot {
+                return match syngrasp::bench::robot_benchmarks(&clock, reps) {
+                    Ok(mut v) => {
+                        v["machine"] = machine();
+                        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_else(|_| v.to_string()));
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        ExitCode::from(1)
+                    }
+                };
+            }
             let result = syngrasp::bench::analysis_benchmarks(&clock, reps).and_then(|mut v| {
                 let p = syngrasp::bench::planner_benchmarks(&clock, (reps / 200).clamp(3, 21))?;
                 if let (Some(o), Some(po)) = (v.as_object_mut(), p.as_object()) {

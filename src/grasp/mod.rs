@@ -132,8 +132,13 @@ impl Grasp {
             let (link, alpha) = match &c.place {
                 ContactPlace::Named { link: name, point } => {
                     let contact = named_contact(&model, &kin, name, point, c.kind, &path)?;
-                    if contacts.iter().any(|o| o.link_name == contact.link_name && o.point == contact.point && o.kind == contact.kind) {
-                        warnings.push(format!("{path}: the same contact is already defined; it is not added twice (as SGaddContact)"));
+                    if contacts
+                        .iter()
+                        .any(|o| o.link_name == contact.link_name && o.point == contact.point && o.kind == contact.kind)
+                    {
+                        warnings.push(format!(
+                            "{path}: the same contact is already defined; it is not added twice (as SGaddContact)"
+                        ));
                         continue;
                     }
                     contacts.push(contact);
@@ -164,8 +169,15 @@ impl Grasp {
                 .iter()
                 .find(|l| l.attach == Some((c.finger, link)) && l.local == Mat4::identity())
                 .map(|l| l.name.clone());
-            let contact =
-                Contact { finger: c.finger, link, alpha, kind: c.kind, point: translation(&frame), link_name, palm: false };
+            let contact = Contact {
+                finger: c.finger,
+                link,
+                alpha,
+                kind: c.kind,
+                point: translation(&frame),
+                link_name,
+                palm: false,
+            };
             if contacts.iter().any(|o| {
                 !o.palm
                     && o.finger == contact.finger

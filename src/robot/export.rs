@@ -38,6 +38,9 @@ struct Chain {
     tip: Mat4,
 }
 
+/// A map of transforms (the conjugation by a finger's reflection, or the identity).
+type Conjugation = Box<dyn Fn(&Mat4) -> Mat4>;
+
 fn reflection() -> Mat4 {
     Mat4::from_diagonal(&nalgebra::Vector4::new(1.0, 1.0, -1.0, 1.0))
 }
@@ -51,7 +54,7 @@ fn chains(model: &HandModel) -> Vec<Chain> {
         .map(|(f, finger)| {
             let reflected = rotation(&finger.base).determinant() < 0.0;
             let s = reflection();
-            let (mut prev, conj): (Mat4, Box<dyn Fn(&Mat4) -> Mat4>) = if reflected {
+            let (mut prev, conj): (Mat4, Conjugation) = if reflected {
                 (finger.base * s, Box::new(move |m: &Mat4| s * m * s))
             } else {
                 (finger.base, Box::new(|m: &Mat4| *m))

@@ -134,10 +134,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         warnings: vec![],
     };
     r.read_assets(root)?;
-    let world = root
-        .children()
-        .filter(|n| n.has_tag_name("worldbody"))
-        .collect::<Vec<_>>();
+    let world = root.children().filter(|n| n.has_tag_name("worldbody")).collect::<Vec<_>>();
     let bodies: Vec<Node> = world.iter().flat_map(|w| w.children().filter(|n| n.has_tag_name("body"))).collect();
     let Some(&first) = bodies.first() else {
         return Err(format!("{file}: no <body> under <worldbody>"));
@@ -248,18 +245,17 @@ impl<'a, 'i> Reader<'a, 'i> {
                 let v = numbers(&s, 4, &w)?;
                 let a = vec3(&v);
                 let n = a.norm();
-                if !(n > 1e-12) {
+                if n.is_nan() || n <= 1e-12 {
                     return Err(format!("{w}: the axis is zero"));
                 }
                 Ok(crate::math::axis_angle(&(a / n), self.compiler.angle(v[3])))
             }
             "euler" => {
                 let v = numbers(&s, 3, &w)?;
-                Ok(euler(&self.compiler.eulerseq, [
-                    self.compiler.angle(v[0]),
-                    self.compiler.angle(v[1]),
-                    self.compiler.angle(v[2]),
-                ]))
+                Ok(euler(
+                    &self.compiler.eulerseq,
+                    [self.compiler.angle(v[0]), self.compiler.angle(v[1]), self.compiler.angle(v[2])],
+                ))
             }
             "xyaxes" => {
                 let v = numbers(&s, 6, &w)?;
@@ -317,9 +313,8 @@ impl<'a, 'i> Reader<'a, 'i> {
         let mut link_origin = origin;
         let n_joints = joint_nodes.len();
         if parent.is_none() && n_joints > 0 {
-            self.warnings.push(format!(
-                "{what}: the joints of the root body are not part of the hand (it is placed by pose)"
-            ));
+            self.warnings
+                .push(format!("{what}: the joints of the root body are not part of the hand (it is placed by pose)"));
         }
         let mut this = None;
         for (k, j) in joint_nodes.iter().enumerate() {
@@ -411,7 +406,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         }
         let axis = vec3(&numbers(el.attr("axis").unwrap_or("0 0 1"), 3, &format!("{what} axis"))?);
         let n = axis.norm();
-        if !(n > 1e-12) {
+        if n.is_nan() || n <= 1e-12 {
             return Err(format!("{what}: the axis is zero"));
         }
         let pivot = vec3(&numbers(el.attr("pos").unwrap_or("0 0 0"), 3, &format!("{what} pos"))?) * MM_PER_M;
@@ -547,7 +542,12 @@ impl<'a, 'i> Reader<'a, 'i> {
                     return Err(format!("{what}: '{j}' is not a joint of the hand"));
                 }
             }
-            out.push(Coupling { joint: j1, other: j2.clone(), multiplier: if j2.is_some() { c[1] } else { 0.0 }, offset: c[0] });
+            out.push(Coupling {
+                joint: j1,
+                other: j2.clone(),
+                multiplier: if j2.is_some() { c[1] } else { 0.0 },
+                offset: c[0],
+            });
         }
         self.couplings = Some(out);
         Ok(())
@@ -573,13 +573,13 @@ pub fn euler(seq: &[u8; 3], a: [Real; 3]) -> Mat3 {
 /// MJCF `xyaxes`: x normalised, y made orthogonal to x and normalised, z = x × y.
 pub fn xyaxes(x: Vec3, y: Vec3) -> Option<Mat3> {
     let nx = x.norm();
-    if !(nx > 1e-12) {
+    if nx.is_nan() || nx <= 1e-12 {
         return None;
     }
     let x = x / nx;
     let y = y - x * x.dot(&y);
     let ny = y.norm();
-    if !(ny > 1e-12) {
+    if ny.is_nan() || ny <= 1e-12 {
         return None;
     }
     let y = y / ny;
@@ -589,7 +589,7 @@ pub fn xyaxes(x: Vec3, y: Vec3) -> Option<Mat3> {
 /// MJCF `zaxis`: the smallest rotation taking `(0, 0, 1)` to the given direction.
 pub fn zaxis(z: Vec3) -> Option<Mat3> {
     let n = z.norm();
-    if !(n > 1e-12) {
+    if n.is_nan() || n <= 1e-12 {
         return None;
     }
     let z = z / n;

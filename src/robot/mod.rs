@@ -254,7 +254,7 @@ pub fn rpy(roll: Real, pitch: Real, yaw: Real) -> Mat3 {
 /// A unit quaternion `w x y z` (normalised; MuJoCo normalises `quat`) as a rotation.
 pub fn quat_wxyz(w: Real, x: Real, y: Real, z: Real) -> Option<Mat3> {
     let n = (w * w + x * x + y * y + z * z).sqrt();
-    if !(n > 1e-12) {
+    if n.is_nan() || n <= 1e-12 {
         return None;
     }
     let (w, x, y, z) = (w / n, x / n, y / n, z / n);

@@ -200,11 +200,9 @@ fn mjcf_radian_compiler_and_euler_sequences() {
     assert!((bm - bf).norm() > 0.1, "the two conventions differ here");
     assert!((mjcf::euler(b"zyx", [c, b, a]) - rot_z(c) * rot_y(b) * rot_x(a)).norm() < 1e-15);
     // Degrees by default: euler "90 0 0" = Rx(pi/2).
-    let deg = format!(
-        r#"<mujoco><worldbody><body name="p"><body name="a" euler="90 0 0"><joint name="j"/>
-        <body name="b" pos="0 0.01 0"/></body></body></worldbody></mujoco>"#
-    );
-    assert!(close(&link_pos(&mjcf_hand(&deg), &[0.0], "b"), &Vec3::new(0.0, 0.0, 10.0)));
+    let deg = r#"<mujoco><worldbody><body name="p"><body name="a" euler="90 0 0"><joint name="j"/>
+        <body name="b" pos="0 0.01 0"/></body></body></worldbody></mujoco>"#;
+    assert!(close(&link_pos(&mjcf_hand(deg), &[0.0], "b"), &Vec3::new(0.0, 0.0, 10.0)));
 }
 
 #[test]
@@ -272,11 +270,23 @@ fn mjcf_errors() {
         assert!(e.to_string().contains(needle), "{e} lacks {needle}");
     };
     bad("<mujoco><worldbody><body name='p'><body><freejoint/></body></body></worldbody></mujoco>", "free joint");
-    bad("<mujoco><worldbody><body name='p'><body><joint type='ball'/></body></body></worldbody></mujoco>", "ball joint");
-    bad("<mujoco><worldbody><body name='p'><body><joint class='nope'/></body></body></worldbody></mujoco>", "unknown default class 'nope'");
-    bad("<mujoco><worldbody><body name='p'><body><joint axis='0 0 0'/></body></body></worldbody></mujoco>", "axis is zero");
+    bad(
+        "<mujoco><worldbody><body name='p'><body><joint type='ball'/></body></body></worldbody></mujoco>",
+        "ball joint",
+    );
+    bad(
+        "<mujoco><worldbody><body name='p'><body><joint class='nope'/></body></body></worldbody></mujoco>",
+        "unknown default class 'nope'",
+    );
+    bad(
+        "<mujoco><worldbody><body name='p'><body><joint axis='0 0 0'/></body></body></worldbody></mujoco>",
+        "axis is zero",
+    );
     bad("<mujoco><worldbody><body name='p'/><body name='p'/></worldbody></mujoco>", "no finger");
-    bad("<mujoco><worldbody><body name='p'><body name='p'><joint/></body></body></worldbody></mujoco>", "defined twice");
+    bad(
+        "<mujoco><worldbody><body name='p'><body name='p'><joint/></body></body></worldbody></mujoco>",
+        "defined twice",
+    );
     bad("<mujoco><worldbody>", "malformed XML");
 }
 

@@ -57,7 +57,10 @@ pub fn build(desc: Description, opts: &ImportOptions) -> R<ImportedHand> {
         for &ji in children[l].iter().rev() {
             let j = &desc.joints[ji];
             if reached[j.child] {
-                return Err(format!("{}: joint '{}' closes a cycle at link '{}'", j.at, j.name, desc.links[j.child].name));
+                return Err(format!(
+                    "{}: joint '{}' closes a cycle at link '{}'",
+                    j.at, j.name, desc.links[j.child].name
+                ));
             }
             reached[j.child] = true;
             let to_joint = acc[l] * j.origin;
@@ -114,7 +117,8 @@ pub fn build(desc: Description, opts: &ImportOptions) -> R<ImportedHand> {
     let mut fingers_leaf: Vec<usize> = vec![];
     for &l in &leaves {
         let Some(&last) = chain[l].last() else { continue };
-        let extended = leaves.iter().any(|&o| chain[o].len() > chain[l].len() && chain[o][..chain[l].len()] == chain[l][..]);
+        let extended =
+            leaves.iter().any(|&o| chain[o].len() > chain[l].len() && chain[o][..chain[l].len()] == chain[l][..]);
         if extended || fingers_leaf.iter().any(|&f| chain[f].last() == Some(&last)) {
             continue;
         }

@@ -5,8 +5,8 @@
 //! Lengths are metres in the file and millimetres here.
 
 use super::{
-    numbers, position, rpy, vec3, Coupling, Description, Geom, GeomKind, ImportOptions, JointDesc, JointKind,
-    LinkDesc, MM_PER_M,
+    numbers, position, rpy, vec3, Coupling, Description, Geom, GeomKind, ImportOptions, JointDesc, JointKind, LinkDesc,
+    MM_PER_M,
 };
 use crate::limits;
 use crate::math::{homogeneous, Mat4, Real, Vec3};
@@ -108,7 +108,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
             if let Some(a) = child(j, "axis") {
                 let v = vec3(&numbers(a.attribute("xyz").unwrap_or("1 0 0"), 3, &format!("{what} <axis xyz>"))?);
                 let n = v.norm();
-                if !(n > 1e-12) {
+                if n.is_nan() || n <= 1e-12 {
                     return Err(format!("{what}: the axis is zero"));
                 }
                 axis = v / n;

@@ -169,7 +169,8 @@ fn check_inputs(model: &HandModel, q0: &[Real], solid: &Solid, opts: &CloseOptio
 fn finger_joints(model: &HandModel, pose: &Mat4, q: &[Real], f: usize, off: usize) -> Vec<Vec3> {
     match model.fingers.get(f) {
         Some(fg) => {
-            let qf: Vec<Real> = (0..fg.n_joints()).map(|j| q.get(model.q_index(off + j)).copied().unwrap_or(0.0)).collect();
+            let qf: Vec<Real> =
+                (0..fg.n_joints()).map(|j| q.get(model.q_index(off + j)).copied().unwrap_or(0.0)).collect();
             fg.frames(pose, &qf).iter().map(translation).collect()
         }
         None => vec![],
