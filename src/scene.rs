@@ -38,6 +38,9 @@ pub struct RobotHandSpec {
     pub tips: Vec<(String, String)>,
     /// The imported hand, once the description's text was read.
     pub imported: Option<std::sync::Arc<crate::robot::ImportedHand>>,
+    /// Whether the scene gave `pose` (without one the hand keeps its file's placement,
+    /// see [`Scene::load_files`]).
+    pub pose_given: bool,
 }
 
 impl RobotHandSpec {
@@ -269,9 +272,6 @@ pub struct Scene {
     pub friction_given: bool,
     /// A free-text name of the scene (optional; kept for round trips, not analysed).
     pub name: Option<String>,
-    /// Whether the document gave `pose` (a robot hand without one keeps its file's
-    /// placement, see [`Scene::load_files`]).
-    pub pose_given: bool,
 }
 
 const SCENE_KEYS: [&str; 12] =
@@ -297,7 +297,6 @@ impl Scene {
             friction: FrictionSpec::default(),
             friction_given: false,
             name: None,
-            pose_given: false,
         }
     }
 
@@ -307,8 +306,8 @@ impl Scene {
     /// the embedded copy. Without a `pose`, the hand takes the file's placement.
     #[cfg(not(target_arch = "wasm32"))]
     pub fn load_files(&mut self, base_dir: &std::path::Path) -> Result<()> {
-        let pose_given = self.pose_given;
         let HandSpec::Robot(spec) = &mut self.hand else { return Ok(()) };
+        let pose_given = spec.pose_given;
         let field = format!("hand.{}", spec.format.key());
         if spec.text.is_some() {
             return Ok(());
@@ -381,7 +380,9 @@ impl Scene {
         scene.name = name;
         if let Some(p) = non_null(obj.get("pose")) {
             scene.pose = json::pose(p, "pose")?;
-            scene.pose_given = true;
+            if let HandSpec::Robot(spec) = &mut scene.hand {
+                spec.pose_given = true;
+            }
         } else if let HandSpec::Robot(spec) = &scene.hand {
             if let Some(h) = &spec.imported {
                 scene.pose = h.placement;
@@ -577,7 +578,8 @@ fn parse_robot_spec(obj: &Map<String, Value>) -> Result<RobotHandSpec> {
             tips.push((k.clone(), json::string(v, &join("hand.tips", k))?.to_string()));
         }
     }
-    let mut spec = RobotHandSpec { format, path: path.clone(), text: text.clone(), root, tips, imported: None };
+    let mut spec =
+        RobotHandSpec { format, path: path.clone(), text: text.clone(), root, tips, imported: None, pose_given: false };
     let file = path.clone().unwrap_or_else(|| "hand.text".into());
     if let Some(t) = &text {
         spec.import_text(t, &file, "", None)?;

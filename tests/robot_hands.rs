@@ -355,8 +355,11 @@ fn scene_round_trip_keeps_the_robot_hand() {
     assert!((s.pose[(2, 3)] - 100.0).abs() < 1e-12);
     assert!((s.pose[(1, 1)] + 1.0).abs() < 1e-12);
     let mut back = Scene::from_value(&s.to_value()).unwrap();
-    assert!(back.pose_given, "the written scene carries the placement as its pose");
-    back.pose_given = false;
+    // The written scene carries the placement as its pose.
+    if let syngrasp::scene::HandSpec::Robot(r) = &mut back.hand {
+        assert!(r.pose_given);
+        r.pose_given = false;
+    }
     assert_eq!(back, s);
     assert_eq!(analyze(&back).unwrap().value, analyze(&s).unwrap().value);
 }

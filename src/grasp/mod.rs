@@ -141,6 +141,11 @@ impl Grasp {
                         ));
                         continue;
                     }
+                    if contact.palm {
+                        warnings.push(format!(
+                            "{path}: link '{name}' is moved by no joint (the palm): the contact's finger, link and alpha are null and its rows of J are zero"
+                        ));
+                    }
                     contacts.push(contact);
                     kept.push(i);
                     continue;
@@ -168,7 +173,14 @@ impl Grasp {
                 .links
                 .iter()
                 .find(|l| l.attach == Some((c.finger, link)) && l.local == Mat4::identity())
-                .map(|l| l.name.clone());
+                .map(|l| l.name.clone())
+                .or_else(|| {
+                    if model.links.is_empty() {
+                        crate::robot::export::link_name(&model, c.finger, link)
+                    } else {
+                        None
+                    }
+                });
             let contact = Contact {
                 finger: c.finger,
                 link,

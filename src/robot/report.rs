@@ -1,7 +1,8 @@
 //! The report's additions of `robot-hands.md`, for every hand: `hand.joints` (names in `q`
-//! order), `hand.links` (named links, robot descriptions only), `contacts[i].link_name`
-//! (`null` where the hand has no link names), `contacts[i].finger = null` for a palm
-//! contact, and `units: "mm"`. Kept apart so that a typed report can take them over.
+//! order), `hand.links` (the description's links; for a DH hand the names its URDF/MJCF
+//! export gives them, `f{i}_{finger}_l{k}`), `contacts[i].link_name`,
+//! `contacts[i].finger = null` for a palm contact (with a warning), and `units: "mm"`.
+//! Kept apart so that a typed report can take them over.
 
 use crate::grasp::Grasp;
 use serde_json::{json, Map, Value};
@@ -18,7 +19,16 @@ pub fn joint_names(g: &Grasp) -> Vec<String> {
 pub fn add_to(g: &Grasp, r: &mut Map<String, Value>) {
     if let Some(Value::Object(hand)) = r.get_mut("hand") {
         hand.insert("joints".into(), json!(joint_names(g)));
-        hand.insert("links".into(), json!(g.model.links.iter().map(|l| l.name.as_str()).collect::<Vec<_>>()));
+        let links: Vec<String> = if g.model.links.is_empty() {
+            std::iter::once("palm".to_string())
+                .chain(g.model.fingers.iter().enumerate().flat_map(|(f, fg)| {
+                    (0..fg.n_joints()).filter_map(move |k| super::export::link_name(&g.model, f, k))
+                }))
+                .collect()
+        } else {
+            g.model.links.iter().map(|l| l.name.clone()).collect()
+        };
+        hand.insert("links".into(), json!(links));
     }
     if let Some(Value::Array(cs)) = r.get_mut("contacts") {
         for (c, v) in g.contacts.iter().zip(cs.iter_mut()) {
