@@ -303,8 +303,8 @@ impl Scene {
     /// Reads the robot description a scene names by path, relative to `base_dir` (the
     /// scene file's directory), and imports it; mesh files are looked for on disk (a
     /// missing one is a warning). A bundled model's path that is not a file there keeps
-    /// the embedded copy. Without a `pose`, the hand takes the file's placement.
-    #[cfg(not(target_arch = "wasm32"))]
+    /// the embedded copy. Without a `pose`, the hand takes the file's placement. (In the
+    /// page there is no file system: it gives `hand.text` instead.)
     pub fn load_files(&mut self, base_dir: &std::path::Path) -> Result<()> {
         let HandSpec::Robot(spec) = &mut self.hand else { return Ok(()) };
         let pose_given = spec.pose_given;

@@ -355,11 +355,14 @@ impl Session {
             .contacts
             .iter()
             .map(|c| {
-                let (link, alpha, tip) = match c.place {
+                let (link, alpha, tip) = match &c.place {
+                    ContactPlace::Named { link, point } => {
+                        return json!({ "link_name": link, "point": [num(point.x), num(point.y), num(point.z)], "type": c.kind.name() });
+                    }
                     ContactPlace::Tip => {
                         (g.model.fingers.get(c.finger).map(|f| f.n_joints().saturating_sub(1)).unwrap_or(0), 1.0, true)
                     }
-                    ContactPlace::Link { link, alpha } => (link, alpha, false),
+                    &ContactPlace::Link { link, alpha } => (link, alpha, false),
                 };
                 json!({ "finger": c.finger, "link": link, "alpha": num(alpha), "tip": tip, "type": c.kind.name() })
             })
