@@ -48,6 +48,7 @@ pub mod math;
 pub mod mesh;
 pub mod objects;
 pub mod report;
+pub mod robot;
 pub mod scene;
 pub mod share;
 pub mod synergies;

@@ -26,3 +26,11 @@ pub const MAX_MAGNITUDE: f64 = 1e15;
 pub const MAX_MESH_TRIANGLES: usize = 200_000;
 /// Bytes of a mesh file (an ASCII STL of 200,000 triangles is about 50 MB).
 pub const MAX_MESH_BYTES: usize = 64 << 20;
+/// Bytes of a robot description (URDF or MJCF text).
+pub const MAX_DESCRIPTION_BYTES: usize = 2 << 20;
+/// Movable joints of a robot description.
+pub const MAX_ROBOT_JOINTS: usize = 64;
+/// Links (URDF) or bodies (MJCF) of a robot description.
+pub const MAX_ROBOT_LINKS: usize = 256;
+/// Nesting depth of MJCF `<default>` classes and `<include>` files.
+pub const MAX_MJCF_NESTING: usize = 64;

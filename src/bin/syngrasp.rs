@@ -31,8 +31,10 @@ commands:
       --pretty                    indented JSON
   example NAME                    run one of the paper's examples and print its numbers
                                   (tendon, fourbar, writing, mapping, planner)
-  bench [--reps N]                time the engine (median over N repetitions) and print JSON
-  hands                           list the built-in hands
+  bench [--reps N] [--robot]      time the engine (median over N repetitions) and print JSON
+                                  (--robot: import and analysis of a robot hand)
+  hands                           list the built-in hands and the bundled robot hands
+  export-hand NAME --urdf|--mjcf  print a built-in or bundled hand as URDF or MJCF
   help                            this text";
 
 fn read_input(path: &str) -> Result<String, String> {
@@ -74,8 +76,13 @@ fn main() -> ExitCode {
         }
         "bench" => {
             let mut reps = 300usize;
+            let mut robot = false;
             let mut it = args[1..].iter();
             while let Some(a) = it.next() {
+                if a == "--robot" {
+                    robot = true;
+                    continue;
+                }
                 match (a.as_str(), it.next().map(|v| v.parse::<usize>())) {
                     ("--reps", Some(Ok(n))) if n > 0 => reps = n,
                     _ => {
@@ -86,6 +93,19 @@ fn main() -> ExitCode {
             }
             let start = std::time::Instant::now();
             let clock = move || start.elapsed().as_secs_f64() * 1000.0;
+            if robot {
+                return match syngrasp::bench::robot_benchmarks(&clock, reps) {
+                    Ok(mut v) => {
+                        v["machine"] = machine();
+                        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_else(|_| v.to_string()));
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        ExitCode::from(1)
+                    }
+                };
+            }
             let result = syngrasp::bench::analysis_benchmarks(&clock, reps).and_then(|mut v| {
                 let p = syngrasp::bench::planner_benchmarks(&clock, (reps / 200).clamp(3, 21))?;
                 if let (Some(o), Some(po)) = (v.as_object_mut(), p.as_object()) {
@@ -112,8 +132,21 @@ fn main() -> ExitCode {
                     Err(e) => println!("{n}\terror: {e}"),
                 }
             }
+            for (n, format, path, text) in syngrasp::robot::BUNDLED {
+                let opts = syngrasp::robot::ImportOptions { file: path, ..Default::default() };
+                match syngrasp::robot::import(format, text, &opts) {
+                    Ok(h) => println!(
+                        "{n}\t{} fingers\t{} joints\t{{\"{}\": \"{path}\"}}",
+                        h.model.fingers.len(),
+                        h.model.nq(),
+                        format.key()
+                    ),
+                    Err(e) => println!("{n}\terror: {e}"),
+                }
+            }
             ExitCode::SUCCESS
         }
+        "export-hand" => cli_export_hand(&args[1..]),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             ExitCode::SUCCESS
@@ -175,13 +208,49 @@ fn scene_arg(path: Option<String>, cmd: &str) -> Result<syngrasp::Scene, ExitCod
     };
     let text = read_input(&path).map_err(|e| bad_input(&e))?;
     let mut scene = syngrasp::Scene::from_json(&text).map_err(|e| bad_input(&e.to_string()))?;
-    // A mesh object's file is relative to the scene file (standard input: the working directory).
+    // Paths in the scene (robot descriptions, mesh objects) are relative to the scene file
+    // (standard input: the working directory).
     let dir = match std::path::Path::new(&path).parent() {
         Some(d) if path != "-" => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
+    scene.load_files(&dir).map_err(|e| bad_input(&e.to_string()))?;
     scene.load_meshes_from_dir(&dir).map_err(|e| bad_input(&e.to_string()))?;
     Ok(scene)
+}
+
+/// `export-hand NAME --urdf|--mjcf`: a built-in or bundled hand as a description.
+fn cli_export_hand(args: &[String]) -> ExitCode {
+    let (mut name, mut format) = (None, None);
+    for a in args {
+        match a.as_str() {
+            "--urdf" => format = Some(syngrasp::robot::Format::Urdf),
+            "--mjcf" => format = Some(syngrasp::robot::Format::Mjcf),
+            other if !other.starts_with("--") && name.is_none() => name = Some(other.to_string()),
+            other => return bad_input(&format!("export-hand: unexpected argument {other}\n{USAGE}")),
+        }
+    }
+    let (Some(name), Some(format)) = (name, format) else {
+        return bad_input(&format!("export-hand needs a hand name and --urdf or --mjcf\n{USAGE}"));
+    };
+    let model = match syngrasp::hands::builtin(&name) {
+        Ok(m) => m,
+        Err(e) => match syngrasp::robot::BUNDLED.iter().find(|b| b.0 == name) {
+            Some(&(_, f, path, text)) => {
+                let opts = syngrasp::robot::ImportOptions { file: path, ..Default::default() };
+                match syngrasp::robot::import(f, text, &opts) {
+                    Ok(h) => h.model,
+                    Err(e) => return bad_input(&e.to_string()),
+                }
+            }
+            None => return bad_input(&format!("{e} (or a bundled hand: see `syngrasp hands`)")),
+        },
+    };
+    match format {
+        syngrasp::robot::Format::Urdf => print!("{}", syngrasp::robot::export::to_urdf(&model)),
+        syngrasp::robot::Format::Mjcf => print!("{}", syngrasp::robot::export::to_mjcf(&model)),
+    }
+    ExitCode::SUCCESS
 }
 
 /// A non-flag argument: `cmd`'s one scene file. An unknown `--option` is an error.

@@ -170,6 +170,7 @@ pub fn default_solid(shape: Shape, geo: &HandGeometry, sizing: &SolidSizing) -> 
         Shape::Sphere => vec![r],
         Shape::Cube => vec![sizing.cube_side * r; 3],
         Shape::Cylinder => vec![sizing.cylinder_radius * r, sizing.cylinder_height * r],
+        Shape::Mesh => vec![1.0],
     };
     DefaultSolid { shape, center: c.map(|x| round_to(x, 2)), size: size.into_iter().map(|x| round_to(x, 1)).collect() }
 }
