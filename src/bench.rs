@@ -118,6 +118,54 @@ pub fn planner_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value>
     Ok(json!({ "planner_n10_s": n10, "planner_n50_s": n50, "planner_by_pregrasps": by_n, "candidates_seen": sink > 0 }))
 }
 
+/// The page session's costs on [`reference_scene`] (milliseconds to microseconds): a
+/// synergy-slider edit with the analysis panel's summary serialised
+/// (`session_set_synergy_us`), and opening a session from scene JSON and serialising its
+/// report (`session_open_and_report_json_us`).
+pub fn session_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+    let scene = reference_scene()?;
+    let mut session = crate::interaction::Session::from_json(&scene.to_json())?;
+    let mut k = 0usize;
+    let mut err = None;
+    let edit = median_ms(clock, 3, reps.max(1), &mut || {
+        k += 1;
+        let z = 0.2 * ((k as f64) * 0.7).sin();
+        if let Err(e) = session.set_synergy(0, z) {
+            err = Some(e);
+        }
+        std::hint::black_box(serde_json::to_string(&session.summary()).map(|s| s.len()).unwrap_or(0));
+    });
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let report = median_ms(clock, 1, reps.clamp(1, 50), &mut || {
+        if let Ok(mut s) = crate::interaction::Session::from_json(&scene.to_json()) {
+            std::hint::black_box(s.report_json().len());
+        }
+    });
+    Ok(json!({ "session_set_synergy_us": edit * 1000.0, "session_open_and_report_json_us": report * 1000.0 }))
+}
+
+/// Adds the keys of `more` to `v` (both JSON objects).
+fn merge(v: &mut Value, more: Value) {
+    if let (Some(o), Value::Object(m)) = (v.as_object_mut(), more) {
+        o.extend(m);
+    }
+}
+
+/// The page's benchmarks: [`analysis_benchmarks`], [`session_benchmarks`] and
+/// [`planner_benchmarks`] (`reps / 20` runs, 3 to 11), with a note on the clock.
+pub fn page_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+    let reps = reps.max(1);
+    let mut v = analysis_benchmarks(clock, reps)?;
+    let session = session_benchmarks(clock, reps)?;
+    let planner = planner_benchmarks(clock, (reps / 20).clamp(3, 11))?;
+    merge(&mut v, planner);
+    merge(&mut v, session);
+    merge(&mut v, json!({ "clock": "performance.now() (browsers coarsen it, e.g. to 0.1 ms or 5 us)" }));
+    Ok(v)
+}
+
 /// Analysis timings on the reference scene and against the number of contacts and
 /// synergies. `reps` repetitions per figure.
 pub fn analysis_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {

@@ -7,14 +7,19 @@ use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::json::{mat_to_json, num, vec_to_json};
 use crate::math::{Mat, Real};
+use crate::report::ser;
 use crate::scene::{ContactPlace, ContactSpec, ContactType, HandSpec, Scene, Stiffness, SynergySpec};
+use serde::Serialize;
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 
 /// The examples, by CLI name.
 pub const NAMES: [&str; 5] = ["tendon", "fourbar", "writing", "mapping", "planner"];
 
-/// Runs an example by name and returns its JSON.
+/// Runs an example by name and returns its JSON: our numbers, the paper's where it prints
+/// them (`"paper"`), and `"scene"` when the example has a scene to open (the tendon,
+/// four-bar and writing hands, the mapping example's human hand, the planner's best
+/// grasp). `syngrasp example NAME` prints it and the page shows it.
 pub fn run(name: &str) -> Result<Value> {
     match name {
         "tendon" => Ok(tendon()?.to_json()),
@@ -217,18 +222,42 @@ pub fn writing_scene() -> Result<Scene> {
     Ok(scene)
 }
 
+/// The writing example's result: the kinematic manipulability of the stylus rigid-body
+/// motions.
+#[derive(Serialize)]
+struct WritingResult {
+    kinematic_manipulability: WritingManipulability,
+    scene: Value,
+}
+
+#[derive(Serialize)]
+struct WritingManipulability {
+    /// Object motions `ueig` (6 x k).
+    #[serde(serialize_with = "ser::matrix")]
+    u_directions: Mat,
+    #[serde(serialize_with = "ser::opt_numbers")]
+    values: Vec<Option<Real>>,
+    /// Synergy motions `zeig` (nz x k).
+    #[serde(serialize_with = "ser::matrix")]
+    z_directions: Mat,
+}
+
 /// The writing example's kinematic manipulability of the stylus rigid-body motions.
 pub fn writing() -> Result<Value> {
     let scene = writing_scene()?;
     let r = crate::report::analyze(&scene)?;
-    let km = &r.value["kinematic_manipulability"];
-    if km.is_null() {
-        return Err(Error::numerical("writing", "the stylus grasp has no rigid-body motions"));
-    }
-    Ok(json!({
-        "kinematic_manipulability": { "values": km["values"], "u_directions": km["ueig"], "z_directions": km["zeig"] },
-        "scene": scene.to_value(),
-    }))
+    let km = r
+        .kinematic_manipulability
+        .ok_or_else(|| Error::numerical("writing", "the stylus grasp has no rigid-body motions"))?;
+    let out = WritingResult {
+        kinematic_manipulability: WritingManipulability {
+            u_directions: km.task,
+            values: km.values,
+            z_directions: km.input,
+        },
+        scene: scene.to_value(),
+    };
+    serde_json::to_value(out).map_err(|e| Error::numerical("writing", e.to_string()))
 }
 
 /// The mapping example's two scenes: the paradigmatic hand at Santello's mean posture with
@@ -261,14 +290,19 @@ pub fn mapping() -> Result<Value> {
 }
 
 /// The planner example (section III-D, Table II): three-fingered hand, 50 mm cube,
-/// N = 10 pregrasps, seed 1, ranked by GII.
+/// N = 10 pregrasps, seed 1, ranked by GII ([`crate::synthesis::planner::paper_example`]).
 pub fn planner() -> Result<Value> {
     let mut v = crate::synthesis::planner::paper_example(10, 1)?;
-    // The layout: the ranked candidates and the index of the best at the top level.
+    // The ranked candidates and the index of the best at the top level, and the best
+    // grasp's scene as `scene` (the scene the page opens).
     let (candidates, best) = (v["plan"]["candidates"].clone(), v["plan"]["best"].clone());
+    let best_scene = v["plan"]["best_scene"].clone();
     if let Some(o) = v.as_object_mut() {
         o.insert("candidates".into(), candidates);
         o.insert("best".into(), best);
+        if !best_scene.is_null() {
+            o.insert("scene".into(), best_scene);
+        }
     }
     Ok(v)
 }

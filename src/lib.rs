@@ -39,6 +39,7 @@ pub mod error;
 pub mod examples;
 pub mod grasp;
 pub mod hands;
+pub mod interaction;
 pub mod json;
 pub mod kinematics;
 pub mod limits;

@@ -63,7 +63,7 @@ fn check_case(name: &str, doc: &Value) -> Check<'static> {
             return c;
         }
     };
-    let r = &report.value;
+    let r = &report.to_value();
     for k in ["nq", "nz", "nc", "nl"] {
         c.record(k, if r[k] == e[k] { Ok(()) } else { Err(format!("{} != {}", r[k], e[k])) });
     }

@@ -274,7 +274,7 @@ fn reports_match_their_snapshots() {
     if update {
         std::fs::create_dir_all(&dir).unwrap();
     }
-    let (mut diff, mut failures) = (Diff::default(), vec![]);
+    let (mut diff, mut failures, mut identical) = (Diff::default(), vec![], 0usize);
     for (name, scene) in &scenes {
         // The page's drag analyses skip the wrench space.
         let opts = Options { wrench_space: !name.starts_with(NO_WRENCH_SPACE), ..Options::default() };
@@ -286,6 +286,7 @@ fn reports_match_their_snapshots() {
         }
         let snap = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("{}: {e} (SYNGRASP_UPDATE_SNAPSHOTS=1 writes it)", path.display()));
+        identical += usize::from(text == snap);
         let mut d = Diff::default();
         d.compare(&parse(&text), &parse(&snap), "", 0.0);
         failures.extend(d.problems.iter().take(10).map(|p| format!("{name}: {p}")));
@@ -304,7 +305,7 @@ fn reports_match_their_snapshots() {
         }
     }
     eprintln!(
-        "{} reports, {} numbers, {} not bitwise equal (within {RTOL:e} relative)",
+        "{} reports ({identical} byte for byte), {} numbers, {} not bitwise equal (within {RTOL:e} relative)",
         scenes.len(),
         diff.numbers,
         diff.not_bitwise

@@ -287,8 +287,8 @@ fn closed_scene_analyses_with_the_solid_normals() {
     assert_eq!(closed.contacts.len(), closure.contacts.len());
     let text = closed.to_json();
     let report = syngrasp::analyze(&Scene::from_json(&text).unwrap()).unwrap();
-    assert_eq!(report.value["nc"], closure.contacts.len());
-    assert!(report.value["quality"]["gii"].is_number());
+    assert_eq!(report.kinematics.nc, closure.contacts.len());
+    assert!(report.quality.gii.is_some_and(f64::is_finite));
     let g = &report.grasp;
     for (c, n) in g.contacts.iter().zip(&g.normals) {
         let n = n.unwrap();
@@ -494,14 +494,10 @@ fn candidate_scenes_analyse_to_the_same_quality() {
         let round = Scene::from_json(&sc.to_json()).unwrap();
         let r = syngrasp::analyze(&round).unwrap();
         if let Some(g) = c.quality.gii {
-            assert!(close(r.value["quality"]["gii"].as_f64().unwrap(), g, 1e-12 * g.abs()));
-            assert!(close(
-                r.value["quality"]["mev"].as_f64().unwrap(),
-                c.quality.mev.unwrap(),
-                1e-9 * c.quality.mev.unwrap()
-            ));
+            assert!(close(r.quality.gii.unwrap(), g, 1e-12 * g.abs()));
+            assert!(close(r.quality.mev.unwrap(), c.quality.mev.unwrap(), 1e-9 * c.quality.mev.unwrap()));
         }
-        assert_eq!(r.value["nc"], c.contacts.len());
+        assert_eq!(r.kinematics.nc, c.contacts.len());
     }
 }
 

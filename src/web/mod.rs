@@ -5,9 +5,9 @@
 //! - Engine functions: [`analyze`], [`normalize_scene`], [`share_encode`],
 //!   [`share_decode`], [`builtin_hands`], [`run_example`], [`bench`]. All take and
 //!   return JSON text.
-//! - [`Session`]: the page's engine handle. It holds the scene and its one analysis,
-//!   applies edits (joints, synergies, wrist, object, contacts, closing the hand) with one
-//!   analysis each, and gives the panels small JSON views.
+//! - [`Session`]: the page's engine handle, a wrapper of `interaction::Session` (the
+//!   scene and its one analysis, the edits, the panels' views, all in plain Rust): it
+//!   converts, forwards and returns the views as JSON text.
 //! - [`Viewer`]: a handle drawing a session (hand, object, contacts, forces, cones,
 //!   ellipsoids, frames, ghost hand) with three-d on the page's own WebGL2 canvas, and
 //!   picking links. JavaScript owns the event loop and calls [`Viewer::render`] on change.
@@ -101,71 +101,22 @@ pub fn example_names() -> Vec<String> {
     crate::examples::NAMES.iter().map(|s| s.to_string()).collect()
 }
 
-/// Runs one of the paper's examples and returns its JSON (our numbers and, where the
-/// paper prints them, its `"paper"` values), with `"scene"` when the example has one to
-/// open: the tendon and writing scenes, the mapping example's human-hand scene (and
-/// `"scenes": {"human", "robot"}`), the planner's best grasp. The planner example is
-/// `synthesis::planner::paper_example(10, 1)` while `examples::run("planner")` is not
-/// wired to it.
+/// Runs one of the paper's examples and returns its JSON (`examples::run`, as
+/// `syngrasp example NAME` prints it): our numbers, the paper's where it prints them, and
+/// `"scene"` when the example has one to open.
 #[wasm_bindgen]
 pub fn run_example(name: &str) -> Result<String, JsError> {
-    let mut v = match crate::examples::run(name) {
-        Ok(v) => v,
-        Err(_) if name == "planner" => crate::synthesis::planner::paper_example(10, 1).map_err(js_error)?,
-        Err(e) => return Err(js_error(e)),
-    };
-    if name == "mapping" && v.get("scene").is_none() {
-        if let Ok((human, robot)) = crate::examples::mapping_scenes() {
-            v["scene"] = human.to_value();
-            v["scenes"] = serde_json::json!({ "human": human.to_value(), "robot": robot.to_value() });
-        }
-    }
-    if name == "planner" && v.get("scene").is_none() {
-        let best = v["plan"]["best_scene"].clone();
-        if !best.is_null() {
-            v["scene"] = best;
-        }
-    }
-    Ok(v.to_string())
+    crate::examples::run(name).map(|v| v.to_string()).map_err(js_error)
 }
 
-/// The engine benchmarks (`bench::analysis_benchmarks`) timed with the page's
-/// `performance.now()`, `reps` repetitions per figure, plus the page session's edit
-/// (`set_synergy` + the panel summary) on the reference scene, as JSON.
+/// The engine benchmarks timed with the page's `performance.now()`, `reps` repetitions
+/// per figure (`bench::page_benchmarks`: the analysis, the page session's edit and the
+/// planner), as JSON.
 #[wasm_bindgen]
 pub fn bench(reps: usize) -> Result<String, JsError> {
     let perf = performance()?;
     let clock = move || perf.now();
-    let mut v = crate::bench::analysis_benchmarks(&clock, reps.max(1)).map_err(js_error)?;
-    let scene = crate::bench::reference_scene().map_err(js_error)?;
-    let mut session = Session::new(&scene.to_json())?;
-    let mut k = 0usize;
-    let mut err = None;
-    let edit = crate::bench::median_ms(&clock, 3, reps.max(1), &mut || {
-        k += 1;
-        let z = 0.2 * ((k as f64) * 0.7).sin();
-        if let Err(e) = session.set_synergy(0, z) {
-            err = Some(e);
-        }
-        std::hint::black_box(session.summary_json());
-    });
-    if let Some(e) = err {
-        return Err(e);
-    }
-    let report = crate::bench::median_ms(&clock, 1, reps.clamp(1, 50), &mut || {
-        let mut s = Session::new(&scene.to_json()).ok();
-        if let Some(s) = s.as_mut() {
-            std::hint::black_box(s.report_json());
-        }
-    });
-    let planner = crate::bench::planner_benchmarks(&clock, (reps / 20).clamp(3, 11)).map_err(js_error)?;
-    if let (Some(o), Some(p)) = (v.as_object_mut(), planner.as_object()) {
-        o.extend(p.clone());
-    }
-    v["session_set_synergy_us"] = serde_json::json!(edit * 1000.0);
-    v["session_open_and_report_json_us"] = serde_json::json!(report * 1000.0);
-    v["clock"] = serde_json::json!("performance.now() (browsers coarsen it, e.g. to 0.1 ms or 5 us)");
-    Ok(v.to_string())
+    crate::bench::page_benchmarks(&clock, reps).map(|v| v.to_string()).map_err(js_error)
 }
 
 /// `performance` of the global object, so the benchmarks run in a page and in Node alike.

@@ -1,0 +1,115 @@
+//! Forces of the grasp: the best internal forces within the friction cones (eq. 9's
+//! parametrisation) and the wrench-space quality (force closure, Ferrari-Canny epsilon).
+
+use super::ser;
+use crate::analysis::forces;
+use crate::math::{Real, Vector};
+use crate::wrench_space::WrenchQuality;
+use serde::Serialize;
+
+/// The `contact_forces` key: the best internal forces ([`forces::best_internal_forces`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct ContactForces {
+    /// The internal-force basis used: `"E"` or, when it has columns, `"Es"`.
+    pub basis: &'static str,
+    #[serde(serialize_with = "ser::number")]
+    pub cost: Real,
+    /// Whether every contact is inside its friction cone and force bounds.
+    pub feasible: bool,
+    pub fmax: Real,
+    pub fmin: Real,
+    /// The friction check of every contact.
+    pub friction: Vec<FrictionReport>,
+    pub iterations: usize,
+    /// `|J' lambda|` ([`forces::joint_effort`], unweighted).
+    #[serde(serialize_with = "ser::number")]
+    pub joint_effort: Real,
+    /// `J' lambda` (nq).
+    #[serde(serialize_with = "ser::vector")]
+    pub joint_torques: Vector,
+    /// Contact forces (nl; the three force components of every contact first).
+    #[serde(serialize_with = "ser::vector")]
+    pub lambda: Vector,
+    pub mu: Real,
+    /// Coefficients in the basis.
+    #[serde(serialize_with = "ser::vector")]
+    pub y: Vector,
+}
+
+/// One contact's friction check ([`forces::FrictionCheck`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FrictionReport {
+    /// Angle of the force from the normal (rad).
+    #[serde(serialize_with = "ser::number")]
+    pub angle: Real,
+    #[serde(serialize_with = "ser::number")]
+    pub cone_margin: Real,
+    pub inside_cone: bool,
+    #[serde(serialize_with = "ser::number")]
+    pub normal_force: Real,
+    #[serde(serialize_with = "ser::number")]
+    pub tangential_force: Real,
+}
+
+impl FrictionReport {
+    pub(super) fn of(c: &forces::FrictionCheck) -> FrictionReport {
+        FrictionReport {
+            angle: c.angle,
+            cone_margin: c.cone_margin,
+            inside_cone: c.inside_cone,
+            normal_force: c.normal_force,
+            tangential_force: c.tangential_force,
+        }
+    }
+}
+
+/// The `wrench_space` key ([`WrenchQuality`], hard-finger linearised cones).
+#[derive(Debug, Clone, Serialize)]
+pub struct WrenchSpaceReport {
+    pub affine_dim: usize,
+    pub cone_edges: usize,
+    #[serde(serialize_with = "ser::number")]
+    pub epsilon_l1: Real,
+    pub epsilon_linf: EpsilonLinfReport,
+    pub force_closure: bool,
+    pub mu: Real,
+    #[serde(serialize_with = "ser::number")]
+    pub torque_scale: Real,
+    pub torque_scale_source: &'static str,
+    #[serde(serialize_with = "ser::number")]
+    pub volume_l1: Real,
+}
+
+/// The L-infinity epsilon: exact (`value`) or bracketed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EpsilonLinfReport {
+    #[serde(serialize_with = "ser::number")]
+    pub lower: Real,
+    /// `MinkowskiHull`, `SupportBounds` or `NotForceClosure`.
+    pub method: String,
+    #[serde(serialize_with = "ser::number")]
+    pub upper: Real,
+    #[serde(serialize_with = "ser::opt_number")]
+    pub value: Option<Real>,
+}
+
+impl WrenchSpaceReport {
+    pub(super) fn of(q: &WrenchQuality, mu: Real) -> WrenchSpaceReport {
+        WrenchSpaceReport {
+            affine_dim: q.affine_dim,
+            cone_edges: q.cone_edges,
+            epsilon_l1: q.epsilon_l1,
+            epsilon_linf: EpsilonLinfReport {
+                lower: q.epsilon_linf.lower,
+                method: format!("{:?}", q.epsilon_linf.method),
+                upper: q.epsilon_linf.upper,
+                value: q.epsilon_linf.value,
+            },
+            force_closure: q.force_closure,
+            mu,
+            torque_scale: q.torque_scale,
+            torque_scale_source: q.torque_scale_source.name(),
+            volume_l1: q.volume_l1,
+        }
+    }
+}
