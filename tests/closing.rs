@@ -32,7 +32,7 @@ fn close_default(hand: &'static str, shape: &'static str) -> Outcome {
     let ObjectSpec::Solid(solid) = scene.object.clone() else { panic!("{hand} {shape}: not a solid") };
     let (closed, closure) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
     let report = analyze(&closed).unwrap_or_else(|e| panic!("{hand} {shape}: {e}"));
-    let force_closure = report.value["wrench_space"]["force_closure"].as_bool().unwrap_or(false);
+    let force_closure = report.wrench_space.as_ref().is_some_and(|w| w.force_closure);
     Outcome {
         hand,
         shape,
