@@ -205,7 +205,7 @@ fn builtin_hands_exported_and_imported_back_give_the_same_report() {
                 // rotations to 6.5e-7 only (their entries are rounded), which the export
                 // orthonormalises: its reports agree to that precision.
                 let rtol = if model.name.to_lowercase().contains("dlr") { 1e-5 } else { 1e-9 };
-                compare(&comparable(&r.value), &comparable(&builtin.value), &label, rtol, &mut failures);
+                compare(&comparable(&r.to_value()), &comparable(&builtin.to_value()), &label, rtol, &mut failures);
                 if failures.len() == before {
                     checked += 1;
                 }
@@ -297,7 +297,7 @@ fn robot_hand_scene_reports_names_units_and_palm_contacts() {
         ]
     });
     let scene = Scene::from_value(&doc).unwrap();
-    let r = analyze(&scene).unwrap().value;
+    let r = analyze(&scene).unwrap().to_value();
     assert_eq!(r["units"], "mm");
     assert_eq!(r["hand"]["joints"].as_array().unwrap().len(), 16);
     assert_eq!(r["hand"]["joints"][0], "joint_0.0");
@@ -361,5 +361,5 @@ fn scene_round_trip_keeps_the_robot_hand() {
         r.pose_given = false;
     }
     assert_eq!(back, s);
-    assert_eq!(analyze(&back).unwrap().value, analyze(&s).unwrap().value);
+    assert_eq!(analyze(&back).unwrap().to_value(), analyze(&s).unwrap().to_value());
 }
