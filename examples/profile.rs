@@ -16,8 +16,8 @@ fn main() {
     };
     // The kernels of the timed work, at its sizes (nl = 15, nq = 20, nz = 15).
     {
-        use syngrasp::math::dense::{matmul, singular_values_from_gram, singular_values_jacobi, Cholesky};
         use syngrasp::math::Mat;
+        use syngrasp::math::{matmul, singular_values_from_gram, singular_values_jacobi, Cholesky};
         let a20 = g.j.transpose() * &g.j + Mat::identity(20, 20);
         let b = Mat::from_fn(20, 15, |i, j| (i * j) as f64 * 0.1 + 1.0);
         let f20 = Cholesky::new(&a20).unwrap();
@@ -42,11 +42,14 @@ fn main() {
     t("report", &mut || sink += syngrasp::analyze(&s).unwrap().grasp.nc() as f64);
     t("report_json", &mut || sink += syngrasp::analyze(&s).unwrap().to_json().len() as f64);
     for (name, wo) in [
-        ("wrench default", syngrasp::wrench_space::WrenchOptions::default()),
-        ("wrench no exact", syngrasp::wrench_space::WrenchOptions { exact_cones: false, ..Default::default() }),
+        ("wrench default", syngrasp::analysis::wrench_space::WrenchOptions::default()),
+        (
+            "wrench no exact",
+            syngrasp::analysis::wrench_space::WrenchOptions { exact_cones: false, ..Default::default() },
+        ),
         (
             "wrench no exact, linf 0",
-            syngrasp::wrench_space::WrenchOptions {
+            syngrasp::analysis::wrench_space::WrenchOptions {
                 exact_cones: false,
                 linf_max_points: 0,
                 support_samples: 0,
@@ -54,7 +57,9 @@ fn main() {
             },
         ),
     ] {
-        t(name, &mut || sink += syngrasp::wrench_space::wrench_quality_of_grasp(&g, 0.5, &wo).unwrap().epsilon_l1);
+        t(name, &mut || {
+            sink += syngrasp::analysis::wrench_space::wrench_quality_of_grasp(&g, 0.5, &wo).unwrap().epsilon_l1
+        });
     }
     println!("{sink}");
 }

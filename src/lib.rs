@@ -37,6 +37,7 @@ pub mod analysis;
 pub mod bench;
 pub mod error;
 pub mod examples;
+pub mod geometry;
 pub mod grasp;
 pub mod hands;
 pub mod json;
@@ -46,12 +47,12 @@ pub mod mapping;
 pub mod math;
 pub mod objects;
 pub mod report;
+pub mod rng;
 pub mod scene;
 pub mod share;
 pub mod synergies;
 pub mod synthesis;
 pub mod viz;
-pub mod wrench_space;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;

@@ -270,8 +270,12 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
     } else if g.nc() > 0 && g.normals.iter().all(|n| n.is_some()) {
         // The exact L-infinity hull of (k+1)^nc Minkowski points is only affordable for two
         // contacts (81 points); beyond that the report gives its bracket.
-        let wo = crate::wrench_space::WrenchOptions { exact_cones: false, linf_max_points: 100, ..Default::default() };
-        match crate::wrench_space::wrench_quality_of_grasp(&g, scene.friction.mu, &wo) {
+        let wo = crate::analysis::wrench_space::WrenchOptions {
+            exact_cones: false,
+            linf_max_points: 100,
+            ..Default::default()
+        };
+        match crate::analysis::wrench_space::wrench_quality_of_grasp(&g, scene.friction.mu, &wo) {
             Ok(q) => {
                 for m in &q.warnings {
                     w.add("wrench_space", m.clone());

@@ -21,26 +21,23 @@ use std::collections::BTreeMap;
 use std::panic::{self, AssertUnwindSafe};
 use std::sync::Once;
 use std::time::{Duration, Instant};
+use syngrasp::rng::SplitMix64;
 use syngrasp::{analyze, share, Error, Scene};
 
 // ---------------------------------------------------------------------------------------
 // Generator, panic capture, statistics
 // ---------------------------------------------------------------------------------------
 
-/// splitmix64.
-struct Rng(u64);
+/// The crate's splitmix64, one stream per fuzzer.
+struct Rng(SplitMix64);
 
 impl Rng {
     fn new(stream: u64) -> Self {
         let seed = std::env::var("SYNGRASP_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x5eed_u64);
-        Rng(seed ^ stream.wrapping_mul(0x9e37_79b9_7f4a_7c15))
+        Rng(SplitMix64::new(seed ^ stream.wrapping_mul(0x9e37_79b9_7f4a_7c15)))
     }
     fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
     /// Uniform in `0..n` (`n > 0`).
     fn below(&mut self, n: usize) -> usize {
@@ -48,7 +45,7 @@ impl Rng {
     }
     /// Uniform in [0, 1).
     fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.next_f64()
     }
     fn chance(&mut self, p: f64) -> bool {
         self.unit() < p

@@ -9,8 +9,10 @@
 // Native only: it reads files, spawns processes or is too slow for the wasm runner.
 #![cfg(not(target_arch = "wasm32"))]
 
+use syngrasp::analysis::wrench_space::*;
+use syngrasp::geometry::hull::{ConvexHull, HullError};
 use syngrasp::math::Vec3;
-use syngrasp::wrench_space::*;
+use syngrasp::rng::SplitMix64;
 
 fn on_sphere(points: &[Vec3]) -> Vec<WrenchContact> {
     points.iter().map(|p| WrenchContact { point: *p, normal: -p.normalize() }).collect()
@@ -191,7 +193,8 @@ fn bad_input_names_the_field() {
     .unwrap_err();
     assert_eq!(e.path(), Some("cone_edges"));
     let e = ConvexHull::new(&[vec![0.0, 1.0], vec![1.0]], 2, 1e-10, 1).unwrap_err();
-    assert_eq!(e.path(), Some("points[1]"));
+    assert_eq!(e, HullError::PointLength { point: 1, expected: 2, got: 1 });
+    assert_eq!(syngrasp::Error::from(e).path(), Some("points[1]"));
 }
 
 #[test]

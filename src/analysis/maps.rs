@@ -3,7 +3,7 @@
 
 use super::{spd_named, spd_solve, AResult, Options, Prepared, Singular};
 use crate::grasp::Grasp;
-use crate::math::dense::matmul;
+use crate::math::matmul;
 use crate::math::{max_abs, scale_cols, scale_rows, scale_rows_in_place, Mat, Real, Vector};
 
 /// Linear maps from the synergy reference variation `dzr` (nz) to the outputs.
@@ -178,7 +178,7 @@ mod tests {
         // grasps' condition amplifies, up to ~1e-10 here).
         use crate::analysis::quality::quality_indices_of;
         use crate::analysis::stiffness::grasp_stiffness_of;
-        use crate::math::dense::{PreparedFactor, SparseColumns};
+        use crate::math::{PreparedFactor, SparseColumns};
         use crate::scene::{ContactPlace, ContactSpec, ContactType, HandSpec, Scene};
         // Built-in grasps (no files): the benchmark's, soft and complete contacts on
         // three fingers, and the human hand with two contacts on one finger.

@@ -13,10 +13,11 @@ pub mod maps;
 pub mod quality;
 pub mod stiffness;
 pub mod subspaces;
+pub mod wrench_space;
 
 use crate::grasp::Grasp;
-use crate::math::dense::{gram_of_rows, PreparedFactor};
 use crate::math::{exact_diagonal, Mat, Real, Spd, Vector};
+use crate::math::{gram_of_rows, PreparedFactor};
 use std::cell::OnceCell;
 use std::fmt;
 

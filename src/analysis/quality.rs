@@ -18,7 +18,7 @@
 //! `G G'` or `Ho` gives `None` instead of `Inf`/garbage.
 use super::ObjectGram;
 use super::Options;
-use crate::math::dense::{matmul, singular_values_from_gram, PreparedFactor};
+use crate::math::{matmul, singular_values_from_gram, PreparedFactor};
 use crate::math::{singular_values, Mat, Real};
 use std::borrow::Cow;
 
@@ -93,7 +93,7 @@ impl QualityIndices {
 /// Singular values (descending) by QR and one-sided Jacobi, which is several times faster
 /// than a general SVD at these sizes and as accurate; the SVD if Jacobi fails.
 fn small_singular_values(a: &Mat) -> Option<Vec<Real>> {
-    crate::math::dense::singular_values_jacobi(a).or_else(|| singular_values(a))
+    crate::math::singular_values_jacobi(a).or_else(|| singular_values(a))
 }
 
 /// The five indices of grasp matrix `g` (6 x nl) and Jacobian `j` (nl x n).
@@ -140,7 +140,7 @@ fn indices<'a>(g: &Mat, og: &ObjectGram, ho: impl FnOnce() -> Option<Cow<'a, Mat
         return out;
     };
     let ho: &Mat = &ho;
-    let hht = crate::math::dense::gram_of_rows(ho);
+    let hht = crate::math::gram_of_rows(ho);
     let Some(sh) = singular_values_from_gram(&hht).or_else(|| small_singular_values(ho)) else {
         out.warnings.push("Ho has non-finite entries".into());
         return out;

@@ -26,7 +26,7 @@ pub fn grasp_stiffness_of(prepared: &Prepared, opts: &Options) -> AResult<Mat> {
     };
     // J S Kz^-1, nl x nz
     let jskz = Compliance::of(&g.kz, prepared.kz_diagonal.as_ref(), opts, "Kz")?.times(&js)?;
-    let mut c = crate::math::dense::matmul(&jskz, &js.transpose());
+    let mut c = crate::math::matmul(&jskz, &js.transpose());
     c += jkj;
     match Compliance::of(&g.kc, prepared.kc_diagonal.as_ref(), opts, "Kc")? {
         Compliance::Diagonal(inv) => {
@@ -44,7 +44,7 @@ pub fn grasp_stiffness_of(prepared: &Prepared, opts: &Options) -> AResult<Mat> {
     let w = spd_named(&c, name, opts)?
         .solve_lower(&prepared.gt)
         .ok_or_else(|| super::Singular::new(name, "the solution is not finite"))?;
-    Ok(crate::math::dense::gram(&w))
+    Ok(crate::math::gram(&w))
 }
 
 /// The inverse of a stiffness `k` (n x n): the reciprocals of its diagonal when `k` is

@@ -8,7 +8,6 @@
 //! - [`planner`]: `SGgraspPlanner`, `SGgenerateCloud`, `SGevaluateOffset`; a
 //!   [`planner::Planner`] evaluates one pregrasp per [`planner::Planner::step`] so the
 //!   page can run it in chunks.
-//! - [`rng`]: the seeded generator of the pregrasps.
 //!
 //! Everything is in the world frame and the model's units (mm, rad for the built-in
 //! hands). Contacts found here are hard-finger contacts with the solid's inward normals,
@@ -17,7 +16,6 @@
 pub mod close;
 pub mod contact;
 pub mod planner;
-pub mod rng;
 
 pub use close::{
     close_hand, close_hand_synergies, close_scene, default_active_joints, CloseMode, CloseOptions, Closure,
@@ -27,4 +25,3 @@ pub use contact::{
     SegmentHit, TOOLBOX_CUBE_MARGIN,
 };
 pub use planner::{plan, Candidate, OffsetMode, Orientations, Plan, Planner, PlannerClosing, PlannerOptions};
-pub use rng::Rng;

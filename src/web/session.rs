@@ -262,7 +262,7 @@ fn object_state(o: &ObjectSpec) -> Value {
                 "shape": s.shape.name(),
                 "center": vec3_to_json(&s.center),
                 "size": vec_to_json(&size),
-                "euler_deg": vec_to_json(&viz::euler_deg_from_rotation(&s.rotation)),
+                "euler_deg": vec_to_json(&crate::math::euler_deg_from_rotation(&s.rotation)),
                 "radius": num(s.radius()),
             })
         }
@@ -387,7 +387,7 @@ impl Session {
             },
             "pose": {
                 "position": vec3_to_json(&translation(&self.scene.pose)),
-                "euler_deg": vec_to_json(&viz::euler_deg_from_rotation(&rotation(&self.scene.pose))),
+                "euler_deg": vec_to_json(&crate::math::euler_deg_from_rotation(&rotation(&self.scene.pose))),
             },
             "object": object_state(&self.scene.object),
             "object_center": r["object_center"].clone(),
@@ -517,13 +517,13 @@ impl Session {
     }
 
     /// Sets the wrist pose from a position and angles `[x, y, z]` in degrees
-    /// (`Rz Ry Rx`, see [`viz::rotation_from_euler_deg`]).
+    /// (`Rz Ry Rx`, see [`crate::math::rotation_from_euler_deg`]).
     pub fn set_pose(&mut self, px: f64, py: f64, pz: f64, rx: f64, ry: f64, rz: f64) -> Result<(), JsError> {
         let all = [px, py, pz, rx, ry, rz];
         if let Some(i) = all.iter().position(|x| !x.is_finite()) {
             return Err(JsError::new(&format!("pose: value {i} is not a finite number")));
         }
-        let t = homogeneous(&viz::rotation_from_euler_deg([rx, ry, rz]), &Vec3::new(px, py, pz));
+        let t = homogeneous(&crate::math::rotation_from_euler_deg([rx, ry, rz]), &Vec3::new(px, py, pz));
         let scene = self.edited("pose", crate::json::mat4_to_json(&t))?;
         self.apply(scene)
     }
@@ -539,7 +539,7 @@ impl Session {
             json!({ "center": null, "normals": null })
         } else {
             let euler = crate::json::numbers_n(&v["euler_deg"], "object.euler_deg", 3).unwrap_or_else(|_| vec![0.0; 3]);
-            let r = viz::rotation_from_euler_deg([euler[0], euler[1], euler[2]]);
+            let r = crate::math::rotation_from_euler_deg([euler[0], euler[1], euler[2]]);
             let rows: Vec<Value> = (0..3).map(|i| json!([r[(i, 0)], r[(i, 1)], r[(i, 2)]])).collect();
             json!({ "shape": shape, "center": v["center"], "size": v["size"], "rotation": rows })
         };

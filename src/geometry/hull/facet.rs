@@ -1,0 +1,96 @@
+//! Facets of the hull: the public [`Facet`], the flat storage the construction works on
+//! and the hyperplane through a facet's vertices.
+
+use super::{dot, MAX_HULL_DIM};
+use crate::math::Real;
+
+/// A facet of a [`ConvexHull`]: `d` vertex indices (into the input points), the unit
+/// outward normal and the offset, so the facet hyperplane is `normal . x = offset` and
+/// the hull is `{x : normal . x <= offset}` for every facet. `offset` is the signed
+/// distance of the origin below the facet (positive when the origin is on the inner side).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Facet {
+    pub vertices: Vec<usize>,
+    pub normal: Vec<Real>,
+    pub offset: Real,
+}
+
+/// Facets in flat arrays (stride `d`): vertices (sorted), the neighbour opposite each
+/// vertex, normal; plus offset, outside set and liveness per facet.
+pub(super) struct Facets {
+    pub(super) d: usize,
+    pub(super) verts: Vec<u32>,
+    pub(super) nbr: Vec<u32>,
+    pub(super) normal: Vec<Real>,
+    pub(super) offset: Vec<Real>,
+    pub(super) outside: Vec<Vec<u32>>,
+    pub(super) alive: Vec<bool>,
+}
+
+pub(super) const NONE: u32 = u32::MAX;
+
+impl Facets {
+    pub(super) fn len(&self) -> usize {
+        self.offset.len()
+    }
+    pub(super) fn height(&self, f: usize, p: &[Real]) -> Real {
+        dot(&self.normal[f * self.d..(f + 1) * self.d], p) - self.offset[f]
+    }
+    pub(super) fn verts(&self, f: usize) -> &[u32] {
+        &self.verts[f * self.d..(f + 1) * self.d]
+    }
+    pub(super) fn nbr(&self, f: usize) -> &[u32] {
+        &self.nbr[f * self.d..(f + 1) * self.d]
+    }
+}
+
+/// Unit normal of the hyperplane through the `d` points `verts` (Householder QR of the
+/// `d x (d-1)` edge matrix, on the stack); `false` when they are (numerically) affinely
+/// dependent. The normal is written to `out[..d]`.
+pub(super) fn hyperplane(pts: &[Real], verts: &[u32], d: usize, tiny: Real, out: &mut [Real]) -> bool {
+    const M: usize = MAX_HULL_DIM;
+    let p0 = &pts[verts[0] as usize * d..verts[0] as usize * d + d];
+    let m = d - 1;
+    // a[j][i]: column j (edge v_{j+1} - v_0), row i.
+    let mut a = [[0.0; M]; M];
+    for j in 0..m {
+        let o = verts[j + 1] as usize * d;
+        for i in 0..d {
+            a[j][i] = pts[o + i] - p0[i];
+        }
+    }
+    let mut vs = [[0.0; M]; M];
+    for j in 0..m {
+        let nx = (j..d).map(|i| a[j][i] * a[j][i]).sum::<Real>().sqrt();
+        if nx <= tiny {
+            return false;
+        }
+        let alpha = if a[j][j] >= 0.0 { -nx } else { nx };
+        let v = &mut vs[j];
+        v[j..d].copy_from_slice(&a[j][j..d]);
+        v[j] -= alpha;
+        let nv = (j..d).map(|i| v[i] * v[i]).sum::<Real>().sqrt();
+        if nv > 0.0 {
+            (j..d).for_each(|i| v[i] /= nv);
+        }
+        let v = vs[j];
+        for col in a.iter_mut().take(m).skip(j) {
+            let s: Real = (j..d).map(|i| v[i] * col[i]).sum();
+            (j..d).for_each(|i| col[i] -= 2.0 * v[i] * s);
+        }
+    }
+    let y = &mut out[..d];
+    y.iter_mut().for_each(|x| *x = 0.0);
+    y[d - 1] = 1.0;
+    for j in (0..m).rev() {
+        let v = &vs[j];
+        let s: Real = (j..d).map(|i| v[i] * y[i]).sum();
+        (j..d).for_each(|i| y[i] -= 2.0 * v[i] * s);
+    }
+    let n = y.iter().map(|t| t * t).sum::<Real>().sqrt();
+    if !(n.is_finite() && n > 0.0) {
+        return false;
+    }
+    y.iter_mut().for_each(|t| *t /= n);
+    true
+}

@@ -1,0 +1,177 @@
+//! SVD-based subspaces with explicit tolerances: the full SVD, rank, null space, range
+//! basis, pseudo-inverse and principal angles. The `*_default_tol` variants use Octave's
+//! default `max(rows, cols) * sigma_max * eps`, which is what the reference cases used.
+
+use super::{all_finite, Mat, Real, EPS};
+
+/// Singular values and the full right singular basis of `a` (rows x cols).
+///
+/// nalgebra's SVD is thin; a wide matrix is padded with zero rows to a square one so
+/// that `v` is the complete `cols x cols` orthogonal matrix. Singular values are
+/// returned in decreasing order, `min(rows, cols)` of them (padding zeros dropped), and
+/// the columns of `v` follow that order (the trailing ones span the null space).
+pub struct FullSvd {
+    /// Left singular vectors, `rows x min(rows, cols)`.
+    pub u: Mat,
+    /// Singular values, decreasing, length `min(rows, cols)`.
+    pub sigma: Vec<Real>,
+    /// Right singular vectors, `cols x cols` (complete basis).
+    pub v: Mat,
+}
+
+/// Full SVD (see [`FullSvd`]). Returns `None` if the decomposition fails to converge
+/// or `a` holds a non-finite entry.
+pub fn full_svd(a: &Mat) -> Option<FullSvd> {
+    if !all_finite(a) {
+        return None;
+    }
+    let (m, n) = a.shape();
+    let k = m.min(n);
+    if n == 0 {
+        return Some(FullSvd { u: Mat::zeros(m, 0), sigma: vec![], v: Mat::zeros(0, 0) });
+    }
+    let padded;
+    let src = if m < n {
+        padded = {
+            let mut p = Mat::zeros(n, n);
+            p.view_mut((0, 0), (m, n)).copy_from(a);
+            p
+        };
+        &padded
+    } else {
+        a
+    };
+    let svd = src.clone().try_svd(true, true, EPS, 10_000)?;
+    let u_all = svd.u?;
+    let vt = svd.v_t?;
+    let s = svd.singular_values;
+    // Sort decreasing (nalgebra does not promise an order).
+    let mut idx: Vec<usize> = (0..s.len()).collect();
+    idx.sort_by(|&i, &j| s[j].total_cmp(&s[i]));
+    let mut v = Mat::zeros(n, n);
+    for (c, &i) in idx.iter().enumerate() {
+        v.set_column(c, &vt.row(i).transpose());
+    }
+    let mut u = Mat::zeros(m, k);
+    let mut sigma = Vec::with_capacity(k);
+    for (c, &i) in idx.iter().take(k).enumerate() {
+        sigma.push(s[i]);
+        let col = u_all.column(i);
+        u.set_column(c, &col.rows(0, m));
+    }
+    Some(FullSvd { u, sigma, v })
+}
+
+/// Singular values of `a`, decreasing.
+pub fn singular_values(a: &Mat) -> Option<Vec<Real>> {
+    if !all_finite(a) {
+        return None;
+    }
+    if a.nrows() == 0 || a.ncols() == 0 {
+        return Some(vec![]);
+    }
+    let mut s: Vec<Real> = a.clone().try_svd(false, false, EPS, 10_000)?.singular_values.iter().copied().collect();
+    s.sort_by(|a, b| b.total_cmp(a));
+    Some(s)
+}
+
+/// Octave's default rank tolerance `max(rows, cols) * sigma_max * eps`.
+pub fn default_tol(a: &Mat, sigma_max: Real) -> Real {
+    a.nrows().max(a.ncols()) as Real * sigma_max * EPS
+}
+
+/// Number of singular values above `tol`.
+pub fn rank(a: &Mat, tol: Real) -> Option<usize> {
+    Some(singular_values(a)?.iter().filter(|&&s| s > tol).count())
+}
+
+/// Rank with Octave's default tolerance.
+pub fn rank_default_tol(a: &Mat) -> Option<usize> {
+    let s = singular_values(a)?;
+    let tol = default_tol(a, s.first().copied().unwrap_or(0.0));
+    Some(s.iter().filter(|&&x| x > tol).count())
+}
+
+/// Orthonormal basis (columns, `cols x k`) of the null space of `a` (rows x cols):
+/// the right singular vectors whose singular value is `<= tol` (plus those beyond
+/// `min(rows, cols)`).
+pub fn null_space(a: &Mat, tol: Real) -> Option<Mat> {
+    let svd = full_svd(a)?;
+    let r = svd.sigma.iter().filter(|&&s| s > tol).count();
+    let n = a.ncols();
+    Some(svd.v.columns(r, n - r).into_owned())
+}
+
+/// Null space with Octave's default tolerance.
+pub fn null_space_default_tol(a: &Mat) -> Option<Mat> {
+    let svd = full_svd(a)?;
+    let tol = default_tol(a, svd.sigma.first().copied().unwrap_or(0.0));
+    let r = svd.sigma.iter().filter(|&&s| s > tol).count();
+    let n = a.ncols();
+    Some(svd.v.columns(r, n - r).into_owned())
+}
+
+/// Orthonormal basis (columns, `rows x k`) of the range of `a`: left singular vectors
+/// with singular value above `tol`.
+pub fn orth(a: &Mat, tol: Real) -> Option<Mat> {
+    let svd = full_svd(a)?;
+    let r = svd.sigma.iter().filter(|&&s| s > tol).count();
+    Some(svd.u.columns(0, r).into_owned())
+}
+
+/// Range basis with Octave's default tolerance.
+pub fn orth_default_tol(a: &Mat) -> Option<Mat> {
+    let svd = full_svd(a)?;
+    let tol = default_tol(a, svd.sigma.first().copied().unwrap_or(0.0));
+    let r = svd.sigma.iter().filter(|&&s| s > tol).count();
+    Some(svd.u.columns(0, r).into_owned())
+}
+
+/// Moore-Penrose pseudo-inverse (`cols x rows`), singular values `<= tol` treated as 0.
+pub fn pinv(a: &Mat, tol: Real) -> Option<Mat> {
+    let (m, n) = a.shape();
+    if m == 0 || n == 0 {
+        return Some(Mat::zeros(n, m));
+    }
+    let svd = full_svd(a)?;
+    let mut out = Mat::zeros(n, m);
+    for (i, &s) in svd.sigma.iter().enumerate() {
+        if s > tol {
+            out += (svd.v.column(i) / s) * svd.u.column(i).transpose();
+        }
+    }
+    Some(out)
+}
+
+/// Pseudo-inverse with Octave's default tolerance.
+pub fn pinv_default_tol(a: &Mat) -> Option<Mat> {
+    let s = singular_values(a)?;
+    pinv(a, default_tol(a, s.first().copied().unwrap_or(0.0)))
+}
+
+/// Principal angles' cosines between the column spaces of two matrices with
+/// orthonormal columns: the singular values of `a' b`. Two equal subspaces give all 1.
+pub fn subspace_cosines(a: &Mat, b: &Mat) -> Option<Vec<Real>> {
+    singular_values(&(a.transpose() * b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn null_space_of_wide_matrix_is_complete() {
+        let a = Mat::from_row_slice(2, 4, &[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0]);
+        let n = null_space_default_tol(&a).unwrap();
+        assert_eq!(n.shape(), (4, 2));
+        assert!((&a * &n).amax() < 1e-14);
+        assert!((n.transpose() * &n - Mat::identity(2, 2)).amax() < 1e-14);
+    }
+
+    #[test]
+    fn pinv_inverts_full_rank_tall() {
+        let a = Mat::from_row_slice(3, 2, &[1.0, 2.0, 3.0, 4.0, 5.0, 7.0]);
+        let p = pinv_default_tol(&a).unwrap();
+        assert!((&p * &a - Mat::identity(2, 2)).amax() < 1e-12);
+    }
+}
