@@ -13,6 +13,11 @@
 
 use crate::math::Real;
 
+/// The top 53 bits of `bits` as a number in `[0, 1)` (exact: a multiple of `2^-53`).
+fn unit_interval(bits: u64) -> Real {
+    (bits >> 11) as Real * (1.0 / (1u64 << 53) as Real)
+}
+
 /// SplitMix64 (Steele, Lea, Flood 2014): a tiny, fast, deterministic 64-bit generator.
 #[derive(Debug, Clone)]
 pub struct SplitMix64 {
@@ -20,10 +25,12 @@ pub struct SplitMix64 {
 }
 
 impl SplitMix64 {
+    /// A generator whose state is `seed`.
     pub fn new(seed: u64) -> Self {
         SplitMix64 { state: seed }
     }
 
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.state;
@@ -34,7 +41,7 @@ impl SplitMix64 {
 
     /// Uniform in `[0, 1)` (53 bits).
     pub fn next_f64(&mut self) -> Real {
-        (self.next_u64() >> 11) as Real * (1.0 / (1u64 << 53) as Real)
+        unit_interval(self.next_u64())
     }
 
     /// Standard normal (Box–Muller).
@@ -77,7 +84,7 @@ impl Rng {
 
     /// Uniform in `[0, 1)` with 53 random bits.
     pub fn next_f64(&mut self) -> Real {
-        (self.next_u64() >> 11) as Real * (1.0 / (1u64 << 53) as Real)
+        unit_interval(self.next_u64())
     }
 }
 

@@ -196,6 +196,16 @@ mod tests {
     }
 
     #[test]
+    fn bad_input_is_a_typed_error_that_names_the_field() {
+        let e = ConvexHull::new(&[vec![0.0; 9]], 9, 1e-10, 1).unwrap_err();
+        assert_eq!(e, HullError::Dimension { dim: 9 });
+        assert_eq!(crate::Error::from(e).path(), Some("dim"));
+        let e = ConvexHull::new(&[vec![0.0, 1.0], vec![f64::NAN, 0.0]], 2, 1e-10, 1).unwrap_err();
+        assert_eq!(e, HullError::NotFinite { point: 1 });
+        assert_eq!(e.to_string(), "points[1]: must be finite");
+    }
+
+    #[test]
     fn flat_points_are_detected() {
         let pts: Vec<Vec<Real>> = (0..10).map(|i| vec![i as Real, (i * i) as Real, 0.0]).collect();
         let h = ConvexHull::new(&pts, 3, 1e-10, 1).unwrap();

@@ -5,8 +5,13 @@ use super::facet::{hyperplane, Facet, Facets, NONE};
 use super::{dot, HullError, MAX_HULL_DIM};
 use crate::math::Real;
 
+/// What [`build`] gives: the affine dimension of the points, the facets (none when the
+/// points are flat) and a point strictly inside (the centroid when flat).
 pub(super) type BuildOk = (usize, Vec<Facet>, Vec<Real>);
 
+/// The hull of `points` (`d` coordinates each; `tol` the absolute coplanarity tolerance);
+/// [`HullError::Degenerate`] when a facet comes out numerically degenerate or the facet
+/// graph does not close (the caller retries on joggled input).
 pub(super) fn build(points: &[Vec<Real>], d: usize, tol: Real) -> Result<BuildOk, HullError> {
     let n = points.len();
     let pts: Vec<Real> = points.iter().flat_map(|p| p.iter().copied()).collect();

@@ -89,8 +89,8 @@ impl Material for ShapeMaterial {
 /// a Cook-Torrance specular term per light and pixel.
 #[derive(Clone)]
 pub(super) struct DraftMaterial {
-    pub(super) albedo: Srgba,
-    pub(super) transparent: bool,
+    albedo: Srgba,
+    transparent: bool,
 }
 
 /// Diffuse share of three-d's lit material for a dielectric (`1 - F`, with F0 = 0.04 at

@@ -15,10 +15,10 @@ use crate::viz::Role;
 /// `angle_subdivisions`), around a cone, around and along an ellipsoid.
 #[derive(Clone, Copy, PartialEq, Debug)]
 pub(super) struct Tessellation {
-    pub(super) cylinder: u32,
-    pub(super) sphere: u32,
-    pub(super) cone: u32,
-    pub(super) ellipsoid: u32,
+    cylinder: u32,
+    sphere: u32,
+    cone: u32,
+    ellipsoid: u32,
 }
 
 /// The meshes of a frame at rest.
@@ -54,8 +54,8 @@ pub(super) fn cone_to(apex: Vec3, d: Vec3, height: f32, radius: f32) -> Mat4 {
 /// Instances of a shape: transformations of the unit mesh and colours.
 #[derive(Default)]
 pub(super) struct Batch {
-    pub(super) t: Vec<Mat4>,
-    pub(super) c: Vec<Srgba>,
+    t: Vec<Mat4>,
+    c: Vec<Srgba>,
 }
 
 impl Batch {
@@ -67,9 +67,9 @@ impl Batch {
 
 /// A unit mesh of three-d (cylinder, sphere, cone) as arrays.
 pub(super) struct Unit {
-    pub(super) positions: Vec<Vec3>,
-    pub(super) normals: Vec<Vec3>,
-    pub(super) indices: Vec<u32>,
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    indices: Vec<u32>,
 }
 
 impl Unit {
@@ -81,6 +81,37 @@ impl Unit {
         let indices = mesh.indices.to_u32().unwrap_or_else(|| (0..positions.len() as u32).collect());
         Unit { normals: mesh.normals.unwrap_or_default(), positions, indices }
     }
+
+    /// The unit mesh's vertices and normals copied for each of `members` (instance
+    /// numbers), transformed.
+    pub(super) fn transformed(&self, instances: &Batch, members: &[usize]) -> (Vec<Vec3>, Vec<Vec3>) {
+        let nv = self.positions.len();
+        let mut positions = Vec::with_capacity(nv * members.len());
+        let mut normals = Vec::with_capacity(nv * members.len());
+        for &k in members {
+            let m = instances.t[k];
+            // Normals as three-d's instanced shader transforms them: the inverse transpose.
+            let m3 = Mat3::from_cols(m.x.truncate(), m.y.truncate(), m.z.truncate());
+            let normal_matrix = m3.invert().map_or(m3, |inv| inv.transpose());
+            positions.extend(self.positions.iter().map(|p| (m * p.extend(1.0)).truncate()));
+            normals.extend(self.normals.iter().map(|v| (normal_matrix * v).normalize()));
+        }
+        (positions, normals)
+    }
+
+    /// [`Unit::transformed`] as a mesh, with the indices.
+    pub(super) fn merged(&self, instances: &Batch, members: &[usize]) -> CpuMesh {
+        let nv = self.positions.len();
+        let (positions, normals) = self.transformed(instances, members);
+        let indices = (0..members.len()).flat_map(|i| self.indices.iter().map(move |&j| j + (i * nv) as u32));
+        // 16-bit indices when they fit: half the upload.
+        let indices = if positions.len() <= usize::from(u16::MAX) + 1 {
+            Indices::U16(indices.map(|j| j as u16).collect())
+        } else {
+            Indices::U32(indices.collect())
+        };
+        CpuMesh { positions: Positions::F32(positions), indices, normals: Some(normals), ..Default::default() }
+    }
 }
 
 /// A mesh of one shape's instances whose vertices are rewritten in place from frame to
@@ -89,10 +120,10 @@ impl Unit {
 /// against the same count, which is larger, but only ever grows the bounding box, and
 /// three-d orders transparent objects by its centre. This keeps the box itself.)
 pub(super) struct ShapeMesh {
-    pub(super) mesh: Mesh,
+    mesh: Mesh,
     /// The number of vertices (three-d's `Mesh::vertex_count` is the number of indices).
-    pub(super) vertices: usize,
-    pub(super) aabb: AxisAlignedBoundingBox,
+    vertices: usize,
+    aabb: AxisAlignedBoundingBox,
 }
 
 impl ShapeMesh {
@@ -147,15 +178,15 @@ impl Geometry for ShapeMesh {
 /// One kind of shape: its instances, drawn as one mesh per colour built from them
 /// (transparent ones back to front from the camera, as three-d orders instances).
 pub(super) struct Shape {
-    pub(super) unit: Unit,
-    pub(super) transparent: bool,
-    pub(super) instances: Batch,
-    pub(super) meshes: Vec<Gm<ShapeMesh, ShapeMaterial>>,
+    unit: Unit,
+    transparent: bool,
+    instances: Batch,
+    meshes: Vec<Gm<ShapeMesh, ShapeMaterial>>,
     /// The colour groups (colour, instance numbers in drawing order) `meshes` were built
     /// for; `None`: build them again.
-    pub(super) groups: Option<Vec<(Srgba, Vec<usize>)>>,
+    groups: Option<Vec<(Srgba, Vec<usize>)>>,
     /// The instances moved since the meshes' vertices were written.
-    pub(super) moved: bool,
+    moved: bool,
     /// How many meshes have been built (see [`super::Viewer::mesh_builds`]).
     pub(super) builds: u32,
 }
@@ -237,39 +268,6 @@ impl Shape {
         self.groups = Some(groups);
         self.moved = false;
         &self.meshes
-    }
-}
-
-impl Unit {
-    /// The unit mesh's vertices and normals copied for each of `members` (instance
-    /// numbers), transformed.
-    pub(super) fn transformed(&self, instances: &Batch, members: &[usize]) -> (Vec<Vec3>, Vec<Vec3>) {
-        let nv = self.positions.len();
-        let mut positions = Vec::with_capacity(nv * members.len());
-        let mut normals = Vec::with_capacity(nv * members.len());
-        for &k in members {
-            let m = instances.t[k];
-            // Normals as three-d's instanced shader transforms them: the inverse transpose.
-            let m3 = Mat3::from_cols(m.x.truncate(), m.y.truncate(), m.z.truncate());
-            let normal_matrix = m3.invert().map_or(m3, |inv| inv.transpose());
-            positions.extend(self.positions.iter().map(|p| (m * p.extend(1.0)).truncate()));
-            normals.extend(self.normals.iter().map(|v| (normal_matrix * v).normalize()));
-        }
-        (positions, normals)
-    }
-
-    /// [`Unit::transformed`] as a mesh, with the indices.
-    pub(super) fn merged(&self, instances: &Batch, members: &[usize]) -> CpuMesh {
-        let nv = self.positions.len();
-        let (positions, normals) = self.transformed(instances, members);
-        let indices = (0..members.len()).flat_map(|i| self.indices.iter().map(move |&j| j + (i * nv) as u32));
-        // 16-bit indices when they fit: half the upload.
-        let indices = if positions.len() <= usize::from(u16::MAX) + 1 {
-            Indices::U16(indices.map(|j| j as u16).collect())
-        } else {
-            Indices::U32(indices.collect())
-        };
-        CpuMesh { positions: Positions::F32(positions), indices, normals: Some(normals), ..Default::default() }
     }
 }
 
