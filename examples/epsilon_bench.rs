@@ -6,11 +6,10 @@
 use syngrasp::analysis::epsilon_search::{
     cone_wrenches, epsilon_l1, epsilon_l1_exact_cones, epsilon_linf, epsilon_linf_exact_cones, EpsilonOptions,
 };
+use syngrasp::analysis::wrench_space::{contacts_of_grasp, primitive_wrenches, wrench_quality_of_grasp, WrenchOptions};
+use syngrasp::geometry::hull::ConvexHull;
 use syngrasp::grasp::Grasp;
 use syngrasp::scene::{ContactPlace, ContactSpec, ContactType};
-use syngrasp::wrench_space::{
-    contacts_of_grasp, primitive_wrenches, wrench_quality_of_grasp, ConvexHull, WrenchOptions,
-};
 
 fn main() {
     let base = syngrasp::bench::reference_scene().unwrap();

@@ -7,10 +7,10 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use syngrasp::analysis::epsilon_search::*;
+use syngrasp::analysis::wrench_space::{primitive_wrenches, wrench_quality, WrenchContact, WrenchOptions};
+use syngrasp::geometry::hull::ConvexHull;
 use syngrasp::math::{Mat3, Vec3};
-use syngrasp::wrench_space::{
-    primitive_wrenches, wrench_quality, ConvexHull, SplitMix64, WrenchContact, WrenchOptions,
-};
+use syngrasp::rng::SplitMix64;
 
 const HULL_TOL: f64 = 1e-10;
 const FC_TOL: f64 = 1e-9;
@@ -150,9 +150,14 @@ fn the_planner_entry_point_agrees() {
     // The wrench-space quality's own L1 epsilon (contacts, torque scale 1).
     let opts = EpsilonOptions::default();
     for c in random_cases(5, 60) {
-        let (fc, eps, _) =
-            syngrasp::wrench_space::epsilon_l1(&c.contacts, &Vec3::zeros(), c.mu, Some(1.0), &WrenchOptions::default())
-                .unwrap();
+        let (fc, eps, _) = syngrasp::analysis::wrench_space::epsilon_l1(
+            &c.contacts,
+            &Vec3::zeros(),
+            c.mu,
+            Some(1.0),
+            &WrenchOptions::default(),
+        )
+        .unwrap();
         let w = primitive_wrenches(&c.contacts, &Vec3::zeros(), c.mu, 8, 1.0, 1.0);
         let r = epsilon_l1(&w, &opts).unwrap();
         assert_eq!(r.force_closure, fc);

@@ -9,7 +9,7 @@
 //! 1. `P` starts as a 6-simplex of sample points of `W` (the given wrenches, or points of
 //!    the exact cones): the point farthest from their centroid, then repeatedly the point
 //!    farthest from the affine span of those chosen (the same greedy choice, with the same
-//!    tolerance, as the incremental convex hull of [`crate::wrench_space::ConvexHull`]).
+//!    tolerance, as the incremental convex hull of [`crate::geometry::hull::ConvexHull`]).
 //!    When no sample lies farther than `coplanar_tol * scale` from that span, `W` is flat:
 //!    not force closure, with `affine_dim < 6`.
 //! 2. Repeatedly the facet of `P` with the smallest offset `d` (signed distance from the
@@ -61,7 +61,7 @@ const D: usize = 6;
 pub type Wrench = [Real; D];
 
 /// Numerical settings of the search. `Default` matches the tolerances of
-/// [`crate::wrench_space::WrenchOptions`] (`hull_tol`, `force_closure_tol`).
+/// [`crate::analysis::wrench_space::WrenchOptions`] (`hull_tol`, `force_closure_tol`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpsilonOptions {
     /// Coplanarity tolerance relative to `scale` (the hull's `hull_tol`): the affine-span
@@ -339,7 +339,7 @@ pub fn epsilon_l1(wrenches: &[Wrench], opts: &EpsilonOptions) -> Result<EpsilonR
 }
 
 /// L-infinity epsilon of linearised cones: `wrenches` holds `per_contact` edge wrenches per
-/// contact, contact after contact (as [`crate::wrench_space::primitive_wrenches`] returns
+/// contact, contact after contact (as [`crate::analysis::wrench_space::primitive_wrenches`] returns
 /// them); the set is the Minkowski sum of `conv({0} U contact's wrenches)`. The tolerance
 /// scale is that of the L1 set (the largest wrench coordinate), so both decide force
 /// closure alike.
