@@ -55,7 +55,7 @@ impl Planner {
             _ => {
                 return Err(Error::field(
                     "object",
-                    "the planner needs a solid object ({\"shape\": sphere|cube|cylinder, \"center\", \"size\"})",
+                    "the planner needs a solid object ({\"shape\": sphere|cube|cylinder, \"center\", \"size\"} or {\"shape\": \"mesh\", \"file\"})",
                 ))
             }
         };
