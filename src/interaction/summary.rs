@@ -363,7 +363,7 @@ impl ObjectState {
             }
             ObjectSpec::Solid(s) => ObjectState::Solid {
                 center: s.center,
-                euler_deg: viz::euler_deg_from_rotation(&s.rotation),
+                euler_deg: crate::math::euler_deg_from_rotation(&s.rotation),
                 radius: s.radius(),
                 shape: s.shape.name(),
                 size: object_size(s),
@@ -374,7 +374,7 @@ impl ObjectState {
 
 #[derive(Debug, Clone, Serialize)]
 pub struct PoseState {
-    /// `[x, y, z]` in degrees (`Rz Ry Rx`, [`viz::rotation_from_euler_deg`]).
+    /// `[x, y, z]` in degrees (`Rz Ry Rx`, [`crate::math::rotation_from_euler_deg`]).
     #[serde(serialize_with = "ser::numbers")]
     pub euler_deg: [Real; 3],
     #[serde(serialize_with = "ser::vec3")]
@@ -467,7 +467,7 @@ pub fn state(scene: &Scene, report: &Report, synergies: &SynergyState) -> Sessio
         object: ObjectState::of(&scene.object),
         object_center: report.kinematics.object_center,
         pose: PoseState {
-            euler_deg: viz::euler_deg_from_rotation(&rotation(&scene.pose)),
+            euler_deg: crate::math::euler_deg_from_rotation(&rotation(&scene.pose)),
             position: translation(&scene.pose),
         },
         q: q.clone(),

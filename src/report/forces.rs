@@ -3,8 +3,8 @@
 
 use super::ser;
 use crate::analysis::forces;
+use crate::analysis::wrench_space::WrenchQuality;
 use crate::math::{Real, Vector};
-use crate::wrench_space::WrenchQuality;
 use serde::Serialize;
 
 /// The `contact_forces` key: the best internal forces ([`forces::best_internal_forces`]).

@@ -21,8 +21,12 @@ pub fn link_names(g: &Grasp) -> Vec<String> {
         return g.model.links.iter().map(|l| l.name.clone()).collect();
     }
     std::iter::once("palm".to_string())
-        .chain(g.model.fingers.iter().enumerate().flat_map(|(f, fg)| {
-            (0..fg.n_joints()).filter_map(move |k| super::export::link_name(&g.model, f, k))
-        }))
+        .chain(
+            g.model
+                .fingers
+                .iter()
+                .enumerate()
+                .flat_map(|(f, fg)| (0..fg.n_joints()).filter_map(move |k| super::export::link_name(&g.model, f, k))),
+        )
         .collect()
 }
