@@ -34,6 +34,7 @@
 )]
 
 pub mod analysis;
+pub mod batch;
 pub mod bench;
 pub mod error;
 pub mod examples;

@@ -29,6 +29,14 @@ commands:
       --step RAD                  closing step (default 0.1)
       --synergy                   close along the scene's first synergy instead
       --pretty                    indented JSON
+  batch [IN.jsonl] [options]      JSON Lines: one scene or job per line (IN or standard
+                                  input), one record per line in input order (README:
+                                  Batch); all cores
+      --keys a,b.c                keep only these keys of each result
+      --jobs N                    worker threads (default: every core)
+      --out FILE                  write to FILE instead of standard output
+      --resume FILE               skip the ids already in FILE and append to it
+      --window N                  lines in flight (default 64 per thread)
   example NAME                    run one of the paper's examples and print its numbers
                                   (tendon, fourbar, writing, mapping, planner)
   bench [--reps N]                time the engine (median over N repetitions) and print JSON
@@ -56,6 +64,7 @@ fn main() -> ExitCode {
         "analyze" => cli_analyze(&args[1..]),
         "plan" => cli_plan(&args[1..]),
         "close" => cli_close(&args[1..]),
+        "batch" => cli_batch(&args[1..]),
         "example" => {
             let Some(name) = args.get(1) else {
                 eprintln!("error: example needs a name (one of: {})\n{USAGE}", syngrasp::examples::NAMES.join(", "));
@@ -321,4 +330,129 @@ fn cli_close(args: &[String]) -> ExitCode {
         syngrasp::synthesis::close_scene(&s, &mode, &opts).map(|(scene, _)| scene.to_value())
     })();
     finish(result, pretty)
+}
+
+/// `syngrasp batch [IN] [--keys K] [--jobs N] [--out FILE | --resume FILE] [--window N]`.
+/// Exit 0 when every line was processed (bad lines are error records), 2 for a bad
+/// command line, 1 when reading or writing failed.
+fn cli_batch(args: &[String]) -> ExitCode {
+    use std::io::IsTerminal;
+    let mut opts = syngrasp::batch::BatchOptions::default();
+    let mut input: Option<String> = None;
+    let mut out: Option<(String, bool)> = None;
+    let mut jobs = 0usize;
+    let mut it = args.iter();
+    let parsed: Result<(), String> = (|| {
+        while let Some(a) = it.next() {
+            match a.as_str() {
+                "--keys" => {
+                    opts.keys =
+                        Some(syngrasp::batch::parse_keys(flag_value(&mut it, a)?).map_err(|e| format!("--{e}"))?)
+                }
+                "--jobs" => {
+                    jobs = parse_flag(flag_value(&mut it, a)?, a, "a positive whole number")?;
+                    if jobs == 0 {
+                        return Err("--jobs: must be at least 1".into());
+                    }
+                }
+                "--window" => {
+                    opts.window = parse_flag(flag_value(&mut it, a)?, a, "a positive whole number")?;
+                    if opts.window == 0 {
+                        return Err("--window: must be at least 1".into());
+                    }
+                }
+                "--out" | "--resume" => {
+                    if out.replace((flag_value(&mut it, a)?.to_string(), a == "--resume")).is_some() {
+                        return Err("give one of --out and --resume".into());
+                    }
+                }
+                s => positional(&mut input, s, "batch")?,
+            }
+        }
+        Ok(())
+    })();
+    if let Err(e) = parsed {
+        return bad_input(&format!("{e} (see `syngrasp help`)"));
+    }
+    let fail = |msg: String| {
+        eprintln!("error: {msg}");
+        ExitCode::from(1)
+    };
+    // The output: standard output, a new file, or an earlier output resumed.
+    let mut sink: Box<dyn std::io::Write> = match &out {
+        None => Box::new(std::io::stdout().lock()),
+        Some((path, false)) => match std::fs::File::create(path) {
+            Ok(f) => Box::new(f),
+            Err(e) => return fail(format!("cannot create {path}: {e}")),
+        },
+        Some((path, true)) => {
+            let file = std::fs::OpenOptions::new().read(true).write(true).create(true).truncate(false).open(path);
+            let mut f = match file {
+                Ok(f) => f,
+                Err(e) => return fail(format!("cannot open {path}: {e}")),
+            };
+            match syngrasp::batch::ResumeSet::read(std::io::BufReader::new(&f)) {
+                Ok((set, complete)) => {
+                    // An interrupted last line is cut off and written again.
+                    if let Err(e) = f
+                        .set_len(complete)
+                        .and_then(|_| std::io::Seek::seek(&mut f, std::io::SeekFrom::Start(complete)).map(|_| ()))
+                    {
+                        return fail(format!("cannot truncate {path}: {e}"));
+                    }
+                    opts.skip = set;
+                    Box::new(f)
+                }
+                Err(e) => return fail(format!("{path}: {e}")),
+            }
+        }
+    };
+    let (reader, total): (Box<dyn std::io::BufRead>, Option<u64>) = match input.as_deref() {
+        None | Some("-") => (Box::new(std::io::stdin().lock()), None),
+        Some(path) => match std::fs::File::open(path) {
+            Ok(f) => {
+                let len = f.metadata().ok().map(|m| m.len());
+                (Box::new(std::io::BufReader::with_capacity(1 << 16, f)), len)
+            }
+            Err(e) => return bad_input(&format!("cannot read {path}: {e}")),
+        },
+    };
+    opts.jobs = jobs;
+    // Progress: rate and ETA on a terminal, nothing otherwise.
+    let tty = std::io::stderr().is_terminal();
+    let start = std::time::Instant::now();
+    let mut last = 0.0f64;
+    let mut show = |p: &syngrasp::batch::Progress, done: bool| {
+        let t = start.elapsed().as_secs_f64();
+        if !tty || (!done && t - last < 0.5) {
+            return;
+        }
+        last = t;
+        let rate = p.written as f64 / t.max(1e-9);
+        let eta = match total {
+            Some(n) if n > 0 && p.bytes > 0 && !done => {
+                let left = t * (n.saturating_sub(p.bytes)) as f64 / p.bytes as f64;
+                format!(
+                    ", {:.0}% ETA {}:{:02}",
+                    100.0 * p.bytes as f64 / n as f64,
+                    (left / 60.0) as u64,
+                    left as u64 % 60
+                )
+            }
+            _ => String::new(),
+        };
+        let skipped = if p.skipped > 0 { format!(", {} skipped", p.skipped) } else { String::new() };
+        eprint!("\r{} records ({} errors{skipped}), {rate:.0}/s{eta}   ", p.written, p.errors);
+        if done {
+            eprintln!("\n{} records in {t:.1} s", p.written);
+        }
+    };
+    let result = syngrasp::batch::run(reader, &mut sink, &opts, &mut |p| show(p, false));
+    match result {
+        Ok(p) => {
+            show(&p, true);
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(format!("batch stopped: {e}")),
+    }
 }
