@@ -30,6 +30,7 @@ step test cargo test
 step web bash scripts/build-web.sh
 step wasm-test cargo test --target "$WASM_TARGET"
 step e2e bash scripts/e2e.sh
+step python bash scripts/python.sh
 
 printf '\n=== summary\n'
 passed=0

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The Python package: builds the abi3 wheel (maturin build --release, crate python/),
+# creates the virtualenv target/venv if missing (maturin, numpy, pytest, dask,
+# distributed from PyPI, skipped when already there), installs the wheel and runs
+# pytest on python/tests/ (the CLI's output is the reference: it is built too).
+# Exit code: pytest's (0 all passed; 5, no test collected, is a failure here).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+source scripts/env.sh
+
+VENV=target/venv
+PY="$VENV/bin/python"
+if [ ! -x "$PY" ]; then
+  echo "python: creating $VENV"
+  python3 -m venv "$VENV" || { python3 -m pip --version >/dev/null 2>&1 || true; echo "python: python3 -m venv failed (Debian: apt-get install python3-venv)"; exit 1; }
+fi
+need=()
+for mod in maturin numpy pytest dask distributed; do
+  "$PY" -c "import $mod" 2>/dev/null || need+=("$mod")
+done
+if [ ${#need[@]} -gt 0 ]; then
+  echo "python: pip install ${need[*]}"
+  "$PY" -m pip install --quiet --disable-pip-version-check "${need[@]}"
+fi
+
+cargo build --release --bin syngrasp
+rm -rf target/wheels
+"$VENV/bin/maturin" build --release --quiet -m python/Cargo.toml --target-dir "$TARGET_DIR/python" -o target/wheels
+wheel=$(ls target/wheels/syngrasp-*.whl)
+echo "python: installing $(basename "$wheel")"
+"$PY" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps "$wheel"
+
+set +e
+SYNGRASP_CLI="$TARGET_DIR/release/syngrasp" "$PY" -m pytest -q python/tests "$@"
+rc=$?
+set -e
+if [ "$rc" = 5 ]; then echo "python: pytest collected no test"; exit 1; fi
+exit "$rc"
