@@ -1,7 +1,7 @@
 //! `syngrasp._native`: the Python binding of the engine. It converts and forwards: a scene
 //! (a dict, or JSON text) becomes a `serde_json::Value`, the work runs with the GIL
-//! released, and the result comes back as dicts and lists, every matrix (a list of equal
-//! rows of numbers) as a float64 numpy array of shape (rows, cols). Errors are
+//! released, and the result's JSON text is read straight into dicts and lists, every
+//! matrix (a list of equal rows of floats) as a float64 numpy array of shape (rows, cols). Errors are
 //! `syngrasp.SceneError` (a `ValueError`) whose message names the field; its `field`
 //! attribute holds the JSON path alone (or `None`).
 
@@ -13,6 +13,11 @@ use pyo3::types::{PyBool, PyByteArray, PyDict, PyFloat, PyInt, PyIterator, PyLis
 use serde_json::{Map, Number, Value};
 use std::collections::VecDeque;
 use syngrasp::batch::{self as sb, Job, KeyPath, Pool, Record};
+
+// The engine allocates dozens of small matrices per analysis; the CLI uses mimalloc for
+// them, and so does the extension (Python's own objects keep Python's allocator).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 create_exception!(
     _native,
@@ -138,74 +143,131 @@ fn scene_value(scene: &Bound<'_, PyAny>) -> PyResult<Value> {
 /// `numpy.frombuffer`, looked up once.
 static FROMBUFFER: GILOnceCell<PyObject> = GILOnceCell::new();
 
-/// A float64 numpy array of shape (rows, cols) holding `rows` (row-major).
-fn matrix<'py>(py: Python<'py>, rows: &[Value], cols: usize) -> PyResult<Bound<'py, PyAny>> {
-    let mut bytes = Vec::with_capacity(rows.len() * cols * 8);
-    for r in rows {
-        for x in r.as_array().into_iter().flatten() {
-            bytes.extend_from_slice(&x.as_f64().unwrap_or(f64::NAN).to_le_bytes());
+/// Runs a job with the GIL released and returns its result as a Python value.
+fn run(py: Python<'_>, job: syngrasp::Result<Job>) -> PyResult<PyObject> {
+    let job = job.map_err(|e| scene_error(&e))?;
+    let out = py.allow_threads(|| sb::run_job(&job)).map_err(|e| scene_error(&e))?;
+    Ok(text_to_py(py, &out.json)?.unbind())
+}
+
+/// JSON text straight to Python objects (no intermediate `Value`): objects as dicts,
+/// matrices (lists of equal rows of floats) as numpy arrays, the rest as lists.
+fn text_to_py<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    use serde::de::DeserializeSeed;
+    let mut de = serde_json::Deserializer::from_str(text);
+    let node = Seed(py)
+        .deserialize(&mut de)
+        .map_err(|e| scene_error(&syngrasp::Error::numerical("result", format!("cannot read it: {e}"))))?;
+    node.into_py(py)
+}
+
+/// A value being read: a float, a row of floats, or a finished Python object. Rows stay
+/// Rust vectors until their parent decides between a matrix and a list.
+enum Node<'py> {
+    Float(f64),
+    Row(Vec<f64>),
+    Obj(Bound<'py, PyAny>),
+}
+
+impl<'py> Node<'py> {
+    fn into_py(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(match self {
+            Node::Float(x) => PyFloat::new(py, x).into_any(),
+            Node::Row(r) => PyList::new(py, r)?.into_any(),
+            Node::Obj(o) => o,
+        })
+    }
+}
+
+struct Seed<'py>(Python<'py>);
+
+impl<'de, 'py> serde::de::DeserializeSeed<'de> for Seed<'py> {
+    type Value = Node<'py>;
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Node<'py>, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+fn de_err<E: serde::de::Error>(e: PyErr) -> E {
+    E::custom(e.to_string())
+}
+
+impl<'de, 'py> serde::de::Visitor<'de> for Seed<'py> {
+    type Value = Node<'py>;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("any JSON value")
+    }
+    fn visit_bool<E: serde::de::Error>(self, b: bool) -> Result<Node<'py>, E> {
+        Ok(Node::Obj(PyBool::new(self.0, b).to_owned().into_any()))
+    }
+    fn visit_i64<E: serde::de::Error>(self, i: i64) -> Result<Node<'py>, E> {
+        let Ok(o) = i.into_pyobject(self.0);
+        Ok(Node::Obj(o.into_any()))
+    }
+    fn visit_u64<E: serde::de::Error>(self, u: u64) -> Result<Node<'py>, E> {
+        let Ok(o) = u.into_pyobject(self.0);
+        Ok(Node::Obj(o.into_any()))
+    }
+    fn visit_f64<E: serde::de::Error>(self, x: f64) -> Result<Node<'py>, E> {
+        Ok(Node::Float(x))
+    }
+    fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<Node<'py>, E> {
+        Ok(Node::Obj(PyString::new(self.0, s).into_any()))
+    }
+    fn visit_unit<E: serde::de::Error>(self) -> Result<Node<'py>, E> {
+        Ok(Node::Obj(self.0.None().into_bound(self.0)))
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Node<'py>, A::Error> {
+        let py = self.0;
+        let mut nodes = Vec::new();
+        while let Some(n) = seq.next_element_seed(Seed(py))? {
+            nodes.push(n);
         }
+        if !nodes.is_empty() && nodes.iter().all(|n| matches!(n, Node::Float(_))) {
+            return Ok(Node::Row(nodes.iter().map(|n| if let Node::Float(x) = n { *x } else { 0.0 }).collect()));
+        }
+        let cols = match nodes.first() {
+            Some(Node::Row(r)) => r.len(),
+            _ => 0,
+        };
+        if cols > 0 && nodes.iter().all(|n| matches!(n, Node::Row(r) if r.len() == cols)) {
+            let mut flat = Vec::with_capacity(nodes.len() * cols);
+            for n in &nodes {
+                if let Node::Row(r) = n {
+                    flat.extend_from_slice(r);
+                }
+            }
+            return array(py, &flat, nodes.len(), cols).map(Node::Obj).map_err(de_err);
+        }
+        let l = PyList::empty(py);
+        for n in nodes {
+            l.append(n.into_py(py).map_err(de_err)?).map_err(de_err)?;
+        }
+        Ok(Node::Obj(l.into_any()))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Node<'py>, A::Error> {
+        let py = self.0;
+        let d = PyDict::new(py);
+        while let Some(k) = map.next_key::<std::borrow::Cow<'de, str>>()? {
+            let v = map.next_value_seed(Seed(py))?;
+            d.set_item(k.as_ref(), v.into_py(py).map_err(de_err)?).map_err(de_err)?;
+        }
+        Ok(Node::Obj(d.into_any()))
+    }
+}
+
+/// A float64 numpy array of shape (rows, cols) from row-major values.
+fn array<'py>(py: Python<'py>, flat: &[f64], rows: usize, cols: usize) -> PyResult<Bound<'py, PyAny>> {
+    let mut bytes = Vec::with_capacity(flat.len() * 8);
+    for x in flat {
+        bytes.extend_from_slice(&x.to_le_bytes());
     }
     let frombuffer = FROMBUFFER
         .get_or_try_init(py, || -> PyResult<PyObject> { Ok(py.import("numpy")?.getattr("frombuffer")?.unbind()) })?;
     // A bytearray, so the array is writable.
     let buf = PyByteArray::new(py, &bytes);
-    let flat = frombuffer.bind(py).call1((buf, "<f8"))?;
-    flat.call_method1("reshape", ((rows.len(), cols),))
-}
-
-/// The number of columns when `v` is a matrix: a non-empty list of lists of numbers, all
-/// of one non-zero length.
-fn matrix_cols(a: &[Value]) -> Option<usize> {
-    let first = a.first()?.as_array()?.len();
-    if first == 0 {
-        return None;
-    }
-    a.iter().all(|r| r.as_array().is_some_and(|r| r.len() == first && r.iter().all(Value::is_number))).then_some(first)
-}
-
-/// JSON as Python: objects as dicts, matrices as numpy arrays, other lists as lists.
-fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
-    Ok(match v {
-        Value::Null => py.None().into_bound(py),
-        Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
-        Value::Number(n) => match (n.as_i64(), n.as_u64()) {
-            (Some(i), _) => i.into_pyobject(py)?.into_any(),
-            (None, Some(u)) => u.into_pyobject(py)?.into_any(),
-            _ => PyFloat::new(py, n.as_f64().unwrap_or(f64::NAN)).into_any(),
-        },
-        Value::String(s) => PyString::new(py, s).into_any(),
-        Value::Array(a) => match matrix_cols(a) {
-            Some(cols) => matrix(py, a, cols)?,
-            None => {
-                let l = PyList::empty(py);
-                for x in a {
-                    l.append(to_py(py, x)?)?;
-                }
-                l.into_any()
-            }
-        },
-        Value::Object(m) => {
-            let d = PyDict::new(py);
-            for (k, x) in m {
-                d.set_item(k, to_py(py, x)?)?;
-            }
-            d.into_any()
-        }
-    })
-}
-
-/// Runs a job with the GIL released and returns its result as a Python value.
-fn run(py: Python<'_>, job: syngrasp::Result<Job>) -> PyResult<PyObject> {
-    let job = job.map_err(|e| scene_error(&e))?;
-    let v = py
-        .allow_threads(|| {
-            let out = sb::run_job(&job)?;
-            serde_json::from_str::<Value>(&out.json)
-                .map_err(|e| syngrasp::Error::numerical("result", format!("cannot re-read it: {e}")))
-        })
-        .map_err(|e| scene_error(&e))?;
-    Ok(to_py(py, &v)?.unbind())
+    frombuffer.bind(py).call1((buf, "<f8"))?.call_method1("reshape", ((rows, cols),))
 }
 
 fn scene_of(py: Python<'_>, scene: &Bound<'_, PyAny>) -> PyResult<Box<syngrasp::Scene>> {
@@ -275,7 +337,7 @@ struct BatchIter {
     keys: Option<Vec<KeyPath>>,
     pool: Pool,
     window: usize,
-    ready: VecDeque<Value>,
+    ready: VecDeque<String>,
     line: usize,
     done: bool,
 }
@@ -291,7 +353,7 @@ impl BatchIter {
             self.fill(py)?;
         }
         match self.ready.pop_front() {
-            Some(v) => Ok(Some(to_py(py, &v)?.unbind())),
+            Some(line) => Ok(Some(text_to_py(py, &line)?.unbind())),
             None => Ok(None),
         }
     }
@@ -327,7 +389,7 @@ impl BatchIter {
         }
         let keys = self.keys.as_deref();
         let pool = &self.pool;
-        let out = py.allow_threads(|| pool.map(records, &|r: Record| sb::output_value(&r, keys)));
+        let out = py.allow_threads(|| pool.map(records, &|r: Record| sb::output_line(&r, keys)));
         self.ready.extend(out);
         Ok(())
     }
