@@ -35,7 +35,7 @@ use std::io::{self, BufRead, Write};
 pub const MAX_LINE_BYTES: usize = crate::limits::MAX_SCENE_BYTES + 4096;
 
 /// Default lines in flight per worker thread.
-pub const WINDOW_PER_THREAD: usize = 64;
+pub const WINDOW_PER_THREAD: usize = 32;
 
 /// A dotted key path into a result object (`wrench_space.epsilon_l1`; a numeric segment
 /// indexes an array: `contacts.0.point`).

@@ -418,7 +418,7 @@ fn strip_path(message: &str, path: &str) -> String {
 /// {"line", "field", "kind", "message"}} for a bad item (the batch goes on). An item
 /// without id gets its 1-based position. `keys` ("a,b.c" or a list) keeps only those
 /// keys of each result; `jobs` worker threads (0 = every core); `window` items in flight
-/// (0 = 64 per thread).
+/// (0 = 32 per thread).
 #[pyfunction]
 #[pyo3(signature = (items, keys=None, jobs=0, window=0))]
 fn batch(items: &Bound<'_, PyAny>, keys: Option<&Bound<'_, PyAny>>, jobs: usize, window: usize) -> PyResult<BatchIter> {

@@ -36,7 +36,7 @@ commands:
       --jobs N                    worker threads (default: every core)
       --out FILE                  write to FILE instead of standard output
       --resume FILE               skip the ids already in FILE and append to it
-      --window N                  lines in flight (default 64 per thread)
+      --window N                  lines in flight (default 32 per thread)
   example NAME                    run one of the paper's examples and print its numbers
                                   (tendon, fourbar, writing, mapping, planner)
   bench [--reps N]                time the engine (median over N repetitions) and print JSON
