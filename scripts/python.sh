@@ -12,7 +12,15 @@ VENV=target/venv
 PY="$VENV/bin/python"
 if [ ! -x "$PY" ]; then
   echo "python: creating $VENV"
-  python3 -m venv "$VENV" || { python3 -m pip --version >/dev/null 2>&1 || true; echo "python: python3 -m venv failed (Debian: apt-get install python3-venv)"; exit 1; }
+  if ! python3 -m venv "$VENV"; then
+    # Debian's python3 has venv in a package of its own.
+    echo "python: python3 -m venv failed; apt-get install python3-venv"
+    rm -rf "$VENV"
+    as_root=(); [ "$(id -u)" = 0 ] || as_root=(sudo)
+    "${as_root[@]}" apt-get update -q -o DPkg::Lock::Timeout=600
+    "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q -o DPkg::Lock::Timeout=600 python3-venv
+    python3 -m venv "$VENV"
+  fi
 fi
 need=()
 for mod in maturin numpy pytest dask distributed; do
