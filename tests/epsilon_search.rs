@@ -7,7 +7,9 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use syngrasp::analysis::epsilon_search::*;
-use syngrasp::analysis::wrench_space::{primitive_wrenches, wrench_quality, WrenchContact, WrenchOptions};
+use syngrasp::analysis::wrench_space::{
+    primitive_wrenches, wrench_quality, EpsilonMethod, WrenchContact, WrenchOptions,
+};
 use syngrasp::geometry::hull::ConvexHull;
 use syngrasp::math::{Mat3, Vec3};
 use syngrasp::rng::SplitMix64;
@@ -206,7 +208,8 @@ fn linf_epsilon_lies_in_the_support_bracket_of_bigger_sums() {
     // 5..10 contacts with 8 edges: the full sum (9^nc points) is out of reach; the value
     // lies in today's bracket [eps1, sampled support minimum].
     let opts = EpsilonOptions::default();
-    let wo = WrenchOptions { exact_cones: false, linf_max_points: 0, ..Default::default() };
+    let wo =
+        WrenchOptions { exact_cones: false, linf_max_points: 0, method: EpsilonMethod::Hull, ..Default::default() };
     let mut checked = 0;
     for c in random_cases(31, 100).iter().filter(|c| c.contacts.len() >= 5) {
         let q = wrench_quality(&c.contacts, &Vec3::zeros(), c.mu, Some(1.0), &wo).unwrap();
@@ -230,7 +233,8 @@ fn cones_of(c: &Case) -> Vec<ConeWrench> {
 #[test]
 fn exact_cone_epsilon_is_certified_and_inside_the_bracket() {
     let opts = EpsilonOptions::default();
-    let wo = WrenchOptions { linf_max_points: 0, support_samples: 200, ..Default::default() };
+    let wo =
+        WrenchOptions { linf_max_points: 0, support_samples: 200, method: EpsilonMethod::Hull, ..Default::default() };
     let (mut fc_count, mut max_gap) = (0, 0.0f64);
     for (i, c) in random_cases(47, 150).iter().enumerate() {
         let q = wrench_quality(&c.contacts, &Vec3::zeros(), c.mu, Some(1.0), &wo).unwrap();

@@ -77,9 +77,15 @@ fn six_contacts_on_the_axes() {
         assert!(q4.epsilon_l1 < 0.75 * ex.lower);
         assert_eq!(q8.torque_scale, 1.0);
         assert_eq!(q8.torque_scale_source, TorqueScaleSource::ObjectRadius);
-        // 6^9 Minkowski points: bounds only, and they hold eps1 <= eps_inf <= nc eps1.
-        let li = &q8.epsilon_linf;
+        // 6^9 Minkowski points: the search on the sum's support function gives the exact
+        // value; the hull method brackets it, eps1 <= eps_inf <= nc eps1.
+        let exact = q8.epsilon_linf.value.unwrap();
+        assert_eq!(q8.epsilon_linf.method, LinfMethod::SupportSearch);
+        let hull = WrenchOptions { exact_cones: false, method: EpsilonMethod::Hull, ..Default::default() };
+        let qh = quality(&axes(), mu, &hull);
+        let li = &qh.epsilon_linf;
         assert_eq!(li.method, LinfMethod::SupportBounds);
+        assert!(li.lower <= exact * (1.0 + 1e-12) && exact <= li.upper * (1.0 + 1e-12), "{exact} in {li:?}");
         assert!(li.lower >= q8.epsilon_l1 - 1e-12 && li.upper <= 6.0 * q8.epsilon_l1 + 1e-12 && li.lower <= li.upper);
         // The pure torque about z: the four x and y contacts give mu each, so
         // eps_inf <= 4 mu.
@@ -112,7 +118,14 @@ fn three_contacts_on_the_equator_are_force_closure() {
         assert!(q.epsilon_l1 <= einf && einf <= 3.0 * q.epsilon_l1);
     }
     // The bounds used for bigger sums contain the exact value.
-    let b = quality(&equator(), 0.5, &WrenchOptions { linf_max_points: 0, exact_cones: false, ..Default::default() });
+    let b = quality(
+        &equator(),
+        0.5,
+        &WrenchOptions { linf_max_points: 0, exact_cones: false, method: EpsilonMethod::Hull, ..Default::default() },
+    );
+    let searched =
+        quality(&equator(), 0.5, &WrenchOptions { linf_max_points: 0, exact_cones: false, ..Default::default() });
+    assert!((searched.epsilon_linf.value.unwrap() - 1.5 / 5f64.sqrt()).abs() < 1e-9);
     let einf = 1.5 / 5f64.sqrt();
     assert!(b.epsilon_linf.lower <= einf + 1e-12 && b.epsilon_linf.upper >= einf - 1e-9);
     assert!(b.epsilon_linf.upper <= einf * 1.01, "the sampled support function comes close");

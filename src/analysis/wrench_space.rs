@@ -35,6 +35,7 @@
 //! The hulls are [`ConvexHull`]s ([`crate::geometry::hull`]); a hull computed on joggled
 //! input says so in the warnings.
 
+use crate::analysis::epsilon_search;
 use crate::error::{Error, Result};
 use crate::geometry::hull::ConvexHull;
 use crate::math::{Real, Vec3};
@@ -69,6 +70,20 @@ pub struct WrenchOptions {
     pub support_samples: usize,
     /// Seed of those directions (and of a joggle, if one is needed).
     pub seed: u64,
+    /// How the epsilons are found where the full hull is not needed: by the expanding
+    /// inner polytope of [`crate::analysis::epsilon_search`] (exact), or by the hull and
+    /// sampled support bounds (the reference the search is tested against).
+    pub method: EpsilonMethod,
+}
+
+/// See [`WrenchOptions::method`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EpsilonMethod {
+    /// The expanding inner polytope: the L1 epsilon of [`epsilon_l1`], the exact L-infinity
+    /// epsilon beyond `linf_max_points`, the exact-cone epsilon to `exact_cone_rtol`.
+    Search,
+    /// The full hull, the support-function bracket of L-infinity and of exact cones.
+    Hull,
 }
 
 impl Default for WrenchOptions {
@@ -83,6 +98,7 @@ impl Default for WrenchOptions {
             linf_max_points: 750,
             support_samples: 2000,
             seed: 1,
+            method: EpsilonMethod::Search,
         }
     }
 }
@@ -149,6 +165,9 @@ pub enum LinfMethod {
     /// Too many Minkowski points: `lower = eps1`, `upper` = min of `nc eps1` and the
     /// support function `sum_i max(0, max_j u.w_ij)` sampled on directions.
     SupportBounds,
+    /// The expanding inner polytope on the sum's support function (the sum is never
+    /// formed): `value` is exact (for the linearised cones).
+    SupportSearch,
     /// Not force closure: 0.
     NotForceClosure,
 }
@@ -163,14 +182,19 @@ pub struct LinfEpsilon {
     pub method: LinfMethod,
 }
 
-/// Bracket of the epsilon (L1) of exact circular friction cones.
+/// The epsilon (L1) of exact circular friction cones.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExactConeEpsilon {
-    /// Epsilon of the inscribed `edges`-gon cones (a lower bound).
+    /// The value, certified to `(upper - lower) <= exact_cone_rtol * upper`
+    /// ([`EpsilonMethod::Search`]); `None` with [`EpsilonMethod::Hull`], which only brackets it.
+    pub value: Option<Real>,
+    /// A lower bound: the inner polytope's inradius (search), or the epsilon of the
+    /// inscribed `edges`-gon cones (hull).
     pub lower: Real,
-    /// Smallest of the circumscribed-cone epsilon and the sampled exact support function.
+    /// An upper bound: the least exact support value queried (search), or the smallest of
+    /// the circumscribed-cone epsilon and the sampled exact support function (hull).
     pub upper: Real,
-    /// Edges of the polygons used.
+    /// Edges of the polygons of the hull bracket (0 for the search).
     pub edges: usize,
 }
 
@@ -336,10 +360,12 @@ pub fn wrench_quality(
         linf_epsilon(&w, cs.len(), k, eps1, &l1.normals, opts, &mut warnings)?
     };
 
-    let exact = if opts.exact_cones {
-        Some(exact_cone_bracket(&cs, center, mu, rho, fc, &l1.normals, opts, &mut warnings)?)
-    } else {
-        None
+    let exact = match (opts.exact_cones, opts.method) {
+        (false, _) => None,
+        (true, EpsilonMethod::Hull) => {
+            Some(exact_cone_bracket(&cs, center, mu, rho, fc, &l1.normals, opts, &mut warnings)?)
+        }
+        (true, EpsilonMethod::Search) => Some(exact_cone_search(&cs, center, mu, rho, opts, &mut warnings)?),
     };
 
     Ok(WrenchQuality {
@@ -367,6 +393,10 @@ pub fn epsilon_l1(
 ) -> Result<(bool, Real, Real)> {
     let (cs, rho, _) = resolve_inputs(contacts, center, mu, object_radius, opts)?;
     let w = primitive_wrenches(&cs, center, mu, opts.cone_edges, rho, 1.0);
+    if opts.method == EpsilonMethod::Search {
+        let r = epsilon_search::epsilon_l1(&w, &search_options(opts))?;
+        return Ok((r.force_closure, r.epsilon, rho));
+    }
     let mut warnings = vec![];
     let l1 = epsilon_of_points(&w, opts, false, &mut warnings)?;
     let fc = l1.affine_dim == WRENCH_DIM && l1.depth > opts.force_closure_tol * wrench_scale(&w);
@@ -515,6 +545,27 @@ fn linf_epsilon(
         let v = hull.facets.iter().map(|f| f.offset).fold(Real::INFINITY, Real::min).max(0.0);
         return Ok(LinfEpsilon { value: Some(v), lower: v, upper: v, method: LinfMethod::MinkowskiHull });
     }
+    if opts.method == EpsilonMethod::Search {
+        let r = epsilon_search::epsilon_linf(w, k, &search_options(opts))?;
+        if !r.converged {
+            warnings.push(format!(
+                "the L-infinity search stopped after {} support queries: epsilon_linf is bracketed",
+                r.iterations
+            ));
+            return Ok(LinfEpsilon {
+                value: None,
+                lower: r.lower.max(eps1),
+                upper: r.upper.max(eps1),
+                method: LinfMethod::SupportSearch,
+            });
+        }
+        return Ok(LinfEpsilon {
+            value: Some(r.epsilon),
+            lower: r.epsilon,
+            upper: r.epsilon,
+            method: LinfMethod::SupportSearch,
+        });
+    }
     let h = |u: &[Real; 6]| -> Real {
         (0..nc).map(|i| w[i * k..(i + 1) * k].iter().map(|x| dot6(u, x)).fold(0.0, Real::max)).sum()
     };
@@ -524,6 +575,42 @@ fn linf_epsilon(
         per, nc, opts.linf_max_points
     ));
     Ok(LinfEpsilon { value: None, lower: eps1, upper: upper.max(eps1), method: LinfMethod::SupportBounds })
+}
+
+/// The search's tolerances from the wrench options (the same coplanarity and
+/// force-closure tolerances as the hull).
+fn search_options(opts: &WrenchOptions) -> epsilon_search::EpsilonOptions {
+    epsilon_search::EpsilonOptions {
+        coplanar_tol: opts.hull_tol,
+        force_closure_tol: opts.force_closure_tol,
+        ..Default::default()
+    }
+}
+
+/// The exact-cone epsilon by the search on the cones' closed-form support function.
+fn exact_cone_search(
+    cs: &[WrenchContact],
+    center: &Vec3,
+    mu: Real,
+    rho: Real,
+    opts: &WrenchOptions,
+    warnings: &mut Vec<String>,
+) -> Result<ExactConeEpsilon> {
+    let pairs: Vec<(Vec3, Vec3)> = cs.iter().map(|c| (c.point, c.normal)).collect();
+    let cones = epsilon_search::cone_wrenches(&pairs, center, mu, rho)?;
+    let r = epsilon_search::epsilon_l1_exact_cones(&cones, &search_options(opts))?;
+    if !r.converged {
+        warnings.push(format!(
+            "the exact-cone search stopped after {} support queries: its epsilon is bracketed",
+            r.iterations
+        ));
+    }
+    Ok(ExactConeEpsilon {
+        value: r.converged.then_some(r.epsilon),
+        lower: r.lower,
+        upper: r.upper.max(r.lower),
+        edges: 0,
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -563,5 +650,5 @@ fn exact_cone_bracket(
         seeds.extend_from_slice(l1_normals);
         upper = upper.min(min_support(&h, &seeds, opts.support_samples / 4, opts.seed.wrapping_add(1)));
     }
-    Ok(ExactConeEpsilon { lower, upper: upper.max(lower), edges: ke })
+    Ok(ExactConeEpsilon { value: None, lower, upper: upper.max(lower), edges: ke })
 }

@@ -85,7 +85,7 @@ pub struct WrenchSpaceReport {
 pub struct EpsilonLinfReport {
     #[serde(serialize_with = "ser::number")]
     pub lower: Real,
-    /// `MinkowskiHull`, `SupportBounds` or `NotForceClosure`.
+    /// `MinkowskiHull`, `SupportSearch`, `SupportBounds` or `NotForceClosure`.
     pub method: String,
     #[serde(serialize_with = "ser::number")]
     pub upper: Real,

@@ -344,8 +344,9 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
         w.add("wrench_space", "not computed (Options::wrench_space is off)");
         None
     } else if nc > 0 && normals_defined {
-        // The exact L-infinity hull of (k+1)^nc Minkowski points is only affordable for two
-        // contacts (81 points); beyond that the report gives its bracket.
+        // The hull of the (k+1)^nc Minkowski points is only affordable for two contacts
+        // (81 points); beyond that the L-infinity epsilon comes from the search on the
+        // sum's support function (also exact).
         let wo = crate::analysis::wrench_space::WrenchOptions {
             exact_cones: false,
             linf_max_points: 100,
