@@ -82,14 +82,8 @@ impl HomogeneousSolution {
 /// `dsigma = Kz (dzr - dz)`.
 pub fn system_matrix(g: &Grasp) -> (Mat, [(usize, usize); 8]) {
     let (nl, nq, nz) = (g.nl(), g.nq(), g.nz());
-    let sizes = [6, nl, nq, nz, 6, nq, nz, nz];
-    let mut rows = [(0, 0); 8];
-    let mut acc = 0;
-    for (i, &s) in sizes.iter().enumerate() {
-        rows[i] = (acc, s);
-        acc += s;
-    }
-    let ncols = acc;
+    let rows = unknown_rows(g);
+    let ncols = rows[7].0 + rows[7].1;
     let nrows = 6 + nl + 2 * nq + 2 * nz;
     let c = |u: Unknown| rows[u as usize].0;
     let mut m = Mat::zeros(nrows, ncols);
@@ -119,58 +113,66 @@ pub fn system_matrix(g: &Grasp) -> (Mat, [(usize, usize); 8]) {
     (m, rows)
 }
 
-/// A basis of `ker(Mh)` built from the solution of eq. (4) with an external wrench:
-/// every kernel vector is fixed by its `(dw, dzr)` (when `G Kc G'`, `Uq + Kq` and
-/// `Z + Kz` are invertible), so the `6 + nz` solutions for unit `dw` and unit `dzr` span
-/// it. Far cheaper than an SVD of the whole `Mh`. `None` for a singular grasp.
+/// Row offset and length of each unknown block of `Gamma` (the columns of `Mh`).
+fn unknown_rows(g: &Grasp) -> [(usize, usize); 8] {
+    let (nl, nq, nz) = (g.nl(), g.nq(), g.nz());
+    let sizes = [6, nl, nq, nz, 6, nq, nz, nz];
+    let mut rows = [(0, 0); 8];
+    let mut acc = 0;
+    for (i, &s) in sizes.iter().enumerate() {
+        rows[i] = (acc, s);
+        acc += s;
+    }
+    rows
+}
+
+/// An orthonormal basis of `ker(Mh)` from its parametrisation by `(du, dz)`: rows 2, 4
+/// and 5 of the system give `(J' Kc J + Kq) dq = J' Kc G' du + Kq S dz`, then
+/// `dlambda = Kc (J dq - G' du)`, `dtau = J' dlambda`, `dsigma = S' dtau`,
+/// `dw = -G dlambda` and `dzr = dz + Kz^-1 dsigma`. Every kernel vector is fixed by its
+/// `(du, dz)` when `J' Kc J + Kq` and `Kz` are invertible (no condition on `G`: singular
+/// grasps included), so the kernel has dimension `6 + nz` and the solutions for unit
+/// `du` and unit `dz` span it. Their `du` and `dz` rows hold an identity, so their
+/// matrix has singular values `>= 1` and its QR is a well-conditioned orthonormal basis.
+/// `None` when one of the two matrices cannot be factorised.
 fn kernel_by_parametrisation(g: &Grasp, rows: &[(usize, usize); 8], opts: &Options) -> Option<Mat> {
     let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
-    let (nq, nz) = (g.nq(), g.nz());
-    let gk = gm * kc;
-    let gkgt = crate::math::Spd::new(&(&gk * gm.transpose()), opts.rcond_min)?;
-    let gkgt_inv = gkgt.solve(&Mat::identity(6, 6))?;
-    let vq = gkgt.solve(&(&gk * j))?;
-    let pq = kc * j - gk.transpose() * &vq;
-    let uq = j.transpose() * &pq;
-    let a = crate::math::Spd::new(&(&uq + kq), opts.rcond_min)?;
-    let x = a.solve(kq)?;
-    let xs = &x * s;
-    let zf = crate::math::Spd::new(&(s.transpose() * &uq * &xs + kz), opts.rcond_min)?;
-    // Columns 0..6: dw = e_i, dzr = 0. Columns 6..6+nz: dw = 0, dzr = e_j.
+    let (nl, nq, nz) = (g.nl(), g.nq(), g.nz());
     let m = 6 + nz;
-    let gk_w = gk.transpose() * &gkgt_inv; // Kc G' (G Kc G')^-1, nl x 6
-    let ah = a.solve(&(j.transpose() * &gk_w))?; // (Uq+Kq)^-1 J' Gk, nq x 6
-    let z_w = zf.solve(&(s.transpose() * kq * &ah))?; // nz x 6
-    let z_r = zf.solve(kz)?; // Y, nz x nz
-    let mut z = Mat::zeros(nz, m);
-    z.view_mut((0, 0), (nz, 6)).copy_from(&z_w);
-    z.view_mut((0, 6), (nz, nz)).copy_from(&z_r);
-    let mut q = &xs * &z;
+    let kcj = kc * j; // nl x nq
+    let kcgt = kc * gm.transpose(); // nl x 6
+    let a = crate::math::Spd::new(&(j.transpose() * &kcj + kq), opts.rcond_min)?;
+    let kzf = crate::math::Spd::new(kz, opts.rcond_min)?;
+    // Right-hand sides [J' Kc G', Kq S] (nq x m), then dq.
+    let mut rhs = Mat::zeros(nq, m);
+    rhs.view_mut((0, 0), (nq, 6)).copy_from(&(j.transpose() * &kcgt));
+    rhs.view_mut((0, 6), (nq, nz)).copy_from(&(kq * s));
+    let q = a.solve(&rhs)?;
+    let mut lambda = &kcj * &q;
     {
-        let mut v = q.view_mut((0, 0), (nq, 6));
-        v += &ah;
-    }
-    let mut u = &vq * &q;
-    {
-        let mut v = u.view_mut((0, 0), (6, 6));
-        v += &gkgt_inv;
-    }
-    let mut lambda = &pq * &q;
-    {
-        let nl = lambda.nrows();
         let mut v = lambda.view_mut((0, 0), (nl, 6));
-        v -= &gk_w;
+        v -= &kcgt;
     }
     let tau = j.transpose() * &lambda;
     let sigma = s.transpose() * &tau;
-    let mut w = Mat::zeros(6, m);
-    w.view_mut((0, 0), (6, 6)).copy_from(&Mat::identity(6, 6));
-    let mut zr = Mat::zeros(nz, m);
-    zr.view_mut((0, 6), (nz, nz)).copy_from(&Mat::identity(nz, nz));
+    let w = -(gm * &lambda);
+    let mut zr = kzf.solve(&sigma)?;
+    {
+        let mut v = zr.view_mut((0, 6), (nz, nz));
+        v += Mat::identity(nz, nz);
+    }
     let ncols = rows[7].0 + rows[7].1;
     let mut k = Mat::zeros(ncols, m);
-    for (b, blk) in [w, lambda, tau, sigma, u, q, z, zr].iter().enumerate() {
-        k.view_mut((rows[b].0, 0), (rows[b].1, m)).copy_from(blk);
+    for (b, blk) in [(Unknown::W, &w), (Unknown::Lambda, &lambda), (Unknown::Tau, &tau), (Unknown::Sigma, &sigma)] {
+        k.view_mut((rows[b as usize].0, 0), (rows[b as usize].1, m)).copy_from(blk);
+    }
+    k.view_mut((rows[Unknown::Q as usize].0, 0), (nq, m)).copy_from(&q);
+    k.view_mut((rows[Unknown::Zr as usize].0, 0), (nz, m)).copy_from(&zr);
+    for i in 0..6 {
+        k[(rows[Unknown::U as usize].0 + i, i)] = 1.0;
+    }
+    for i in 0..nz {
+        k[(rows[Unknown::Z as usize].0 + i, 6 + i)] = 1.0;
     }
     if !crate::math::all_finite(&k) {
         return None;
@@ -180,13 +182,14 @@ fn kernel_by_parametrisation(g: &Grasp, rows: &[(usize, usize); 8], opts: &Optio
 
 /// `SGquasistaticHsolution`.
 pub fn homogeneous_solution(g: &Grasp, opts: &Options) -> Result<HomogeneousSolution, Singular> {
-    let (m, rows) = system_matrix(g);
-    let ncols = m.ncols();
+    let rows = unknown_rows(g);
+    let ncols = rows[7].0 + rows[7].1;
     let kb = match kernel_by_parametrisation(g, &rows, opts) {
         Some(k) => k,
         None => {
-            // Singular grasp: the kernel is not parametrised by (dw, dzr); take it from
-            // the SVD of Mh with the Basile-Marro rank criterion.
+            // `J' Kc J + Kq` or `Kz` singular: the kernel is not parametrised by
+            // (du, dz); take it from the SVD of Mh with the Basile-Marro rank criterion.
+            let (m, _) = system_matrix(g);
             let svd = full_svd(&m).ok_or_else(|| Singular::new("Mh", "the SVD did not converge (non-finite data)"))?;
             let f = m.norm();
             let rank = svd.sigma.iter().filter(|&&s| s > opts.basile_marro_tol * EPS * f).count();
@@ -196,28 +199,35 @@ pub fn homogeneous_solution(g: &Grasp, opts: &Options) -> Result<HomogeneousSolu
     let dim = kb.ncols();
     // Gram-Schmidt of the kernel projections of e_1, e_2, ... (coefficients in kb).
     let tol = opts.basile_marro_tol * EPS * ((1 + ncols) as f64).sqrt();
-    let mut kept: Vec<crate::math::Vector> = Vec::with_capacity(dim);
+    // The kept vectors are the columns 0..kept of `basis` (dim x dim).
+    let mut basis = Mat::zeros(dim, dim);
+    let mut kept = 0usize;
     let mut origin: Vec<usize> = Vec::with_capacity(dim);
+    let mut c = crate::math::Vector::zeros(dim);
     for j in 0..ncols {
-        if kept.len() == dim {
+        if kept == dim {
             break;
         }
-        let mut c = kb.row(j).transpose();
+        for (ci, x) in c.iter_mut().zip(kb.row(j).iter()) {
+            *ci = *x;
+        }
         for _ in 0..2 {
             // Twice, for numerical orthogonality.
-            for k in &kept {
-                let d = k.dot(&c);
-                c -= k * d;
+            for k in 0..kept {
+                let col = basis.column(k);
+                let d = col.dot(&c);
+                c.axpy(-d, &col, 1.0);
             }
         }
         let n = c.norm();
         if n > tol {
-            kept.push(c / n);
+            basis.column_mut(kept).axpy(1.0 / n, &c, 0.0);
+            kept += 1;
             origin.push(j);
         }
     }
     let block_of = |j: usize| rows.iter().rposition(|&(r0, _)| j >= r0).unwrap_or(0);
-    let mut order: Vec<usize> = (0..kept.len()).collect();
+    let mut order: Vec<usize> = (0..kept).collect();
     // Stable partition: co (from dw), h (from dlambda), rb (the rest), each in GS order.
     order.sort_by_key(|&i| match block_of(origin[i]) {
         0 => 0,
@@ -226,10 +236,10 @@ pub fn homogeneous_solution(g: &Grasp, opts: &Options) -> Result<HomogeneousSolu
     });
     let n_co = origin.iter().filter(|&&j| block_of(j) == 0).count();
     let nh = origin.iter().filter(|&&j| block_of(j) == 1).count();
-    let nrb = kept.len() - n_co - nh;
-    let mut coeff = Mat::zeros(dim, kept.len());
+    let nrb = kept - n_co - nh;
+    let mut coeff = Mat::zeros(dim, kept);
     for (c, &i) in order.iter().enumerate() {
-        coeff.set_column(c, &kept[i]);
+        coeff.set_column(c, &basis.column(i));
     }
     let mut gamma = kb * coeff;
     gamma.iter_mut().for_each(|x| {
@@ -238,4 +248,54 @@ pub fn homogeneous_solution(g: &Grasp, opts: &Options) -> Result<HomogeneousSolu
         }
     });
     Ok(HomogeneousSolution { gamma, rows, n_co, nh, nrb })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{ContactPlace, ContactSpec, ContactType};
+
+    fn grasp(nc: usize) -> Grasp {
+        let mut s = crate::bench::reference_scene().unwrap();
+        s.contacts = (0..nc)
+            .map(|i| ContactSpec { finger: i, place: ContactPlace::Tip, kind: ContactType::HardFinger })
+            .collect();
+        Grasp::from_scene(&s).unwrap()
+    }
+
+    /// The parametrised kernel is orthonormal, lies in `ker(Mh)` and spans the whole
+    /// kernel of the SVD of `Mh`, for regular grasps and for two contacts (rank G = 5).
+    #[test]
+    fn parametrised_kernel_is_the_kernel_of_mh() {
+        let opts = Options::default();
+        for nc in [2, 3, 5] {
+            let g = grasp(nc);
+            let (m, rows) = system_matrix(&g);
+            let k = kernel_by_parametrisation(&g, &rows, &opts).unwrap();
+            assert_eq!(k.ncols(), 6 + g.nz());
+            assert!((k.transpose() * &k - Mat::identity(k.ncols(), k.ncols())).amax() < 1e-12);
+            assert!((&m * &k).amax() < 1e-10 * m.amax(), "nc = {nc}");
+            let svd = full_svd(&m).unwrap();
+            let tol = opts.basile_marro_tol * EPS * m.norm();
+            let rank = svd.sigma.iter().filter(|&&s| s > tol).count();
+            let kernel = svd.v.columns(rank, m.ncols() - rank).into_owned();
+            assert_eq!(kernel.ncols(), k.ncols(), "nc = {nc}");
+            // Same subspace: projecting one basis onto the other loses nothing.
+            let p = kernel.transpose() * &k;
+            let s = p.singular_values();
+            assert!(s.iter().all(|&x| (x - 1.0).abs() < 1e-9), "nc = {nc}: {s}");
+        }
+    }
+
+    /// The partition of two contacts (a singular grasp): the wrenches the contacts can
+    /// balance (rank G = 5 "co" columns) and `Gamma` in `ker(Mh)`.
+    #[test]
+    fn two_contacts_partition() {
+        let g = grasp(2);
+        let h = homogeneous_solution(&g, &Options::default()).unwrap();
+        let (m, _) = system_matrix(&g);
+        assert_eq!(h.gamma.ncols(), 6 + g.nz());
+        assert_eq!(h.n_co, crate::math::rank_default_tol(&g.g).unwrap());
+        assert!((&m * &h.gamma).amax() < 1e-6 * m.amax());
+    }
 }
