@@ -5,8 +5,12 @@
 //! z); cylinder `[radius, height]` (a single number `r` means radius `r`, height `2r`).
 //! The cylinder axis is the object's z axis. Normals point *into* the object, as in SynGrasp.
 
-use crate::math::{Mat3, Real, Vec3};
+use crate::error::Result;
+use crate::kinematics::{HandKinematics, HandModel};
+use crate::math::{rotation, translation, Mat3, Mat4, Real, Vec3};
 use crate::scene::{Shape, Solid};
+use crate::synthesis::default_active_joints;
+use crate::synthesis::planner::hand_size;
 
 impl Solid {
     /// Half extents along the object axes: sphere `(r, r, r)`, cube `(a/2, b/2, c/2)`,
@@ -26,12 +30,31 @@ impl Solid {
                 let h = if self.size.len() == 2 { self.size[1] } else { 2.0 * r };
                 Vec3::new(r, r, h / 2.0)
             }
+            Shape::Mesh => self.mesh_geometry().map_or(Vec3::zeros(), |g| g.half_extents() * self.mesh_scale()),
         }
+    }
+
+    /// The geometry of a mesh object, once read (`None` for the other shapes).
+    pub fn mesh_geometry(&self) -> Option<&crate::mesh::MeshGeometry> {
+        self.mesh.as_ref().and_then(|m| m.geometry())
+    }
+
+    /// The scale of a mesh object (its `size[0]`; 1 when missing).
+    pub fn mesh_scale(&self) -> Real {
+        self.size.first().copied().unwrap_or(1.0)
+    }
+
+    /// A world point in a mesh object's file frame and units.
+    fn to_mesh(&self, p: &Vec3) -> Vec3 {
+        self.to_local(p) / self.mesh_scale()
     }
 
     /// A length scale of the object (radius of its bounding sphere), used as the default
     /// torque scale of wrench-space quality.
     pub fn radius(&self) -> Real {
+        if self.shape == Shape::Mesh {
+            return self.mesh_geometry().map_or(0.0, |g| g.radius() * self.mesh_scale());
+        }
         self.half_extents().norm().min(match self.shape {
             Shape::Sphere => self.size[0],
             _ => Real::INFINITY,
@@ -45,6 +68,11 @@ impl Solid {
 
     /// Signed distance of a world point to the surface (negative inside).
     pub fn signed_distance(&self, p: &Vec3) -> Real {
+        if self.shape == Shape::Mesh {
+            return self
+                .mesh_geometry()
+                .map_or(Real::INFINITY, |g| g.signed_distance(&self.to_mesh(p)) * self.mesh_scale());
+        }
         let l = self.to_local(p);
         let e = self.half_extents();
         match self.shape {
@@ -60,12 +88,15 @@ impl Solid {
                 let outside = (dr.max(0.0).powi(2) + dz.max(0.0).powi(2)).sqrt();
                 outside + dr.max(dz).min(0.0)
             }
+            Shape::Mesh => Real::INFINITY,
         }
     }
 
     /// The unit inward normal of the surface feature nearest to the world point `p`:
     /// sphere and cylinder side radial, cube the face whose plane is nearest (as
-    /// `SGfaceDetector`), cylinder caps axial.
+    /// `SGfaceDetector`), cylinder caps axial; a mesh the inward normal of its nearest
+    /// triangle (of the offset surface through `p` when `p` is off the surface, see
+    /// [`crate::mesh::MeshGeometry::inward_normal`]).
     pub fn inward_normal(&self, p: &Vec3) -> Vec3 {
         inward_normal(self, p)
     }
@@ -73,6 +104,9 @@ impl Solid {
 
 /// See [`Solid::inward_normal`].
 pub fn inward_normal(s: &Solid, p: &Vec3) -> Vec3 {
+    if s.shape == Shape::Mesh {
+        return s.rotation * s.mesh_geometry().map_or(Vec3::z(), |g| g.inward_normal(&s.to_mesh(p)));
+    }
     let l = s.to_local(p);
     let e = s.half_extents();
     let local = match s.shape {
@@ -108,6 +142,7 @@ pub fn inward_normal(s: &Solid, p: &Vec3) -> Vec3 {
                 Vec3::new(-l.x / rho, -l.y / rho, 0.0)
             }
         }
+        Shape::Mesh => Vec3::z(),
     };
     s.rotation * local
 }
@@ -122,8 +157,27 @@ pub fn normal_is_ambiguous(s: &Solid, p: &Vec3) -> bool {
     match s.shape {
         Shape::Sphere => l.norm() <= tol,
         Shape::Cylinder => (l.x * l.x + l.y * l.y).sqrt() <= tol && e.z - l.z.abs() > e.x,
-        Shape::Cube => false,
+        Shape::Cube | Shape::Mesh => false,
     }
+}
+
+/// Where the ray `origin + s dir` (`s >= 0`, world frame) first meets the surface of the
+/// solid (any shape, a mesh included): `(s in units of |dir|, point)`; `None` when it
+/// misses or starts inside. For picking the object, or telling whether the object hides a
+/// link behind it ([`crate::viz::pick_link`]'s `depth` is in the same units for a unit `dir`).
+pub fn ray_hit(s: &Solid, origin: &Vec3, dir: &Vec3) -> Option<(Real, Vec3)> {
+    let n = dir.norm();
+    if !(n.is_finite() && n > 0.0) {
+        return None;
+    }
+    let reach = (origin - s.center).norm() + 2.0 * s.radius() + 1.0;
+    let end = origin + dir * (reach / n);
+    let h = crate::synthesis::contact::segment_hit(origin, &end, s, 0.0)?;
+    if h.starts_inside {
+        return None;
+    }
+    let t = h.alpha * reach / n;
+    Some((t, origin + dir * t))
 }
 
 /// A triangle mesh (world frame) for drawing: positions and triangle indices.
@@ -145,6 +199,21 @@ pub fn surface_mesh(s: &Solid, res: usize) -> Mesh {
         m.normals.push(r * n);
     };
     match s.shape {
+        Shape::Mesh => {
+            // Flat shading: three vertices of its own per triangle, with the face's normal.
+            if let Some(g) = s.mesh_geometry() {
+                let sc = s.mesh_scale();
+                let v: Vec<Vec3> = g.vertices().collect();
+                for (i, t) in g.triangles().iter().enumerate() {
+                    let n = g.face_normal(i as u32);
+                    let base = m.positions.len() as u32;
+                    for &k in t {
+                        push(&mut m, v[k as usize] * sc, n);
+                    }
+                    m.triangles.push([base, base + 1, base + 2]);
+                }
+            }
+        }
         Shape::Sphere => {
             for i in 0..=res {
                 let th = std::f64::consts::PI * i as Real / res as Real;
@@ -219,12 +288,220 @@ pub fn surface_mesh(s: &Solid, res: usize) -> Mesh {
     m
 }
 
+// ---------------------------------------------------------------------------------------
+// Default placement: a solid given without a centre (or a size) in the scene
+// ---------------------------------------------------------------------------------------
+
+/// Where a solid goes, and how large it is, when the scene does not say (see
+/// [`default_placement`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    /// Centre (world frame, model units).
+    pub center: Vec3,
+    /// Size in the scene's convention: sphere `[r]`, cube `[a, a, a]`, cylinder `[r, h]`.
+    pub size: Vec<Real>,
+    /// `world_from_object`: the object's z axis along the hand's mean flexion axis.
+    pub rotation: Mat3,
+}
+
+/// The closing joints' axes agree (the fingers curl in parallel planes) when the length of
+/// their sign-aligned mean is at least this (1 = all parallel); see [`default_placement`].
+pub const AXES_AGREE: Real = 0.9;
+/// The open hand must clear a default solid by this fraction of its aperture radius.
+const CLEARANCE: Real = 0.02;
+/// A default solid that intersects the open hand shrinks by this factor until it clears.
+const SHRINK: Real = 0.9;
+/// Points tested per link for the clearance.
+const LINK_SAMPLES: usize = 16;
+
+/// The default placement of a `shape` for the hand `model` with the wrist at `pose`
+/// (`world_from_wrist`) and the hand open at posture `q` (nq; rad), placed so that
+/// closing the hand joint by joint ([`crate::synthesis::close_hand`] on
+/// [`crate::synthesis::default_active_joints`], the page's "Close hand") closes on it.
+///
+/// - **Half-closed hand**: every closing joint halfway from `q` to its limit in the
+///   closing direction (the planner's centring posture,
+///   [`crate::synthesis::planner::finger_centre`]); the other joints at `q`.
+/// - **Centre**: the centroid of the half-closed hand's link frame origins (every DH frame
+///   origin after the finger bases, fingertips included): the middle of the cage the
+///   curling links form, where they wrap around an object.
+/// - **Axis** (`rotation`'s z): when the closing joints' axes agree (their mean, each
+///   turned to agree with the sum so far, has length at least [`AXES_AGREE`]), the fingers
+///   curl in parallel planes (human-like hands) and the axis is that mean: a cylinder lies
+///   across the fingers, in a power grasp. Otherwise the fingers curl towards a common
+///   centre (tripod hands) and the axis is the approach direction, from the wrist to the
+///   centre. The object's x axis is perpendicular to the axis, towards the centre from the
+///   wrist where that is defined.
+/// - **Aperture** `r`: the mean distance of the half-closed fingertips from the axis through
+///   the centre (the fingertips reach the surface about halfway through their closing).
+///   Sphere radius `r`; cube side `2 r`; cylinder radius `r` and height `2 r` plus the
+///   fingertips' spread along the axis. A hand whose fingertips do not spread (one finger,
+///   no closing joint) gets `r` = 15 % of its reach
+///   ([`crate::synthesis::planner::hand_size`]).
+/// - **Clearance**: the solid may not touch the open hand (a link that starts inside blocks
+///   its joint without a contact): every link at `q`, sampled at [`LINK_SAMPLES`] points,
+///   must be outside it by 2 % of `r`; otherwise the solid shrinks by 10 % until it is
+///   (at most 60 times: a hand closed around the centre keeps a tiny solid).
+///
+/// Errors: `q` of the wrong length or non-finite (named `q`).
+pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
+    let h = HalfClosed::of(model, pose, q)?;
+    let center = h.cage.iter().fold(Vec3::zeros(), |a, b| a + b) / h.cage.len().max(1) as Real;
+    let toward = center - translation(pose);
+    let z = match h.axis {
+        Some(a) => a,
+        None => toward.try_normalize(1e-9).unwrap_or_else(|| rotation(pose).column(2).into_owned()),
+    };
+    let x = (toward - z * z.dot(&toward))
+        .try_normalize(1e-9)
+        .or_else(|| z.cross(&Vec3::x()).try_normalize(1e-9))
+        .unwrap_or_else(|| z.cross(&Vec3::y()).normalize());
+    let rotation = Mat3::from_columns(&[x, z.cross(&x), z]);
+    let size = h.fitted_size(model, pose, q, shape, &center, &rotation)?;
+    Ok(Placement { center, size, rotation })
+}
+
+/// The default size of a `shape` placed at `center` with `rotation` (`world_from_object`)
+/// by the hand `model` at `pose`, open at `q`: as [`default_placement`], with the aperture
+/// measured about `center` and perpendicular to the object's z axis, and the same
+/// clearance from the open hand. Errors: `q` of the wrong length or non-finite.
+pub fn default_size(
+    model: &HandModel,
+    pose: &Mat4,
+    q: &[Real],
+    shape: Shape,
+    center: &Vec3,
+    rotation: &Mat3,
+) -> Result<Vec<Real>> {
+    HalfClosed::of(model, pose, q)?.fitted_size(model, pose, q, shape, center, rotation)
+}
+
+/// The half-closed hand of [`default_placement`]: its fingertips, link frame origins and
+/// mean closing axis.
+struct HalfClosed {
+    tips: Vec<Vec3>,
+    /// Every DH frame origin after the finger bases (fingertips included).
+    cage: Vec<Vec3>,
+    /// Unit; `None` when the closing axes do not agree (or no joint closes).
+    axis: Option<Vec3>,
+}
+
+impl HalfClosed {
+    fn of(model: &HandModel, pose: &Mat4, q: &[Real]) -> Result<Self> {
+        model.check_q(q, "q")?;
+        let active = default_active_joints(model, pose, q)?;
+        let q_half: Vec<Real> = q
+            .iter()
+            .zip(&active)
+            .zip(&model.limits)
+            .map(|((&x, &a), &(l0, l1))| if a { x + 0.5 * (l0.max(l1) - x) } else { x })
+            .collect();
+        let kin = model.kinematics(pose, &q_half)?;
+        // The mean closing axis, each axis turned to agree with the sum so far.
+        let mut axis = Vec3::zeros();
+        let mut closing = 0;
+        let mut k = 0;
+        for (f, finger) in model.fingers.iter().enumerate() {
+            for (j, link) in finger.links.iter().enumerate() {
+                if active.get(k).copied().unwrap_or(false) {
+                    if let Some(frame) = kin.frames.get(f).and_then(|fr| fr.get(j)) {
+                        let a = (rotation(frame) * link.axis).normalize();
+                        axis += if axis.dot(&a) < 0.0 { -a } else { a };
+                        closing += 1;
+                    }
+                }
+                k += 1;
+            }
+        }
+        // Axes are unit (normalised: some built-in bases are orthonormal to a few digits).
+        let agree = closing > 0 && axis.norm() >= AXES_AGREE * closing as Real;
+        let axis = if agree { axis.try_normalize(1e-9) } else { None };
+        let cage = (0..model.fingers.len()).flat_map(|f| kin.joint_positions(f).into_iter().skip(1)).collect();
+        Ok(HalfClosed { tips: kin.fingertips(), cage, axis })
+    }
+
+    /// The aperture-sized solid about `center`, shrunk until the open hand clears it.
+    fn fitted_size(
+        &self,
+        model: &HandModel,
+        pose: &Mat4,
+        q: &[Real],
+        shape: Shape,
+        center: &Vec3,
+        rotation: &Mat3,
+    ) -> Result<Vec<Real>> {
+        if shape == Shape::Mesh {
+            return Err(crate::error::Error::field(
+                "object.shape",
+                "a mesh object is placed by its center, rotation and scale, not by default",
+            ));
+        }
+        let z: Vec3 = rotation.column(2).into_owned();
+        let n = self.tips.len().max(1) as Real;
+        let radial = |p: &Vec3| {
+            let d = p - center;
+            (d - z * z.dot(&d)).norm()
+        };
+        let along: Vec<Real> = self.tips.iter().map(|p| z.dot(&(p - center))).collect();
+        let spread = along.iter().fold(Real::NEG_INFINITY, |m, &v| m.max(v))
+            - along.iter().fold(Real::INFINITY, |m, &v| m.min(v));
+        let mut r = self.tips.iter().map(radial).sum::<Real>() / n;
+        let reach = hand_size(model);
+        if r.is_nan() || r <= 0.02 * reach {
+            r = 0.15 * reach;
+        }
+        let size_of = |r: Real| match shape {
+            Shape::Sphere => vec![r],
+            Shape::Cube => vec![2.0 * r; 3],
+            Shape::Cylinder => vec![r, 2.0 * r + spread.max(0.0)],
+            // Refused above.
+            Shape::Mesh => vec![1.0],
+        };
+        let open = model.kinematics(pose, q)?;
+        let mut solid = Solid { shape, center: *center, size: size_of(r), rotation: *rotation, mesh: None };
+        let need = CLEARANCE * r;
+        for _ in 0..60 {
+            if clearance(&open, model.fingers.len(), &solid) >= need {
+                break;
+            }
+            r *= SHRINK;
+            solid.size = size_of(r);
+        }
+        Ok(solid.size)
+    }
+}
+
+/// The smallest signed distance from `solid` of the links of the hand at `kin`
+/// (negative when a link is inside), sampled at [`LINK_SAMPLES`] points per link.
+fn clearance(kin: &HandKinematics, fingers: usize, solid: &Solid) -> Real {
+    let mut d = Real::INFINITY;
+    for f in 0..fingers {
+        let pts = kin.joint_positions(f);
+        for w in pts.windows(2) {
+            for i in 0..=LINK_SAMPLES {
+                let t = i as Real / LINK_SAMPLES as Real;
+                d = d.min(solid.signed_distance(&(w[0] + (w[1] - w[0]) * t)));
+            }
+        }
+        if let [only] = pts.as_slice() {
+            d = d.min(solid.signed_distance(only));
+        }
+    }
+    d
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn cube() -> Solid {
-        Solid { shape: Shape::Cube, center: Vec3::new(1.0, 2.0, 3.0), size: vec![50.0], rotation: Mat3::identity() }
+        Solid {
+            shape: Shape::Cube,
+            center: Vec3::new(1.0, 2.0, 3.0),
+            size: vec![50.0],
+            rotation: Mat3::identity(),
+            mesh: None,
+        }
     }
 
     #[test]
@@ -237,7 +514,13 @@ mod tests {
 
     #[test]
     fn sphere_distance() {
-        let s = Solid { shape: Shape::Sphere, center: Vec3::zeros(), size: vec![10.0], rotation: Mat3::identity() };
+        let s = Solid {
+            shape: Shape::Sphere,
+            center: Vec3::zeros(),
+            size: vec![10.0],
+            rotation: Mat3::identity(),
+            mesh: None,
+        };
         assert!((s.signed_distance(&Vec3::new(0.0, 12.0, 0.0)) - 2.0).abs() < 1e-12);
         assert!((s.inward_normal(&Vec3::new(0.0, 12.0, 0.0)) - Vec3::new(0.0, -1.0, 0.0)).norm() < 1e-12);
     }
