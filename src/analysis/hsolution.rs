@@ -177,7 +177,28 @@ fn kernel_by_parametrisation(g: &Grasp, rows: &[(usize, usize); 8], opts: &Optio
     if !crate::math::all_finite(&k) {
         return None;
     }
-    Some(k.qr().q())
+    Some(orthonormal_columns(k))
+}
+
+/// The columns of `k` (full column rank) orthonormalised in order by Gram-Schmidt, each
+/// column projected out twice ("twice is enough" for orthogonality to round-off).
+fn orthonormal_columns(mut k: Mat) -> Mat {
+    for c in 0..k.ncols() {
+        let (done, mut rest) = k.columns_range_pair_mut(0..c, c..);
+        let mut col = rest.column_mut(0);
+        for _ in 0..2 {
+            for p in 0..c {
+                let q = done.column(p);
+                let d = q.dot(&col);
+                col.axpy(-d, &q, 1.0);
+            }
+        }
+        let n = col.norm();
+        if n > 0.0 {
+            col /= n;
+        }
+    }
+    k
 }
 
 /// `SGquasistaticHsolution`.
