@@ -430,14 +430,13 @@ export class SyngraspApp {
   }
 
   /**
-   * A solid of `shape` ('sphere', 'cube', 'cylinder') that fits inside the hand at its
-   * posture, centred at the object centre (page_defaults::default_solid): the object
+   * A solid of `shape` ('sphere', 'cube', 'cylinder') where the open hand can close on
+   * it, sized to the hand's aperture (page_defaults::default_solid): the object
    * {shape, center, size, euler_deg} for Session.set_object.
    */
   defaultObject(shape) {
     const s = this.#need();
-    const extent = JSON.parse(this.#call(() => s.state_json())).hand_extent;
-    return JSON.parse(this.#call(() => wasm.default_object(shape, s.report_json(), extent)));
+    return JSON.parse(this.#call(() => wasm.default_object(shape, s.scene_json())));
   }
 
   /** The scene (JSON text) of built-in hand `name` with a contact at every fingertip. */

@@ -19,17 +19,16 @@ pub fn layer_list() -> String {
     layers::list_json().to_string()
 }
 
-/// A default solid of `shape` (`sphere`, `cube`, `cylinder`) for the grasp of
-/// `report_json` (the session's report) with the hand's extent `hand_extent` (the
-/// state's): centred at the object centre (or the fingertips' centroid), as large as fits
-/// inside the hand (`page_defaults::default_solid`). Returns the object as JSON
-/// `{"shape", "center", "size", "euler_deg"}`, for `Session::set_object`.
+/// A default solid of `shape` (`sphere`, `cube`, `cylinder`) for the scene of
+/// `scene_json` (the session's scene): where its open hand can close on it, as large as
+/// the open hand clears (`page_defaults::default_solid`, `objects::default_placement`).
+/// Returns the object as JSON `{"shape", "center", "size", "euler_deg"}`, for
+/// `Session::set_object`.
 #[wasm_bindgen]
-pub fn default_object(shape: &str, report_json: &str, hand_extent: f64) -> Result<String, JsError> {
+pub fn default_object(shape: &str, scene_json: &str) -> Result<String, JsError> {
     let shape = page_defaults::shape_named(shape).map_err(js_error)?;
-    let geo =
-        page_defaults::HandGeometry::from_report(&parse(report_json, "the report")?, hand_extent).map_err(js_error)?;
-    Ok(page_defaults::default_solid(shape, &geo, &Default::default()).to_json().to_string())
+    let scene = crate::scene::Scene::from_json(scene_json).map_err(js_error)?;
+    page_defaults::default_solid(shape, &scene).map(|d| d.to_json().to_string()).map_err(js_error)
 }
 
 /// The scene (JSON text) of built-in hand `name` with a contact at every fingertip

@@ -162,7 +162,7 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
 
   shapeSelect.addEventListener('change', () => {
     const shape = shapeSelect.value;
-    // A solid that fits inside the hand at its posture (computed by the engine).
+    // A solid the open hand can close on, sized to its aperture (computed by the engine).
     try {
       const o = shape === 'none' ? { shape } : app.defaultObject(shape);
       run((s) => s.set_object(JSON.stringify(o)));
