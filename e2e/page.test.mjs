@@ -1288,6 +1288,230 @@ test('the layout: panels beside the view on a laptop, below it on a tablet', asy
   await narrow.context().close();
 });
 
+/** Waits until the address bar holds the current scene (its share fragment, or its localStorage key). */
+async function waitForAddress(page) {
+  await page.waitForFunction(
+    () => {
+      const want = window.syngrasp.shareUrl().split('#')[1];
+      const have = location.hash.slice(1);
+      if (have.startsWith('local.')) return localStorage.getItem(`syngrasp.scene.${have.slice(6)}`) === want;
+      return have === want;
+    },
+    null,
+    { timeout: 5000 },
+  );
+}
+
+/** Adds a soft-finger contact on the middle finger's first link with the real mouse. */
+async function addContactByMouse(page) {
+  await tab(page, 'grasp');
+  await page.selectOption('#add-finger', '2');
+  await page.selectOption('#add-place', '1');
+  await page.fill('#add-alpha', '0.5');
+  await page.selectOption('#add-type', 'soft_finger');
+  await page.click('#add-contact');
+}
+
+test('nothing is lost: the address bar follows every edit, and a reload reopens the scene exactly', async () => {
+  const page = await openReady();
+  const url0 = await page.evaluate(() => location.href);
+  await dragSlider(page, '#joint-5', 0.8, 8);
+  await frames(page);
+  await addContactByMouse(page);
+  await waitForAddress(page);
+  const sceneBefore = await scene(page);
+  const reportBefore = await report(page);
+  assert.equal(reportBefore.nc, 6, 'the contact was added');
+  const url = await page.evaluate(() => location.href);
+  assert.notEqual(url, url0, 'the address changed');
+  assert.ok(url.includes('#s1.'), 'the address holds the share fragment');
+  assert.equal(await isVisible(page, '#stored-notice'), false, 'a small scene needs no notice');
+  // Only a few writes of the address: not one per drag frame.
+  await page.reload();
+  await page.waitForFunction(() => window.syngrasp);
+  await page.evaluate(() => window.syngrasp.ready);
+  assert.deepEqual(await scene(page), sceneBefore, 'the same scene after the reload');
+  assert.deepEqual(await report(page), reportBefore, 'the same report after the reload');
+  noErrors(page);
+  await page.context().close();
+});
+
+test('the address bar is written at most once per 500 ms during a drag', async () => {
+  const page = await openReady('', [
+    () => {
+      window.__writes = [];
+      const orig = history.replaceState.bind(history);
+      history.replaceState = (...a) => {
+        window.__writes.push(performance.now());
+        return orig(...a);
+      };
+    },
+  ]);
+  await page.evaluate(() => {
+    window.__writes.length = 0;
+  });
+  await dragSlider(page, '#synergy-0', 0.9, 40);
+  await waitForAddress(page);
+  const writes = await page.evaluate(() => window.__writes);
+  assert.ok(writes.length >= 1 && writes.length <= 2, `${writes.length} writes for one drag`);
+  for (let i = 1; i < writes.length; i += 1) assert.ok(writes[i] - writes[i - 1] >= 450, 'at most one per 500 ms');
+  noErrors(page);
+  await page.context().close();
+});
+
+test('a scene too large for the address is kept in localStorage, with a notice, and reopens on reload', async () => {
+  const page = await openReady('?urlmax=100');
+  await addContactByMouse(page);
+  await waitForAddress(page);
+  const hash = await page.evaluate(() => location.hash);
+  assert.match(hash, /^#local\./, 'the fragment names the stored scene');
+  assert.equal(await isVisible(page, '#stored-notice'), true, 'the page says so');
+  assert.match(await page.locator('#stored-notice').textContent(), /too large for the address bar/);
+  const sceneBefore = await scene(page);
+  const reportBefore = await report(page);
+  await page.reload();
+  await page.waitForFunction(() => window.syngrasp);
+  await page.evaluate(() => window.syngrasp.ready);
+  assert.deepEqual(await scene(page), sceneBefore, 'the same scene after the reload');
+  assert.deepEqual(await report(page), reportBefore, 'the same report after the reload');
+  assert.equal(await isVisible(page, '#stored-notice'), true, 'the notice is shown again');
+  noErrors(page);
+  await page.context().close();
+});
+
+test('undo and redo: Ctrl+Z brings a removed contact back, Ctrl+Y removes it again; a drag is one step', async () => {
+  const page = await openReady();
+  assert.equal(await page.locator('#undo').isDisabled(), true, 'nothing to undo at first');
+  assert.equal(await page.locator('#redo').isDisabled(), true, 'nothing to redo at first');
+  const scene0 = await scene(page);
+  await tab(page, 'grasp');
+  await page.click('#contacts-body tr[data-index="0"] button.remove');
+  const scene1 = await scene(page);
+  assert.equal(scene1.contacts.length, scene0.contacts.length - 1, 'the contact is gone');
+  await page.waitForFunction(() => !document.getElementById('undo').disabled);
+  await page.locator('#view').click({ position: { x: 5, y: 5 } }); // focus outside any text field
+  await page.keyboard.press('Control+z');
+  assert.deepEqual(await scene(page), scene0, 'Ctrl+Z brings the contact back');
+  assert.equal(await page.locator('#contacts-body tr').count(), scene0.contacts.length, 'and the list shows it');
+  assert.equal(await page.locator('#redo').isDisabled(), false, 'redo is possible');
+  await page.keyboard.press('Control+y');
+  assert.deepEqual(await scene(page), scene1, 'Ctrl+Y removes it again');
+  await page.keyboard.press('Control+z');
+  assert.deepEqual(await scene(page), scene0);
+  await page.keyboard.press('Control+Shift+z');
+  assert.deepEqual(await scene(page), scene1, 'Ctrl+Shift+Z redoes too');
+  // A slider drag of many frames undoes in one step.
+  await tab(page, 'hand');
+  const beforeDrag = await scene(page);
+  await dragSlider(page, '#synergy-0', 0.85, 20);
+  await frames(page);
+  const afterDrag = await scene(page);
+  assert.notDeepEqual(afterDrag, beforeDrag, 'the drag changed the scene');
+  await page.click('#undo');
+  assert.deepEqual(await scene(page), beforeDrag, 'one Undo takes the whole drag back');
+  const r = await page.evaluate(() => window.syngrasp.undo());
+  assert.deepEqual(await scene(page), scene0, 'undo() goes on to the removal');
+  assert.equal(r.nc, scene0.contacts.length, 'undo() resolves with the report');
+  const r2 = await page.evaluate(() => window.syngrasp.redo());
+  assert.equal(r2.nc, scene1.contacts.length, 'redo() resolves with the report');
+  await page.click('#redo');
+  assert.deepEqual(await scene(page), afterDrag, 'Redo brings the drag back');
+  assert.equal(await page.locator('#redo').isDisabled(), true, 'nothing more to redo');
+  // In a text field Ctrl+Z is the field's own.
+  await tab(page, 'grasp');
+  await page.selectOption('#add-place', '1');
+  await page.click('#add-alpha');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'add-alpha');
+  await page.keyboard.press('Control+z');
+  assert.deepEqual(await scene(page), afterDrag, 'Ctrl+Z in a text field does not undo the scene');
+  noErrors(page);
+  await page.context().close();
+});
+
+test('every number is explained: the analysis panel and the inspector carry data-explain and a title of 30+ characters', async () => {
+  const page = await openReady();
+  const required = [
+    'quality.mev',
+    'quality.gii',
+    'quality.msvg',
+    'quality.dtsc',
+    'quality.uot',
+    'force_closure',
+    'epsilon_l1',
+    'epsilon_linf',
+    'dim_E',
+    'dim_Es',
+    'rigid_body_motions',
+    'grasp_stiffness',
+    'friction_check',
+    'kinematic_ellipsoid',
+    'force_ellipsoid',
+    'nq',
+    'nz',
+    'nc',
+    'nl',
+  ];
+  const check = () =>
+    page.evaluate(() => {
+      const bad = [];
+      for (const el of document.querySelectorAll('[data-explain]')) {
+        if ((el.title || '').length < 30) bad.push(`${el.dataset.explain}: title "${el.title}"`);
+        const d = el.getAttribute('aria-describedby');
+        if (d && (document.getElementById(d)?.textContent || '').length < 30)
+          bad.push(`${el.dataset.explain}: describedby ${d}`);
+      }
+      // Every shown number of the analysis panel is inside (or is) an explained element.
+      for (const el of document.querySelectorAll('#analysis [data-key], #analysis .counts dd')) {
+        if (!el.closest('[data-explain]')) bad.push(`unexplained ${el.dataset.key ?? el.id}`);
+      }
+      return {
+        bad,
+        keys: [...new Set([...document.querySelectorAll('[data-explain]')].map((e) => e.dataset.explain))],
+      };
+    });
+  const { bad, keys } = await check();
+  assert.deepEqual(bad, [], 'every explained element has a text');
+  for (const k of required) assert.ok(keys.includes(k), `${k} is explained`);
+  // The texts are visible on hover as the title.
+  const mev = page.locator('#card-quality [data-key="quality.mev"]');
+  assert.match(await mev.getAttribute('title'), /larger is better/i);
+  // The inspector: every matrix, selected in turn with the keyboard-reachable select.
+  await tab(page, 'inspector');
+  for (const name of ['G', 'J', 'E', 'Es', 'K', 'P', 'V', 'Q', 'Y', 'S', 'H', 'Urb']) {
+    await page.selectOption('#inspector-matrix', name);
+    const got = await page.evaluate(() => {
+      const m = document.getElementById('inspector-meaning');
+      const o = document.getElementById('inspector-matrix').selectedOptions[0];
+      return { key: m.dataset.explain, title: m.title, option: o.dataset.explain, optionTitle: o.title };
+    });
+    assert.equal(got.key, `matrix.${name}`, `${name}: the meaning is explained`);
+    assert.equal(got.option, `matrix.${name}`, `${name}: its option is explained`);
+    assert.ok(got.title.length >= 30 && got.optionTitle.length >= 30, `${name}: a long enough text`);
+  }
+  const after = await check();
+  assert.deepEqual(after.bad, [], 'still every explained element has a text');
+  noErrors(page);
+  await page.context().close();
+});
+
+test('the embed view (?embed=1) shows the view large with the legend and the key numbers, without the editing panels', async () => {
+  const page = await openReady('?embed=1');
+  const width = await page.evaluate(() => document.documentElement.clientWidth);
+  const view = await page.locator('#view').boundingBox();
+  assert.ok(view.width >= 0.6 * width, `the view is ${view.width} of ${width} px wide`);
+  assert.equal(await isVisible(page, '#legend'), true, 'the legend is shown');
+  assert.equal(await isVisible(page, '#card-quality'), true, 'the quality indices are shown');
+  assert.equal(await isVisible(page, '#card-wrench'), true, 'the wrench-space quality is shown');
+  assert.equal(await isVisible(page, '.controls'), false, 'no editing panels');
+  assert.equal(await isVisible(page, '#share'), false, 'no scene buttons');
+  assert.equal(await isVisible(page, '#pick-mode'), false, 'no contact picking');
+  assert.deepEqual(await shownQuality(page), (await report(page)).quality, 'the numbers are the report’s');
+  assertHandDrawn(await canvasStats(page), { contacts: true });
+  await shot(page, 'embed');
+  noErrors(page);
+  await page.context().close();
+});
+
 test('without WebGL2 the page says so in plain words (and still analyses)', async () => {
   const noWebgl2 = () => {
     const get = HTMLCanvasElement.prototype.getContext;

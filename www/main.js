@@ -2,19 +2,26 @@
 // default scene), builds the panels and publishes `window.syngrasp` (README, "The page").
 // Text that comes from a scene, a file or the engine is only ever set with textContent.
 
+import { LOCAL_PREFIX, loadStoredFragment, SceneHistory } from './scene-history.js';
 import { SyngraspApp } from './syngrasp-app.js';
 import { createAnalysisPanel } from './ui/analysis-panel.js';
 import { $, download, fill, h } from './ui/dom.js';
 import { createExamplesPanel } from './ui/examples-panel.js';
+import { installExplanations } from './ui/explain.js';
 import { createGraspPanel } from './ui/grasp-panel.js';
 import { createHandPanel } from './ui/hand-panel.js';
 import { createInspector } from './ui/inspector.js';
 import { createPlannerPanel } from './ui/planner-panel.js';
+import { readUrlFlags } from './url-flags.js';
 
 const canvas = $('view');
+// The embed view (?embed=1, README "Embedding"): the view, its legend and the key numbers only.
+if (readUrlFlags().embed) document.body.classList.add('embed');
 
 let app = null;
 let panels = null;
+/** Undo, redo and the address bar (scene-history.js); made once the first scene is open. */
+let sceneHistory = null;
 let resolveReady;
 let rejectReady;
 const ready = new Promise((resolve, reject) => {
@@ -83,6 +90,18 @@ window.syngrasp = Object.freeze({
   analysisCount: () => need().analysisCount(),
   pick: (x, y) => need().pick(x, y),
   project: (p) => need().project(p),
+  /** Goes one edit back (resolves with the report; unchanged when there is nothing to undo). */
+  undo: async () => {
+    need();
+    sceneHistory.undo();
+    return app.report();
+  },
+  /** Goes one undone edit forward again (resolves with the report). */
+  redo: async () => {
+    need();
+    sceneHistory.redo();
+    return app.report();
+  },
 });
 
 function showMessage(text) {
@@ -190,6 +209,18 @@ function setupTabs(onShow) {
 
 /** Opens the scene of `fragment`, or the default scene (with a visible message) when it cannot be decoded or analysed. */
 function openFragment(fragment) {
+  if (fragment.startsWith(LOCAL_PREFIX)) {
+    const stored = loadStoredFragment(fragment.slice(LOCAL_PREFIX.length));
+    if (stored === null) {
+      showMessage(
+        'This link names a scene that was kept in this browser’s storage (too large for an address), and it is no longer there. Showing the default scene instead.',
+      );
+      app.load(app.defaultScene());
+      return;
+    }
+    showStoredNotice(fragment.slice(LOCAL_PREFIX.length));
+    fragment = stored;
+  }
   if (fragment) {
     try {
       app.load(app.decodeShare(fragment));
@@ -199,6 +230,60 @@ function openFragment(fragment) {
     }
   }
   app.load(app.defaultScene());
+}
+
+/** Says (or stops saying) that the address names a scene kept in localStorage under `key`. */
+function showStoredNotice(key, error = null) {
+  const notice = $('stored-notice');
+  if (error) {
+    notice.textContent = `This scene is too large for the address bar and could not be kept in this browser’s storage (${error.message}): export it as JSON to keep it.`;
+    notice.hidden = false;
+    return;
+  }
+  notice.hidden = !key;
+  notice.textContent = key
+    ? `This scene is too large for the address bar: it is kept in this browser’s storage (key ${key}), and the address points to it. The link works only in this browser; export the scene as JSON to share it.`
+    : '';
+}
+
+/** Whether keyboard focus is in a text field (where Ctrl+Z edits the text). */
+function inTextField(el) {
+  if (!el) return false;
+  if (el.isContentEditable || el.tagName === 'TEXTAREA' || el.tagName === 'SELECT') return true;
+  if (el.tagName !== 'INPUT') return false;
+  return !['range', 'checkbox', 'radio', 'button', 'submit', 'reset', 'color', 'file'].includes(el.type);
+}
+
+function setupHistory() {
+  sceneHistory = new SceneHistory(app, {
+    isInteracting: () => app.interacting,
+    onStored: (key, error) => showStoredNotice(key, error),
+    onHistory: ({ canUndo, canRedo }) => {
+      $('undo').disabled = !canUndo;
+      $('redo').disabled = !canRedo;
+    },
+    urlMax: readUrlFlags().urlMax,
+  });
+  const run = (f) => {
+    try {
+      f();
+    } catch (e) {
+      onError(e);
+    }
+  };
+  $('undo').addEventListener('click', () => run(() => sceneHistory.undo()));
+  $('redo').addEventListener('click', () => run(() => sceneHistory.redo()));
+  document.addEventListener('keydown', (e) => {
+    if (!(e.ctrlKey || e.metaKey) || e.altKey || inTextField(document.activeElement)) return;
+    const key = e.key.toLowerCase();
+    if (key === 'z' && !e.shiftKey) {
+      e.preventDefault();
+      run(() => sceneHistory.undo());
+    } else if ((key === 'z' && e.shiftKey) || (key === 'y' && !e.shiftKey)) {
+      e.preventDefault();
+      run(() => sceneHistory.redo());
+    }
+  });
 }
 
 async function share() {
@@ -261,12 +346,14 @@ function onChange(kind) {
   }
   showLegend();
   panels.analysis.update(app.summary(), state);
+  if (kind !== 'layers') sceneHistory?.changed();
   // The inspector parses the whole report: not on every slider frame.
   clearTimeout(inspectorTimer);
   inspectorTimer = setTimeout(() => panels?.inspector.update(), kind === 'analysis' ? 150 : 0);
 }
 
 async function boot() {
+  installExplanations();
   $('message-close').addEventListener('click', () => {
     $('message').hidden = true;
   });
@@ -311,6 +398,7 @@ async function boot() {
     return;
   }
   buildLayers();
+  setupHistory();
   $('reset-view').addEventListener('click', () => {
     try {
       app.resetView();

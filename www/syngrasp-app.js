@@ -263,6 +263,11 @@ export class SyngraspApp {
     this.#ix.refresh(Boolean(this.#viewer) && !this.#panic);
   }
 
+  /** Whether a slider is being dragged or stepped by keys (its edit has not settled). */
+  get interacting() {
+    return this.#ix.slider || this.#ix.keyStepping;
+  }
+
   /** Whether frames are drafts now (a slider or the camera is being dragged). */
   get draft() {
     return this.#ix.draft;

@@ -4,6 +4,8 @@
 //   ?aa=0 | ?aa=1     force antialiasing off or on (else: off on software renderers)
 //   ?keysettle=ms     how long arrow-key steps on a slider stay drafts after the last key
 //   ?wheelsettle=ms   how long a wheel zoom stays a draft after the last wheel step
+//   ?urlmax=chars     the longest share fragment kept in the address bar (longer: localStorage)
+//   ?embed=1          the embed view: the 3-D view, its legend and the key numbers only
 
 /**
  * Draft frames while the user drags a slider or the camera: the viewer draws them at this
@@ -23,11 +25,14 @@ export const KEY_SETTLE_MS = 300;
 /** A wheel zoom stays a draft until the wheel has been still this long (ms). */
 export const WHEEL_SETTLE_MS = 150;
 
+/** A share fragment longer than this (characters) is kept in localStorage, not in the address. */
+export const URL_MAX_CHARS = 32 * 1024;
+
 /**
  * The flags of an address's query string (`location.search` by default), each with its
  * default when absent or invalid: `antialias` (true, false, or null: decide from the
- * renderer), `draftScale` (0 < s <= 1), `draftStretch`, `keySettleMs`, `wheelSettleMs`
- * (positive).
+ * renderer), `draftScale` (0 < s <= 1), `draftStretch`, `keySettleMs`, `wheelSettleMs`,
+ * `urlMax` (positive), `embed`.
  */
 export function readUrlFlags(search = location.search) {
   const p = new URLSearchParams(search);
@@ -43,5 +48,7 @@ export function readUrlFlags(search = location.search) {
     draftStretch: p.get('draftfit') === 'stretch',
     keySettleMs: ms('keysettle', KEY_SETTLE_MS),
     wheelSettleMs: ms('wheelsettle', WHEEL_SETTLE_MS),
+    urlMax: ms('urlmax', URL_MAX_CHARS),
+    embed: p.get('embed') === '1',
   });
 }
