@@ -4,6 +4,7 @@
 // to report()'s); every shown value keeps its exact number in data-value.
 
 import { $, fill, fmt, h, num } from './dom.js';
+import { explain, explainId, explainKeyOf, explainProps, explanation } from './explain.js';
 
 const QUALITY = [
   ['mev', 'MEV', 'manipulability ellipsoid volume, ∏σ(Ho)', 'larger'],
@@ -53,6 +54,8 @@ class Slots {
       () => {
         const el = num(x, digits);
         el.dataset.key = key;
+        const ek = explainKeyOf(key);
+        if (ek) explain(el, ek);
         return el;
       },
       (el) => {
@@ -65,9 +68,14 @@ class Slots {
 
   /** A ✓/✗ mark with data-key and data-value. */
   yesNo(key, v, yes = 'yes', no = 'no', short = false) {
+    const ek = explainKeyOf(key);
     const show = (el) => {
       el.className = v ? 'ok' : 'bad';
-      el.title = v ? yes : no;
+      el.title = ek ? `${v ? yes : no}. ${explanation(ek)}` : v ? yes : no;
+      if (ek) {
+        el.dataset.explain = ek;
+        el.setAttribute('aria-describedby', explainId(ek));
+      }
       el.dataset.value = String(v);
       el.textContent = short ? (v ? '✓' : '✗') : v ? `✓ ${yes}` : `✗ ${no}`;
     };
@@ -116,6 +124,13 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
       const el = $(id);
       if (el.textContent !== t) el.textContent = t;
     };
+    for (const k of ['hand', 'nq', 'nz', 'nc', 'nl']) {
+      const dd = $(`summary-${k}`);
+      if (!dd.dataset.explain) {
+        explain(dd, k);
+        explain(dd.previousElementSibling, k);
+      }
+    }
     set('summary-hand', state.hand.builtin ? String(state.hand.model) : String(state.hand.name));
     set('summary-nq', String(summary.nq));
     set('summary-nz', String(summary.nz));
@@ -170,7 +185,7 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
             QUALITY.map(([k, name, what, better]) =>
               h(
                 'tr',
-                { title: what },
+                explainProps(`quality.${k}`),
                 h('th', { scope: 'row' }, h('abbr', { title: what }, name)),
                 h('td', {}, keyed(`quality.${k}`, q[k])),
                 h('td', {}, keyed(`quality_JS.${k}`, qjs[k])),
@@ -194,11 +209,11 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
               h(
                 'dl',
                 {},
-                h('dt', {}, 'force closure'),
+                h('dt', explainProps('force_closure'), 'force closure'),
                 h('dd', {}, yesNo('wrench.force_closure', w.force_closure)),
-                h('dt', {}, 'ε (L1)'),
+                h('dt', explainProps('epsilon_l1'), 'ε (L1)'),
                 h('dd', {}, keyed('wrench.epsilon', w.epsilon)),
-                h('dt', {}, 'ε (L∞)'),
+                h('dt', explainProps('epsilon_linf'), 'ε (L∞)'),
                 h(
                   'dd',
                   {},
@@ -206,17 +221,17 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
                     ? keyed('wrench.epsilon_linf', w.epsilon_linf.value)
                     : h(
                         'span',
-                        {},
+                        explainProps('epsilon_linf'),
                         text(
                           'wrench.epsilon_linf_range',
                           w.epsilon_linf ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}` : '–',
                         ),
                       ),
                 ),
-                h('dt', {}, 'cones'),
+                h('dt', explainProps('wrench_cones'), 'cones'),
                 h(
                   'dd',
-                  { class: 'note' },
+                  { class: 'note', ...explainProps('wrench_cones') },
                   text(
                     'wrench.cones',
                     `μ = ${fmt(w.mu)}, ${w.cone_edges} edges, hard-finger; torque scale ${fmt(w.torque_scale)} mm`,
@@ -238,15 +253,11 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
         h(
           'dl',
           {},
-          h('dt', { title: 'columns of E = R(N(G)) ∩ R([J, G′]) (SGgraspAnalysis)' }, 'internal forces, dim E'),
+          h('dt', explainProps('dim_E'), 'internal forces, dim E'),
           h('dd', {}, keyed('internal_forces', summary.internal_forces)),
-          h(
-            'dt',
-            { title: 'dim R(P): the internal forces the synergies control (eq. 9)' },
-            'controllable internal forces, dim Es',
-          ),
+          h('dt', explainProps('dim_Es'), 'controllable internal forces, dim Es'),
           h('dd', {}, keyed('controllable_internal_forces', summary.controllable_internal_forces)),
-          h('dt', { title: 'object motions without contact-force change (SGrbMotions)' }, 'rigid-body motions'),
+          h('dt', explainProps('rigid_body_motions'), 'rigid-body motions'),
           h('dd', {}, keyed('rigid_body_motions', summary.rigid_body_motions)),
         ),
       ),
@@ -262,11 +273,11 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
               h(
                 'dl',
                 {},
-                h('dt', {}, 'every contact inside its cone and bounds'),
+                h('dt', explainProps('friction_check'), 'every contact inside its cone and bounds'),
                 h('dd', {}, yesNo('contact_forces.feasible', cf.feasible)),
-                h('dt', {}, 'cost (SGVcost)'),
+                h('dt', explainProps('contact_forces_cost'), 'cost (SGVcost)'),
                 h('dd', {}, keyed('contact_forces.cost', cf.cost)),
-                h('dt', {}, 'joint effort |J′λ|'),
+                h('dt', explainProps('joint_effort'), 'joint effort |J′λ|'),
                 h('dd', {}, keyed('contact_forces.joint_effort', cf.joint_effort)),
               ),
               h(
@@ -279,7 +290,7 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
               ),
               h(
                 'table',
-                { class: 'forces' },
+                { class: 'forces', ...explainProps('contact_force') },
                 h(
                   'thead',
                   {},
@@ -325,11 +336,12 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
     const ellipsoid = (e, role, label, unit) => {
       const c = colors()[role];
       slots.shape(`${role}:${c ?? ''}`);
+      const ek = role === 'KinematicEllipsoid' ? 'kinematic_ellipsoid' : 'force_ellipsoid';
       return [
-        h('dt', {}, c ? h('span', { class: 'swatch', style: { backgroundColor: c } }) : null, label),
+        h('dt', explainProps(ek), c ? h('span', { class: 'swatch', style: { backgroundColor: c } }) : null, label),
         h(
           'dd',
-          {},
+          explainProps(ek),
           e
             ? [
                 keyed(`${role}.0`, e.semi_axes[0], 3),
@@ -372,7 +384,7 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
         K
           ? h(
               'table',
-              { class: 'matrix', 'aria-label': 'grasp stiffness, 6 by 6' },
+              { class: 'matrix', 'aria-label': 'grasp stiffness, 6 by 6', ...explainProps('grasp_stiffness') },
               h(
                 'thead',
                 {},

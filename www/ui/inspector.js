@@ -2,6 +2,7 @@
 // meaning, as a table, copied as CSV or JSON.
 
 import { copyText, fill, fmt, h, select } from './dom.js';
+import { explain } from './explain.js';
 
 export const MATRICES = [
   ['G', (r) => r.G, 'Grasp matrix (6 × nl): the object wrench w = G λ (force, then torque) of the contact forces λ.'],
@@ -55,6 +56,7 @@ export function createInspector(root, app, { onStatus }) {
     'G',
     { id: 'inspector-matrix' },
   );
+  for (const option of which.options) explain(option, `matrix.${option.value}`);
   const meaning = h('p', { id: 'inspector-meaning' });
   const shape = h('p', { id: 'inspector-shape', class: 'note' });
   const tableBox = h('div', {
@@ -96,8 +98,10 @@ export function createInspector(root, app, { onStatus }) {
 
   function update() {
     if (!visible) return;
-    const { meaning: text, m } = current();
+    const { name, meaning: text, m } = current();
     meaning.textContent = text;
+    explain(meaning, `matrix.${name}`);
+    explain(tableBox, `matrix.${name}`);
     if (!m) {
       shape.textContent = 'Undefined for this grasp (see the notes of the analysis).';
       fill(tableBox);
