@@ -85,6 +85,7 @@ pub fn planner_scene() -> Scene {
         center: crate::math::Vec3::new(-10.0, 60.0, -40.0),
         size: vec![50.0],
         rotation: crate::math::Mat3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c),
+        mesh: None,
     });
     scene
 }
@@ -116,6 +117,54 @@ pub fn planner_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value>
         by_n.push(json!({ "pregrasps": n, "planner_s": run(n, reps.div_ceil(4).max(1))? }));
     }
     Ok(json!({ "planner_n10_s": n10, "planner_n50_s": n50, "planner_by_pregrasps": by_n, "candidates_seen": sink > 0 }))
+}
+
+/// The page session's costs on [`reference_scene`] (milliseconds to microseconds): a
+/// synergy-slider edit with the analysis panel's summary serialised
+/// (`session_set_synergy_us`), and opening a session from scene JSON and serialising its
+/// report (`session_open_and_report_json_us`).
+pub fn session_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+    let scene = reference_scene()?;
+    let mut session = crate::interaction::Session::from_json(&scene.to_json())?;
+    let mut k = 0usize;
+    let mut err = None;
+    let edit = median_ms(clock, 3, reps.max(1), &mut || {
+        k += 1;
+        let z = 0.2 * ((k as f64) * 0.7).sin();
+        if let Err(e) = session.set_synergy(0, z) {
+            err = Some(e);
+        }
+        std::hint::black_box(serde_json::to_string(&session.summary()).map(|s| s.len()).unwrap_or(0));
+    });
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let report = median_ms(clock, 1, reps.clamp(1, 50), &mut || {
+        if let Ok(mut s) = crate::interaction::Session::from_json(&scene.to_json()) {
+            std::hint::black_box(s.report_json().len());
+        }
+    });
+    Ok(json!({ "session_set_synergy_us": edit * 1000.0, "session_open_and_report_json_us": report * 1000.0 }))
+}
+
+/// Adds the keys of `more` to `v` (both JSON objects).
+fn merge(v: &mut Value, more: Value) {
+    if let (Some(o), Value::Object(m)) = (v.as_object_mut(), more) {
+        o.extend(m);
+    }
+}
+
+/// The page's benchmarks: [`analysis_benchmarks`], [`session_benchmarks`] and
+/// [`planner_benchmarks`] (`reps / 20` runs, 3 to 11), with a note on the clock.
+pub fn page_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+    let reps = reps.max(1);
+    let mut v = analysis_benchmarks(clock, reps)?;
+    let session = session_benchmarks(clock, reps)?;
+    let planner = planner_benchmarks(clock, (reps / 20).clamp(3, 11))?;
+    merge(&mut v, planner);
+    merge(&mut v, session);
+    merge(&mut v, json!({ "clock": "performance.now() (browsers coarsen it, e.g. to 0.1 ms or 5 us)" }));
+    Ok(v)
 }
 
 /// Analysis timings on the reference scene and against the number of contacts and
@@ -181,5 +230,50 @@ pub fn analysis_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value
         "repetitions": reps,
         "toolbox_reference": { "maps_stiffness_quality_us": 1290.0, "planner_n50_s": 28.0, "source": "SynGrasp 2.2 under GNU Octave 7.3, same kind of machine (issue 6)" },
         "checksum": sink.is_finite(),
+    }))
+}
+
+/// Robot-hand figures (`syngrasp bench --robot`): the import of the Allegro URDF (parse,
+/// tree, model), and the whole analysis (`report::analyze`) of a 16-joint robot hand
+/// (Allegro, four fingertip contacts) against the paradigmatic hand's with four fingertip
+/// contacts, median ms over `reps` samples.
+pub fn robot_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+    use crate::robot::{import, Format, ImportOptions, BUNDLED};
+    let (_, _, path, text) = BUNDLED[0];
+    let opts = ImportOptions { file: path, ..Default::default() };
+    let mut n = 0usize;
+    let import_ms = median_ms(clock, 3, reps.max(1), &mut || {
+        n += import(Format::Urdf, text, &opts).map(|h| h.model.nq()).unwrap_or(0);
+    });
+    std::hint::black_box(n);
+    let tips: Vec<Value> = ["link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip"]
+        .iter()
+        .map(|l| json!({ "link": l, "point": [0, 0, 0] }))
+        .collect();
+    let allegro = Scene::from_value(&json!({
+        "version": 1,
+        "hand": { "urdf": path },
+        "q": [0.0, 0.3, 0.3, 0.3, 0.0, 0.3, 0.3, 0.3, 0.0, 0.3, 0.3, 0.3, 0.5, 0.3, 0.3, 0.3],
+        "contacts": tips,
+    }))?;
+    let mut para = Scene::new(HandSpec::Builtin("paradigmatic".into()));
+    para.q = Some(vec![0.3; 20]);
+    para.contacts =
+        (0..4).map(|f| ContactSpec { finger: f, place: ContactPlace::Tip, kind: ContactType::HardFinger }).collect();
+    let time = |s: &Scene| -> Result<f64> {
+        crate::report::analyze(s)?;
+        let mut sink = 0usize;
+        let ms = median_ms(clock, 2, reps.max(1), &mut || {
+            sink += crate::report::analyze(s).map(|r| r.grasp.nq()).unwrap_or(0);
+        });
+        std::hint::black_box(sink);
+        Ok(ms)
+    };
+    let allegro_ms = time(&allegro)?;
+    let para_ms = time(&para)?;
+    Ok(json!({
+        "robot_import_allegro_urdf_ms": import_ms,
+        "robot_analyze_allegro_4tips_ms": allegro_ms,
+        "robot_analyze_paradigmatic_4tips_ms": para_ms,
     }))
 }

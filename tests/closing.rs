@@ -32,7 +32,7 @@ fn close_default(hand: &'static str, shape: &'static str) -> Outcome {
     let ObjectSpec::Solid(solid) = scene.object.clone() else { panic!("{hand} {shape}: not a solid") };
     let (closed, closure) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
     let report = analyze(&closed).unwrap_or_else(|e| panic!("{hand} {shape}: {e}"));
-    let force_closure = report.value["wrench_space"]["force_closure"].as_bool().unwrap_or(false);
+    let force_closure = report.wrench_space.as_ref().is_some_and(|w| w.force_closure);
     Outcome {
         hand,
         shape,
@@ -141,7 +141,7 @@ fn default_placement_clears_the_open_hand_and_handles_odd_hands() {
                 // The closed fingers cross the centroid: no size clears them.
                 continue;
             }
-            let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation };
+            let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
             let kin = model.kinematics(&pose, &q).unwrap();
             for f in 0..model.fingers.len() {
                 let pts = kin.joint_positions(f);

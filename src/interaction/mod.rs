@@ -1,6 +1,12 @@
-//! The page's interaction logic that is not drawing: pure functions (no wasm, no web-sys)
-//! that the page calls through `web::page` instead of recomputing them in JavaScript.
+//! The interaction core: what the page decides, in plain Rust (no wasm). A [`Session`]
+//! holds a scene and its one analysis and applies edits (a joint, the posture, a synergy
+//! slider, the synergies, the wrist pose, the object, the contacts, friction, stiffness,
+//! closing and opening the hand), one analysis each; a slider drag skips the wrench space
+//! until it ends. [`summary`] gives the panels' views as typed, serialisable structs.
+//! `web::Session` converts and forwards to it.
 //!
+//! The page's lists and defaults, which it calls through `web::page` instead of
+//! recomputing them in JavaScript:
 //! - [`layers`]: the view layers by name (the page's check boxes, `Viewer::set_layer`).
 //! - [`page_defaults`]: a default solid for the current grasp, fingertip-contact scenes
 //!   for a newly chosen hand.
@@ -8,4 +14,11 @@
 
 pub mod layers;
 pub mod page_defaults;
+pub mod session;
 pub mod sliders;
+pub mod summary;
+pub mod synergy_sliders;
+
+pub use session::{CloseHand, ObjectEdit, Session};
+pub use summary::{CloseSummary, Derived, SessionState, Summary, WrenchPanel};
+pub use synergy_sliders::{SynergyKind, SynergyState};

@@ -170,6 +170,7 @@ pub fn default_solid(shape: Shape, geo: &HandGeometry, sizing: &SolidSizing) -> 
         Shape::Sphere => vec![r],
         Shape::Cube => vec![sizing.cube_side * r; 3],
         Shape::Cylinder => vec![sizing.cylinder_radius * r, sizing.cylinder_height * r],
+        Shape::Mesh => vec![1.0],
     };
     DefaultSolid { shape, center: c.map(|x| round_to(x, 2)), size: size.into_iter().map(|x| round_to(x, 1)).collect() }
 }
@@ -233,14 +234,14 @@ mod tests {
     fn report_geometry_equals_the_grasp_geometry() {
         let r = reference();
         let g = HandGeometry::of_grasp(&r.grasp);
-        let from = HandGeometry::from_report(&r.value, g.hand_extent).unwrap();
+        let from = HandGeometry::from_report(&r.to_value(), g.hand_extent).unwrap();
         assert_eq!(from.contacts, g.contacts);
         assert_eq!(from.chains.len(), g.chains.len());
         assert!((from.object_center - g.object_center).norm() < 1e-9);
         for (a, b) in from.chains.iter().flatten().zip(g.chains.iter().flatten()) {
             assert!((a - b).norm() < 1e-9);
         }
-        let mut bad = r.value.clone();
+        let mut bad = r.to_value();
         bad["joints"][1][0] = json!([1, "x", 3]);
         assert_eq!(HandGeometry::from_report(&bad, 1.0).unwrap_err().path(), Some("joints[1][0][1]"));
     }
