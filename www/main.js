@@ -289,6 +289,7 @@ function setupHistory() {
 async function share() {
   const url = app.shareUrl();
   history.replaceState(null, '', url);
+  sceneHistory?.addressHandled();
   try {
     await navigator.clipboard.writeText(url);
     setStatus('Share link copied to the clipboard (it is also in the address bar).');
@@ -410,6 +411,7 @@ async function boot() {
   $('share').addEventListener('click', () => share().catch((e) => showMessage(e.message)));
   setupFiles();
   window.addEventListener('hashchange', () => {
+    sceneHistory?.addressHandled();
     try {
       openFragment(location.hash.slice(1));
     } catch (e) {

@@ -75,6 +75,8 @@ export class SceneHistory {
   #urlWritten = 0;
   #urlDirty = false;
   #restoring = false;
+  /** The fragment the address had when last written or opened: another one is a navigation not yet handled. */
+  #knownHash = location.hash;
 
   /**
    * `app` (SyngraspApp, with a scene loaded), `isInteracting()`, `onStored(key | null)`
@@ -173,11 +175,19 @@ export class SceneHistory {
     }, wait);
   }
 
+  /** The page has handled the address as it is now (a hashchange, or its own write). */
+  addressHandled() {
+    this.#knownHash = location.hash;
+  }
+
   /** Writes the current scene's share fragment into the address bar now. */
   writeUrl() {
     clearTimeout(this.#urlTimer);
     this.#urlTimer = 0;
     if (!this.#urlDirty) return;
+    // The address was changed by someone else (a link followed, a fragment typed) and its
+    // hashchange has not been handled yet: writing now would replace it unseen.
+    if (location.hash !== this.#knownHash) return;
     this.#urlDirty = false;
     this.#urlWritten = performance.now();
     const url = this.#app.shareUrl();
@@ -185,12 +195,14 @@ export class SceneHistory {
     const fragment = url.slice(hash + 1);
     if (fragment.length <= this.#urlMax) {
       history.replaceState(null, '', url);
+      this.#knownHash = location.hash;
       this.#onStored(null);
       return;
     }
     try {
       const key = storeFragment(fragment);
       history.replaceState(null, '', `${url.slice(0, hash)}#${LOCAL_PREFIX}${key}`);
+      this.#knownHash = location.hash;
       this.#onStored(key);
     } catch (e) {
       this.#onStored(null, e);
