@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::math::{homogeneous, Real, Vec3};
 use crate::scene::{ObjectSpec, Scene};
 use crate::synthesis::{close_scene, CloseMode, CloseOptions};
-use crate::viz::{self, AnalysisDrawing};
+use crate::viz::AnalysisDrawing;
 use crate::Report;
 use serde::Serialize;
 use serde_json::Value;
@@ -95,7 +95,7 @@ impl ObjectEdit {
         if self.shape == "none" {
             return to_value(&Through { center: None, normals: None });
         }
-        let r = viz::rotation_from_euler_deg(self.euler_deg);
+        let r = crate::math::rotation_from_euler_deg(self.euler_deg);
         let rotation = [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]);
         to_value(&Solid { shape: &self.shape, center: &self.center, size: &self.size, rotation })
     }
@@ -317,13 +317,13 @@ impl Session {
     }
 
     /// Sets the wrist pose from a position and angles `[x, y, z]` in degrees (`Rz Ry Rx`,
-    /// [`viz::rotation_from_euler_deg`]).
+    /// [`crate::math::rotation_from_euler_deg`]).
     pub fn set_pose(&mut self, position: [Real; 3], euler_deg: [Real; 3]) -> Result<()> {
         let all = [position, euler_deg].concat();
         if let Some(i) = all.iter().position(|x| !x.is_finite()) {
             return Err(Error::field("pose", format!("value {i} is not a finite number")));
         }
-        let t = homogeneous(&viz::rotation_from_euler_deg(euler_deg), &Vec3::from(position));
+        let t = homogeneous(&crate::math::rotation_from_euler_deg(euler_deg), &Vec3::from(position));
         let scene = self.edited("pose", crate::json::mat4_to_json(&t))?;
         self.apply(scene)
     }

@@ -3,8 +3,8 @@
 
 use super::ser;
 use crate::analysis::forces;
+use crate::analysis::wrench_space::WrenchQuality;
 use crate::math::{Real, Vector};
-use crate::wrench_space::WrenchQuality;
 use serde::Serialize;
 
 /// The `contact_forces` key: the best internal forces ([`forces::best_internal_forces`]).
@@ -85,7 +85,7 @@ pub struct WrenchSpaceReport {
 pub struct EpsilonLinfReport {
     #[serde(serialize_with = "ser::number")]
     pub lower: Real,
-    /// `MinkowskiHull`, `SupportBounds` or `NotForceClosure`.
+    /// `MinkowskiHull`, `SupportSearch`, `SupportBounds` or `NotForceClosure`.
     pub method: String,
     #[serde(serialize_with = "ser::number")]
     pub upper: Real,
