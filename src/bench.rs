@@ -228,7 +228,7 @@ pub fn analysis_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value
         "analysis_by_contacts": by_contacts,
         "analysis_by_synergies": by_synergies,
         "repetitions": reps,
-        "toolbox_reference": { "maps_stiffness_quality_us": 1290.0, "planner_n50_s": 28.0, "source": "SynGrasp 2.2 under GNU Octave 7.3, same kind of machine (issue 6)" },
+        "toolbox_reference": { "maps_stiffness_quality_us": 1290.0, "planner_n50_s": 28.0, "source": "SynGrasp 2.2 under GNU Octave 7.3, same kind of machine" },
         "checksum": sink.is_finite(),
     }))
 }

@@ -1,4 +1,4 @@
-//! Hardening (issue 7): every malformed scene gives an error that names the offending field
+//! Hardening: every malformed scene gives an error that names the offending field
 //! by its JSON path and says what was expected; numerically hard but valid scenes give a
 //! report with no NaN or infinity, where every undefined value is `null` with a warning.
 //!

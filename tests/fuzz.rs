@@ -1,4 +1,4 @@
-//! Fuzz and property tests of every input path (issue 7): random edits of valid scenes
+//! Fuzz and property tests of every input path: random edits of valid scenes
 //! through `Scene::from_value` and `analyze`, random valid (numerically hard) scenes through
 //! `analyze`, random and corrupted share links through `share::decode_fragment`, and random
 //! custom hands through `hands::parse_hand`. Nothing may panic; every rejection is an
