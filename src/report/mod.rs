@@ -345,11 +345,14 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
         None
     } else if nc > 0 && normals_defined {
         // The hull of the (k+1)^nc Minkowski points is only affordable for two contacts
-        // (81 points); beyond that the L-infinity epsilon comes from the search on the
-        // sum's support function (also exact).
+        // (81 points); beyond that the report brackets the L-infinity epsilon by sampled
+        // support bounds: the exact search on the sum's support function
+        // (`EpsilonMethod::Search`) costs 1.5-20 ms at 5-10 contacts, several times the
+        // rest of the report. The L1 hull is built anyway, for the volume.
         let wo = crate::analysis::wrench_space::WrenchOptions {
             exact_cones: false,
             linf_max_points: 100,
+            method: crate::analysis::wrench_space::EpsilonMethod::Hull,
             ..Default::default()
         };
         match crate::analysis::wrench_space::wrench_quality_of_grasp(&g, scene.friction.mu, &wo) {
