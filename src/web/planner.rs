@@ -2,7 +2,7 @@
 //! page steps in chunks of a few milliseconds, so that it can show progress, stay
 //! responsive and stop.
 
-use serde_json::{json, Value};
+use serde_json::Value;
 use wasm_bindgen::prelude::*;
 
 use super::js_error;
@@ -53,7 +53,7 @@ impl PlannerRun {
             }
         }
         let (done, total) = self.planner.progress();
-        Ok(json!({ "done": done, "total": total }).to_string())
+        Ok(serde_json::to_string(&Progress { done, total }).unwrap_or_default())
     }
 
     /// Whether every pregrasp has been evaluated.
@@ -76,4 +76,11 @@ impl PlannerRun {
             .ok_or_else(|| JsError::new(&format!("pregrasp {pregrasp} has not been evaluated")))?;
         Ok(self.planner.candidate_scene(c).to_json())
     }
+}
+
+/// The planner's progress, as [`PlannerRun::step`] returns it.
+#[derive(serde::Serialize)]
+struct Progress {
+    done: usize,
+    total: usize,
 }

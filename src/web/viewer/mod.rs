@@ -283,11 +283,12 @@ impl Viewer {
         let Some(view) = self.view else { return "null".into() };
         let (o, d) = view.ray(x, y, f64::from(self.width), f64::from(self.height));
         match viz::pick_link(&self.lines, &o, &d, PICK_TOLERANCE) {
-            Some(p) => serde_json::json!({
-                "finger": p.id.finger, "link": p.id.link, "alpha": p.alpha,
-                "point": crate::json::vec3_to_json(&p.point),
-            })
-            .to_string(),
+            Some(p) => json_text(&PickedLink {
+                alpha: p.alpha,
+                finger: p.id.finger,
+                link: p.id.link,
+                point: [p.point.x, p.point.y, p.point.z],
+            }),
             None => "null".into(),
         }
     }
@@ -297,7 +298,7 @@ impl Viewer {
     pub fn project(&self, x: f64, y: f64, z: f64) -> String {
         let p = crate::math::Vec3::new(x, y, z);
         match self.view.and_then(|v| v.project(&p, f64::from(self.width), f64::from(self.height))) {
-            Some((px, py)) => serde_json::json!([px, py]).to_string(),
+            Some((px, py)) => json_text(&[px, py]),
             None => "null".into(),
         }
     }
@@ -463,18 +464,20 @@ impl Viewer {
     /// `[{"role": "Fingertip", "label": "fingertip", "color": "#e87d1e", "detail": null}, ...]`
     /// (`detail`: the true semi-axes of an ellipsoid and its drawing scale).
     pub fn legend(&self) -> String {
-        let entries: Vec<serde_json::Value> = self
+        let entries: Vec<LegendEntry> = self
             .legend
             .iter()
             .map(|(role, detail)| {
                 let ([r, g, b], _, label) = style(*role);
-                serde_json::json!({
-                    "role": format!("{role:?}"), "label": label,
-                    "color": format!("#{r:02x}{g:02x}{b:02x}"), "detail": detail,
-                })
+                LegendEntry {
+                    color: format!("#{r:02x}{g:02x}{b:02x}"),
+                    detail: detail.as_deref(),
+                    label,
+                    role: format!("{role:?}"),
+                }
             })
             .collect();
-        serde_json::Value::Array(entries).to_string()
+        json_text(&entries)
     }
 
     /// Releases the GPU resources now (instead of when JavaScript's garbage collector
@@ -517,4 +520,27 @@ impl Viewer {
         let lights: [&dyn Light; 3] = [&self.ambient, &self.key, &self.fill];
         target.render(camera, objects, &lights);
     }
+}
+
+/// A picked link, as [`Viewer::pick`] returns it.
+#[derive(serde::Serialize)]
+struct PickedLink {
+    alpha: f64,
+    finger: usize,
+    link: usize,
+    point: [f64; 3],
+}
+
+/// One entry of [`Viewer::legend`].
+#[derive(serde::Serialize)]
+struct LegendEntry<'a> {
+    color: String,
+    detail: Option<&'a str>,
+    label: &'a str,
+    role: String,
+}
+
+/// A typed value as JSON text (the page parses it).
+fn json_text<T: serde::Serialize + ?Sized>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_else(|_| "null".into())
 }
