@@ -361,6 +361,65 @@ test('the stiffness can be edited as full matrices (JSON); a wrong size is refus
   await page.context().close();
 });
 
+test('a bundled robot hand (URDF) and an inline mesh object load, analyse, draw and travel in a share link', async () => {
+  const page = await openReady();
+  const cube = [
+    'v -15 -15 -15',
+    'v 15 -15 -15',
+    'v 15 15 -15',
+    'v -15 15 -15',
+    'v -15 -15 15',
+    'v 15 -15 15',
+    'v 15 15 15',
+    'v -15 15 15',
+    'f 1 4 3 2',
+    'f 5 6 7 8',
+    'f 1 2 6 5',
+    'f 2 3 7 6',
+    'f 3 4 8 7',
+    'f 4 1 5 8',
+  ].join('\n');
+  const robot = {
+    version: 1,
+    hand: { urdf: 'models/hands/allegro_hand_urdf/allegro_hand_right.urdf' },
+    contacts: [0, 1, 2, 3].map((finger) => ({ finger, tip: true })),
+    object: { shape: 'mesh', text: cube, format: 'obj', center: [0, 0, 120] },
+  };
+  const r = await page.evaluate((s) => window.syngrasp.load(s), robot);
+  assert.equal(r.nq, 16);
+  assert.equal(r.nc, 4);
+  assert.equal(r.units, 'mm');
+  assert.equal(r.hand.joints.length, 16);
+  assert.ok(
+    r.contacts.every((c) => typeof c.link_name === 'string'),
+    'contacts name their links',
+  );
+  const stats = await canvasStats(page);
+  assert.ok(stats.drawnShare > 0.02 && stats.distinct > 20, 'the robot hand is drawn');
+  const url = await page.evaluate(() => window.syngrasp.shareUrl());
+  const again = await openReady(new URL(url).hash);
+  assert.deepEqual(await scene(again), await scene(page), 'the link reopens the scene');
+  assert.deepEqual(await report(again), await report(page), 'and its numbers');
+  // A wrong link name is refused with the field and the nearest name; the scene is kept.
+  const err = await page.evaluate(
+    async (s) => {
+      try {
+        await window.syngrasp.load(s);
+        return null;
+      } catch (e) {
+        return String(e.message ?? e);
+      }
+    },
+    { ...robot, contacts: [{ link: 'link_3_tipp', point: [0, 0, 10] }] },
+  );
+  assert.match(err, /contacts\[0\]\.link: .*did you mean 'link_3\.0_tip'/);
+  assert.equal((await report(page)).nq, 16);
+  noErrors(page);
+  noErrors(again);
+  await again.context().close();
+  await page.context().close();
+});
+
 test('report() has the CLI’s keys; scene() round trips through load(); a bad scene is rejected with the field named', async () => {
   const page = await openReady();
   const r = await report(page);
