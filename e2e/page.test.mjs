@@ -382,12 +382,15 @@ test('a bundled robot hand (URDF) and an inline mesh object load, analyse, draw 
   const robot = {
     version: 1,
     hand: { urdf: 'models/hands/allegro_hand_urdf/allegro_hand_right.urdf' },
-    contacts: [0, 1, 2, 3].map((finger) => ({ finger, tip: true })),
+    contacts: [...[0, 1, 2, 3].map((finger) => ({ finger, tip: true })), { link: 'link_3.0_tip', point: [0, 0, 5] }],
     object: { shape: 'mesh', text: cube, format: 'obj', center: [0, 0, 120] },
   };
   const r = await page.evaluate((s) => window.syngrasp.load(s), robot);
   assert.equal(r.nq, 16);
-  assert.equal(r.nc, 4);
+  assert.equal(r.nc, 5);
+  // The contact list shows the named-link contact.
+  await tab(page, 'grasp');
+  assert.match(await page.locator('#contacts-body tr[data-index="4"]').textContent(), /link_3\.0_tip/);
   assert.equal(r.units, 'mm');
   assert.equal(r.hand.joints.length, 16);
   assert.ok(
@@ -395,7 +398,8 @@ test('a bundled robot hand (URDF) and an inline mesh object load, analyse, draw 
     'contacts name their links',
   );
   const stats = await canvasStats(page);
-  assert.ok(stats.drawnShare > 0.02 && stats.distinct > 20, 'the robot hand is drawn');
+  await shot(page, 'robot-hand-mesh');
+  assert.ok(stats.link > 500 && stats.distinct > 100, `the robot hand is drawn: ${JSON.stringify(stats)}`);
   const url = await page.evaluate(() => window.syngrasp.shareUrl());
   const again = await openReady(new URL(url).hash);
   assert.deepEqual(await scene(again), await scene(page), 'the link reopens the scene');

@@ -19,8 +19,14 @@ const SHAPES = [
   ['sphere', 'sphere'],
   ['cube', 'cube'],
   ['cylinder', 'cylinder'],
+  ['mesh', 'mesh (from the scene)'],
 ];
-const SIZE_LABELS = { sphere: ['radius'], cube: ['side x', 'side y', 'side z'], cylinder: ['radius', 'height'] };
+const SIZE_LABELS = {
+  sphere: ['radius'],
+  cube: ['side x', 'side y', 'side z'],
+  cylinder: ['radius', 'height'],
+  mesh: ['scale'],
+};
 
 export function createGraspPanel(root, app, { onError, onStatus }) {
   let last = null;
@@ -240,7 +246,35 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
     return true;
   }
 
+  function removeButton(i) {
+    return h(
+      'button',
+      {
+        type: 'button',
+        class: 'remove',
+        'aria-label': `remove contact ${i}`,
+        title: 'Remove this contact',
+        onclick: () => run((s) => s.remove_contact(i)),
+      },
+      '×',
+    );
+  }
+
+  /** A contact on a robot hand's link by name, at a point of the link's frame (read only but for removal). */
+  function namedContactRow(c, i) {
+    const where = `${c.link_name} at [${c.point.map((x) => Number(x.toFixed(2))).join(', ')}]`;
+    return h(
+      'tr',
+      { dataset: { index: String(i) } },
+      h('td', {}, String(i)),
+      h('td', { colSpan: 3 }, where),
+      h('td', {}, c.type),
+      h('td', {}, removeButton(i)),
+    );
+  }
+
   function contactRow(c, i, state) {
+    if (c.link_name !== undefined) return namedContactRow(c, i);
     const fingerSel = select(
       state.hand.fingers.map((f, k) => [String(k), `${k} ${f.name}`]),
       String(c.finger),
@@ -275,17 +309,7 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       apply();
     });
     for (const el of [placeSel, alpha, type]) el.addEventListener('change', apply);
-    const remove = h(
-      'button',
-      {
-        type: 'button',
-        class: 'remove',
-        'aria-label': `remove contact ${i}`,
-        title: 'Remove this contact',
-        onclick: () => run((s) => s.remove_contact(i)),
-      },
-      '×',
-    );
+    const remove = removeButton(i);
     return h(
       'tr',
       { dataset: { index: String(i) } },
@@ -314,6 +338,8 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
   function rebuild(state) {
     last = state;
     const o = state.object;
+    // A mesh comes from a scene (a file or inline text), never from this list.
+    shapeSelect.querySelector('option[value="mesh"]').disabled = o.shape !== 'mesh';
     shapeSelect.value = o.shape;
     const fields = root.querySelector('#object-fields');
     fields.hidden = o.shape === 'none';
@@ -329,6 +355,8 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       sizeInputs = numberCells(o.size, SIZE_LABELS[o.shape], sizeBox, 1, applyObject);
       centerInputs = numberCells(o.center, ['x', 'y', 'z'], centerBox, 1, applyObject);
       rotInputs = numberCells(o.euler_deg, ['about x', 'about y', 'about z'], rotBox, 5, applyObject);
+      // A mesh's file and placement come from the scene; the page shows them only.
+      for (const el of [...sizeInputs, ...centerInputs, ...rotInputs]) el.disabled = o.shape === 'mesh';
     }
     lastShape = o.shape;
     objectNote.textContent =
