@@ -102,26 +102,17 @@ fn main() -> ExitCode {
             }
             let start = std::time::Instant::now();
             let clock = move || start.elapsed().as_secs_f64() * 1000.0;
-            if robot {
-                return match syngrasp::bench::robot_benchmarks(&clock, reps) {
-                    Ok(mut v) => {
-                        v["machine"] = machine();
-                        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_else(|_| v.to_string()));
-                        ExitCode::SUCCESS
+            let result = if robot {
+                syngrasp::bench::robot_benchmarks(&clock, reps)
+            } else {
+                syngrasp::bench::analysis_benchmarks(&clock, reps).and_then(|mut v| {
+                    let p = syngrasp::bench::planner_benchmarks(&clock, (reps / 200).clamp(3, 21))?;
+                    if let (Some(o), Some(po)) = (v.as_object_mut(), p.as_object()) {
+                        o.extend(po.clone());
                     }
-                    Err(e) => {
-                        eprintln!("error: {e}");
-                        ExitCode::from(1)
-                    }
-                };
-            }
-            let result = syngrasp::bench::analysis_benchmarks(&clock, reps).and_then(|mut v| {
-                let p = syngrasp::bench::planner_benchmarks(&clock, (reps / 200).clamp(3, 21))?;
-                if let (Some(o), Some(po)) = (v.as_object_mut(), p.as_object()) {
-                    o.extend(po.clone());
-                }
-                Ok(v)
-            });
+                    Ok(v)
+                })
+            };
             match result {
                 Ok(mut v) => {
                     v["machine"] = machine();

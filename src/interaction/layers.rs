@@ -68,16 +68,7 @@ pub fn list_json() -> Value {
 mod tests {
     use super::*;
 
-    const ALL_OFF: Layers = Layers {
-        normals: false,
-        forces: false,
-        cones: false,
-        kinematic_ellipsoid: false,
-        force_ellipsoid: false,
-        frames: false,
-        ghost: false,
-        object: false,
-    };
+    const ALL_OFF: Layers = Layers::NONE;
 
     #[test]
     fn every_name_reaches_its_own_field_and_every_field_has_a_name() {

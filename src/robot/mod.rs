@@ -230,21 +230,7 @@ pub(crate) fn vec3(v: &[Real]) -> Vec3 {
     Vec3::new(v[0], v[1], v[2])
 }
 
-/// Rotation about x by `a` (rad).
-pub fn rot_x(a: Real) -> Mat3 {
-    let (s, c) = a.sin_cos();
-    Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
-}
-/// Rotation about y by `a` (rad).
-pub fn rot_y(a: Real) -> Mat3 {
-    let (s, c) = a.sin_cos();
-    Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
-}
-/// Rotation about z by `a` (rad).
-pub fn rot_z(a: Real) -> Mat3 {
-    let (s, c) = a.sin_cos();
-    Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
+pub(crate) use crate::math::{rot_x, rot_y, rot_z};
 
 /// URDF roll-pitch-yaw: fixed axes x, y, z, `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 pub fn rpy(roll: Real, pitch: Real, yaw: Real) -> Mat3 {

@@ -279,6 +279,20 @@ pub struct Layers {
     pub object: bool,
 }
 
+impl Layers {
+    /// Every layer off: the hand's links and joints only.
+    pub const NONE: Layers = Layers {
+        normals: false,
+        forces: false,
+        cones: false,
+        kinematic_ellipsoid: false,
+        force_ellipsoid: false,
+        frames: false,
+        ghost: false,
+        object: false,
+    };
+}
+
 impl Default for Layers {
     /// Everything except the link frames (on demand).
     fn default() -> Self {
@@ -538,17 +552,7 @@ mod tests {
             assert!((c.axis - n.unwrap()).norm() < 1e-12);
         }
 
-        let none = Layers {
-            normals: false,
-            forces: false,
-            cones: false,
-            kinematic_ellipsoid: false,
-            force_ellipsoid: false,
-            frames: false,
-            ghost: false,
-            object: false,
-        };
-        let bare = scene_geometry(&g, &a, &none);
+        let bare = scene_geometry(&g, &a, &Layers::NONE);
         assert!(bare.arrows.is_empty() && bare.cones.is_empty() && bare.ellipsoids.is_empty());
         assert_eq!(bare.segments.len(), hand_geometry(&g).segments.len());
         assert_eq!(
