@@ -536,3 +536,37 @@ fn the_bench_harness_times_the_engine_in_the_browser() {
     assert!(b["session_set_synergy_us"].as_f64().is_some());
     assert_eq!(b["analysis_by_contacts"].as_array().map(Vec::len), Some(9));
 }
+
+fn stringify(v: &JsValue) -> String {
+    js_sys::JSON::stringify(v).map(String::from).expect("a JSON-compatible value")
+}
+
+#[wasm_bindgen_test]
+fn typed_values_cross_as_json_text_or_js_values_identically() {
+    // JSON.parse of the text and serde-wasm-bindgen's value re-serialise to the same text
+    // for the report, the summary, the state and the sliders.
+    let pairs = web::boundary_agreement_of_default_scene().map_err(message).unwrap();
+    assert_eq!(pairs.len(), 8);
+    for (k, p) in pairs.chunks(2).enumerate() {
+        assert!(p[0].len() > 20, "value {k} is empty: {}", p[0]);
+        assert_eq!(p[0], p[1], "value {k} differs between the two crossings");
+    }
+    // The page's typed values arrive as JS values with the documented shapes.
+    let s = session();
+    let ranges = json(&stringify(&s.slider_ranges().map_err(message).unwrap()));
+    assert_eq!(ranges["joints"].as_array().map(Vec::len), Some(20));
+    assert_eq!(ranges["joints"][0].as_array().map(Vec::len), Some(3));
+    let layers = json(&stringify(&web::layer_list().map_err(message).unwrap()));
+    assert_eq!(layers[0]["name"], "object");
+    let object = json(&stringify(&web::default_object("sphere", &s.scene_json()).map_err(message).unwrap()));
+    assert_eq!(object["shape"], "sphere");
+    assert_eq!(object["center"].as_array().map(Vec::len), Some(3));
+    assert!(web::default_object("torus", &s.scene_json()).is_err());
+    // Both crossings timed (numbers go to BENCHMARKS.md; nothing is asserted about speed).
+    let b = json(&web::bench_boundary(20).map_err(message).unwrap());
+    for key in ["report", "summary", "state", "sliders"] {
+        assert!(b[key]["bytes"].as_u64().unwrap() > 0, "{key}");
+        assert!(b[key]["json_text_us"].as_f64().unwrap() >= 0.0, "{key}");
+    }
+    web_sys::console::log_1(&format!("boundary: {b}").into());
+}

@@ -431,7 +431,7 @@ export class SyngraspApp {
 
   /** The view layers [{name, label}] in the page's order (interaction::layers::LAYERS). */
   layerList() {
-    return JSON.parse(this.#call(() => wasm.layer_list()));
+    return this.#call(() => wasm.layer_list());
   }
 
   /**
@@ -441,7 +441,7 @@ export class SyngraspApp {
    */
   defaultObject(shape) {
     const s = this.#need();
-    return JSON.parse(this.#call(() => wasm.default_object(shape, s.scene_json())));
+    return this.#call(() => wasm.default_object(shape, s.scene_json()));
   }
 
   /** The scene (JSON text) of built-in hand `name` with a contact at every fingertip. */
@@ -457,7 +457,7 @@ export class SyngraspApp {
   /** The sliders' ranges {joints: [[min, max, step]] (nq), synergies: [...] (nz)} of the current state. */
   sliderRanges() {
     const s = this.#need();
-    return JSON.parse(this.#call(() => wasm.slider_ranges(s.state_json())));
+    return this.#call(() => s.slider_ranges());
   }
 
   /** Turns a view layer on or off and redraws. */
@@ -470,7 +470,7 @@ export class SyngraspApp {
   }
 
   layers() {
-    return this.#viewer ? JSON.parse(this.#call(() => this.#viewer.layers_json())) : {};
+    return this.#viewer ? this.#call(() => this.#viewer.layers()) : {};
   }
 
   /** The link under a point of the view (CSS pixels relative to the canvas), or null. */

@@ -1,13 +1,13 @@
 //! The view layers ([`crate::viz::Layers`]) by name: the one list of their names and the
 //! page's labels, in the order the page shows them, and access to a layer by name.
 
-use serde_json::{Map, Value};
+use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use crate::viz::Layers;
 use crate::{Error, Result};
 
 /// Every layer as `(name, label)`, in the page's order. `name` is the key of
-/// [`get`], [`set`] and [`to_json`]; `label` the page's check-box text.
+/// [`get`], [`set`] and [`LayerStates`]; `label` the page's check-box text.
 pub const LAYERS: [(&str, &str); 8] = [
     ("object", "object"),
     ("normals", "contact normals"),
@@ -49,19 +49,31 @@ pub fn set(l: &mut Layers, name: &str, on: bool) -> Result<()> {
     Ok(())
 }
 
-/// The layers as a JSON object `{"object": true, "normals": true, ...}` (every name of
-/// [`LAYERS`]).
-pub fn to_json(l: &Layers) -> Value {
-    let mut m = Map::new();
-    for (name, _) in LAYERS {
-        m.insert(name.into(), Value::Bool(get(l, name).unwrap_or(false)));
+/// Which layers are on, serialised as an object `{"object": true, "normals": true, ...}`
+/// with every name of [`LAYERS`] in its order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LayerStates(pub Layers);
+
+impl Serialize for LayerStates {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(LAYERS.len()))?;
+        for (name, _) in LAYERS {
+            m.serialize_entry(name, &get(&self.0, name).unwrap_or(false))?;
+        }
+        m.end()
     }
-    Value::Object(m)
 }
 
-/// [`LAYERS`] as JSON `[{"name", "label"}]`, for the page's check boxes.
-pub fn list_json() -> Value {
-    Value::Array(LAYERS.iter().map(|(name, label)| serde_json::json!({ "name": name, "label": label })).collect())
+/// A layer as the page's check box shows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct LayerEntry {
+    pub name: &'static str,
+    pub label: &'static str,
+}
+
+/// [`LAYERS`] as entries `{name, label}`, for the page's check boxes.
+pub fn list() -> Vec<LayerEntry> {
+    LAYERS.iter().map(|&(name, label)| LayerEntry { name, label }).collect()
 }
 
 #[cfg(test)]
@@ -115,12 +127,12 @@ mod tests {
         let mut l = Layers::default();
         set(&mut l, "frames", true).unwrap();
         set(&mut l, "cones", false).unwrap();
-        let v = to_json(&l);
+        let v = serde_json::to_value(LayerStates(l)).unwrap();
         assert_eq!(v.as_object().map(|o| o.len()), Some(LAYERS.len()));
         assert_eq!(v["frames"], true);
         assert_eq!(v["cones"], false);
         assert_eq!(v["object"], Layers::default().object);
-        let list = list_json();
+        let list = serde_json::to_value(list()).unwrap();
         assert_eq!(list[4]["name"], "kinematic_ellipsoid");
         assert_eq!(list[4]["label"], "kinematic ellipsoid");
     }

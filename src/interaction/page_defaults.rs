@@ -2,15 +2,19 @@
 //! picks a shape: [`crate::objects::default_placement`], the one placement policy of the
 //! engine), and the fingertip-contact scene of a newly chosen hand.
 
+use serde::{Serialize, Serializer};
 use serde_json::{json, Value};
 
 use crate::grasp::resolve_hand;
 use crate::math::{euler_deg_from_rotation, Mat3, Real, Vec3};
+use crate::report::ser;
 use crate::scene::{HandSpec, Scene, Shape};
 use crate::{Error, Result};
 
 /// A default solid: `shape`, centre, size (as the scene format's `object.size`) and
-/// rotation (`world_from_object`).
+/// rotation (`world_from_object`). Serialised as the page's object (as the session's
+/// `set_object` takes it): `{"shape", "center", "size", "euler_deg"}`, the scene format's
+/// object with the rotation as Euler angles in degrees, x then y then z.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DefaultSolid {
     pub shape: Shape,
@@ -19,17 +23,24 @@ pub struct DefaultSolid {
     pub rotation: Mat3,
 }
 
-impl DefaultSolid {
-    /// The page's object (as the session's `set_object` takes it): `{"shape", "center",
-    /// "size", "euler_deg"}` (the scene format's object with the rotation as Euler angles
-    /// in degrees, x then y then z).
-    pub fn to_json(&self) -> Value {
-        json!({
-            "shape": self.shape.name(),
-            "center": [self.center.x, self.center.y, self.center.z],
-            "size": self.size,
-            "euler_deg": euler_deg_from_rotation(&self.rotation),
-        })
+#[derive(Serialize)]
+struct PageObject<'a> {
+    shape: &'static str,
+    #[serde(serialize_with = "ser::vec3")]
+    center: Vec3,
+    size: &'a [Real],
+    euler_deg: [Real; 3],
+}
+
+impl Serialize for DefaultSolid {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        PageObject {
+            shape: self.shape.name(),
+            center: self.center,
+            size: &self.size,
+            euler_deg: euler_deg_from_rotation(&self.rotation),
+        }
+        .serialize(s)
     }
 }
 
@@ -86,7 +97,7 @@ mod tests {
             assert_eq!((d.center, &d.size, d.rotation), (p.center, &p.size, p.rotation));
             // The page's object round trips through the scene format and a session closes on it.
             let mut s = crate::interaction::Session::open(scene.clone()).unwrap();
-            let o = crate::interaction::ObjectEdit::from_json(&d.to_json().to_string()).unwrap();
+            let o = crate::interaction::ObjectEdit::from_json(&serde_json::to_string(&d).unwrap()).unwrap();
             s.set_object(&o).unwrap();
             let closed = s.close_hand(crate::interaction::CloseHand::Joints).unwrap();
             assert!(closed.fingers_in_contact >= 2, "{shape:?}: {closed:?}");

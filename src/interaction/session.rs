@@ -253,6 +253,12 @@ impl Session {
         summary::state(&self.scene, &self.report, &self.synergies)
     }
 
+    /// The ranges and steps of the joint sliders (in `q` order) and the synergy sliders.
+    pub fn sliders(&self) -> Result<super::sliders::Sliders> {
+        let g = &self.report.grasp;
+        super::sliders::sliders_of(&g.model.limits, &g.kin.q, &self.state().synergies)
+    }
+
     /// The analysis panel's numbers.
     pub fn summary(&self) -> Summary {
         summary::summary(&self.report, &self.derived, self.analyses)

@@ -1,8 +1,9 @@
 //! The page's sliders: the range and step of a joint slider (the joint's limits, widened
 //! to hold its value) and of a synergy slider (the session's activation range).
 
-use serde_json::Value;
+use serde::{Serialize, Serializer};
 
+use super::summary::SynergySliders;
 use crate::math::Real;
 use crate::{Error, Result};
 
@@ -12,7 +13,7 @@ pub const SLIDER_STEPS: Real = 400.0;
 /// The smallest span a joint slider's step is computed from (rad), for equal limits.
 pub const MIN_JOINT_SPAN: Real = 1e-6;
 
-/// A slider's range `[min, max]` and step.
+/// A slider's range `[min, max]` and step, serialised as `[min, max, step]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SliderRange {
     pub min: Real,
@@ -20,10 +21,9 @@ pub struct SliderRange {
     pub step: Real,
 }
 
-impl SliderRange {
-    /// `[min, max, step]`.
-    pub fn to_json(&self) -> Value {
-        serde_json::json!([self.min, self.max, self.step])
+impl Serialize for SliderRange {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        [self.min, self.max, self.step].serialize(s)
     }
 }
 
@@ -41,69 +41,40 @@ pub fn synergy_slider(lo: Real, hi: Real) -> SliderRange {
     SliderRange { min: lo, max: hi, step: (hi - lo) / SLIDER_STEPS }
 }
 
-/// Every slider of the page: `joints[i]` for joint `i` (nq), `synergies[k]` for
-/// activation `k` (nz; none for identity synergies).
-#[derive(Debug, Clone, PartialEq)]
+/// Every slider of the page: `joints[i]` for joint `i` of `q` (nq), `synergies[k]` for
+/// activation `k` (nz; none for identity synergies). Serialised as
+/// `{"joints": [[min, max, step], ...], "synergies": [...]}`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sliders {
     pub joints: Vec<SliderRange>,
     pub synergies: Vec<SliderRange>,
 }
 
-fn pair(v: &Value, path: &str) -> Result<(Real, Real)> {
-    match v.as_array().map(|a| a.as_slice()) {
-        Some([a, b]) => match (a.as_f64(), b.as_f64()) {
-            (Some(a), Some(b)) => Ok((a, b)),
-            _ => Err(Error::field(path, "expected two numbers")),
-        },
-        _ => Err(Error::field(path, "expected [min, max]")),
-    }
-}
+/// The limits of a joint the model gives none for (rad).
+pub const UNLIMITED_JOINT: (Real, Real) = (-3.15, 3.15);
 
-/// The sliders of the controls' state (the session's `state_json`: `q`,
-/// `hand.fingers[].limits` and `first_joint`, `synergies.kind` and `ranges`). A joint
-/// without limits gets `[-3.15, 3.15]`.
-pub fn sliders_of_state(state: &Value) -> Result<Sliders> {
-    let q = state["q"].as_array().ok_or_else(|| Error::field("q", "expected an array"))?;
-    let mut limits = vec![(-3.15, 3.15); q.len()];
-    let fingers =
-        state["hand"]["fingers"].as_array().ok_or_else(|| Error::field("hand.fingers", "expected an array"))?;
-    for (f, finger) in fingers.iter().enumerate() {
-        let first = finger["first_joint"].as_u64().unwrap_or(0) as usize;
-        for (k, l) in finger["limits"].as_array().into_iter().flatten().enumerate() {
-            if let Some(slot) = limits.get_mut(first + k) {
-                *slot = pair(l, &format!("hand.fingers[{f}].limits[{k}]"))?;
-            }
-        }
+/// The sliders of posture `q` (nq, rad) of a hand whose joint limits are `limits` (in `q`
+/// order, as [`crate::kinematics::HandModel::limits`]; a missing entry is
+/// [`UNLIMITED_JOINT`]) and of the synergy sliders' state. Errors name `q` when `q` and
+/// `limits` disagree in length.
+pub fn sliders_of(limits: &[(Real, Real)], q: &[Real], synergies: &SynergySliders) -> Result<Sliders> {
+    if !limits.is_empty() && limits.len() != q.len() {
+        return Err(Error::field("q", format!("expected {} joint values, got {}", limits.len(), q.len())));
     }
     let joints = q
         .iter()
-        .zip(&limits)
         .enumerate()
-        .map(|(i, (v, &(lo, hi)))| {
-            let q = v.as_f64().ok_or_else(|| Error::field(format!("q[{i}]"), "expected a number"))?;
-            Ok(joint_slider(lo, hi, q))
+        .map(|(i, &v)| {
+            let (lo, hi) = limits.get(i).copied().unwrap_or(UNLIMITED_JOINT);
+            joint_slider(lo, hi, v)
         })
-        .collect::<Result<_>>()?;
-    let synergies = if state["synergies"]["kind"] == "identity" {
+        .collect();
+    let synergies = if synergies.kind == "identity" {
         vec![]
     } else {
-        let ranges = state["synergies"]["ranges"].as_array().into_iter().flatten();
-        ranges
-            .enumerate()
-            .map(|(k, r)| pair(r, &format!("synergies.ranges[{k}]")).map(|(lo, hi)| synergy_slider(lo, hi)))
-            .collect::<Result<_>>()?
+        synergies.ranges.iter().map(|&[lo, hi]| synergy_slider(lo, hi)).collect()
     };
     Ok(Sliders { joints, synergies })
-}
-
-impl Sliders {
-    /// `{"joints": [[min, max, step], ...], "synergies": [...]}`.
-    pub fn to_json(&self) -> Value {
-        serde_json::json!({
-            "joints": self.joints.iter().map(SliderRange::to_json).collect::<Vec<_>>(),
-            "synergies": self.synergies.iter().map(SliderRange::to_json).collect::<Vec<_>>(),
-        })
-    }
 }
 
 #[cfg(test)]
@@ -128,35 +99,75 @@ mod tests {
     }
 
     #[test]
-    fn sliders_of_the_page_state() {
+    fn sliders_follow_the_limits_in_q_order_and_serialise_as_triples() {
         let scene = crate::bench::reference_scene().unwrap();
-        let r = crate::analyze(&scene).unwrap();
-        let g = &r.grasp;
-        let offsets = g.model.joint_offsets();
-        let fingers: Vec<Value> = g
-            .model
-            .fingers
-            .iter()
-            .zip(&offsets)
-            .map(|(f, &o)| {
-                json!({ "first_joint": o, "limits": (0..f.n_joints()).map(|k| { let (a, b) = g.model.limits[o + k]; json!([a, b]) }).collect::<Vec<_>>() })
-            })
-            .collect();
-        let mut q = g.kin.q.clone();
-        q[3] = g.model.limits[3].1 + 0.25;
-        let state = json!({ "q": q, "hand": { "fingers": fingers }, "synergies": { "kind": "santello", "ranges": [[-1, 2], [-3, 3]] } });
-        let s = sliders_of_state(&state).unwrap();
-        assert_eq!(s.joints.len(), g.nq());
+        let mut session = crate::interaction::Session::open(scene).unwrap();
+        let model = session.report.grasp.model.clone();
+        let mut q = session.report.grasp.kin.q.clone();
+        q[3] = model.limits[3].1 + 0.25;
+        session.set_q(q.clone()).unwrap();
+        let s = session.sliders().unwrap();
+        assert_eq!(s.joints.len(), model.nq());
         assert_eq!(s.joints[3].max, q[3], "widened to hold q[3]");
         for (i, j) in s.joints.iter().enumerate() {
             assert!(j.min <= q[i] && q[i] <= j.max && j.step > 0.0, "joint {i}: {j:?}");
+            assert_eq!(*j, joint_slider(model.limits[i].0, model.limits[i].1, q[i]), "joint {i}");
         }
-        assert_eq!(s.synergies, vec![synergy_slider(-1.0, 2.0), synergy_slider(-3.0, 3.0)]);
-        let mut identity = state.clone();
-        identity["synergies"]["kind"] = json!("identity");
-        assert!(sliders_of_state(&identity).unwrap().synergies.is_empty());
-        let mut bad = state;
-        bad["hand"]["fingers"][1]["limits"][0] = json!([0, "x"]);
-        assert_eq!(sliders_of_state(&bad).unwrap_err().path(), Some("hand.fingers[1].limits[0]"));
+        let state = session.state();
+        assert_eq!(state.synergies.kind, "santello");
+        assert_eq!(s.synergies.len(), state.synergies.ranges.len());
+        assert_eq!(s.synergies[0], synergy_slider(state.synergies.ranges[0][0], state.synergies.ranges[0][1]));
+        let v = serde_json::to_value(&s).unwrap();
+        assert_eq!(v["joints"][3], json!([s.joints[3].min, s.joints[3].max, s.joints[3].step]));
+        assert_eq!(v["synergies"].as_array().map(Vec::len), Some(s.synergies.len()));
+        let mut identity = state.synergies.clone();
+        identity.kind = "identity";
+        assert!(sliders_of(&model.limits, &q, &identity).unwrap().synergies.is_empty());
+        assert_eq!(sliders_of(&model.limits, &q[1..], &identity).unwrap_err().path(), Some("q"));
+    }
+
+    #[test]
+    fn a_robot_hands_sliders_take_each_joints_own_limits() {
+        // LEAP's URDF lists its joints in an order that does not follow the fingers: the
+        // slider of q[i] must carry joint i's limits, not those of the i-th chain joint.
+        let scene = crate::Scene::from_json(
+            r#"{"version": 1, "hand": {"urdf": "models/hands/leap_hand_urdf/leap_hand_right.urdf"}}"#,
+        )
+        .unwrap();
+        let model = crate::grasp::resolve_hand(&scene.hand).unwrap();
+        assert!(!model.q_map.is_empty(), "LEAP's joints are not finger by finger");
+        let q = vec![0.0; model.nq()];
+        let none = crate::interaction::summary::SynergySliders {
+            kind: "identity",
+            ranges: vec![],
+            reference: vec![],
+            residual: 0.0,
+            santello_available: false,
+            z: vec![],
+        };
+        let s = sliders_of(&model.limits, &q, &none).unwrap();
+        for (i, j) in s.joints.iter().enumerate() {
+            let (lo, hi) = model.limits[i];
+            assert_eq!(
+                (j.min, j.max),
+                (lo.min(hi).min(0.0), lo.max(hi).max(0.0)),
+                "joint {i} ({})",
+                model.joint_names[i]
+            );
+        }
+        // The page groups the sliders by finger through the state's q indices, and each
+        // finger's limits are its own joints' limits.
+        let state = crate::interaction::Session::open(scene).unwrap().state();
+        let mut seen: Vec<usize> = state.hand.fingers.iter().flat_map(|f| f.joints.iter().copied()).collect();
+        let chain_order = seen.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..model.nq()).collect::<Vec<_>>(), "every q index once");
+        assert_ne!(chain_order, seen, "the fingers' joints are not in q order");
+        for f in &state.hand.fingers {
+            for (k, &i) in f.joints.iter().enumerate() {
+                let (lo, hi) = model.limits[i];
+                assert_eq!(f.limits[k], [lo.min(hi), lo.max(hi)], "{} joint {k} (q[{i}])", f.name);
+            }
+        }
     }
 }

@@ -300,8 +300,12 @@ pub struct HandState {
 
 #[derive(Debug, Clone, Serialize)]
 pub struct FingerState {
-    /// Index of its first joint in `q`.
+    /// Index of its first joint among the chains' joints (finger by finger, joint by
+    /// joint; the same as in `q` for every DH hand).
     pub first_joint: usize,
+    /// Index in `q` of each of its joints (a robot description's `q` is in the document
+    /// order of its joints, which need not follow the fingers).
+    pub joints: Vec<usize>,
     /// `[min, max]` per joint (sorted; `[-3.15, 3.15]` where the model has none).
     #[serde(serialize_with = "ser::pairs")]
     pub limits: Vec<[Real; 2]>,
@@ -416,9 +420,11 @@ pub fn state(scene: &Scene, report: &Report, synergies: &SynergyState) -> Sessio
         .zip(&offsets)
         .map(|(f, &o)| FingerState {
             first_joint: o,
+            joints: (0..f.n_joints()).map(|k| g.model.q_index(o + k)).collect(),
             limits: (0..f.n_joints())
                 .map(|k| {
-                    let (a, b) = g.model.limits.get(o + k).copied().unwrap_or((-3.15, 3.15));
+                    let (a, b) =
+                        g.model.limits.get(g.model.q_index(o + k)).copied().unwrap_or(super::sliders::UNLIMITED_JOINT);
                     [a.min(b), a.max(b)]
                 })
                 .collect(),

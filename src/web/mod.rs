@@ -16,11 +16,14 @@
 //!   console and recorded, so the page can ask [`has_panicked`] / [`panic_message`] and
 //!   show a message instead of a dead canvas.
 
+mod boundary;
 mod page;
 mod planner;
 mod session;
 mod viewer;
 
+pub use boundary::{bench_boundary, boundary_agreement_of_default_scene};
+pub use page::{default_object, layer_list};
 pub use planner::PlannerRun;
 pub use session::Session;
 pub use viewer::Viewer;

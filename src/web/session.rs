@@ -78,6 +78,12 @@ impl Session {
         json_text(&self.core.state())
     }
 
+    /// The sliders' ranges `{joints: [[min, max, step]] (nq, in q order), synergies: [...]
+    /// (nz, none for identity)}` (`interaction::sliders::sliders_of`).
+    pub fn slider_ranges(&self) -> Result<JsValue, JsError> {
+        super::boundary::to_js(&self.core.sliders().map_err(js_error)?)
+    }
+
     /// The numbers the analysis panel shows, as JSON (`interaction::Summary`).
     pub fn summary_json(&self) -> String {
         json_text(&self.core.summary())

@@ -253,7 +253,7 @@ export function createHandPanel(root, app, { onError }) {
       hand.fingers.map((f, fi) => {
         const rows = [];
         for (let k = 0; k < f.n_joints; k++) {
-          const i = f.first_joint + k;
+          const i = f.joints[k];
           const [min, max, step] = ranges.joints[i];
           const s = slider({
             app,

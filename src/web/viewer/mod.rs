@@ -272,9 +272,9 @@ impl Viewer {
         crate::interaction::layers::set(&mut self.layers, name, on).map_err(|e| JsError::new(&e.to_string()))
     }
 
-    /// The layers as JSON `{"object": true, "normals": true, ...}`.
-    pub fn layers_json(&self) -> String {
-        crate::interaction::layers::to_json(&self.layers).to_string()
+    /// Which layers are on, `{object: true, normals: true, ...}` (`layers::LayerStates`).
+    pub fn layers(&self) -> Result<JsValue, JsError> {
+        crate::web::boundary::to_js(&crate::interaction::layers::LayerStates(self.layers))
     }
 
     /// The link under pixel `(x, y)` of the last frame (drawing-buffer pixels from the
