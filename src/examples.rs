@@ -5,12 +5,11 @@
 use crate::analysis::{stiffness, Options};
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
-use crate::json::{mat_to_json, num, vec_to_json};
-use crate::math::{Mat, Real};
+use crate::math::{Mat, Real, Vec3};
 use crate::report::ser;
 use crate::scene::{ContactPlace, ContactSpec, ContactType, HandSpec, Scene, Stiffness, SynergySpec};
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 use std::f64::consts::PI;
 
 /// The examples, by CLI name.
@@ -22,8 +21,8 @@ pub const NAMES: [&str; 5] = ["tendon", "fourbar", "writing", "mapping", "planne
 /// grasp). `syngrasp example NAME` prints it and the page shows it.
 pub fn run(name: &str) -> Result<Value> {
     match name {
-        "tendon" => Ok(tendon()?.to_json()),
-        "fourbar" => Ok(fourbar()?.to_json()),
+        "tendon" => tendon()?.to_json(),
+        "fourbar" => fourbar()?.to_json(),
         "writing" => writing(),
         "mapping" => mapping(),
         "planner" => planner(),
@@ -74,15 +73,56 @@ impl Tendon {
     pub fn kt_n_per_m(&self) -> [Real; 3] {
         [0, 1, 2].map(|i| self.grasp_stiffness[(i, i)] * 1000.0)
     }
-    pub fn to_json(&self) -> Value {
-        json!({
-            "grasp_stiffness": mat_to_json(&self.grasp_stiffness),
-            "P": mat_to_json(&self.p),
-            "Kt_diag_N_per_m": vec_to_json(&self.kt_n_per_m()),
-            "paper": { "Kt_diag_N_per_m": [1027, 2014, 195], "P_first_columns": [[-0.0719, 0.0, -0.0015], [0.0381, 0.0365, -0.0381], [0.0, 0.0, 0.0], [0.0704, 0.0, -0.0704], [0.0, -0.0729, 0.0], [0.0, 0.0, 0.0], [0.0015, 0.0, 0.0719], [-0.0381, 0.0365, 0.0381], [0.0, 0.0, 0.0]] },
-            "scene": self.scene.to_value(),
-        })
+    /// The example's output: `K`, `P`, the translational stiffness in N/m, the paper's
+    /// numbers beside them and the scene.
+    pub fn to_json(&self) -> Result<Value> {
+        #[derive(Serialize)]
+        struct PaperTendon {
+            #[serde(rename = "Kt_diag_N_per_m")]
+            kt_diag_n_per_m: [u32; 3],
+            #[serde(rename = "P_first_columns")]
+            p_first_columns: [[Real; 3]; 9],
+        }
+        #[derive(Serialize)]
+        struct Out<'a> {
+            #[serde(serialize_with = "ser::matrix")]
+            grasp_stiffness: &'a Mat,
+            #[serde(rename = "P", serialize_with = "ser::matrix")]
+            p: &'a Mat,
+            #[serde(rename = "Kt_diag_N_per_m", serialize_with = "ser::numbers")]
+            kt_diag_n_per_m: [Real; 3],
+            paper: PaperTendon,
+            scene: Value,
+        }
+        to_value(
+            "tendon",
+            &Out {
+                grasp_stiffness: &self.grasp_stiffness,
+                p: &self.p,
+                kt_diag_n_per_m: self.kt_n_per_m(),
+                paper: PaperTendon {
+                    kt_diag_n_per_m: [1027, 2014, 195],
+                    p_first_columns: [
+                        [-0.0719, 0.0, -0.0015],
+                        [0.0381, 0.0365, -0.0381],
+                        [0.0, 0.0, 0.0],
+                        [0.0704, 0.0, -0.0704],
+                        [0.0, -0.0729, 0.0],
+                        [0.0, 0.0, 0.0],
+                        [0.0015, 0.0, 0.0719],
+                        [-0.0381, 0.0365, 0.0381],
+                        [0.0, 0.0, 0.0],
+                    ],
+                },
+                scene: self.scene.to_value(),
+            },
+        )
     }
+}
+
+/// `value` as JSON (the examples' outputs); a failure names the example.
+fn to_value<T: Serialize>(example: &str, value: &T) -> Result<Value> {
+    serde_json::to_value(value).map_err(|e| Error::numerical(example, e.to_string()))
 }
 
 /// Runs the tendon example.
@@ -142,13 +182,48 @@ pub struct FourBar {
 }
 
 impl FourBar {
-    pub fn to_json(&self) -> Value {
-        json!({
-            "configs": self.configs.iter().map(|c| json!({"za": num(c.za), "zp": num(c.zp), "q1": num(c.q1), "q2": num(c.q2), "dgamma_dzp": num(c.dgamma_dzp)})).collect::<Vec<_>>(),
-            "P_active": mat_to_json(&self.p_active),
-            "paper": { "dgamma_dzp": [-0.7369, -0.7647, -0.7435] },
-            "scene": self.scene.to_value(),
-        })
+    /// The example's output: the three configurations, `P` of the active inputs, the
+    /// paper's numbers beside them and the scene.
+    pub fn to_json(&self) -> Result<Value> {
+        #[derive(Serialize)]
+        struct Config {
+            #[serde(serialize_with = "ser::number")]
+            za: Real,
+            #[serde(serialize_with = "ser::number")]
+            zp: Real,
+            #[serde(serialize_with = "ser::number")]
+            q1: Real,
+            #[serde(serialize_with = "ser::number")]
+            q2: Real,
+            #[serde(serialize_with = "ser::number")]
+            dgamma_dzp: Real,
+        }
+        #[derive(Serialize)]
+        struct PaperFourBar {
+            dgamma_dzp: [Real; 3],
+        }
+        #[derive(Serialize)]
+        struct Out<'a> {
+            configs: Vec<Config>,
+            #[serde(rename = "P_active", serialize_with = "ser::matrix")]
+            p_active: &'a Mat,
+            paper: PaperFourBar,
+            scene: Value,
+        }
+        let configs = self
+            .configs
+            .iter()
+            .map(|c| Config { za: c.za, zp: c.zp, q1: c.q1, q2: c.q2, dgamma_dzp: c.dgamma_dzp })
+            .collect();
+        to_value(
+            "fourbar",
+            &Out {
+                configs,
+                p_active: &self.p_active,
+                paper: PaperFourBar { dgamma_dzp: [-0.7369, -0.7647, -0.7435] },
+                scene: self.scene.to_value(),
+            },
+        )
     }
 }
 
@@ -280,14 +355,33 @@ pub fn mapping_scenes() -> Result<(Scene, Scene)> {
 pub fn mapping() -> Result<Value> {
     let (h, r) = mapping_scenes()?;
     let m = crate::mapping::map_synergies(&Grasp::from_scene(&h)?, &Grasp::from_scene(&r)?)?;
-    Ok(json!({
-        "scene": h.to_value(),
-        "scene_robot": r.to_value(),
-        "scale_factor": num(m.scale_factor),
-        "Sr": mat_to_json(&m.sr),
-        "human_sphere": { "center": crate::json::vec3_to_json(&m.human_sphere.0), "radius": num(m.human_sphere.1) },
-        "robot_sphere": { "center": crate::json::vec3_to_json(&m.robot_sphere.0), "radius": num(m.robot_sphere.1) },
-    }))
+    #[derive(Serialize)]
+    struct Sphere {
+        #[serde(serialize_with = "ser::vec3")]
+        center: Vec3,
+        #[serde(serialize_with = "ser::number")]
+        radius: Real,
+    }
+    #[derive(Serialize)]
+    struct Out {
+        scene: Value,
+        scene_robot: Value,
+        #[serde(serialize_with = "ser::number")]
+        scale_factor: Real,
+        #[serde(rename = "Sr", serialize_with = "ser::matrix")]
+        sr: Mat,
+        human_sphere: Sphere,
+        robot_sphere: Sphere,
+    }
+    let out = Out {
+        scene: h.to_value(),
+        scene_robot: r.to_value(),
+        scale_factor: m.scale_factor,
+        sr: m.sr,
+        human_sphere: Sphere { center: m.human_sphere.0, radius: m.human_sphere.1 },
+        robot_sphere: Sphere { center: m.robot_sphere.0, radius: m.robot_sphere.1 },
+    };
+    serde_json::to_value(out).map_err(|e| Error::numerical("mapping", e.to_string()))
 }
 
 /// The planner example (section III-D, Table II): three-fingered hand, 50 mm cube,

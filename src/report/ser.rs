@@ -118,6 +118,17 @@ pub fn vec3_lists<S: Serializer>(v: &[Vec<Vec3>], s: S) -> Result<S::Ok, S::Erro
     seq(s, v.iter().map(|l| L(l)))
 }
 
+/// A 4 x 4 homogeneous transform as 4 rows of 4 numbers.
+pub fn mat4<S: Serializer>(m: &crate::math::Mat4, s: S) -> Result<S::Ok, S::Error> {
+    struct R<'a>(&'a crate::math::Mat4, usize);
+    impl Serialize for R<'_> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            seq(s, (0..4).map(|j| Num(self.0[(self.1, j)])))
+        }
+    }
+    seq(s, (0..4).map(|i| R(m, i)))
+}
+
 /// Intervals `[a, b]`.
 pub fn pairs<S: Serializer>(v: &[[Real; 2]], s: S) -> Result<S::Ok, S::Error> {
     struct P<'a>(&'a [Real; 2]);

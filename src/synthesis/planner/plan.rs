@@ -3,10 +3,12 @@
 use super::{Candidate, OffsetMode, Planner, PlannerOptions};
 use crate::analysis::quality::{Better, QualityIndex};
 use crate::error::Result;
-use crate::json::{mat4_to_json, num, vec3_to_json, vec_to_json};
+use crate::json::{mat4_to_json, num, vec3_to_json};
 use crate::kinematics::HandModel;
 use crate::math::{Mat3, Real, Vec3};
+use crate::report::ser;
 use crate::scene::{HandSpec, ObjectSpec, Scene, Solid};
+use serde::{Serialize, Serializer};
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 
@@ -72,73 +74,173 @@ pub fn plan(scene: &Scene, opts: PlannerOptions) -> Result<Plan> {
     Ok(p.result())
 }
 
-fn opt_num(x: Option<Real>) -> Value {
-    x.map(num).unwrap_or(Value::Null)
+/// The five indices of a candidate (`null` where undefined), keys sorted.
+#[derive(Serialize)]
+struct QualityOut {
+    #[serde(serialize_with = "ser::opt_number")]
+    dtsc: Option<Real>,
+    #[serde(serialize_with = "ser::opt_number")]
+    gii: Option<Real>,
+    #[serde(serialize_with = "ser::opt_number")]
+    mev: Option<Real>,
+    #[serde(serialize_with = "ser::opt_number")]
+    msvg: Option<Real>,
+    #[serde(serialize_with = "ser::opt_number")]
+    uot: Option<Real>,
 }
 
-/// A candidate as JSON (`rank` is its position in the ranking).
+#[derive(Serialize)]
+struct ContactOut<'a> {
+    #[serde(serialize_with = "ser::number")]
+    alpha: Real,
+    finger: usize,
+    link: usize,
+    #[serde(serialize_with = "ser::vec3")]
+    normal: &'a Vec3,
+    #[serde(serialize_with = "ser::vec3")]
+    point: &'a Vec3,
+}
+
+/// A candidate as the planner's output writes it (keys sorted, as every JSON output of
+/// the engine).
+#[derive(Serialize)]
+struct CandidateOut<'a> {
+    contacts: Vec<ContactOut<'a>>,
+    #[serde(serialize_with = "ser::number")]
+    epsilon: Real,
+    fingers_in_contact: usize,
+    force_closure: bool,
+    #[serde(serialize_with = "ser::mat4")]
+    pose: &'a crate::math::Mat4,
+    pregrasp: usize,
+    #[serde(serialize_with = "ser::numbers")]
+    q: &'a [Real],
+    quality: QualityOut,
+    rank: usize,
+    sweeps: usize,
+    usable: bool,
+    warnings: &'a [String],
+}
+
+impl<'a> CandidateOut<'a> {
+    fn new(c: &'a Candidate, rank: usize, quality: QualityIndex, force_closure_first: bool) -> Self {
+        let q = &c.quality;
+        CandidateOut {
+            contacts: c
+                .contacts
+                .iter()
+                .map(|k| ContactOut {
+                    alpha: k.alpha,
+                    finger: k.finger,
+                    link: k.link,
+                    normal: &k.normal,
+                    point: &k.point,
+                })
+                .collect(),
+            epsilon: c.epsilon,
+            fingers_in_contact: c.fingers_in_contact,
+            force_closure: c.force_closure,
+            pose: &c.pose,
+            pregrasp: c.pregrasp,
+            q: &c.q,
+            quality: QualityOut { dtsc: q.dtsc, gii: q.gii, mev: q.mev, msvg: q.msvg, uot: q.uot },
+            rank,
+            sweeps: c.sweeps,
+            usable: c.tier(quality, force_closure_first) < 2,
+            warnings: &q.warnings,
+        }
+    }
+}
+
+/// A candidate as JSON (`rank` is its position in the ranking): `{"rank", "pregrasp",
+/// "usable", "quality": {mev, gii, msvg, dtsc, uot}, "q", "pose", "contacts": [{finger,
+/// link, alpha, point, normal}], "fingers_in_contact", "force_closure", "epsilon",
+/// "sweeps", "warnings"}`.
 pub fn candidate_to_json(c: &Candidate, rank: usize, quality: QualityIndex, force_closure_first: bool) -> Value {
-    json!({
-        "rank": rank,
-        "pregrasp": c.pregrasp,
-        "usable": c.tier(quality, force_closure_first) < 2,
-        "quality": {
-            "mev": opt_num(c.quality.mev),
-            "gii": opt_num(c.quality.gii),
-            "msvg": opt_num(c.quality.msvg),
-            "dtsc": opt_num(c.quality.dtsc),
-            "uot": opt_num(c.quality.uot),
-        },
-        "q": vec_to_json(&c.q),
-        "pose": mat4_to_json(&c.pose),
-        "contacts": c.contacts.iter().map(|k| json!({
-            "finger": k.finger,
-            "link": k.link,
-            "alpha": num(k.alpha),
-            "point": vec3_to_json(&k.point),
-            "normal": vec3_to_json(&k.normal),
-        })).collect::<Vec<_>>(),
-        "fingers_in_contact": c.fingers_in_contact,
-        "force_closure": c.force_closure,
-        "epsilon": num(c.epsilon),
-        "sweeps": c.sweeps,
-        "warnings": c.quality.warnings,
-    })
+    serde_json::to_value(CandidateOut::new(c, rank, quality, force_closure_first)).unwrap_or_default()
+}
+
+/// The plan as its output writes it (keys sorted).
+#[derive(Serialize)]
+struct PlanOut<'a> {
+    active: &'a [bool],
+    best: Option<usize>,
+    best_scene: Option<Value>,
+    better: &'static str,
+    candidates: Vec<CandidateOut<'a>>,
+    #[serde(serialize_with = "ser::number")]
+    cloud_distance: Real,
+    cone_edges: usize,
+    defaults: &'a str,
+    #[serde(serialize_with = "ser::number")]
+    distance: Real,
+    hand: Value,
+    #[serde(serialize_with = "ser::number")]
+    mu: Real,
+    #[serde(serialize_with = "ser::vec3")]
+    offset: &'a Vec3,
+    offset_mode: &'static str,
+    pregrasps: usize,
+    #[serde(serialize_with = "ser::numbers")]
+    q_init: &'a [Real],
+    quality: &'static str,
+    seed: u64,
+    #[serde(serialize_with = "ser::number")]
+    torque_scale: Real,
+    torque_scale_source: &'static str,
+    warnings: &'a [String],
+}
+
+impl Serialize for Plan {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let fcf = self.force_closure_first;
+        PlanOut {
+            active: &self.active,
+            best: self.best,
+            best_scene: self.best_scene.as_ref().map(|s| s.to_value()),
+            better: match self.quality.better() {
+                Better::Larger => "larger",
+                Better::Smaller => "smaller",
+            },
+            candidates: self
+                .candidates
+                .iter()
+                .enumerate()
+                .map(|(i, c)| CandidateOut::new(c, i, self.quality, fcf))
+                .collect(),
+            cloud_distance: self.cloud_distance,
+            cone_edges: self.cone_edges,
+            defaults: &self.defaults_source,
+            distance: self.distance,
+            hand: match &self.hand {
+                HandSpec::Builtin(n) => json!({ "model": n }),
+                HandSpec::Custom(v) => v.clone(),
+                HandSpec::Robot(r) => r.to_value(),
+            },
+            mu: self.mu,
+            offset: &self.offset,
+            offset_mode: match self.offset_mode {
+                OffsetMode::Toolbox => "toolbox",
+                OffsetMode::None => "none",
+            },
+            pregrasps: self.pregrasps,
+            q_init: &self.q_init,
+            quality: self.quality.name(),
+            seed: self.seed,
+            torque_scale: self.torque_scale,
+            torque_scale_source: self.torque_scale_source,
+            warnings: &self.warnings,
+        }
+        .serialize(s)
+    }
 }
 
 impl Plan {
     /// The plan as JSON: `{"candidates": [{"rank", "pregrasp", "quality": {mev, gii, msvg,
     /// dtsc, uot}, "q", "pose", "contacts", "force_closure", "epsilon", ...}], "best",
-    /// "best_scene", and the settings used}`.
+    /// "best_scene", and the settings used}` (the serialisation of [`Plan`]).
     pub fn to_json(&self) -> Value {
-        let fcf = self.force_closure_first;
-        let hand = match &self.hand {
-            HandSpec::Builtin(n) => json!({ "model": n }),
-            HandSpec::Custom(v) => v.clone(),
-            HandSpec::Robot(r) => r.to_value(),
-        };
-        json!({
-            "candidates": self.candidates.iter().enumerate().map(|(i, c)| candidate_to_json(c, i, self.quality, fcf)).collect::<Vec<_>>(),
-            "best": self.best,
-            "quality": self.quality.name(),
-            "better": match self.quality.better() { Better::Larger => "larger", Better::Smaller => "smaller" },
-            "seed": self.seed,
-            "pregrasps": self.pregrasps,
-            "distance": num(self.distance),
-            "cloud_distance": num(self.cloud_distance),
-            "offset": vec3_to_json(&self.offset),
-            "offset_mode": match self.offset_mode { OffsetMode::Toolbox => "toolbox", OffsetMode::None => "none" },
-            "active": self.active,
-            "q_init": vec_to_json(&self.q_init),
-            "defaults": self.defaults_source,
-            "mu": num(self.mu),
-            "torque_scale": num(self.torque_scale),
-            "torque_scale_source": self.torque_scale_source,
-            "cone_edges": self.cone_edges,
-            "hand": hand,
-            "best_scene": self.best_scene.as_ref().map(|s| s.to_value()).unwrap_or(Value::Null),
-            "warnings": self.warnings,
-        })
+        serde_json::to_value(self).unwrap_or_default()
     }
 }
 
@@ -161,31 +263,65 @@ pub fn paper_example(n: usize, seed: u64) -> Result<Value> {
     scene.object = ObjectSpec::Solid(solid);
     let p = plan(&scene, PlannerOptions { pregrasps: n, seed, quality: QualityIndex::Gii, ..Default::default() })?;
     let full: Vec<&Candidate> = p.candidates.iter().filter(|c| c.fingers_in_contact == 3).collect();
-    let range = |q: QualityIndex| -> Value {
+    let range = |q: QualityIndex| -> Option<Range> {
         let v: Vec<Real> = full.iter().filter_map(|c| c.quality.get(q)).collect();
-        if v.is_empty() {
-            return Value::Null;
-        }
-        json!([
-            num(v.iter().copied().fold(Real::INFINITY, Real::min)),
-            num(v.iter().copied().fold(Real::NEG_INFINITY, Real::max))
-        ])
+        (!v.is_empty()).then(|| {
+            Range([
+                v.iter().copied().fold(Real::INFINITY, Real::min),
+                v.iter().copied().fold(Real::NEG_INFINITY, Real::max),
+            ])
+        })
     };
-    Ok(json!({
-        "example": "planner",
-        "description": "SGgraspPlanner: three_fingered, cube 50 mm at [Roty(-pi/6), (-10, 60, -40)], ranked by GII",
-        "pregrasps": n,
-        "seed": seed,
-        "three_finger_candidates": full.len(),
-        "ranges_three_fingers": {
-            "mev": range(QualityIndex::Mev),
-            "gii": range(QualityIndex::Gii),
-            "msvg": range(QualityIndex::Msvg),
-            "dtsc": range(QualityIndex::Dtsc),
-            "uot": range(QualityIndex::Uot),
+    let example = PlannerExample {
+        description: "SGgraspPlanner: three_fingered, cube 50 mm at [Roty(-pi/6), (-10, 60, -40)], ranked by GII",
+        example: "planner",
+        force_closure_candidates: p.candidates.iter().filter(|c| c.force_closure).count(),
+        pregrasps: n,
+        ranges_three_fingers: Ranges {
+            dtsc: range(QualityIndex::Dtsc),
+            gii: range(QualityIndex::Gii),
+            mev: range(QualityIndex::Mev),
+            msvg: range(QualityIndex::Msvg),
+            uot: range(QualityIndex::Uot),
         },
-        "toolbox_ranges": { "mev": [3.56e3, 4.89e3], "gii": [0.0275, 0.0327], "msvg": [1.62, 1.73], "dtsc": [0.19, 0.31], "uot": [103.0, 175.0] },
-        "force_closure_candidates": p.candidates.iter().filter(|c| c.force_closure).count(),
-        "plan": p.to_json(),
-    }))
+        seed,
+        three_finger_candidates: full.len(),
+        toolbox_ranges: Ranges {
+            dtsc: Some(Range([0.19, 0.31])),
+            gii: Some(Range([0.0275, 0.0327])),
+            mev: Some(Range([3.56e3, 4.89e3])),
+            msvg: Some(Range([1.62, 1.73])),
+            uot: Some(Range([103.0, 175.0])),
+        },
+        plan: &p,
+    };
+    serde_json::to_value(example).map_err(|e| crate::Error::numerical("example", e.to_string()))
+}
+
+/// An interval `[min, max]` of an index over candidates.
+#[derive(Serialize)]
+struct Range(#[serde(serialize_with = "ser::numbers")] [Real; 2]);
+
+/// The five indices' ranges (`null` where no candidate defines one), keys sorted.
+#[derive(Serialize)]
+struct Ranges {
+    dtsc: Option<Range>,
+    gii: Option<Range>,
+    mev: Option<Range>,
+    msvg: Option<Range>,
+    uot: Option<Range>,
+}
+
+/// [`paper_example`]'s output (keys sorted).
+#[derive(Serialize)]
+struct PlannerExample<'a> {
+    description: &'static str,
+    example: &'static str,
+    force_closure_candidates: usize,
+    plan: &'a Plan,
+    pregrasps: usize,
+    ranges_three_fingers: Ranges,
+    seed: u64,
+    three_finger_candidates: usize,
+    toolbox_ranges: Ranges,
 }
