@@ -14,6 +14,9 @@ use serde_json::{Map, Number, Value};
 use std::collections::VecDeque;
 use syngrasp::batch::{self as sb, Job, KeyPath, Pool, Record};
 
+mod to_py;
+use to_py::Node;
+
 // The engine allocates dozens of small matrices per analysis; the CLI uses mimalloc for
 // them, and so does the extension (Python's own objects keep Python's allocator).
 #[global_allocator]
@@ -146,8 +149,23 @@ static FROMBUFFER: GILOnceCell<PyObject> = GILOnceCell::new();
 /// Runs a job with the GIL released and returns its result as a Python value.
 fn run(py: Python<'_>, job: syngrasp::Result<Job>) -> PyResult<PyObject> {
     let job = job.map_err(|e| scene_error(&e))?;
-    let out = py.allow_threads(|| sb::run_job(&job)).map_err(|e| scene_error(&e))?;
-    Ok(text_to_py(py, &out.json)?.unbind())
+    let out = match &job {
+        // The typed results go straight into Python objects (no JSON text in between).
+        Job::Analyze(scene) => {
+            let r = py.allow_threads(|| syngrasp::report::analyze(scene)).map_err(|e| scene_error(&e))?;
+            to_py::to_py(py, &r)?
+        }
+        Job::Plan(scene, opts) => {
+            let p =
+                py.allow_threads(|| syngrasp::synthesis::plan(scene, (**opts).clone())).map_err(|e| scene_error(&e))?;
+            to_py::to_py(py, &p)?
+        }
+        Job::Close { .. } => {
+            let out = py.allow_threads(|| sb::run_job(&job)).map_err(|e| scene_error(&e))?;
+            text_to_py(py, &out.json)?
+        }
+    };
+    Ok(out.unbind())
 }
 
 /// JSON text straight to Python objects (no intermediate `Value`): objects as dicts,
@@ -159,24 +177,6 @@ fn text_to_py<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
         .deserialize(&mut de)
         .map_err(|e| scene_error(&syngrasp::Error::numerical("result", format!("cannot read it: {e}"))))?;
     node.into_py(py)
-}
-
-/// A value being read: a float, a row of floats, or a finished Python object. Rows stay
-/// Rust vectors until their parent decides between a matrix and a list.
-enum Node<'py> {
-    Float(f64),
-    Row(Vec<f64>),
-    Obj(Bound<'py, PyAny>),
-}
-
-impl<'py> Node<'py> {
-    fn into_py(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(match self {
-            Node::Float(x) => PyFloat::new(py, x).into_any(),
-            Node::Row(r) => PyList::new(py, r)?.into_any(),
-            Node::Obj(o) => o,
-        })
-    }
 }
 
 struct Seed<'py>(Python<'py>);
@@ -224,27 +224,7 @@ impl<'de, 'py> serde::de::Visitor<'de> for Seed<'py> {
         while let Some(n) = seq.next_element_seed(Seed(py))? {
             nodes.push(n);
         }
-        if !nodes.is_empty() && nodes.iter().all(|n| matches!(n, Node::Float(_))) {
-            return Ok(Node::Row(nodes.iter().map(|n| if let Node::Float(x) = n { *x } else { 0.0 }).collect()));
-        }
-        let cols = match nodes.first() {
-            Some(Node::Row(r)) => r.len(),
-            _ => 0,
-        };
-        if cols > 0 && nodes.iter().all(|n| matches!(n, Node::Row(r) if r.len() == cols)) {
-            let mut flat = Vec::with_capacity(nodes.len() * cols);
-            for n in &nodes {
-                if let Node::Row(r) = n {
-                    flat.extend_from_slice(r);
-                }
-            }
-            return array(py, &flat, nodes.len(), cols).map(Node::Obj).map_err(de_err);
-        }
-        let l = PyList::empty(py);
-        for n in nodes {
-            l.append(n.into_py(py).map_err(de_err)?).map_err(de_err)?;
-        }
-        Ok(Node::Obj(l.into_any()))
+        Node::list(py, nodes).map_err(de_err)
     }
     fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Node<'py>, A::Error> {
         let py = self.0;
@@ -258,7 +238,7 @@ impl<'de, 'py> serde::de::Visitor<'de> for Seed<'py> {
 }
 
 /// A float64 numpy array of shape (rows, cols) from row-major values.
-fn array<'py>(py: Python<'py>, flat: &[f64], rows: usize, cols: usize) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn array<'py>(py: Python<'py>, flat: &[f64], rows: usize, cols: usize) -> PyResult<Bound<'py, PyAny>> {
     let mut bytes = Vec::with_capacity(flat.len() * 8);
     for x in flat {
         bytes.extend_from_slice(&x.to_le_bytes());

@@ -1,7 +1,9 @@
 """The Python package: results equal the command-line tool's, errors name the field,
 matrices are numpy arrays, batch keeps order, and the GIL is released during the work."""
 
+import glob
 import json
+import os
 import subprocess
 import threading
 import time
@@ -26,6 +28,18 @@ def test_analyze_equals_the_cli_report_and_gives_matrices_as_arrays():
     assert r["J"].shape == (15, 20)
     assert r["G"].flags.writeable
     assert isinstance(r["q"], list) and r["nq"] == 20
+
+
+REFERENCE_CASES = sorted(glob.glob(os.path.join(os.path.dirname(__file__), "..", "..", "tests", "reference", "cases", "*.json")))
+
+
+@pytest.mark.parametrize("path", REFERENCE_CASES, ids=lambda p: os.path.basename(p)[:-5])
+def test_analyze_equals_the_cli_report_on_every_reference_case(path):
+    # Soft and complete contacts, rank-deficient grasps (None entries), custom hands: the
+    # typed report goes straight into Python objects and must equal the CLI's JSON.
+    with open(path) as f:
+        scene = json.load(f)["scene"]
+    assert plain(syngrasp.analyze(scene)) == json.loads(cli("analyze", "-", stdin=json.dumps(scene)))
 
 
 def test_analyze_takes_json_text_and_numpy_input():
