@@ -32,12 +32,13 @@
 //!   `g_i = u_f + (u_tau x (c_i - o)) / rho`, sampled on directions, this brackets the
 //!   exact value and shows the linearisation error.
 //!
-//! The hulls are [`ConvexHull`]s ([`crate::geometry::hull`]); a hull computed on joggled
-//! input says so in the warnings.
+//! The hulls are [`crate::geometry::hull::ConvexHull`]'s construction (as
+//! [`crate::geometry::hull::hull_summary`]); a hull computed on joggled input says so in
+//! the warnings.
 
 use crate::analysis::epsilon_search;
 use crate::error::{Error, Result};
-use crate::geometry::hull::ConvexHull;
+use crate::geometry::hull::hull_summary;
 use crate::math::{Real, Vec3};
 use crate::rng::CachedGaussians;
 
@@ -68,6 +69,11 @@ pub struct WrenchOptions {
     /// Random directions of the support-function bounds (plus the L1 facet normals and a
     /// local refinement).
     pub support_samples: usize,
+    /// L1 facet normals tried as directions of the support-function bounds: `None` every
+    /// facet's, `Some(m)` those of the `m` facets nearest the origin.
+    pub support_seeds: Option<usize>,
+    /// Best directions the local refinement of the support-function bounds starts from.
+    pub support_refine: usize,
     /// Seed of those directions (and of a joggle, if one is needed).
     pub seed: u64,
     /// How the epsilons are found where the full hull is not needed: by the expanding
@@ -97,6 +103,8 @@ impl Default for WrenchOptions {
             exact_cone_edges: 16,
             linf_max_points: 750,
             support_samples: 2000,
+            support_seeds: None,
+            support_refine: 8,
             seed: 1,
             method: EpsilonMethod::Search,
         }
@@ -412,7 +420,8 @@ struct HullEpsilon {
     /// Min facet offset (distance origin -> facet plane, negative if outside); 0 if flat.
     depth: Real,
     volume: Real,
-    normals: Vec<[Real; 6]>,
+    /// Facet normals and offsets.
+    normals: Vec<([Real; 6], Real)>,
 }
 
 fn epsilon_of_points(
@@ -421,28 +430,41 @@ fn epsilon_of_points(
     want_volume: bool,
     warnings: &mut Vec<String>,
 ) -> Result<HullEpsilon> {
-    let pts: Vec<Vec<Real>> = w.iter().map(|x| x.to_vec()).collect();
-    if pts.len() <= WRENCH_DIM {
-        return Ok(HullEpsilon { affine_dim: pts.len().saturating_sub(1), depth: 0.0, volume: 0.0, normals: vec![] });
+    if w.len() <= WRENCH_DIM {
+        return Ok(HullEpsilon { affine_dim: w.len().saturating_sub(1), depth: 0.0, volume: 0.0, normals: vec![] });
     }
-    let hull = ConvexHull::new(&pts, WRENCH_DIM, opts.hull_tol, opts.seed)?;
+    let hull = hull_summary(w, opts.hull_tol, opts.seed, want_volume)?;
     if hull.joggle > 0.0 {
         warnings.push(format!("the wrench hull was computed on input joggled by {:.1e} (relative)", hull.joggle));
     }
     if hull.affine_dim < WRENCH_DIM {
         return Ok(HullEpsilon { affine_dim: hull.affine_dim, depth: 0.0, volume: 0.0, normals: vec![] });
     }
-    let depth = hull.facets.iter().map(|f| f.offset).fold(Real::INFINITY, Real::min);
+    let depth = hull.offsets.iter().copied().fold(Real::INFINITY, Real::min);
     let normals = hull
-        .facets
+        .normals
         .iter()
-        .map(|f| {
+        .zip(&hull.offsets)
+        .map(|(n, &o)| {
             let mut a = [0.0; 6];
-            a.copy_from_slice(&f.normal[..6]);
-            a
+            a.copy_from_slice(&n[..6]);
+            (a, o)
         })
         .collect();
-    Ok(HullEpsilon { affine_dim: WRENCH_DIM, depth, volume: if want_volume { hull.volume() } else { 0.0 }, normals })
+    Ok(HullEpsilon { affine_dim: WRENCH_DIM, depth, volume: hull.volume, normals })
+}
+
+/// The normals of the `m` facets nearest the origin (every facet's when `None`), nearest
+/// first when chosen.
+fn nearest_normals(normals: &[([Real; 6], Real)], m: Option<usize>) -> Vec<[Real; 6]> {
+    match m {
+        None => normals.iter().map(|n| n.0).collect(),
+        Some(m) => {
+            let mut by: Vec<&([Real; 6], Real)> = normals.iter().collect();
+            by.sort_by(|a, b| a.1.total_cmp(&b.1));
+            by.iter().take(m).map(|n| n.0).collect()
+        }
+    }
 }
 
 fn dot6(a: &[Real; 6], b: &[Real; 6]) -> Real {
@@ -450,9 +472,15 @@ fn dot6(a: &[Real; 6], b: &[Real; 6]) -> Real {
 }
 
 /// Minimum over unit directions of a support function `h`, sampled at the given
-/// directions, random ones and a local pattern search from the best few: an upper bound
+/// directions, random ones and a local pattern search from the best `starts`: an upper bound
 /// of `min_|u|=1 h(u)`.
-fn min_support(h: &dyn Fn(&[Real; 6]) -> Real, seeds: &[[Real; 6]], samples: usize, seed: u64) -> Real {
+fn min_support(
+    h: &dyn Fn(&[Real; 6]) -> Real,
+    seeds: &[[Real; 6]],
+    samples: usize,
+    starts: usize,
+    seed: u64,
+) -> Real {
     let mut rng = CachedGaussians::take(seed ^ 0x5eed_5eed);
     let normalize = |u: &mut [Real; 6]| {
         let n = u.iter().map(|x| x * x).sum::<Real>().sqrt();
@@ -480,7 +508,7 @@ fn min_support(h: &dyn Fn(&[Real; 6]) -> Real, seeds: &[[Real; 6]], samples: usi
     }
     cands.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut best = cands.first().map(|c| c.0).unwrap_or(Real::INFINITY);
-    for (v0, u0) in cands.iter().take(8) {
+    for (v0, u0) in cands.iter().take(starts) {
         let (mut v, mut u) = (*v0, *u0);
         let mut sigma = 0.1;
         while sigma > 1e-7 {
@@ -510,7 +538,7 @@ fn linf_epsilon(
     nc: usize,
     k: usize,
     eps1: Real,
-    l1_normals: &[[Real; 6]],
+    l1_normals: &[([Real; 6], Real)],
     opts: &WrenchOptions,
     warnings: &mut Vec<String>,
 ) -> Result<LinfEpsilon> {
@@ -518,10 +546,10 @@ fn linf_epsilon(
     let count = (0..nc).try_fold(1usize, |acc, _| acc.checked_mul(per)).filter(|&c| c <= opts.linf_max_points);
     if let Some(count) = count {
         // Every sum of one point (0 or an edge wrench) per contact.
-        let mut pts: Vec<Vec<Real>> = Vec::with_capacity(count);
+        let mut pts: Vec<[Real; 6]> = Vec::with_capacity(count);
         let mut idx = vec![0usize; nc];
         for _ in 0..count {
-            let mut p = vec![0.0; 6];
+            let mut p = [0.0; 6];
             for (i, &j) in idx.iter().enumerate() {
                 if j > 0 {
                     let wij = &w[i * k + j - 1];
@@ -537,12 +565,12 @@ fn linf_epsilon(
                 *d = 0;
             }
         }
-        let hull = ConvexHull::new(&pts, WRENCH_DIM, opts.hull_tol, opts.seed)?;
+        let hull = hull_summary(&pts, opts.hull_tol, opts.seed, false)?;
         if hull.joggle > 0.0 {
             warnings
                 .push(format!("the L-infinity hull was computed on input joggled by {:.1e} (relative)", hull.joggle));
         }
-        let v = hull.facets.iter().map(|f| f.offset).fold(Real::INFINITY, Real::min).max(0.0);
+        let v = hull.offsets.iter().copied().fold(Real::INFINITY, Real::min).max(0.0);
         return Ok(LinfEpsilon { value: Some(v), lower: v, upper: v, method: LinfMethod::MinkowskiHull });
     }
     if opts.method == EpsilonMethod::Search {
@@ -569,7 +597,9 @@ fn linf_epsilon(
     let h = |u: &[Real; 6]| -> Real {
         (0..nc).map(|i| w[i * k..(i + 1) * k].iter().map(|x| dot6(u, x)).fold(0.0, Real::max)).sum()
     };
-    let upper = min_support(&h, l1_normals, opts.support_samples, opts.seed).min(nc as Real * eps1);
+    let seeds = nearest_normals(l1_normals, opts.support_seeds);
+    let upper =
+        min_support(&h, &seeds, opts.support_samples, opts.support_refine, opts.seed).min(nc as Real * eps1);
     warnings.push(format!(
         "the L-infinity Minkowski sum has {}^{} points (> {}): epsilon_linf is bracketed by eps1 and a sampled support function",
         per, nc, opts.linf_max_points
@@ -620,7 +650,7 @@ fn exact_cone_bracket(
     mu: Real,
     rho: Real,
     fc: bool,
-    l1_normals: &[[Real; 6]],
+    l1_normals: &[([Real; 6], Real)],
     opts: &WrenchOptions,
     warnings: &mut Vec<String>,
 ) -> Result<ExactConeEpsilon> {
@@ -646,9 +676,15 @@ fn exact_cone_bracket(
                 })
                 .fold(Real::NEG_INFINITY, Real::max)
         };
-        let mut seeds: Vec<[Real; 6]> = in_hull.normals.clone();
-        seeds.extend_from_slice(l1_normals);
-        upper = upper.min(min_support(&h, &seeds, opts.support_samples / 4, opts.seed.wrapping_add(1)));
+        let mut seeds = nearest_normals(&in_hull.normals, opts.support_seeds);
+        seeds.extend(nearest_normals(l1_normals, opts.support_seeds));
+        upper = upper.min(min_support(
+            &h,
+            &seeds,
+            opts.support_samples / 4,
+            opts.support_refine,
+            opts.seed.wrapping_add(1),
+        ));
     }
     Ok(ExactConeEpsilon { value: None, lower, upper: upper.max(lower), edges: ke })
 }

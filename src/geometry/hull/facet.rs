@@ -1,5 +1,5 @@
-//! Facets of the hull: the public [`Facet`], the flat storage the construction works on
-//! and the hyperplane through a facet's vertices.
+//! Facets of the hull: the public [`Facet`], the fixed-size point of the construction and
+//! the hyperplane through a facet's vertices.
 
 use super::{dot, MAX_HULL_DIM};
 use crate::math::Real;
@@ -15,48 +15,24 @@ pub struct Facet {
     pub offset: Real,
 }
 
-/// Facets in flat arrays (stride `d`): vertices (sorted), the neighbour opposite each
-/// vertex, normal; plus offset, outside set and liveness per facet.
-pub(super) struct Facets {
-    pub(super) d: usize,
-    pub(super) verts: Vec<u32>,
-    pub(super) nbr: Vec<u32>,
-    pub(super) normal: Vec<Real>,
-    pub(super) offset: Vec<Real>,
-    pub(super) outside: Vec<Vec<u32>>,
-    pub(super) alive: Vec<bool>,
-}
+/// A point (or normal) of the construction: `d` leading coordinates, zeros after.
+pub(super) type Pt = [Real; MAX_HULL_DIM];
 
 pub(super) const NONE: u32 = u32::MAX;
-
-impl Facets {
-    pub(super) fn len(&self) -> usize {
-        self.offset.len()
-    }
-    pub(super) fn height(&self, f: usize, p: &[Real]) -> Real {
-        dot(&self.normal[f * self.d..(f + 1) * self.d], p) - self.offset[f]
-    }
-    pub(super) fn verts(&self, f: usize) -> &[u32] {
-        &self.verts[f * self.d..(f + 1) * self.d]
-    }
-    pub(super) fn nbr(&self, f: usize) -> &[u32] {
-        &self.nbr[f * self.d..(f + 1) * self.d]
-    }
-}
 
 /// Unit normal of the hyperplane through the `d` points `verts` (Householder QR of the
 /// `d x (d-1)` edge matrix, on the stack); `false` when they are (numerically) affinely
 /// dependent. The normal is written to `out[..d]`.
-pub(super) fn hyperplane(pts: &[Real], verts: &[u32], d: usize, tiny: Real, out: &mut [Real]) -> bool {
+pub(super) fn hyperplane(pts: &[Pt], verts: &[u32], d: usize, tiny: Real, out: &mut [Real]) -> bool {
     const M: usize = MAX_HULL_DIM;
-    let p0 = &pts[verts[0] as usize * d..verts[0] as usize * d + d];
+    let p0 = &pts[verts[0] as usize];
     let m = d - 1;
     // a[j][i]: column j (edge v_{j+1} - v_0), row i.
     let mut a = [[0.0; M]; M];
     for j in 0..m {
-        let o = verts[j + 1] as usize * d;
+        let pj = &pts[verts[j + 1] as usize];
         for i in 0..d {
-            a[j][i] = pts[o + i] - p0[i];
+            a[j][i] = pj[i] - p0[i];
         }
     }
     let mut vs = [[0.0; M]; M];
@@ -87,7 +63,7 @@ pub(super) fn hyperplane(pts: &[Real], verts: &[u32], d: usize, tiny: Real, out:
         let s: Real = (j..d).map(|i| v[i] * y[i]).sum();
         (j..d).for_each(|i| y[i] -= 2.0 * v[i] * s);
     }
-    let n = y.iter().map(|t| t * t).sum::<Real>().sqrt();
+    let n = dot(y, y).sqrt();
     if !(n.is_finite() && n > 0.0) {
         return false;
     }

@@ -4,7 +4,9 @@
 //! joggled input (a [`SplitMix64`] perturbation) and records the joggle it used.
 //!
 //! - [`ConvexHull`]: the hull, its volume and the depth of the origin inside it;
-//! - `facet`: [`Facet`] and the flat facet storage with its hyperplane fit;
+//! - [`hull_summary`]: the same hull as normals, offsets and volume only (no vectors per
+//!   facet), for the wrench space;
+//! - `facet`: [`Facet`] and the hyperplane fit;
 //! - `quickhull`: the construction;
 //! - [`HullError`]: what can go wrong (converted into [`crate::Error`] at the boundary).
 
@@ -14,6 +16,7 @@ mod quickhull;
 
 pub use error::HullError;
 pub use facet::Facet;
+use facet::Pt;
 
 use crate::math::Real;
 use crate::rng::SplitMix64;
@@ -38,6 +41,149 @@ pub struct ConvexHull {
     pub joggle: Real,
 }
 
+/// What the wrench-space measures need of a hull, without [`ConvexHull`]'s vectors per
+/// point and per facet: the facet normals (`dim` leading coordinates, zeros after) and
+/// offsets, the volume when asked for, the affine dimension and the joggle used. The same
+/// construction as [`ConvexHull::new`], so the same facets in the same order.
+#[derive(Debug, Clone)]
+pub struct HullSummary {
+    pub dim: usize,
+    /// Affine dimension of the points; `< dim` means the points are flat and there are no
+    /// facets.
+    pub affine_dim: usize,
+    pub normals: Vec<[Real; MAX_HULL_DIM]>,
+    pub offsets: Vec<Real>,
+    /// The `dim`-volume (0 when flat, or when not asked for).
+    pub volume: Real,
+    /// Relative size of the random perturbation applied to the input (0 = none).
+    pub joggle: Real,
+}
+
+impl HullSummary {
+    /// The smallest facet offset (see [`ConvexHull::origin_depth`]); `None` when flat.
+    pub fn origin_depth(&self) -> Option<Real> {
+        if self.affine_dim < self.dim {
+            return None;
+        }
+        Some(self.offsets.iter().copied().fold(Real::INFINITY, Real::min))
+    }
+}
+
+/// The hull of `N`-coordinate points (`2 <= N <=` [`MAX_HULL_DIM`]) as a [`HullSummary`];
+/// `tol_rel` and `seed` as in [`ConvexHull::new`]. `with_volume`: also the volume.
+pub fn hull_summary<const N: usize>(
+    points: &[[Real; N]],
+    tol_rel: Real,
+    seed: u64,
+    with_volume: bool,
+) -> Result<HullSummary, HullError> {
+    if !(2..=MAX_HULL_DIM).contains(&N) {
+        return Err(HullError::Dimension { dim: N });
+    }
+    if let Some(i) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
+        return Err(HullError::NotFinite { point: i });
+    }
+    let rows: Vec<Pt> = points
+        .iter()
+        .map(|p| {
+            let mut a = [0.0; MAX_HULL_DIM];
+            a[..N].copy_from_slice(p);
+            a
+        })
+        .collect();
+    let (built, pts, joggle) = construct(&rows, N, tol_rel, seed)?;
+    let volume = if with_volume { volume_of(&pts, &built, N) } else { 0.0 };
+    Ok(HullSummary {
+        dim: N,
+        affine_dim: built.affine_dim,
+        normals: built.normal,
+        offsets: built.offset,
+        volume,
+        joggle,
+    })
+}
+
+/// The construction with its joggled retries: the facets, the points used and the joggle.
+fn construct(rows: &[Pt], dim: usize, tol_rel: Real, seed: u64) -> Result<(quickhull::Built, Vec<Pt>, Real), HullError> {
+    let scale = rows.iter().flat_map(|p| p[..dim].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
+    let scale = if scale > 0.0 { scale } else { 1.0 };
+    let tol = tol_rel.max(1e-14) * scale;
+    let mut built = quickhull::build(rows, dim, tol);
+    if built.is_ok() {
+        return built.map(|b| (b, rows.to_vec(), 0.0));
+    }
+    let mut rng = SplitMix64::new(seed);
+    let mut pts = rows.to_vec();
+    let mut joggle = 0.0;
+    // Relative joggles tried in turn while the hull meets a degenerate facet.
+    for j in [1e-9, 1e-7, 1e-5] {
+        if built.is_ok() {
+            break;
+        }
+        joggle = j;
+        for (q, p) in pts.iter_mut().zip(rows) {
+            for c in 0..dim {
+                q[c] = p[c] + joggle * scale * (2.0 * rng.next_f64() - 1.0);
+            }
+        }
+        built = quickhull::build(&pts, dim, tol);
+    }
+    built.map(|b| (b, pts, joggle))
+}
+
+/// The volume of a built hull: the sum over facets of the simplices spanned by the facet
+/// and the interior point.
+fn volume_of(pts: &[Pt], b: &quickhull::Built, d: usize) -> Real {
+    if b.affine_dim < d {
+        return 0.0;
+    }
+    let fact: Real = (1..=d).map(|i| i as Real).product();
+    let mut total = 0.0;
+    for vs in &b.verts {
+        let mut m = [[0.0; MAX_HULL_DIM]; MAX_HULL_DIM];
+        for (row, &vi) in m.iter_mut().zip(&vs[..d]) {
+            for c in 0..d {
+                row[c] = pts[vi as usize][c] - b.interior[c];
+            }
+        }
+        total += det(&mut m, d).abs();
+    }
+    total / fact
+}
+
+/// [`det`] in dimension `D` (a constant: unrolled loops), the same operations.
+fn det_in<const D: usize>(m: &mut [[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real {
+    let mut sign = 1.0;
+    let mut prod = 1.0;
+    for col in 0..D {
+        let mut piv = col;
+        for r in col + 1..D {
+            if m[r][col].abs() > m[piv][col].abs() {
+                piv = r;
+            }
+        }
+        let p = m[piv][col];
+        if p == 0.0 {
+            return 0.0;
+        }
+        if piv != col {
+            m.swap(col, piv);
+            sign = -sign;
+        }
+        prod *= p;
+        let pr = m[col];
+        for row in m.iter_mut().take(D).skip(col + 1) {
+            let f = row[col] / p;
+            if f != 0.0 {
+                for c in col..D {
+                    row[c] -= f * pr[c];
+                }
+            }
+        }
+    }
+    sign * prod
+}
+
 impl ConvexHull {
     /// The hull of `points` (each of length `dim`). `tol_rel` is the coplanarity
     /// tolerance relative to the largest absolute coordinate: a point within it of a
@@ -55,27 +201,30 @@ impl ConvexHull {
                 return Err(HullError::NotFinite { point: i });
             }
         }
-        let scale = points.iter().flat_map(|p| p.iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
-        let scale = if scale > 0.0 { scale } else { 1.0 };
-        let tol = tol_rel.max(1e-14) * scale;
-        let mut joggle = 0.0;
-        let mut rng = SplitMix64::new(seed);
-        let mut pts: Vec<Vec<Real>> = points.to_vec();
-        let mut built = quickhull::build(&pts, dim, tol);
-        // Relative joggles tried in turn while the hull meets a degenerate facet.
-        for j in [1e-9, 1e-7, 1e-5] {
-            if built.is_ok() {
-                break;
-            }
-            joggle = j;
-            pts = points
-                .iter()
-                .map(|p| p.iter().map(|x| x + joggle * scale * (2.0 * rng.next_f64() - 1.0)).collect())
-                .collect();
-            built = quickhull::build(&pts, dim, tol);
-        }
-        let (affine_dim, facets, interior) = built?;
-        Ok(ConvexHull { dim, affine_dim, facets, points: pts, interior, joggle })
+        let rows: Vec<Pt> = points
+            .iter()
+            .map(|p| {
+                let mut a = [0.0; MAX_HULL_DIM];
+                a[..dim].copy_from_slice(p);
+                a
+            })
+            .collect();
+        let (built, pts, joggle) = construct(&rows, dim, tol_rel, seed)?;
+        let facets = (0..built.offset.len())
+            .map(|f| Facet {
+                vertices: built.verts[f][..dim].iter().map(|&v| v as usize).collect(),
+                normal: built.normal[f][..dim].to_vec(),
+                offset: built.offset[f],
+            })
+            .collect();
+        Ok(ConvexHull {
+            dim,
+            affine_dim: built.affine_dim,
+            facets,
+            points: pts.iter().map(|p| p[..dim].to_vec()).collect(),
+            interior: built.interior[..dim].to_vec(),
+            joggle,
+        })
     }
 
     /// The `dim`-volume of the hull (0 when flat): the sum over facets of the simplices
@@ -86,12 +235,12 @@ impl ConvexHull {
         }
         let d = self.dim;
         let fact: Real = (1..=d).map(|i| i as Real).product();
-        let mut m = vec![0.0; d * d];
         let mut total = 0.0;
         for f in &self.facets {
-            for (r, &vi) in f.vertices.iter().enumerate() {
+            let mut m = [[0.0; MAX_HULL_DIM]; MAX_HULL_DIM];
+            for (row, &vi) in m.iter_mut().zip(&f.vertices) {
                 for c in 0..d {
-                    m[r * d + c] = self.points[vi][c] - self.interior[c];
+                    row[c] = self.points[vi][c] - self.interior[c];
                 }
             }
             total += det(&mut m, d).abs();
@@ -109,34 +258,38 @@ impl ConvexHull {
     }
 }
 
-/// Determinant by Gaussian elimination with partial pivoting (destroys `m`, `d x d`
-/// row-major).
-fn det(m: &mut [Real], d: usize) -> Real {
+/// Determinant by Gaussian elimination with partial pivoting (destroys `m`, the leading
+/// `d x d` block, rows first).
+fn det(m: &mut [[Real; MAX_HULL_DIM]; MAX_HULL_DIM], d: usize) -> Real {
+    match d {
+        3 => return det_in::<3>(m),
+        6 => return det_in::<6>(m),
+        _ => {}
+    }
     let mut sign = 1.0;
     let mut prod = 1.0;
     for col in 0..d {
         let mut piv = col;
         for r in col + 1..d {
-            if m[r * d + col].abs() > m[piv * d + col].abs() {
+            if m[r][col].abs() > m[piv][col].abs() {
                 piv = r;
             }
         }
-        let p = m[piv * d + col];
+        let p = m[piv][col];
         if p == 0.0 {
             return 0.0;
         }
         if piv != col {
-            for c in 0..d {
-                m.swap(col * d + c, piv * d + c);
-            }
+            m.swap(col, piv);
             sign = -sign;
         }
         prod *= p;
-        for r in col + 1..d {
-            let f = m[r * d + col] / p;
+        let pr = m[col];
+        for row in m.iter_mut().take(d).skip(col + 1) {
+            let f = row[col] / p;
             if f != 0.0 {
                 for c in col..d {
-                    m[r * d + c] -= f * m[col * d + c];
+                    row[c] -= f * pr[c];
                 }
             }
         }

@@ -1,158 +1,257 @@
 //! The incremental construction: an initial simplex, then each outside point in turn
 //! replaces the facets it sees by the cone from the point to their horizon.
+//!
+//! Storage is fixed-size per point and per facet ([`Pt`], `[u32; MAX_HULL_DIM]`) in flat
+//! arenas; the outside set of a facet is a linked list through the points (each point is
+//! in at most one list, assigned once and moved only when its facet is removed), and the
+//! new facets are linked among themselves through a hash table of their ridges.
 
-use super::facet::{hyperplane, Facet, Facets, NONE};
+use super::facet::{hyperplane, Pt, NONE};
 use super::{dot, HullError, MAX_HULL_DIM};
 use crate::math::Real;
 
-/// What [`build`] gives: the affine dimension of the points, the facets (none when the
-/// points are flat) and a point strictly inside (the centroid when flat).
-pub(super) type BuildOk = (usize, Vec<Facet>, Vec<Real>);
+const M: usize = MAX_HULL_DIM;
 
-/// The hull of `points` (`d` coordinates each; `tol` the absolute coplanarity tolerance);
-/// [`HullError::Degenerate`] when a facet comes out numerically degenerate or the facet
-/// graph does not close (the caller retries on joggled input).
-pub(super) fn build(points: &[Vec<Real>], d: usize, tol: Real) -> Result<BuildOk, HullError> {
-    let n = points.len();
-    let pts: Vec<Real> = points.iter().flat_map(|p| p.iter().copied()).collect();
-    let pt = |i: usize| &pts[i * d..(i + 1) * d];
-    let centroid: Vec<Real> = (0..d).map(|c| (0..n).map(|i| pt(i)[c]).sum::<Real>() / n.max(1) as Real).collect();
-    if n == 0 {
-        return Ok((0, vec![], centroid));
+/// The facets of a built hull (alive ones only), in flat arrays.
+pub(super) struct Built {
+    pub(super) affine_dim: usize,
+    pub(super) verts: Vec<[u32; M]>,
+    pub(super) normal: Vec<Pt>,
+    pub(super) offset: Vec<Real>,
+    pub(super) interior: Pt,
+}
+
+/// An entry of the ridge table: the ridge's vertices, the new facet and its slot
+/// (`facet == NONE` once matched).
+#[derive(Clone, Copy)]
+struct Ridge {
+    stamp: u32,
+    key: [u32; M],
+    facet: u32,
+    slot: u8,
+}
+
+/// Facets under construction.
+struct Arena<const D: usize> {
+    verts: Vec<[u32; M]>,
+    nbr: Vec<[u32; M]>,
+    normal: Vec<Pt>,
+    offset: Vec<Real>,
+    alive: Vec<bool>,
+    /// Outside set: first and last point of the list, and the farthest point (the first
+    /// of equal heights in list order) with its height.
+    head: Vec<u32>,
+    tail: Vec<u32>,
+    far: Vec<(Real, u32)>,
+}
+
+impl<const D: usize> Arena<D> {
+    #[inline]
+    fn height(&self, f: usize, p: &Pt) -> Real {
+        dot(&self.normal[f][..D], &p[..D]) - self.offset[f]
     }
-    if n >= NONE as usize {
+
+    /// Appends point `i` (at height `h`) to facet `f`'s outside set.
+    #[inline]
+    fn push_outside(&mut self, f: usize, i: u32, h: Real, next: &mut [u32]) {
+        next[i as usize] = NONE;
+        if self.head[f] == NONE {
+            self.head[f] = i;
+        } else {
+            next[self.tail[f] as usize] = i;
+        }
+        self.tail[f] = i;
+        if h > self.far[f].0 {
+            self.far[f] = (h, i);
+        }
+    }
+}
+
+/// The hull of the `points` (`d` leading coordinates each; `tol` the absolute
+/// coplanarity tolerance); [`HullError::Degenerate`] when a facet comes out numerically
+/// degenerate or the facet graph does not close (the caller retries on joggled input).
+/// Flat points give no facets, their affine dimension and their centroid as interior.
+pub(super) fn build(pts: &[Pt], d: usize, tol: Real) -> Result<Built, HullError> {
+    match d {
+        2 => build_in::<2>(pts, tol),
+        3 => build_in::<3>(pts, tol),
+        4 => build_in::<4>(pts, tol),
+        5 => build_in::<5>(pts, tol),
+        6 => build_in::<6>(pts, tol),
+        7 => build_in::<7>(pts, tol),
+        8 => build_in::<8>(pts, tol),
+        _ => Err(HullError::Dimension { dim: d }),
+    }
+}
+
+/// [`build`] in dimension `D` (a constant, so that the loops over coordinates unroll).
+fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
+    let d = D;
+    let n = pts.len();
+    let mut centroid = [0.0; M];
+    for p in pts {
+        (0..D).for_each(|c| centroid[c] += p[c]);
+    }
+    centroid[..D].iter_mut().for_each(|x| *x /= n.max(1) as Real);
+    let flat = |affine_dim: usize, interior: Pt| Built {
+        affine_dim,
+        verts: vec![],
+        normal: vec![],
+        offset: vec![],
+        interior,
+    };
+    if n == 0 {
+        return Ok(flat(0, centroid));
+    }
+    if n >= (NONE as usize) {
         return Err(HullError::Degenerate { why: "too many points" });
     }
     // Initial simplex: farthest from the centroid, then repeatedly the point farthest
     // from the affine span of those chosen.
-    let dist2 = |a: &[Real], b: &[Real]| a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<Real>();
-    let first = (0..n).max_by(|&i, &j| dist2(pt(i), &centroid).total_cmp(&dist2(pt(j), &centroid))).unwrap_or(0);
-    let mut simplex = vec![first];
-    let mut basis: Vec<Vec<Real>> = vec![];
-    while simplex.len() < d + 1 {
-        let p0 = pt(simplex[0]);
-        let mut best = (0.0, usize::MAX, vec![]);
-        for i in 0..n {
-            let mut r: Vec<Real> = pt(i).iter().zip(p0).map(|(a, b)| a - b).collect();
-            for b in &basis {
-                let s = dot(&r, b);
-                r.iter_mut().zip(b).for_each(|(x, y)| *x -= s * y);
+    let dist2 = |a: &Pt, b: &Pt| (0..D).map(|c| (a[c] - b[c]) * (a[c] - b[c])).sum::<Real>();
+    let first =
+        (0..n).max_by(|&i, &j| dist2(&pts[i], &centroid).total_cmp(&dist2(&pts[j], &centroid))).unwrap_or(0);
+    let mut simplex = [0usize; M + 1];
+    simplex[0] = first;
+    let mut basis = [[0.0; M]; M];
+    for m in 1..=d {
+        let p0 = pts[simplex[0]];
+        let mut best = (0.0, usize::MAX, [0.0; M]);
+        for (i, p) in pts.iter().enumerate() {
+            let mut r = [0.0; M];
+            (0..D).for_each(|c| r[c] = p[c] - p0[c]);
+            for b in &basis[..m - 1] {
+                let s = dot(&r[..D], &b[..D]);
+                (0..D).for_each(|c| r[c] -= s * b[c]);
             }
-            let nr = dot(&r, &r).sqrt();
+            let nr = dot(&r[..D], &r[..D]).sqrt();
             if nr > best.0 {
                 best = (nr, i, r);
             }
         }
         if best.0 <= tol || best.1 == usize::MAX {
-            return Ok((simplex.len() - 1, vec![], centroid));
+            return Ok(flat(m - 1, centroid));
         }
         let (nr, i, mut r) = best;
-        r.iter_mut().for_each(|x| *x /= nr);
-        basis.push(r);
-        simplex.push(i);
+        r[..D].iter_mut().for_each(|x| *x /= nr);
+        basis[m - 1] = r;
+        simplex[m] = i;
     }
-    let interior: Vec<Real> =
-        (0..d).map(|c| simplex.iter().map(|&i| pt(i)[c]).sum::<Real>() / (d + 1) as Real).collect();
+    let simplex = &simplex[..=d];
+    let mut interior = [0.0; M];
+    for &i in simplex {
+        (0..D).for_each(|c| interior[c] += pts[i][c]);
+    }
+    interior[..D].iter_mut().for_each(|x| *x /= (d + 1) as Real);
     let tiny = tol * 1e-3;
 
-    let mut fs =
-        Facets { d, verts: vec![], nbr: vec![], normal: vec![], offset: vec![], outside: vec![], alive: vec![] };
-    let mut nrm = [0.0; MAX_HULL_DIM];
+    let mut fs: Arena<D> = Arena {
+        verts: Vec::with_capacity(64 * n),
+        nbr: Vec::with_capacity(64 * n),
+        normal: Vec::with_capacity(64 * n),
+        offset: Vec::with_capacity(64 * n),
+        alive: Vec::with_capacity(64 * n),
+        head: Vec::with_capacity(64 * n),
+        tail: Vec::with_capacity(64 * n),
+        far: Vec::with_capacity(64 * n),
+    };
     // Adds a facet (vertices sorted in place); returns its id.
     // `hint`: a candidate normal (from the two facets of the horizon ridge), used when it
     // fits the vertices to `tiny`; otherwise the normal is computed from the vertices.
-    let mut add = |fs: &mut Facets, verts: &mut [u32], hint: Option<&[Real]>| -> Result<usize, HullError> {
+    let add = |fs: &mut Arena<D>, verts: &mut [u32; M], hint: Option<&Pt>| -> Result<usize, HullError> {
+        let vs = &mut verts[..D];
         // Insertion sort (d is small).
-        for i in 1..verts.len() {
+        for i in 1..d {
             let mut j = i;
-            while j > 0 && verts[j - 1] > verts[j] {
-                verts.swap(j - 1, j);
+            while j > 0 && vs[j - 1] > vs[j] {
+                vs.swap(j - 1, j);
                 j -= 1;
             }
         }
+        let mut nrm = [0.0; M];
         let mut ok = false;
         if let Some(h) = hint {
-            let nh = dot(h, h).sqrt();
+            let nh = dot(&h[..D], &h[..D]).sqrt();
             if nh.is_finite() && nh > 0.0 {
-                nrm[..d].iter_mut().zip(h).for_each(|(a, b)| *a = b / nh);
-                let v0 = pt(verts[0] as usize);
-                let r0 = dot(&nrm[..d], v0);
-                ok = verts[1..].iter().all(|&v| (dot(&nrm[..d], pt(v as usize)) - r0).abs() <= tiny);
+                (0..D).for_each(|c| nrm[c] = h[c] / nh);
+                let r0 = dot(&nrm[..D], &pts[vs[0] as usize][..D]);
+                ok = vs[1..].iter().all(|&v| (dot(&nrm[..D], &pts[v as usize][..D]) - r0).abs() <= tiny);
             }
         }
-        if !ok && !hyperplane(&pts, verts, d, tiny, &mut nrm) {
+        if !ok && !hyperplane(pts, vs, d, tiny, &mut nrm) {
             return Err(HullError::Degenerate { why: "degenerate facet" });
         }
-        let nv = &mut nrm[..d];
-        let mut off = dot(nv, pt(verts[0] as usize));
-        let side = dot(nv, &interior) - off;
+        let mut off = dot(&nrm[..D], &pts[vs[0] as usize][..D]);
+        let side = dot(&nrm[..D], &interior[..D]) - off;
         if side.abs() <= tiny {
             return Err(HullError::Degenerate { why: "interior point on a facet plane" });
         }
         if side > 0.0 {
-            nv.iter_mut().for_each(|x| *x = -*x);
+            nrm[..D].iter_mut().for_each(|x| *x = -*x);
             off = -off;
         }
-        fs.verts.extend_from_slice(verts);
-        fs.nbr.extend(std::iter::repeat_n(NONE, d));
-        fs.normal.extend_from_slice(nv);
+        fs.verts.push(*verts);
+        fs.nbr.push([NONE; M]);
+        fs.normal.push(nrm);
         fs.offset.push(off);
-        fs.outside.push(vec![]);
         fs.alive.push(true);
-        Ok(fs.len() - 1)
+        fs.head.push(NONE);
+        fs.tail.push(NONE);
+        fs.far.push((Real::NEG_INFINITY, NONE));
+        Ok(fs.offset.len() - 1)
     };
     // Facet i of the simplex omits simplex[i].
     for i in 0..=d {
-        let mut verts: Vec<u32> = simplex.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &v)| v as u32).collect();
+        let mut verts = [0u32; M];
+        let mut m = 0;
+        for (j, &s) in simplex.iter().enumerate() {
+            if j != i {
+                verts[m] = s as u32;
+                m += 1;
+            }
+        }
         add(&mut fs, &mut verts, None)?;
     }
     for i in 0..=d {
         for k in 0..d {
-            let v = fs.verts[i * d + k] as usize;
+            let v = fs.verts[i][k] as usize;
             let j = simplex.iter().position(|&s| s == v).ok_or(HullError::Degenerate { why: "simplex" })?;
-            fs.nbr[i * d + k] = j as u32;
+            fs.nbr[i][k] = j as u32;
         }
     }
+    let mut next = vec![NONE; n];
     let mut in_simplex = vec![false; n];
     simplex.iter().for_each(|&i| in_simplex[i] = true);
-    for (i, _) in in_simplex.iter().enumerate().filter(|(_, &inside)| !inside) {
-        if let Some(f) = (0..fs.len()).find(|&f| fs.height(f, pt(i)) > tol) {
-            fs.outside[f].push(i as u32);
+    for i in 0..n {
+        if in_simplex[i] {
+            continue;
+        }
+        for f in 0..=d {
+            let h = fs.height(f, &pts[i]);
+            if h > tol {
+                fs.push_outside(f, i as u32, h, &mut next);
+                break;
+            }
         }
     }
-    let mut queue: Vec<usize> = (0..fs.len()).collect();
+    let mut queue: Vec<usize> = (0..=d).collect();
     let mut visit_mark: Vec<u32> = vec![];
     let mut stamp: u32 = 0;
     let max_facets = 2_000_000usize;
     let mut visible: Vec<usize> = vec![];
     let mut horizon: Vec<(usize, usize)> = vec![];
     let mut new_ids: Vec<usize> = vec![];
-    let mut ridge_keys: Vec<u32> = vec![];
-    let mut ridge_refs: Vec<(usize, usize)> = vec![];
-    let mut packed: Vec<(u128, u32)> = vec![];
-    let mut order: Vec<usize> = vec![];
     let mut orphans: Vec<u32> = vec![];
-    let mut verts_buf: Vec<u32> = vec![0; d];
-    let mut hint = [0.0; MAX_HULL_DIM];
-    let rk = d - 2;
+    let mut table: Vec<Ridge> = vec![];
     while let Some(f0) = queue.pop() {
-        if !fs.alive[f0] || fs.outside[f0].is_empty() {
+        if !fs.alive[f0] || fs.head[f0] == NONE {
             continue;
         }
         // Farthest outside point of f0.
-        let p = {
-            let mut best = (Real::NEG_INFINITY, 0usize);
-            for &i in &fs.outside[f0] {
-                let h = fs.height(f0, pt(i as usize));
-                if h > best.0 {
-                    best = (h, i as usize);
-                }
-            }
-            best.1
-        };
-        let pp = pt(p);
+        let p = fs.far[f0].1 as usize;
+        let pp = pts[p];
         stamp = stamp.wrapping_add(1);
-        visit_mark.resize(fs.len(), 0);
+        visit_mark.resize(fs.offset.len(), 0);
         visible.clear();
         horizon.clear();
         visible.push(f0);
@@ -162,7 +261,7 @@ pub(super) fn build(points: &[Vec<Real>], d: usize, tol: Real) -> Result<BuildOk
             let f = visible[s];
             s += 1;
             for k in 0..d {
-                let g = fs.nbr(f)[k];
+                let g = fs.nbr[f][k];
                 if g == NONE {
                     return Err(HullError::Degenerate { why: "open facet graph" });
                 }
@@ -170,7 +269,7 @@ pub(super) fn build(points: &[Vec<Real>], d: usize, tol: Real) -> Result<BuildOk
                 if visit_mark[g] == stamp {
                     continue;
                 }
-                if fs.height(g, pp) > tol {
+                if fs.height(g, &pp) > tol {
                     visit_mark[g] = stamp;
                     visible.push(g);
                 } else {
@@ -178,97 +277,116 @@ pub(super) fn build(points: &[Vec<Real>], d: usize, tol: Real) -> Result<BuildOk
                 }
             }
         }
+        // One new facet per horizon ridge, linked to the facet beyond the ridge.
         new_ids.clear();
         for &(f, k) in &horizon {
-            let g = fs.nbr(f)[k] as usize;
-            verts_buf.copy_from_slice(fs.verts(f));
-            verts_buf[k] = p as u32;
+            let g = fs.nbr[f][k] as usize;
+            let mut verts = fs.verts[f];
+            verts[k] = p as u32;
             // The new plane contains the ridge and p: hf n_g - hg n_f (outward).
-            let (hf, hg) = (fs.height(f, pp), fs.height(g, pp));
-            for (i, h) in hint.iter_mut().enumerate().take(d) {
-                *h = hf * fs.normal[g * d + i] - hg * fs.normal[f * d + i];
-            }
-            let id = add(&mut fs, &mut verts_buf, Some(&hint[..d]))?;
+            let (hf, hg) = (fs.height(f, &pp), fs.height(g, &pp));
+            let mut hint = [0.0; M];
+            (0..D).for_each(|i| hint[i] = hf * fs.normal[g][i] - hg * fs.normal[f][i]);
+            let id = add(&mut fs, &mut verts, Some(&hint))?;
             let pos_p =
-                fs.verts(id).iter().position(|&v| v == p as u32).ok_or(HullError::Degenerate { why: "apex" })?;
-            fs.nbr[id * d + pos_p] = g as u32;
-            let slot =
-                fs.nbr(g).iter().position(|&x| x == f as u32).ok_or(HullError::Degenerate { why: "neighbour link" })?;
-            fs.nbr[g * d + slot] = id as u32;
+                fs.verts[id][..D].iter().position(|&v| v == p as u32).ok_or(HullError::Degenerate { why: "apex" })?;
+            fs.nbr[id][pos_p] = g as u32;
+            let slot = fs.nbr[g][..D]
+                .iter()
+                .position(|&x| x == f as u32)
+                .ok_or(HullError::Degenerate { why: "neighbour link" })?;
+            fs.nbr[g][slot] = id as u32;
             new_ids.push(id);
         }
         // Link the new facets among themselves through their ridges containing p: the
-        // key of the ridge opposite vertex k is the facet's vertices without k and p
-        // (d - 2 sorted indices, packed into a u128 for d <= 6); each key occurs twice.
-        ridge_keys.clear();
-        packed.clear();
-        ridge_refs.clear();
-        for &id in &new_ids {
-            for k in 0..d {
-                let vk = fs.verts(id)[k];
-                if vk == p as u32 {
+        // key of the ridge opposite vertex `v != p` is the facet's other vertices without
+        // p (sorted, as the facet's); each key occurs twice. An open-addressing table,
+        // reused from step to step (an entry is live when it carries the step's stamp).
+        let want = (new_ids.len() * (d - 1) * 2).next_power_of_two().max(16);
+        if table.len() < want {
+            table = vec![Ridge { stamp: 0, key: [NONE; M], facet: NONE, slot: 0 }; want];
+        }
+        let mask = table.len() - 1;
+        for &a in &new_ids {
+            for j in 0..d {
+                let v = fs.verts[a][j];
+                if v == p as u32 {
                     continue;
                 }
-                let before = ridge_keys.len();
-                ridge_keys.extend(fs.verts(id).iter().copied().filter(|&v| v != vk && v != p as u32));
-                if ridge_keys.len() - before != rk {
-                    return Err(HullError::Degenerate { why: "ridge" });
+                let mut key = [NONE; M];
+                let mut m = 0;
+                let mut hash: u64 = 0x9e37_79b9_7f4a_7c15;
+                for &w in &fs.verts[a][..D] {
+                    if w != v && w != p as u32 {
+                        key[m] = w;
+                        m += 1;
+                        hash = (hash ^ w as u64).wrapping_mul(0x0100_0000_01b3_u64.wrapping_add(0x9e37_79b9));
+                    }
                 }
-                if rk <= 4 {
-                    let key =
-                        ridge_keys[before..].iter().enumerate().fold(0u128, |a, (i, &v)| a | (v as u128) << (32 * i));
-                    packed.push((key, ridge_refs.len() as u32));
+                let mut at = (hash ^ (hash >> 29)) as usize & mask;
+                loop {
+                    let e = &mut table[at];
+                    if e.stamp != stamp {
+                        *e = Ridge { stamp, key, facet: a as u32, slot: j as u8 };
+                        break;
+                    }
+                    if e.key == key {
+                        if e.facet == NONE {
+                            return Err(HullError::Degenerate { why: "unmatched ridge" });
+                        }
+                        let (b, sb) = (e.facet as usize, e.slot as usize);
+                        e.facet = NONE;
+                        fs.nbr[a][j] = b as u32;
+                        fs.nbr[b][sb] = a as u32;
+                        break;
+                    }
+                    at = (at + 1) & mask;
                 }
-                ridge_refs.push((id, k));
             }
         }
-        order.clear();
-        if rk <= 4 {
-            packed.sort_unstable();
-            order.extend(packed.iter().map(|&(_, i)| i as usize));
-        } else {
-            order.extend(0..ridge_refs.len());
-            order.sort_unstable_by(|&a, &b| ridge_keys[a * rk..(a + 1) * rk].cmp(&ridge_keys[b * rk..(b + 1) * rk]));
-        }
-        if !order.len().is_multiple_of(2) {
+        if new_ids.iter().any(|&a| fs.nbr[a][..D].contains(&NONE)) {
             return Err(HullError::Degenerate { why: "unmatched ridge" });
-        }
-        for pair in order.chunks(2) {
-            let (a, b) = (pair[0], pair[1]);
-            if ridge_keys[a * rk..(a + 1) * rk] != ridge_keys[b * rk..(b + 1) * rk] {
-                return Err(HullError::Degenerate { why: "unmatched ridge" });
-            }
-            let ((fa, ka), (fb, kb)) = (ridge_refs[a], ridge_refs[b]);
-            fs.nbr[fa * d + ka] = fb as u32;
-            fs.nbr[fb * d + kb] = fa as u32;
         }
         // Reassign the outside points of the visible facets.
         orphans.clear();
         for &f in &visible {
             fs.alive[f] = false;
-            orphans.append(&mut fs.outside[f]);
+            let mut i = fs.head[f];
+            while i != NONE {
+                orphans.push(i);
+                i = next[i as usize];
+            }
+            fs.head[f] = NONE;
         }
         for &i in &orphans {
             if i as usize == p {
                 continue;
             }
-            let q = pt(i as usize);
-            if let Some(&id) = new_ids.iter().find(|&&id| fs.height(id, q) > tol) {
-                fs.outside[id].push(i);
+            let q = &pts[i as usize];
+            for &id in &new_ids {
+                let h = fs.height(id, q);
+                if h > tol {
+                    fs.push_outside(id, i, h, &mut next);
+                    break;
+                }
             }
         }
         queue.extend(new_ids.iter().copied());
-        if fs.len() > max_facets {
+        if fs.offset.len() > max_facets {
             return Err(HullError::Degenerate { why: "too many facets" });
         }
     }
-    let out: Vec<Facet> = (0..fs.len())
-        .filter(|&f| fs.alive[f])
-        .map(|f| Facet {
-            vertices: fs.verts(f).iter().map(|&v| v as usize).collect(),
-            normal: fs.normal[f * d..(f + 1) * d].to_vec(),
-            offset: fs.offset[f],
-        })
-        .collect();
-    Ok((d, out, interior))
+    let mut out = Built {
+        affine_dim: d,
+        verts: Vec::with_capacity(fs.offset.len() / 2),
+        normal: Vec::with_capacity(fs.offset.len() / 2),
+        offset: Vec::with_capacity(fs.offset.len() / 2),
+        interior,
+    };
+    for f in (0..fs.offset.len()).filter(|&f| fs.alive[f]) {
+        out.verts.push(fs.verts[f]);
+        out.normal.push(fs.normal[f]);
+        out.offset.push(fs.offset[f]);
+    }
+    Ok(out)
 }
