@@ -345,13 +345,19 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
         None
     } else if nc > 0 && normals_defined {
         // The hull of the (k+1)^nc Minkowski points is only affordable for two contacts
-        // (81 points); beyond that the report brackets the L-infinity epsilon by sampled
-        // support bounds: the exact search on the sum's support function
+        // (81 points); beyond that the report brackets the L-infinity epsilon by support
+        // bounds: the exact search on the sum's support function
         // (`EpsilonMethod::Search`) costs 1.5-20 ms at 5-10 contacts, several times the
-        // rest of the report. The L1 hull is built anyway, for the volume.
+        // rest of the report. The upper bound is the support function at the normals of
+        // the 16 L1 facets nearest the origin, refined locally from the best one (no
+        // random directions). The L1 hull is built anyway, for the volume, and gives the
+        // exact L1 epsilon and force closure.
         let wo = crate::analysis::wrench_space::WrenchOptions {
             exact_cones: false,
             linf_max_points: 100,
+            support_samples: 0,
+            support_seeds: Some(16),
+            support_refine: 1,
             method: crate::analysis::wrench_space::EpsilonMethod::Hull,
             ..Default::default()
         };

@@ -151,8 +151,13 @@ fn volume_of(pts: &[Pt], b: &quickhull::Built, d: usize) -> Real {
     total / fact
 }
 
-/// [`det`] in dimension `D` (a constant: unrolled loops), the same operations.
-fn det_in<const D: usize>(m: &mut [[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real {
+/// [`det`] of the leading `D x D` block (`D` a constant: unrolled loops on a copy), the
+/// same operations.
+fn det_in<const D: usize>(src: &[[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real {
+    let mut m = [[0.0; D]; D];
+    for (row, s) in m.iter_mut().zip(src) {
+        row.copy_from_slice(&s[..D]);
+    }
     let mut sign = 1.0;
     let mut prod = 1.0;
     for col in 0..D {
@@ -172,7 +177,7 @@ fn det_in<const D: usize>(m: &mut [[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real 
         }
         prod *= p;
         let pr = m[col];
-        for row in m.iter_mut().take(D).skip(col + 1) {
+        for row in m.iter_mut().skip(col + 1) {
             let f = row[col] / p;
             if f != 0.0 {
                 for c in col..D {
@@ -264,6 +269,7 @@ fn det(m: &mut [[Real; MAX_HULL_DIM]; MAX_HULL_DIM], d: usize) -> Real {
     match d {
         3 => return det_in::<3>(m),
         6 => return det_in::<6>(m),
+        7 => return det_in::<7>(m),
         _ => {}
     }
     let mut sign = 1.0;
