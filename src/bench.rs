@@ -184,10 +184,10 @@ pub fn analysis_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value
             sink += r.grasp.g[(0, 0)];
         }
     });
-    // Cost against the number of contacts: 2..=10 contacts on the paradigmatic hand
+    // Cost against the number of contacts: 1..=10 contacts on the paradigmatic hand
     // (tips, then the ends of the middle links).
     let mut by_contacts = vec![];
-    for nc in 2..=10usize {
+    for nc in 1..=10usize {
         let mut s = scene.clone();
         s.contacts = (0..nc)
             .map(|i| {

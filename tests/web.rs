@@ -534,5 +534,5 @@ fn the_bench_harness_times_the_engine_in_the_browser() {
     let b = json(&web::bench(3).map_err(message).unwrap());
     assert!(b["analysis_us"].as_f64().unwrap() > 0.0);
     assert!(b["session_set_synergy_us"].as_f64().is_some());
-    assert_eq!(b["analysis_by_contacts"].as_array().map(Vec::len), Some(9));
+    assert_eq!(b["analysis_by_contacts"].as_array().map(Vec::len), Some(10));
 }

@@ -307,6 +307,7 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
             table = vec![Ridge { stamp: 0, key: [NONE; M], facet: NONE, slot: 0 }; want];
         }
         let mask = table.len() - 1;
+        let bits = table.len().trailing_zeros();
         for &a in &new_ids {
             for j in 0..d {
                 let v = fs.verts[a][j];
@@ -320,10 +321,12 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
                     if w != v && w != p as u32 {
                         key[m] = w;
                         m += 1;
-                        hash = (hash ^ w as u64).wrapping_mul(0x0100_0000_01b3_u64.wrapping_add(0x9e37_79b9));
+                        hash = (hash ^ w as u64).wrapping_mul(0x0100_0000_01b3);
                     }
                 }
-                let mut at = (hash ^ (hash >> 29)) as usize & mask;
+                // The high bits of a multiplicative hash (the low bits of a product only
+                // depend on the low bits of its factors).
+                let mut at = (hash.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - bits)) as usize;
                 loop {
                     let e = &mut table[at];
                     if e.stamp != stamp {
