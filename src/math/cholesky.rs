@@ -277,10 +277,20 @@ impl Cholesky {
         if a.ncols() != n || !all_finite(a) {
             return None;
         }
-        // nalgebra's factorisation is already fast at these sizes (a hand-written AVX-512
-        // one was not faster: the pivots' square roots and divisions are the critical
-        // path); keep its factor.
-        let l: Vec<Real> = a.clone().cholesky()?.unpack_dirty().data.into();
+        // nalgebra's factorisation, or on x86-64 with AVX2 the same arithmetic with each
+        // column's rows in vectors (`cholesky_avx2`: the same factor to the last bit).
+        let l: Vec<Real> = match isa() {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma => {
+                let mut l = a.as_slice().to_vec();
+                // SAFETY: the CPU was checked to support AVX2; `l` is n x n.
+                if !unsafe { super::cholesky_avx2::factor_in_place(n, &mut l) } {
+                    return None;
+                }
+                l
+            }
+            _ => a.clone().cholesky()?.unpack_dirty().data.into(),
+        };
         if (0..n).any(|i| !(l[i * n + i] > 0.0 && l[i * n + i].is_finite())) {
             return None;
         }

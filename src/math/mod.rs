@@ -5,7 +5,9 @@
 //! - `subspace`: the full SVD, `rank`/`null_space`/`orth`/`pinv` with explicit tolerances;
 //! - `solve`: LU solves refused when singular, symmetric eigenproblems;
 //! - `cholesky`: [`Cholesky`] sweeps over all right-hand sides at once, and [`Spd`];
-//! - `products`: [`matmul`] (AVX-512 register-blocked where the CPU has it), [`gram`];
+//!   `cholesky_avx2`: its factorisation in AVX2 vectors (nalgebra's, bit for bit);
+//! - `products`: [`matmul`] (register-blocked with AVX-512 or, in `matmul_avx2`,
+//!   AVX2/FMA where the CPU has them), [`gram`];
 //! - `sparse`: [`SparseColumns`] (products through the Jacobian's nonzeros) and
 //!   [`PreparedFactor`];
 //! - `singular_values`: one-sided Jacobi singular values;
@@ -19,7 +21,11 @@
 //! column-major (nalgebra's layout).
 
 mod cholesky;
+#[cfg(target_arch = "x86_64")]
+mod cholesky_avx2;
 mod isa;
+#[cfg(target_arch = "x86_64")]
+mod matmul_avx2;
 mod products;
 pub mod rotation;
 mod singular_values;

@@ -1,9 +1,10 @@
 //! Dense products for matrices of a few to a few tens of rows: [`matmul`], register-blocked
-//! with AVX-512 for up to 24 rows when the CPU has it, nalgebra's GEMM elsewhere (wasm,
-//! older x86), and the exactly symmetric [`gram`] / [`gram_of_rows`].
+//! for up to 24 rows with AVX-512 when the CPU has it, else with AVX2/FMA
+//! (`matmul_avx2`), nalgebra's GEMM elsewhere (wasm, older x86), and the exactly
+//! symmetric [`gram`] / [`gram_of_rows`].
 
 #[cfg(target_arch = "x86_64")]
-use super::isa::has_avx512;
+use super::isa::{has_avx512, isa, Isa};
 use super::{Mat, Real};
 
 /// `a * b` (`a` m x k, `b` k x n; panics on mismatched shapes, as nalgebra's product).
@@ -11,6 +12,12 @@ use super::{Mat, Real};
 /// columns four at a time, all its rows in up to three 8-wide accumulators each, so
 /// every entry of `a` is loaded once per four columns and nothing is packed (nalgebra's
 /// GEMM packs both factors, which at these sizes costs as much as the arithmetic).
+/// Without AVX-512 but with AVX2/FMA, the same scheme in 4-wide vectors
+/// (`matmul_avx2`: the same bits as the AVX-512 kernel) for 6 to 24 rows when every
+/// dimension exceeds 5: that is where nalgebra takes matrixmultiply's fused kernel,
+/// whose in-order fused sums the AVX2 kernel reproduces bit for bit; with a dimension of
+/// 5 or less nalgebra sums unfused, and that product is kept (the report's iterative
+/// parts, the best internal forces, turn a changed last bit into changes of ~1e-8).
 /// Elsewhere nalgebra's product. The sums run over `k` in order, as nalgebra's.
 pub fn matmul(a: &Mat, b: &Mat) -> Mat {
     let (m, k, n) = (a.nrows(), a.ncols(), b.ncols());
@@ -29,11 +36,20 @@ pub fn matmul(a: &Mat, b: &Mat) -> Mat {
         }
         return c;
     }
+    #[cfg(target_arch = "x86_64")]
+    if (6..=24).contains(&m) && k > 5 && n > 5 && isa() == Isa::Avx2Fma {
+        let mut c = Mat::zeros(m, n);
+        // SAFETY: AVX2 and FMA were detected; the slices are exactly m x k, k x n and m x n.
+        unsafe { super::matmul_avx2::matmul(m, k, n, a.as_slice(), b.as_slice(), c.as_mut_slice()) };
+        return c;
+    }
     a * b
 }
 
-/// Rows up to which [`matmul`] runs its register-blocked kernel on this CPU (0 where it
-/// falls back to nalgebra).
+/// Rows up to which [`matmul`] runs its register-blocked kernel for every shape on this
+/// CPU, so that dense products may replace the sparse ones and the unfused [`gram`] loop
+/// (24 with AVX-512; 0 elsewhere, including AVX2, where the AVX2 kernel only takes the
+/// shapes whose bits it keeps).
 pub fn blocked_matmul_rows() -> usize {
     #[cfg(target_arch = "x86_64")]
     if has_avx512() {
