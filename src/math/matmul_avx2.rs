@@ -60,6 +60,7 @@ pub(super) unsafe fn matmul(m: usize, k: usize, n: usize, a: &[f64], b: &[f64], 
 
 /// Rows `i0..i0 + rows` of `c` (`RB` vectors: `4 (RB - 1) < rows <= 4 RB`), all columns.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 unsafe fn panel<const RB: usize>(
     m: usize,
     k: usize,
