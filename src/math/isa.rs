@@ -1,7 +1,7 @@
 //! Which implementation of the inner loops this CPU gets, detected once at run time so
-//! that one binary runs everywhere: AVX2/FMA for the Cholesky sweeps, AVX-512 for the
-//! register-blocked products (x86-64 only; the page and other CPUs take the portable
-//! loops).
+//! that one binary runs everywhere: AVX2/FMA for the Cholesky factorisation and sweeps
+//! and, without AVX-512, for the register-blocked products; AVX-512 for those products
+//! where the CPU has it (x86-64 only; the page and other CPUs take the portable loops).
 
 /// Which implementation of the inner loops this CPU gets (checked once).
 #[derive(Clone, Copy, PartialEq, Eq)]
