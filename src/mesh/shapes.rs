@@ -111,26 +111,126 @@ fn parry_shape(shape: &CollisionShape, s: Real, path: &str) -> Result<(Box<dyn P
     })
 }
 
-/// The object as a parry shape in its own frame, the scale of that frame (mesh: its
-/// `scale`; solids 1) and the rotation from the parry shape's frame to the object's.
-fn object_shape(object: &Solid) -> Result<(Box<dyn PShape>, Real, Mat3)> {
-    crate::synthesis::contact::validate_solid(object)?;
-    let e = object.half_extents();
-    Ok(match object.shape {
-        Shape::Sphere => (Box::new(Ball::new(e.x)), 1.0, Mat3::identity()),
-        Shape::Cube => (Box::new(Cuboid::new(to_p(&e))), 1.0, Mat3::identity()),
-        Shape::Cylinder => {
-            (Box::new(Cylinder::new(e.z, e.x)), 1.0, Mat3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0))
+/// The object's parry shape: owned for a primitive solid, borrowed for a mesh (its
+/// triangles and their bounding volume hierarchy are not copied).
+enum ObjectShape<'a> {
+    Owned(Box<dyn PShape>),
+    Mesh(&'a parry3d_f64::shape::TriMesh),
+}
+
+/// An object prepared for repeated contact queries: its parry shape built once, in the
+/// object's frame divided by its scale (a mesh's `scale`; 1 for the solids).
+pub struct PreparedObject<'a> {
+    shape: ObjectShape<'a>,
+    /// The scale of the parry shape's frame.
+    scale: Real,
+    /// `world_from_object` rotation and the object's centre (mm).
+    rotation: Mat3,
+    center: Vec3,
+    /// The rotation from the parry shape's frame to the object's.
+    pose: Pose,
+    /// Radius of a sphere about `center` holding the object (mm).
+    radius: Real,
+}
+
+/// A collision primitive prepared against one object: its parry shape (scaled by the
+/// object's `1 / scale`), the rotation taking parry's axis of revolution to the
+/// primitive's, and the radius of a sphere about its origin holding it (mm).
+pub struct PreparedShape {
+    shape: Box<dyn PShape>,
+    rotation: Mat3,
+    radius: Real,
+}
+
+impl PreparedShape {
+    /// Radius (mm) of a sphere about the shape's origin that holds it.
+    pub fn radius(&self) -> Real {
+        self.radius
+    }
+}
+
+impl<'a> PreparedObject<'a> {
+    /// Prepares `object` (checked as [`crate::synthesis::contact::validate_solid`]).
+    pub fn new(object: &'a Solid) -> Result<Self> {
+        crate::synthesis::contact::validate_solid(object)?;
+        let e = object.half_extents();
+        let (shape, scale, rot) = match object.shape {
+            Shape::Sphere => (ObjectShape::Owned(Box::new(Ball::new(e.x))), 1.0, Mat3::identity()),
+            Shape::Cube => (ObjectShape::Owned(Box::new(Cuboid::new(to_p(&e)))), 1.0, Mat3::identity()),
+            Shape::Cylinder => (
+                ObjectShape::Owned(Box::new(Cylinder::new(e.z, e.x))),
+                1.0,
+                Mat3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0),
+            ),
+            Shape::Mesh => {
+                let g = object
+                    .mesh
+                    .as_ref()
+                    .and_then(|m| m.geometry())
+                    .ok_or_else(|| Error::field("object.file", "the mesh has not been read"))?;
+                (ObjectShape::Mesh(g.trimesh()), object.size[0], Mat3::identity())
+            }
+        };
+        let radius = match object.shape {
+            Shape::Mesh => object.radius(),
+            _ => e.norm(),
+        };
+        Ok(PreparedObject {
+            shape,
+            scale,
+            rotation: object.rotation,
+            center: object.center,
+            pose: Pose::from_rotation(quat(&rot)),
+            radius,
+        })
+    }
+
+    fn parry(&self) -> &dyn PShape {
+        match &self.shape {
+            ObjectShape::Owned(b) => b.as_ref(),
+            ObjectShape::Mesh(m) => *m,
         }
-        Shape::Mesh => {
-            let g = object
-                .mesh
-                .as_ref()
-                .and_then(|m| m.geometry())
-                .ok_or_else(|| Error::field("object.file", "the mesh has not been read"))?;
-            (Box::new(g.trimesh().clone()), object.size[0], Mat3::identity())
+    }
+
+    /// Prepares a collision primitive for queries against this object; errors name `path`.
+    pub fn prepare(&self, shape: &CollisionShape, path: &str) -> Result<PreparedShape> {
+        let (p, rotation) = parry_shape(shape, self.scale, path)?;
+        let radius = match shape {
+            CollisionShape::Box { half_extents } => half_extents.norm(),
+            CollisionShape::Sphere { radius } => *radius,
+            CollisionShape::Cylinder { radius, half_length } => radius.hypot(*half_length),
+            CollisionShape::Capsule { radius, half_length } => radius + half_length,
+            CollisionShape::ConvexMesh { points } => points.iter().map(|p| p.norm()).fold(0.0, Real::max),
+        };
+        Ok(PreparedShape { shape: p, rotation, radius })
+    }
+
+    /// The contact of a prepared shape posed at `world_from_shape` (rigid; not checked)
+    /// with the object, when the two are within `prediction` (mm) or penetrate; `shape` of
+    /// the result is 0. `None` as well when the shapes' bounding spheres are apart.
+    pub fn contact(&self, shape: &PreparedShape, world_from_shape: &Mat4, prediction: Real) -> Option<ShapeContact> {
+        let r = rotation(world_from_shape);
+        let t = translation(world_from_shape);
+        if (t - self.center).norm() > self.radius + shape.radius + prediction {
+            return None;
         }
-    })
+        let s = self.scale;
+        let back = self.rotation.transpose();
+        let local_t = back * (t - self.center) / s;
+        let local_r = back * r * shape.rotation;
+        let shape_pose = Pose::from_parts(to_p(&local_t), quat(&local_r));
+        let c =
+            parry3d_f64::query::contact(&self.pose, self.parry(), &shape_pose, shape.shape.as_ref(), prediction / s)
+                .ok()??;
+        let world = |p: Vec3| self.center + self.rotation * (p * s);
+        Some(ShapeContact {
+            shape: 0,
+            point: world(from_p(c.point1)),
+            shape_point: world(from_p(c.point2)),
+            normal: -(self.rotation * from_p(c.normal1)),
+            distance: c.dist * s,
+        })
+    }
 }
 
 /// Contacts of every posed shape of `shapes` with `object`: those within `prediction`
@@ -140,10 +240,7 @@ pub fn shape_contacts(shapes: &[PosedShape], object: &Solid, prediction: Real) -
     if !(prediction.is_finite() && prediction >= 0.0) {
         return Err(Error::field("prediction", format!("must be a non-negative length, got {prediction}")));
     }
-    let (obj, s, obj_rot) = object_shape(object)?;
-    // Everything in the object's frame divided by its scale (the parry shape's frame).
-    let obj_from_world_rot = object.rotation.transpose();
-    let obj_pose = Pose::from_rotation(quat(&obj_rot));
+    let obj = PreparedObject::new(object)?;
     let mut out = vec![];
     for (i, ps) in shapes.iter().enumerate() {
         let path = format!("shapes[{i}]");
@@ -153,24 +250,9 @@ pub fn shape_contacts(shapes: &[PosedShape], object: &Solid, prediction: Real) -
         if !t.iter().all(|x| x.is_finite()) || ps.pose.row(3).iter().zip([0.0, 0.0, 0.0, 1.0]).any(|(a, b)| *a != b) {
             return Err(Error::field(format!("{path}.pose"), "must be a rigid transform with a finite translation"));
         }
-        let (shape, shape_rot) = parry_shape(&ps.shape, s, &path)?;
-        let local_t = obj_from_world_rot * (t - object.center) / s;
-        let local_r = obj_from_world_rot * r * shape_rot;
-        let shape_pose = Pose::from_parts(to_p(&local_t), quat(&local_r));
-        let c = parry3d_f64::query::contact(&obj_pose, obj.as_ref(), &shape_pose, shape.as_ref(), prediction / s)
-            .map_err(|_| {
-                Error::numerical("contact detection", format!("{path}: this pair of shapes is not supported"))
-            })?;
-        if let Some(c) = c {
-            let world = |p: Vec3| object.center + object.rotation * (p * s);
-            let n = object.rotation * from_p(c.normal1);
-            out.push(ShapeContact {
-                shape: i,
-                point: world(from_p(c.point1)),
-                shape_point: world(from_p(c.point2)),
-                normal: -n,
-                distance: c.dist * s,
-            });
+        let shape = obj.prepare(&ps.shape, &path)?;
+        if let Some(c) = obj.contact(&shape, &ps.pose, prediction) {
+            out.push(ShapeContact { shape: i, ..c });
         }
     }
     Ok(out)

@@ -10,12 +10,13 @@
 //! `<equality><joint>` couplings. Lengths are metres in the file and millimetres here.
 
 mod defaults;
+pub mod include;
 
 pub use defaults::Defaults;
 
 use super::{
-    numbers, position, quat_wxyz, rot_x, rot_y, rot_z, vec3, Coupling, Description, Geom, GeomKind, ImportOptions,
-    JointDesc, JointKind, LinkDesc, MM_PER_M,
+    numbers, quat_wxyz, rot_x, rot_y, rot_z, vec3, Coupling, Description, Geom, GeomKind, ImportOptions, JointDesc,
+    JointKind, LinkDesc, MM_PER_M,
 };
 use crate::limits;
 use crate::math::{homogeneous, Mat3, Mat4, Real, Vec3};
@@ -55,9 +56,8 @@ impl Compiler {
     }
 }
 
-struct Reader<'a, 'i> {
-    doc: &'a Document<'i>,
-    file: &'a str,
+struct Reader<'a> {
+    spliced: &'a include::Spliced,
     opts: &'a ImportOptions<'a>,
     compiler: Compiler,
     defaults: Defaults,
@@ -70,24 +70,21 @@ struct Reader<'a, 'i> {
     movable: usize,
     couplings: Option<Vec<Coupling>>,
     warnings: Vec<String>,
+    mesh_files: super::files::MeshFiles<'a>,
 }
 
 /// Reads an MJCF document into a description (lengths in mm).
 pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
     let file = opts.file;
-    let doc = super::parse_xml(text, file)?;
+    let spliced = include::splice(text, file, opts.base_dir, opts.files)?;
+    let doc = super::parse_xml(&spliced.text, file)?;
+    let position = |_: &Document, n: Node, _: &str| spliced.position(n.range().start);
     let root = doc.root_element();
     if root.tag_name().name() != "mujoco" {
         return Err(format!(
             "{}: the root element is <{}>, an MJCF's is <mujoco>",
             position(&doc, root, file),
             root.tag_name().name()
-        ));
-    }
-    if let Some(inc) = root.descendants().find(|n| n.has_tag_name("include")) {
-        return Err(format!(
-            "{}: <include> is not supported; merge the included file into the description",
-            position(&doc, inc, file)
         ));
     }
     let mut compiler = Compiler::default();
@@ -119,8 +116,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
     }
     let defaults = Defaults::read(root, file)?;
     let mut r = Reader {
-        doc: &doc,
-        file,
+        spliced: &spliced,
         opts,
         compiler,
         defaults,
@@ -132,6 +128,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         movable: 0,
         couplings: None,
         warnings: vec![],
+        mesh_files: super::files::MeshFiles::new(opts.files),
     };
     r.read_assets(root)?;
     let world = root.children().filter(|n| n.has_tag_name("worldbody")).collect::<Vec<_>>();
@@ -164,9 +161,9 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
     })
 }
 
-impl<'a, 'i> Reader<'a, 'i> {
+impl<'a> Reader<'a> {
     fn at(&self, n: Node) -> String {
-        position(self.doc, n, self.file)
+        self.spliced.position(n.range().start)
     }
 
     fn read_assets(&mut self, root: Node) -> R<()> {
@@ -195,13 +192,6 @@ impl<'a, 'i> Reader<'a, 'i> {
                 format!("{}/{}", dir.trim_end_matches('/'), f)
             };
             let path = super::urdf::resolve_mesh(&rel, self.opts.base_dir);
-            let path = path.replace("/./", "/");
-            if let Some(exists) = self.opts.mesh_exists {
-                if !exists(&path) {
-                    self.warnings
-                        .push(format!("{what} '{name}': file '{path}' not found; the hand is drawn without it"));
-                }
-            }
             self.meshes.insert(name, (path, scale));
         }
         Ok(())
@@ -458,6 +448,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             "sphere" => GeomKind::Sphere,
             "cylinder" => GeomKind::Cylinder,
             "capsule" => GeomKind::Capsule,
+            "ellipsoid" => GeomKind::Ellipsoid,
             "mesh" => GeomKind::Mesh,
             other => {
                 self.warnings.push(format!("{what}: a {other} geom is not recorded"));
@@ -474,7 +465,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         let sz = |i: usize| size.get(i).copied().unwrap_or(0.0) * MM_PER_M;
         let mut origin = *here * self.frame(g, &cls, &what)?;
         let mut size3 = match kind {
-            GeomKind::Box => [sz(0), sz(1), sz(2)],
+            GeomKind::Box | GeomKind::Ellipsoid => [sz(0), sz(1), sz(2)],
             GeomKind::Sphere => [sz(0), 0.0, 0.0],
             GeomKind::Cylinder | GeomKind::Capsule => [sz(0), sz(1), 0.0],
             GeomKind::Mesh => [0.0; 3],
@@ -486,7 +477,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             origin = *here * homogeneous(&r, &((a + b) / 2.0));
             let half = (b - a).norm() / 2.0;
             size3 = match kind {
-                GeomKind::Box => [sz(0), sz(0), half],
+                GeomKind::Box | GeomKind::Ellipsoid => [sz(0), sz(0), half],
                 _ => [sz(0), half, 0.0],
             };
         }
@@ -506,7 +497,21 @@ impl<'a, 'i> Reader<'a, 'i> {
         }
         let int = |k: &str| el.attr(k).and_then(|s| s.trim().parse::<i64>().ok()).unwrap_or(1);
         let collides = !(int("contype") == 0 && int("conaffinity") == 0);
-        let geom = Geom { kind, origin, size: size3, mesh, scale };
+        let hull = match &mesh {
+            Some(p) if collides => self.mesh_files.collision(p, &scale, &what, &mut self.warnings),
+            Some(p) => {
+                self.mesh_files.visual(p, &what, &mut self.warnings);
+                None
+            }
+            None => None,
+        };
+        let geom = Geom { kind, origin, size: size3, mesh, scale, hull };
+        if collides {
+            if let Err(e) = super::check_collision_size(&geom) {
+                self.warnings.push(format!("{what}: {e}; the geom is not used for closing"));
+                return Ok(());
+            }
+        }
         let link = &mut self.links[this];
         if collides {
             link.collision.push(geom);

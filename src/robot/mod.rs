@@ -10,6 +10,7 @@
 //! [`export`] writes a hand model (the DH hands included) back as URDF or MJCF.
 
 pub mod export;
+pub mod files;
 pub mod mjcf;
 pub mod report;
 pub mod tree;
@@ -46,6 +47,8 @@ pub enum GeomKind {
     Cylinder,
     Sphere,
     Capsule,
+    /// MJCF `ellipsoid` (half axes in `size`).
+    Ellipsoid,
     Mesh,
 }
 
@@ -56,6 +59,7 @@ impl GeomKind {
             GeomKind::Cylinder => "cylinder",
             GeomKind::Sphere => "sphere",
             GeomKind::Capsule => "capsule",
+            GeomKind::Ellipsoid => "ellipsoid",
             GeomKind::Mesh => "mesh",
         }
     }
@@ -65,7 +69,8 @@ impl GeomKind {
 ///
 /// `size` is in one convention for both formats: box = half extents `[x, y, z]`; sphere =
 /// `[radius, 0, 0]`; cylinder and capsule = `[radius, half length, 0]` along the geom's z
-/// axis (capsule: of the cylindrical part); mesh = `[0, 0, 0]` (see `scale`).
+/// axis (capsule: of the cylindrical part); ellipsoid = half axes `[x, y, z]`; mesh =
+/// `[0, 0, 0]` (see `scale`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Geom {
     pub kind: GeomKind,
@@ -77,6 +82,38 @@ pub struct Geom {
     pub mesh: Option<String>,
     /// The mesh's scale (metres to mm included: a mesh in metres has `scale` 1000).
     pub scale: Vec3,
+    /// A collision mesh's convex hull (its vertices, in the geom's frame, mm, scaled), as
+    /// MuJoCo collides mesh geoms; read at import through [`ImportOptions::files`]. `None`
+    /// for primitives, visual meshes and a collision mesh that could not be read (a
+    /// warning of the import; the link then closes by its segment).
+    pub hull: Option<std::sync::Arc<Vec<Vec3>>>,
+}
+
+/// Checks the sizes of a collision primitive (positive, finite); the message says which.
+pub(crate) fn check_collision_size(g: &Geom) -> std::result::Result<(), String> {
+    let n = match g.kind {
+        GeomKind::Box | GeomKind::Ellipsoid => 3,
+        GeomKind::Sphere => 1,
+        GeomKind::Cylinder | GeomKind::Capsule => 2,
+        GeomKind::Mesh => 0,
+    };
+    let names = match g.kind {
+        GeomKind::Cylinder | GeomKind::Capsule => ["radius", "length", ""],
+        GeomKind::Sphere => ["radius", "", ""],
+        _ => ["size x", "size y", "size z"],
+    };
+    for (k, name) in names.iter().enumerate().take(n) {
+        let x = g.size[k];
+        if !(x.is_finite() && x > 0.0) {
+            return Err(format!(
+                "a {} {} of {} mm (must be positive)",
+                g.kind.name(),
+                name,
+                x * if k == 1 && n == 2 { 2.0 } else { 1.0 }
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A link (URDF `<link>`, MJCF `<body>`, or the frame between two joints of one MJCF body).
@@ -149,8 +186,11 @@ pub struct ImportOptions<'a> {
     pub file: &'a str,
     /// The description's directory, to resolve mesh files (`""` = relative names kept).
     pub base_dir: &'a str,
-    /// Whether a mesh file exists (the CLI looks at the file system; `None` = not checked).
-    pub mesh_exists: Option<&'a dyn Fn(&str) -> bool>,
+    /// Where the files the description names are read (collision meshes, MJCF
+    /// `<include>`s; visual meshes are looked for): the file system for the CLI, a map of
+    /// names to bytes for the page and tests. `None`: no file is read (meshes are not
+    /// checked, collision meshes have no hull, an `<include>` is an error).
+    pub files: Option<&'a dyn files::FileSource>,
     /// The link (body) the hand hangs from, instead of the tree's root.
     pub root: Option<&'a str>,
     /// `(finger index or leaf link name, tip link name)`: a finger's tip where it is not
@@ -160,7 +200,7 @@ pub struct ImportOptions<'a> {
 
 impl Default for ImportOptions<'_> {
     fn default() -> Self {
-        ImportOptions { file: "description", base_dir: "", mesh_exists: None, root: None, tips: &[] }
+        ImportOptions { file: "description", base_dir: "", files: None, root: None, tips: &[] }
     }
 }
 

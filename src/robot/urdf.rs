@@ -30,6 +30,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
     }
     let name = robot.attribute("name").unwrap_or("robot").to_string();
     let mut warnings = vec![];
+    let mut meshes = super::files::MeshFiles::new(opts.files);
     let mut links = vec![];
     let mut index: HashMap<String, usize> = HashMap::new();
     for l in robot.children().filter(|n| n.has_tag_name("link")) {
@@ -46,8 +47,13 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         for g in l.children().filter(|n| n.has_tag_name("collision") || n.has_tag_name("visual")) {
             let gat = position(&doc, g, file);
             let what = format!("{gat}: link '{lname}' <{}>", g.tag_name().name());
-            if let Some(geom) = read_geometry(&doc, g, &what, opts, &mut warnings)? {
-                if g.has_tag_name("collision") {
+            let collides = g.has_tag_name("collision");
+            if let Some(geom) = read_geometry(&doc, g, &what, opts, collides, &mut meshes, &mut warnings)? {
+                if collides {
+                    if let Err(e) = super::check_collision_size(&geom) {
+                        warnings.push(format!("{what}: {e}; the geometry is not used for closing"));
+                        continue;
+                    }
                     collision.push(geom);
                 } else {
                     visual.push(geom);
@@ -211,6 +217,8 @@ fn read_geometry(
     g: Node,
     what: &str,
     opts: &ImportOptions,
+    collides: bool,
+    meshes: &mut super::files::MeshFiles,
     warnings: &mut Vec<String>,
 ) -> R<Option<Geom>> {
     let origin = read_origin(child(g, "origin"), what)?;
@@ -227,7 +235,7 @@ fn read_geometry(
         Ok(numbers(s, 1, &format!("{what} <{} {k}>", shape.tag_name().name()))?[0])
     };
     let mm = MM_PER_M;
-    let geom = |kind, size| Geom { kind, origin, size, mesh: None, scale: Vec3::repeat(mm) };
+    let geom = |kind, size| Geom { kind, origin, size, mesh: None, scale: Vec3::repeat(mm), hull: None };
     Ok(Some(match shape.tag_name().name() {
         "box" => {
             let s = numbers(shape.attribute("size").unwrap_or(""), 3, &format!("{what} <box size>"))?;
@@ -243,12 +251,13 @@ fn read_geometry(
                 None => Vec3::repeat(mm),
             };
             let path = resolve_mesh(f, opts.base_dir);
-            if let Some(exists) = opts.mesh_exists {
-                if !exists(&path) {
-                    warnings.push(format!("{what}: mesh file '{path}' not found; the link is drawn without it"));
-                }
-            }
-            Geom { kind: GeomKind::Mesh, origin, size: [0.0; 3], mesh: Some(path), scale }
+            let hull = if collides {
+                meshes.collision(&path, &scale, what, warnings)
+            } else {
+                meshes.visual(&path, what, warnings);
+                None
+            };
+            Geom { kind: GeomKind::Mesh, origin, size: [0.0; 3], mesh: Some(path), scale, hull }
         }
         other => {
             warnings.push(format!("{}: unknown geometry <{other}>; ignored", position(doc, shape, opts.file)));
@@ -267,9 +276,5 @@ pub(crate) fn resolve_mesh(name: &str, base_dir: &str) -> String {
     } else {
         name
     };
-    if base_dir.is_empty() || rel.starts_with('/') {
-        rel.to_string()
-    } else {
-        format!("{}/{}", base_dir.trim_end_matches('/'), rel)
-    }
+    super::files::join(base_dir, rel)
 }

@@ -39,16 +39,16 @@ pub struct RobotHandSpec {
 }
 
 impl RobotHandSpec {
-    /// Imports `text` (read from `file`, whose directory is `base_dir`).
+    /// Imports `text` (read from `file`, whose directory is `base_dir`); the files it
+    /// names (meshes, MJCF includes) are read through `files`.
     pub fn import_text(
         &mut self,
         text: &str,
         file: &str,
         base_dir: &str,
-        mesh_exists: Option<&dyn Fn(&str) -> bool>,
+        files: Option<&dyn crate::robot::files::FileSource>,
     ) -> Result<()> {
-        let opts =
-            crate::robot::ImportOptions { file, base_dir, mesh_exists, root: self.root.as_deref(), tips: &self.tips };
+        let opts = crate::robot::ImportOptions { file, base_dir, files, root: self.root.as_deref(), tips: &self.tips };
         self.imported = Some(std::sync::Arc::new(crate::robot::import(self.format, text, &opts)?));
         Ok(())
     }
@@ -146,44 +146,50 @@ fn parse_robot_spec(obj: &Map<String, Value>) -> Result<RobotHandSpec> {
             ));
         }
         let dir = full.rsplit_once('/').map(|(d, _)| d).unwrap_or("");
-        spec.import_text(t, full, dir, None)?;
+        spec.import_text(t, full, dir, Some(crate::robot::files::bundled_files()))?;
     }
     Ok(spec)
 }
 
 impl Scene {
     /// Reads the robot description a scene names by path, relative to `base_dir` (the
-    /// scene file's directory), and imports it; mesh files are looked for on disk (a
-    /// missing one is a warning). A bundled model's path that is not a file there keeps
-    /// the embedded copy. Without a `pose`, the hand takes the file's placement. (In the
-    /// page there is no file system: it gives `hand.text` instead.)
+    /// scene file's directory), and imports it; the files it names (meshes, MJCF
+    /// includes) are read from disk (a missing mesh is a warning). A bundled model's path
+    /// that is not a file there keeps the embedded copy. Without a `pose`, the hand takes
+    /// the file's placement. See [`Scene::load_files_from`].
     pub fn load_files(&mut self, base_dir: &std::path::Path) -> Result<()> {
+        self.load_files_from(&crate::robot::files::DirFiles, &base_dir.to_string_lossy())
+    }
+
+    /// [`Scene::load_files`] through any file lookup (the page: the files the user
+    /// opened, by name): the description at `base_dir/path` is read and imported with its
+    /// meshes and includes resolved in its directory; a description given as `hand.text`
+    /// is imported again with `files`, its names relative to `base_dir`.
+    pub fn load_files_from(&mut self, files: &dyn crate::robot::files::FileSource, base_dir: &str) -> Result<()> {
+        use crate::robot::files::join;
         let HandSpec::Robot(spec) = &mut self.hand else { return Ok(()) };
         let pose_given = spec.pose_given;
         let field = format!("hand.{}", spec.format.key());
-        if spec.text.is_some() {
-            return Ok(());
-        }
-        let Some(path) = spec.path.clone() else { return Ok(()) };
-        let full = base_dir.join(&path);
-        if full.is_file() {
-            let len = std::fs::metadata(&full).map(|m| m.len() as usize).unwrap_or(0);
-            if len > limits::MAX_DESCRIPTION_BYTES {
+        if let Some(text) = spec.text.clone() {
+            let file = spec.path.clone().unwrap_or_else(|| "hand.text".into());
+            spec.import_text(&text, &file, base_dir, Some(files))?;
+        } else if let Some(path) = spec.path.clone() {
+            let full = join(base_dir, &path);
+            if files.exists(&full) {
+                let bytes = files
+                    .read(&full, limits::MAX_DESCRIPTION_BYTES)
+                    .map_err(|e| Error::field(&field, format!("cannot read '{full}': {e}")))?;
+                let text = String::from_utf8(bytes)
+                    .map_err(|_| Error::field(&field, format!("'{full}' is not UTF-8 text")))?;
+                let dir = full.rsplit_once('/').map(|(d, _)| d.to_string()).unwrap_or_default();
+                let dir = if dir.is_empty() && full.starts_with('/') { "/".to_string() } else { dir };
+                spec.import_text(&text, &path, &dir, Some(files))?;
+            } else if spec.imported.is_none() {
                 return Err(Error::field(
                     field,
-                    format!("'{}' is {len} bytes, at most {} allowed", full.display(), limits::MAX_DESCRIPTION_BYTES),
+                    format!("cannot read '{full}' (a path is relative to the scene file)"),
                 ));
             }
-            let text = std::fs::read_to_string(&full)
-                .map_err(|e| Error::field(&field, format!("cannot read '{}': {e}", full.display())))?;
-            let dir = full.parent().map(|d| d.to_string_lossy().to_string()).unwrap_or_default();
-            let exists = |p: &str| std::path::Path::new(p).is_file();
-            spec.import_text(&text, &path, &dir, Some(&exists))?;
-        } else if spec.imported.is_none() {
-            return Err(Error::field(
-                field,
-                format!("cannot read '{}' (a path is relative to the scene file)", full.display()),
-            ));
         }
         if !pose_given {
             if let Some(h) = &spec.imported {

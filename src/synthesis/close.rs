@@ -24,7 +24,8 @@
 //! Limits: the interval `[min, max]` of each joint is taken in order (an interval given
 //! inverted, as two joints of the toolbox's human24, is read as `[max, min]`).
 
-use super::contact::{finger_hits, ContactOptions, LinkHit};
+use super::collide::{Detector, Hit};
+use super::contact::ContactOptions;
 use crate::error::{Error, Result};
 use crate::kinematics::HandModel;
 use crate::math::{rotation, translation, Mat, Mat4, Real, Vec3};
@@ -42,13 +43,28 @@ pub struct CloseOptions {
     pub contact: ContactOptions,
     /// When a step makes a new contact, bisect that step this many times to find the
     /// joint value at which the link just touches (0 = none, as the toolbox, whose links
-    /// go up to one step into the object).
+    /// go up to one step into the object). Segment contacts only: a collision shape's
+    /// step is always bisected (see `contact_tolerance`).
     pub refine_bisections: usize,
+    /// Close a robot hand's links by their collision geometry where they have it
+    /// ([`super::collide`]); `false`: every link by its segment, as the toolbox.
+    pub collision_geometry: bool,
+    /// The penetration (mm) at which a collision shape's first touch is accepted: the
+    /// step that makes it touch is bisected until the shape is in the object by at most
+    /// this much (at most 60 bisections).
+    pub contact_tolerance: Real,
 }
 
 impl Default for CloseOptions {
     fn default() -> Self {
-        CloseOptions { step: 0.1, max_sweeps: 1001, contact: ContactOptions::default(), refine_bisections: 0 }
+        CloseOptions {
+            step: 0.1,
+            max_sweeps: 1001,
+            contact: ContactOptions::default(),
+            refine_bisections: 0,
+            collision_geometry: true,
+            contact_tolerance: 1e-3,
+        }
     }
 }
 
@@ -64,19 +80,32 @@ impl CloseOptions {
         if self.refine_bisections > 60 {
             return Err(Error::field("refine_bisections", "at most 60"));
         }
+        if !(self.contact_tolerance.is_finite() && self.contact_tolerance > 0.0) {
+            return Err(Error::field(
+                "contact_tolerance",
+                format!("must be a positive length, got {}", self.contact_tolerance),
+            ));
+        }
         self.contact.validate(solid)
     }
 }
 
 /// A contact found while closing (hard finger).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FoundContact {
     pub finger: usize,
     pub link: usize,
-    /// Fraction along the link's DH `a` (the scene's `alpha`).
+    /// Fraction along the link's DH `a` (the scene's `alpha`; 0 for a collision shape's).
     pub alpha: Real,
     /// The contact point (world frame) at the final posture.
     pub point: Vec3,
+    /// A collision shape's contact: the named link and the point in its frame (mm), the
+    /// scene's `{"link": NAME, "point": [..]}`.
+    pub named: Option<(String, Vec3)>,
+    /// A collision shape's contact: the object's unit inward normal where it touched.
+    pub normal: Option<Vec3>,
+    /// A collision shape's contact: the shape's index among the hand's shapes.
+    pub shape: Option<usize>,
 }
 
 /// Why closing stopped.
@@ -112,7 +141,10 @@ impl Closure {
             .iter()
             .map(|c| ContactSpec {
                 finger: c.finger,
-                place: ContactPlace::Link { link: c.link, alpha: c.alpha },
+                place: match &c.named {
+                    Some((link, point)) => ContactPlace::Named { link: link.clone(), point: *point },
+                    None => ContactPlace::Link { link: c.link, alpha: c.alpha },
+                },
                 kind: ContactType::HardFinger,
             })
             .collect()
@@ -170,20 +202,24 @@ fn check_inputs(model: &HandModel, q0: &[Real], solid: &Solid, opts: &CloseOptio
     opts.validate(solid)
 }
 
-fn finger_joints(model: &HandModel, pose: &Mat4, q: &[Real], f: usize, off: usize) -> Vec<Vec3> {
-    match model.fingers.get(f) {
-        Some(fg) => {
-            let qf: Vec<Real> =
-                (0..fg.n_joints()).map(|j| q.get(model.q_index(off + j)).copied().unwrap_or(0.0)).collect();
-            fg.frames(pose, &qf).iter().map(translation).collect()
-        }
-        None => vec![],
-    }
+/// Whether a hit is new: on a link the step moved (`>= from`), not inside, and not a
+/// contact already found (the same shape, or the same link and alpha of a segment).
+fn is_fresh(h: &Hit, f: usize, from: usize, contacts: &[FoundContact]) -> bool {
+    h.link >= from
+        && !h.starts_inside
+        && !contacts.iter().any(|c| {
+            c.finger == f
+                && match &h.shape {
+                    Some(s) => c.shape == Some(s.id),
+                    None => c.shape.is_none() && c.link == h.link && c.alpha == h.alpha,
+                }
+        })
 }
 
 /// Adds the entering hits as contacts (no duplicates); returns the most distal link hit.
 fn record_hits(
-    hits: &[LinkHit],
+    model: &HandModel,
+    hits: &[Hit],
     finger: usize,
     contacts: &mut Vec<FoundContact>,
     blocked: &mut Vec<(usize, usize)>,
@@ -197,12 +233,72 @@ fn record_hits(
             }
             continue;
         }
-        let c = FoundContact { finger, link: h.link, alpha: h.alpha, point: h.point };
-        if !contacts.iter().any(|o| o.finger == c.finger && o.link == c.link && o.alpha == c.alpha) {
-            contacts.push(c);
+        if !is_fresh(h, finger, 0, contacts) {
+            continue;
         }
+        let named = h.shape.as_ref().and_then(|s| Some((model.links.get(s.named)?.name.clone(), s.link_point)));
+        contacts.push(FoundContact {
+            finger,
+            link: h.link,
+            alpha: h.alpha,
+            point: h.point,
+            named,
+            normal: h.shape.as_ref().map(|s| s.normal),
+            shape: h.shape.as_ref().map(|s| s.id),
+        });
     }
     m
+}
+
+/// The smallest fraction `t` of a move (`posture(t)`, `t` in `(0, 1]`) at which finger
+/// `f` has a fresh hit (`hits` at `t = 1` has one), by bisection: for collision shapes
+/// until the fresh shapes penetrate by at most `contact_tolerance` (at most 60 halvings),
+/// for segments `refine_bisections` halvings (when `segments`). Returns `t` and the hits there; a fresh shape
+/// still deeper than the tolerance at the end was inside before the move (`starts_inside`).
+fn refine(
+    det: &Detector,
+    pose: &Mat4,
+    f: usize,
+    from: usize,
+    contacts: &[FoundContact],
+    opts: &CloseOptions,
+    segments: bool,
+    hits: Vec<Hit>,
+    posture: &mut dyn FnMut(Real) -> Vec<Real>,
+) -> (Real, Vec<Hit>) {
+    let fresh = |hs: &[Hit]| hs.iter().any(|h| is_fresh(h, f, from, contacts));
+    let too_deep = |hs: &[Hit]| {
+        hs.iter().any(|h| {
+            is_fresh(h, f, from, contacts) && h.shape.as_ref().is_some_and(|s| s.depth > opts.contact_tolerance)
+        })
+    };
+    let any_shape = hits.iter().any(|h| h.shape.is_some() && is_fresh(h, f, from, contacts));
+    let seg_rounds = if segments { opts.refine_bisections } else { 0 };
+    let rounds = if any_shape { seg_rounds.max(60) } else { seg_rounds };
+    if rounds == 0 || !fresh(&hits) {
+        return (1.0, hits);
+    }
+    let (mut a, mut b) = (0.0, 1.0);
+    let mut best = hits;
+    for round in 0..rounds {
+        if any_shape && round >= seg_rounds && !too_deep(&best) {
+            break;
+        }
+        let t = 0.5 * (a + b);
+        let h = det.finger_hits(pose, &posture(t), f);
+        if fresh(&h) {
+            b = t;
+            best = h;
+        } else {
+            a = t;
+        }
+    }
+    if too_deep(&best) {
+        for h in best.iter_mut().filter(|h| h.shape.as_ref().is_some_and(|s| s.depth > opts.contact_tolerance)) {
+            h.starts_inside = true;
+        }
+    }
+    (b, best)
 }
 
 /// Closes the hand by joint steps (see the module docs), from posture `q0` (nq) with the
@@ -224,6 +320,7 @@ pub fn close_hand(
         ));
     }
     let offsets = model.joint_offsets();
+    let det = Detector::new(model, solid, opts)?;
     let mut q = q0.to_vec();
     let mut active = active.to_vec();
     let mut contacts = vec![];
@@ -250,33 +347,15 @@ pub fn close_hand(
                     continue;
                 }
                 q[k] = new;
-                let mut hits = finger_hits(&finger_joints(model, pose, &q, f, off), solid, &opts.contact);
-                let fresh = |hs: &[LinkHit], contacts: &[FoundContact]| {
-                    hs.iter().any(|h| {
-                        h.link >= j
-                            && !h.starts_inside
-                            && !contacts.iter().any(|c| c.finger == f && c.link == h.link && c.alpha == h.alpha)
-                    })
+                let hits = det.finger_hits(pose, &q, f);
+                let mut at = |t: Real| {
+                    let mut qt = q.clone();
+                    qt[k] = old + t * opts.step;
+                    qt
                 };
-                if opts.refine_bisections > 0 && fresh(&hits, &contacts) {
-                    // Smallest fraction of the step at which a moved link touches.
-                    let (mut a, mut b) = (0.0, 1.0);
-                    let mut best = hits.clone();
-                    for _ in 0..opts.refine_bisections {
-                        let t = 0.5 * (a + b);
-                        q[k] = old + t * opts.step;
-                        let h = finger_hits(&finger_joints(model, pose, &q, f, off), solid, &opts.contact);
-                        if fresh(&h, &contacts) {
-                            b = t;
-                            best = h;
-                        } else {
-                            a = t;
-                        }
-                    }
-                    q[k] = old + b * opts.step;
-                    hits = best;
-                }
-                if let Some(m) = record_hits(&hits, f, &mut contacts, &mut blocked) {
+                let (t, hits) = refine(&det, pose, f, j, &contacts, opts, true, hits, &mut at);
+                q[k] = old + t * opts.step;
+                if let Some(m) = record_hits(model, &hits, f, &mut contacts, &mut blocked) {
                     for j in 0..=m {
                         if let Some(flag) = active.get_mut(model.q_index(off + j)) {
                             *flag = false;
@@ -291,8 +370,9 @@ pub fn close_hand(
 }
 
 /// The contact points at the final posture, placed as the scene places them
-/// (`SGaddContact`: the link frame with only its DH `a` scaled by `alpha`). For links
-/// with DH `d = 0` (every built-in hand) this is the detected point.
+/// (`SGaddContact`: the link frame with only its DH `a` scaled by `alpha`; a named link's
+/// point in its frame). For links with DH `d = 0` (every built-in hand) this is the
+/// detected point.
 fn refresh_points(
     model: &HandModel,
     pose: &Mat4,
@@ -303,8 +383,14 @@ fn refresh_points(
     Ok(contacts
         .into_iter()
         .map(|c| {
-            let p = kin.link_point_frame(model, c.finger, c.link, c.alpha).map(|t| translation(&t)).unwrap_or(c.point);
-            FoundContact { point: p, ..c }
+            let p = match &c.named {
+                Some((name, local)) => model
+                    .link_index(name)
+                    .and_then(|i| kin.named_link_frame(model, i))
+                    .map(|t| (t * local.push(1.0)).xyz()),
+                None => kin.link_point_frame(model, c.finger, c.link, c.alpha).map(|t| translation(&t)),
+            };
+            FoundContact { point: p.unwrap_or(c.point), ..c }
         })
         .collect())
 }
@@ -338,6 +424,7 @@ pub fn close_hand_synergies(
         return Err(Error::field("dz", "must not be zero"));
     }
     let offsets = model.joint_offsets();
+    let det = Detector::new(model, solid, opts)?;
     let mut z = vec![0.0; s.ncols()];
     let mut q = q0.to_vec();
     let mut stopped = vec![false; nq];
@@ -352,6 +439,7 @@ pub fn close_hand_synergies(
             break StopReason::MaxSweeps;
         }
         sweeps += 1;
+        let prev = q.clone();
         z.iter_mut().zip(dz).for_each(|(a, b)| *a += b);
         let mut moved = false;
         for k in 0..nq {
@@ -376,8 +464,21 @@ pub fn close_hand_synergies(
         }
         for (f, finger) in model.fingers.iter().enumerate() {
             let off = offsets[f];
-            let hits = finger_hits(&finger_joints(model, pose, &q, f, off), solid, &opts.contact);
-            if let Some(m) = record_hits(&hits, f, &mut contacts, &mut blocked) {
+            let hits = det.finger_hits(pose, &q, f);
+            // A collision shape's first touch: back along this sweep's move of the finger.
+            let idx: Vec<usize> = (0..finger.n_joints()).map(|j| model.q_index(off + j)).collect();
+            let mut at = |t: Real| {
+                let mut qt = q.clone();
+                for &k in &idx {
+                    qt[k] = prev[k] + t * (q[k] - prev[k]);
+                }
+                qt
+            };
+            let (t, hits) = refine(&det, pose, f, 0, &contacts, opts, false, hits, &mut at);
+            if t < 1.0 {
+                q = at(t);
+            }
+            if let Some(m) = record_hits(model, &hits, f, &mut contacts, &mut blocked) {
                 for j in 0..(m + 1).min(finger.n_joints()) {
                     let Some(flag) = stopped.get_mut(model.q_index(off + j)) else { continue };
                     *flag = true;

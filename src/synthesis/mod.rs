@@ -14,6 +14,7 @@
 //! as the toolbox's `SGcontact`.
 
 pub mod close;
+pub mod collide;
 pub mod contact;
 pub mod planner;
 

@@ -13,6 +13,9 @@ pub struct CandidateContact {
     pub point: Vec3,
     /// Unit inward normal of the solid at the contact.
     pub normal: Vec3,
+    /// A contact of a robot hand's collision geometry: the named link and the point in its
+    /// frame (mm), as the scene's `{"link": NAME, "point": [..]}`.
+    pub named: Option<(String, Vec3)>,
 }
 
 /// One closed pregrasp.

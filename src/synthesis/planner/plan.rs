@@ -91,13 +91,20 @@ pub fn candidate_to_json(c: &Candidate, rank: usize, quality: QualityIndex, forc
         },
         "q": vec_to_json(&c.q),
         "pose": mat4_to_json(&c.pose),
-        "contacts": c.contacts.iter().map(|k| json!({
-            "finger": k.finger,
-            "link": k.link,
-            "alpha": num(k.alpha),
-            "point": vec3_to_json(&k.point),
-            "normal": vec3_to_json(&k.normal),
-        })).collect::<Vec<_>>(),
+        "contacts": c.contacts.iter().map(|k| {
+            let mut v = json!({
+                "finger": k.finger,
+                "link": k.link,
+                "alpha": num(k.alpha),
+                "point": vec3_to_json(&k.point),
+                "normal": vec3_to_json(&k.normal),
+            });
+            if let Some((name, p)) = &k.named {
+                v["link_name"] = json!(name);
+                v["link_point"] = vec3_to_json(p);
+            }
+            v
+        }).collect::<Vec<_>>(),
         "fingers_in_contact": c.fingers_in_contact,
         "force_closure": c.force_closure,
         "epsilon": num(c.epsilon),

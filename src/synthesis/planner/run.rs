@@ -218,12 +218,14 @@ impl Planner {
             .contacts
             .iter()
             .zip(&g.normals)
-            .map(|(c, n)| CandidateContact {
+            .zip(&closure.contacts)
+            .map(|((c, n), found)| CandidateContact {
                 finger: c.finger,
                 link: c.link,
                 alpha: c.alpha,
                 point: c.point,
                 normal: n.unwrap_or_else(|| self.solid.inward_normal(&c.point)),
+                named: found.named.clone(),
             })
             .collect();
         let (force_closure, epsilon) = if contacts.len() >= 2 {
@@ -268,7 +270,10 @@ impl Planner {
             .iter()
             .map(|k| ContactSpec {
                 finger: k.finger,
-                place: crate::scene::ContactPlace::Link { link: k.link, alpha: k.alpha },
+                place: match &k.named {
+                    Some((link, point)) => crate::scene::ContactPlace::Named { link: link.clone(), point: *point },
+                    None => crate::scene::ContactPlace::Link { link: k.link, alpha: k.alpha },
+                },
                 kind: crate::scene::ContactType::HardFinger,
             })
             .collect();

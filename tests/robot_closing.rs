@@ -1,0 +1,208 @@
+//! Closing robot hands with their collision geometry (`synthesis::collide`): contacts on
+//! the object's surface with its inward normal, on the named link that touches.
+// Native only: too slow for the wasm runner.
+#![cfg(not(target_arch = "wasm32"))]
+
+use serde_json::json;
+use syngrasp::math::{Mat3, Mat4, Vec3};
+use syngrasp::mesh::{icosphere, MeshFormat, MeshGeometry, MeshObject, MeshSource};
+use syngrasp::scene::{ContactPlace, ObjectSpec, Shape, Solid};
+use syngrasp::synthesis::{close_hand, close_scene, CloseMode, CloseOptions, Closure};
+use syngrasp::{analyze, Scene};
+
+const ALLEGRO: &str = "models/hands/allegro_hand_urdf/allegro_hand_right.urdf";
+
+/// One finger: a revolute joint about y at the origin, a 100 mm link along z, a collision
+/// sphere of radius `r` mm at the link's end (on link `l1`), and the leaf `tip` there.
+fn one_finger_urdf(r: f64) -> String {
+    format!(
+        r#"<robot name="probe"><link name="palm"/>
+        <link name="l1"><collision><origin xyz="0 0 0.1"/><geometry><sphere radius="{}"/></geometry></collision></link>
+        <link name="tip"/>
+        <joint name="j0" type="revolute"><parent link="palm"/><child link="l1"/><axis xyz="0 1 0"/>
+          <limit lower="0" upper="1.5"/></joint>
+        <joint name="t" type="fixed"><parent link="l1"/><child link="tip"/><origin xyz="0 0 0.1"/></joint></robot>"#,
+        r / 1000.0
+    )
+}
+
+fn sphere(center: Vec3, radius: f64) -> Solid {
+    Solid { shape: Shape::Sphere, center, size: vec![radius], rotation: Mat3::identity(), mesh: None }
+}
+
+fn robot_scene(text: &str, q: Vec<f64>, object: serde_json::Value) -> Scene {
+    Scene::from_value(&json!({"version": 1, "hand": {"urdf": "probe.urdf", "text": text}, "q": q, "object": object}))
+        .unwrap()
+}
+
+#[test]
+fn a_collision_sphere_touches_the_object_one_radius_before_the_segment() {
+    let (r, big_r, theta): (f64, f64, f64) = (10.0, 20.0, 0.8);
+    // The object's centre on the circle the link end sweeps, 100 mm from the joint.
+    let c = Vec3::new(100.0 * theta.sin(), 0.0, 100.0 * theta.cos());
+    let obj = json!({"shape": "sphere", "center": [c.x, c.y, c.z], "size": big_r});
+    let scene = robot_scene(&one_finger_urdf(r), vec![0.0], obj);
+    let (closed, closure) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+    assert_eq!(closure.contacts.len(), 1, "{closure:?}");
+    let contact = &closure.contacts[0];
+    let (name, local) = contact.named.clone().expect("a collision-shape contact names its link");
+    assert_eq!(name, "l1");
+    // The contact on the link (its frame) is on the object's surface, and the link's
+    // sphere centre is one collision radius farther out.
+    let q = closure.q[0];
+    let tip = Vec3::new(100.0 * q.sin(), 0.0, 100.0 * q.cos());
+    let tol = 1e-2;
+    assert!(((contact.point - c).norm() - big_r).abs() < tol, "{:?}", contact.point);
+    assert!(((tip - c).norm() - (big_r + r)).abs() < tol, "tip {tip:?}");
+    assert!((local - Vec3::new(0.0, 0.0, 100.0)).norm() - r < tol, "{local:?}");
+    // The closed angle: the chord from the object's centre to the sphere centre is R + r.
+    let expected = theta - 2.0 * ((big_r + r) / 200.0).asin();
+    assert!((q - expected).abs() < 1e-4, "q {q} expected {expected}");
+    // The report puts the contact where the closing did, the normal towards the centre.
+    let report = analyze(&closed).unwrap();
+    let rc = &report.contacts[0];
+    assert!((rc.point - contact.point).norm() < 1e-9);
+    let towards = (c - rc.point).normalize();
+    let n = rc.normal.unwrap();
+    assert!((n - towards).norm() < 1e-6, "normal {n:?} towards {towards:?}");
+    assert_eq!(closed.contacts[0].place, ContactPlace::Named { link: "l1".into(), point: local });
+
+    // By the segment only (the toolbox's rule, bisected): the link itself reaches the
+    // surface, at the angle where the centre is R from the link's line.
+    let seg_opts = CloseOptions { collision_geometry: false, refine_bisections: 40, ..Default::default() };
+    let (_, seg) = close_scene(&scene, &CloseMode::Joints, &seg_opts).unwrap();
+    assert_eq!(seg.contacts.len(), 1);
+    assert!(seg.contacts[0].named.is_none());
+    let qs = seg.q[0];
+    assert!((qs - (theta - (big_r / 100.0).asin())).abs() < 1e-6, "segment q {qs}");
+    // At the segment's stop the link's end is about one collision radius deeper in than
+    // at the shape's stop.
+    let tip_s = Vec3::new(100.0 * qs.sin(), 0.0, 100.0 * qs.cos());
+    let gap = (tip - c).norm() - (tip_s - c).norm();
+    assert!((gap - r).abs() < 0.2 * r, "gap {gap}");
+}
+
+#[test]
+fn links_without_collision_geometry_close_by_their_segment() {
+    // Two fingers: one with a collision sphere, one without any geometry.
+    let text = r#"<robot name="two"><link name="palm"/>
+        <link name="a1"><collision><origin xyz="0 0 0.1"/><geometry><sphere radius="0.01"/></geometry></collision></link>
+        <link name="a2"/><link name="b1"/><link name="b2"/>
+        <joint name="ja" type="revolute"><parent link="palm"/><child link="a1"/><axis xyz="0 1 0"/><limit lower="0" upper="1.5"/></joint>
+        <joint name="ta" type="fixed"><parent link="a1"/><child link="a2"/><origin xyz="0 0 0.1"/></joint>
+        <joint name="jb" type="revolute"><parent link="palm"/><child link="b1"/><origin xyz="0 0.05 0"/><axis xyz="0 1 0"/><limit lower="0" upper="1.5"/></joint>
+        <joint name="tb" type="fixed"><parent link="b1"/><child link="b2"/><origin xyz="0 0 0.1"/></joint></robot>"#;
+    let c = Vec3::new(100.0 * 0.8f64.sin(), 25.0, 100.0 * 0.8f64.cos());
+    let obj = json!({"shape": "cube", "center": [c.x, c.y, c.z], "size": [30, 90, 30]});
+    let scene = robot_scene(text, vec![0.0, 0.0], obj);
+    let (_, closure) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+    assert_eq!(closure.fingers_in_contact(), 2, "{closure:?}");
+    let by_finger = |f: usize| closure.contacts.iter().find(|k| k.finger == f).unwrap();
+    assert_eq!(by_finger(0).named.as_ref().map(|n| n.0.as_str()), Some("a1"));
+    assert!(by_finger(1).named.is_none(), "the bare finger closes by its segment");
+    // The sphere finger stops earlier (less closed) than the bare one.
+    assert!(closure.q[0] < closure.q[1], "{:?}", closure.q);
+}
+
+/// The Allegro hand (bundled, its fingertips' collision mesh embedded), open, above a
+/// sphere between its fingers.
+fn allegro_on(object: serde_json::Value) -> Scene {
+    let q = vec![0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 1.2, 0.3, 0.2, 0.2];
+    Scene::from_value(&json!({"version": 1, "hand": {"urdf": ALLEGRO}, "q": q, "object": object})).unwrap()
+}
+
+/// The Allegro hand on the sphere the engine places between its fingers
+/// (`objects::default_placement`): the scene, the centre and the radius.
+fn allegro_sphere() -> (Scene, Vec3, f64) {
+    let scene = allegro_on(json!({"shape": "sphere"}));
+    let ObjectSpec::Solid(s) = &scene.object else { panic!("not a solid") };
+    let (c, r) = (s.center, s.size[0]);
+    (scene, c, r)
+}
+
+fn closed(scene: &Scene, opts: &CloseOptions) -> Closure {
+    close_scene(scene, &CloseMode::Joints, opts).unwrap().1
+}
+
+#[test]
+fn allegro_closes_on_a_sphere_with_its_collision_geometry() {
+    let (scene, c, big_r) = allegro_sphere();
+    let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
+    // The fingertips' collision mesh was read (embedded) into its hull.
+    let tip = &model.links[model.link_index("link_3.0_tip").unwrap()];
+    assert!(tip.collision.iter().any(|g| g.hull.as_ref().is_some_and(|h| h.len() >= 4)));
+    let opts = CloseOptions::default();
+    let closure = closed(&scene, &opts);
+    assert!(closure.fingers_in_contact() >= 3, "{closure:?}");
+    let kin = model.kinematics(&scene.pose, &closure.q).unwrap();
+    for k in &closure.contacts {
+        let (name, local) = k.named.clone().expect("every Allegro link has collision geometry");
+        // On the sphere's surface, to the bisection's tolerance (and the hull's facets).
+        let frame = kin.named_link_frame(&model, model.link_index(&name).unwrap()).unwrap();
+        let w = (frame * local.push(1.0)).xyz();
+        assert!((w - k.point).norm() < 1e-9);
+        let d = (w - c).norm() - big_r;
+        assert!(d.abs() < 0.05, "{name}: {d} mm from the surface");
+        let n = k.normal.unwrap();
+        assert!((n - (c - w).normalize()).norm() < 1e-3, "{name}: normal {n:?}");
+    }
+    // By segments only, the links close farther (their thickness does not stop them).
+    let seg = closed(&scene, &CloseOptions { collision_geometry: false, refine_bisections: 30, ..opts });
+    assert!(seg.contacts.iter().all(|k| k.named.is_none()));
+    let total = |c: &Closure| c.q.iter().sum::<f64>();
+    assert!(total(&seg) > total(&closure) + 0.1, "segments {} shapes {}", total(&seg), total(&closure));
+}
+
+#[test]
+fn allegro_on_a_tessellated_sphere_matches_the_analytic_sphere() {
+    let (analytic, c, big_r) = allegro_sphere();
+    let raw = icosphere(big_r, 5);
+    let n_tri = raw.triangles.len();
+    let geom = MeshGeometry::new(raw, "icosphere").unwrap();
+    let mut mesh_scene = analytic.clone();
+    mesh_scene.object = ObjectSpec::Solid(Solid {
+        shape: Shape::Mesh,
+        center: c,
+        size: vec![1.0],
+        rotation: Mat3::identity(),
+        mesh: Some(std::sync::Arc::new(MeshObject::with_geometry(
+            MeshSource::Text(String::new()),
+            MeshFormat::Obj,
+            geom,
+        ))),
+    });
+    // The faces are inside the sphere by at most R (1 - cos theta), theta the largest angle
+    // between a face centre and its vertices (about 1.2 degrees at level 5).
+    let eps = big_r * (1.0 - (1.3f64).to_radians().cos());
+    let opts = CloseOptions::default();
+    let a = closed(&analytic, &opts);
+    let m = closed(&mesh_scene, &opts);
+    assert!(n_tri > 10_000);
+    assert_eq!(a.contacts.len(), m.contacts.len(), "analytic {a:?}\nmesh {m:?}");
+    for (x, y) in a.contacts.iter().zip(&m.contacts) {
+        assert_eq!(x.named.as_ref().map(|n| &n.0), y.named.as_ref().map(|n| &n.0));
+        // A flat face of a link on a facet may touch anywhere on the facet: the points agree
+        // to a facet's edge (the icosahedron's 63.4 degree edge split 32 times), the
+        // normals to the facets' angle.
+        let edge = big_r * (63.44f64 / 32.0).to_radians();
+        assert!((x.point - y.point).norm() < edge, "{:?} vs {:?}", x.point, y.point);
+        let d = (y.point - c).norm() - big_r;
+        assert!(d < 0.05 && d > -eps - 0.05, "mesh contact {d} mm from the analytic surface");
+        assert!((x.normal.unwrap() - y.normal.unwrap()).norm() < 0.05);
+    }
+    for (qa, qm) in a.q.iter().zip(&m.q) {
+        assert!((qa - qm).abs() < 0.01, "{:?} vs {:?}", a.q, m.q);
+    }
+}
+
+#[test]
+fn close_hand_takes_the_model_directly() {
+    // The library entry point (no scene): the same contact as close_scene.
+    let text = one_finger_urdf(5.0);
+    let h = syngrasp::robot::import(syngrasp::robot::Format::Urdf, &text, &Default::default()).unwrap();
+    let c = Vec3::new(100.0 * 0.9f64.sin(), 0.0, 100.0 * 0.9f64.cos());
+    let s = sphere(c, 15.0);
+    let cl = close_hand(&h.model, &Mat4::identity(), &[0.0], &s, &[true], &CloseOptions::default()).unwrap();
+    assert_eq!(cl.contacts.len(), 1);
+    assert!(((cl.contacts[0].point - c).norm() - 15.0).abs() < 1e-2);
+}
