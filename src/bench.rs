@@ -271,9 +271,100 @@ pub fn robot_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
     };
     let allegro_ms = time(&allegro)?;
     let para_ms = time(&para)?;
-    Ok(json!({
+    let mut out = json!({
         "robot_import_allegro_urdf_ms": import_ms,
         "robot_analyze_allegro_4tips_ms": allegro_ms,
         "robot_analyze_paradigmatic_4tips_ms": para_ms,
+    });
+    if let (Some(o), Value::Object(c)) = (out.as_object_mut(), robot_closing_benchmarks(clock, reps)?) {
+        o.extend(c);
+    }
+    Ok(out)
+}
+
+/// A UV sphere of `radius` about the origin: `n_lon` meridians, `n_lat` parallels bands
+/// (`2 n_lon (n_lat - 1)` triangles, wound outward; 100 x 51 gives 10,000).
+pub fn uv_sphere(radius: f64, n_lon: usize, n_lat: usize) -> crate::mesh::RawMesh {
+    use crate::math::Vec3;
+    use std::f64::consts::PI;
+    let (n_lon, n_lat) = (n_lon.max(3), n_lat.max(2));
+    let mut vertices = vec![Vec3::new(0.0, 0.0, radius)];
+    for i in 1..n_lat {
+        let th = PI * i as f64 / n_lat as f64;
+        for j in 0..n_lon {
+            let ph = 2.0 * PI * j as f64 / n_lon as f64;
+            vertices.push(Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()) * radius);
+        }
+    }
+    vertices.push(Vec3::new(0.0, 0.0, -radius));
+    let south = (vertices.len() - 1) as u32;
+    let at = |i: usize, j: usize| (1 + (i - 1) * n_lon + j % n_lon) as u32;
+    let mut triangles = vec![];
+    for j in 0..n_lon {
+        triangles.push([0, at(1, j), at(1, j + 1)]);
+        triangles.push([south, at(n_lat - 1, j + 1), at(n_lat - 1, j)]);
+    }
+    for i in 1..n_lat - 1 {
+        for j in 0..n_lon {
+            triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    crate::mesh::RawMesh { vertices, triangles }
+}
+
+/// Closing the Allegro hand (bundled, collision geometry with its fingertips' hulls) on
+/// the sphere the engine places between its fingers: analytic, and as a UV sphere of
+/// 10,000 triangles (`uv_sphere(r, 100, 51)`), by collision geometry and by segments.
+pub fn robot_closing_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+    use crate::mesh::{MeshFormat, MeshGeometry, MeshObject, MeshSource};
+    use crate::scene::{ObjectSpec, Shape, Solid};
+    use crate::synthesis::{close_scene, CloseMode, CloseOptions};
+    let (_, _, path, _) = crate::robot::BUNDLED[0];
+    let q = [0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 1.2, 0.3, 0.2, 0.2];
+    let analytic = Scene::from_value(&json!({
+        "version": 1, "hand": { "urdf": path }, "q": q, "object": { "shape": "sphere" },
+    }))?;
+    let ObjectSpec::Solid(sphere) = analytic.object.clone() else {
+        return Err(crate::error::Error::numerical("bench", "the default object is not a solid"));
+    };
+    let raw = uv_sphere(sphere.size[0], 100, 51);
+    let triangles = raw.triangles.len();
+    let geometry = MeshGeometry::new(raw, "uv sphere")?;
+    let mut mesh = analytic.clone();
+    mesh.object = ObjectSpec::Solid(Solid {
+        shape: Shape::Mesh,
+        size: vec![1.0],
+        mesh: Some(std::sync::Arc::new(MeshObject::with_geometry(
+            MeshSource::Text(String::new()),
+            MeshFormat::Obj,
+            geometry,
+        ))),
+        ..sphere
+    });
+    let shapes = CloseOptions::default();
+    let segments = CloseOptions { collision_geometry: false, ..CloseOptions::default() };
+    let reps = (reps / 20).clamp(3, 31);
+    let time = |s: &Scene, o: &CloseOptions| -> Result<(f64, usize)> {
+        let n = close_scene(s, &CloseMode::Joints, o)?.1.contacts.len();
+        let mut sink = 0usize;
+        let ms = median_ms(clock, 1, reps, &mut || {
+            sink += close_scene(s, &CloseMode::Joints, o).map(|(_, c)| c.contacts.len()).unwrap_or(0);
+        });
+        std::hint::black_box(sink);
+        Ok((ms, n))
+    };
+    let (mesh_ms, mesh_n) = time(&mesh, &shapes)?;
+    let (sphere_ms, sphere_n) = time(&analytic, &shapes)?;
+    let (mesh_seg_ms, _) = time(&mesh, &segments)?;
+    let (sphere_seg_ms, _) = time(&analytic, &segments)?;
+    Ok(json!({
+        "robot_close_allegro_mesh_ms": mesh_ms,
+        "robot_close_allegro_mesh_triangles": triangles,
+        "robot_close_allegro_mesh_contacts": mesh_n,
+        "robot_close_allegro_sphere_ms": sphere_ms,
+        "robot_close_allegro_sphere_contacts": sphere_n,
+        "robot_close_allegro_mesh_segments_ms": mesh_seg_ms,
+        "robot_close_allegro_sphere_segments_ms": sphere_seg_ms,
     }))
 }

@@ -73,10 +73,7 @@ fn main() -> ExitCode {
                 return ExitCode::from(2);
             };
             match syngrasp::examples::run(name) {
-                Ok(v) => {
-                    println!("{}", serde_json::to_string_pretty(&v).unwrap_or_else(|_| v.to_string()));
-                    ExitCode::SUCCESS
-                }
+                Ok(v) => emit(&format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_else(|_| v.to_string()))),
                 Err(e) => {
                     eprintln!("error: {e}");
                     ExitCode::from(2)
@@ -116,8 +113,7 @@ fn main() -> ExitCode {
             match result {
                 Ok(mut v) => {
                     v["machine"] = machine();
-                    println!("{}", serde_json::to_string_pretty(&v).unwrap_or_else(|_| v.to_string()));
-                    ExitCode::SUCCESS
+                    emit(&format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_else(|_| v.to_string())))
                 }
                 Err(e) => {
                     eprintln!("error: {e}");
@@ -126,31 +122,31 @@ fn main() -> ExitCode {
             }
         }
         "hands" => {
+            use std::fmt::Write;
+            let mut out = String::new();
             for n in syngrasp::hands::BUILTIN_NAMES {
-                match syngrasp::hands::builtin(n) {
-                    Ok(h) => println!("{n}\t{} fingers\t{} joints", h.fingers.len(), h.nq()),
-                    Err(e) => println!("{n}\terror: {e}"),
-                }
+                let _ = match syngrasp::hands::builtin(n) {
+                    Ok(h) => writeln!(out, "{n}\t{} fingers\t{} joints", h.fingers.len(), h.nq()),
+                    Err(e) => writeln!(out, "{n}\terror: {e}"),
+                };
             }
             for (n, format, path, text) in syngrasp::robot::BUNDLED {
                 let opts = syngrasp::robot::ImportOptions { file: path, ..Default::default() };
-                match syngrasp::robot::import(format, text, &opts) {
-                    Ok(h) => println!(
+                let _ = match syngrasp::robot::import(format, text, &opts) {
+                    Ok(h) => writeln!(
+                        out,
                         "{n}\t{} fingers\t{} joints\t{{\"{}\": \"{path}\"}}",
                         h.model.fingers.len(),
                         h.model.nq(),
                         format.key()
                     ),
-                    Err(e) => println!("{n}\terror: {e}"),
-                }
+                    Err(e) => writeln!(out, "{n}\terror: {e}"),
+                };
             }
-            ExitCode::SUCCESS
+            emit(&out)
         }
         "export-hand" => cli_export_hand(&args[1..]),
-        "help" | "--help" | "-h" => {
-            println!("{USAGE}");
-            ExitCode::SUCCESS
-        }
+        "help" | "--help" | "-h" => emit(&format!("{USAGE}\n")),
         other => {
             eprintln!("error: unknown command '{other}'\n{USAGE}");
             ExitCode::from(2)
@@ -187,11 +183,26 @@ fn parse_flag<T: std::str::FromStr>(v: &str, flag: &str, what: &str) -> Result<T
     v.parse::<T>().map_err(|_| format!("{flag}: expected {what}, got '{v}'"))
 }
 
-fn print_json(v: &serde_json::Value, pretty: bool) {
+/// Writes `text` to standard output through one locked handle. A reader that closes the
+/// pipe early (`syngrasp hands | head -3`) ends the output: exit 0, no message.
+fn emit(text: &str) -> ExitCode {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot write the output: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn print_json(v: &serde_json::Value, pretty: bool) -> ExitCode {
     if pretty {
-        println!("{}", serde_json::to_string_pretty(v).unwrap_or_else(|_| v.to_string()));
+        emit(&format!("{}\n", serde_json::to_string_pretty(v).unwrap_or_else(|_| v.to_string())))
     } else {
-        println!("{v}");
+        emit(&format!("{v}\n"))
     }
 }
 
@@ -247,10 +258,9 @@ fn cli_export_hand(args: &[String]) -> ExitCode {
         },
     };
     match format {
-        syngrasp::robot::Format::Urdf => print!("{}", syngrasp::robot::export::to_urdf(&model)),
-        syngrasp::robot::Format::Mjcf => print!("{}", syngrasp::robot::export::to_mjcf(&model)),
+        syngrasp::robot::Format::Urdf => emit(&syngrasp::robot::export::to_urdf(&model)),
+        syngrasp::robot::Format::Mjcf => emit(&syngrasp::robot::export::to_mjcf(&model)),
     }
-    ExitCode::SUCCESS
 }
 
 /// A non-flag argument: `cmd`'s one scene file. An unknown `--option` is an error.
@@ -273,10 +283,7 @@ fn parsed_scene(parsed: Result<(), String>, path: Option<String>, cmd: &str) -> 
 /// Prints a command's result, or its error: exit 1 for a numerical failure, 2 for input.
 fn finish(result: syngrasp::Result<serde_json::Value>, pretty: bool) -> ExitCode {
     match result {
-        Ok(v) => {
-            print_json(&v, pretty);
-            ExitCode::SUCCESS
-        }
+        Ok(v) => print_json(&v, pretty),
         Err(e @ syngrasp::Error::Numerical { .. }) => {
             eprintln!("error: {e}");
             ExitCode::from(1)
@@ -302,10 +309,7 @@ fn cli_analyze(args: &[String]) -> ExitCode {
         Err(code) => return code,
     };
     match syngrasp::analyze(&scene) {
-        Ok(r) => {
-            println!("{}", if pretty { r.to_json_pretty() } else { r.to_json() });
-            ExitCode::SUCCESS
-        }
+        Ok(r) => emit(&format!("{}\n", if pretty { r.to_json_pretty() } else { r.to_json() })),
         Err(e) => bad_input(&e.to_string()),
     }
 }
@@ -520,6 +524,8 @@ fn cli_batch(args: &[String]) -> ExitCode {
             show(&p, true);
             ExitCode::SUCCESS
         }
+        // A reader that closed the pipe early has all it wanted.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => fail(format!("batch stopped: {e}")),
     }
 }

@@ -221,13 +221,17 @@ fn record_hits(
     model: &HandModel,
     hits: &[Hit],
     finger: usize,
+    tolerance: Real,
     contacts: &mut Vec<FoundContact>,
     blocked: &mut Vec<(usize, usize)>,
 ) -> Option<usize> {
     let mut m = None;
     for h in hits {
         m = Some(m.map_or(h.link, |x: usize| x.max(h.link)));
-        if h.starts_inside {
+        // A shape deeper in than the tolerance that no bisection placed (a link that did
+        // not move, in the object from the start) is blocked like a segment inside.
+        let deep = h.shape.as_ref().is_some_and(|s| s.depth > tolerance);
+        if h.starts_inside || (deep && is_fresh(h, finger, 0, contacts)) {
             if !blocked.contains(&(finger, h.link)) {
                 blocked.push((finger, h.link));
             }
@@ -250,22 +254,30 @@ fn record_hits(
     m
 }
 
+/// What [`refine`] needs besides the finger and its move.
+#[derive(Clone, Copy)]
+struct Refine<'a> {
+    det: &'a Detector<'a>,
+    pose: &'a Mat4,
+    opts: &'a CloseOptions,
+    /// Whether segment hits are bisected too (`refine_bisections`; joint closing only).
+    segments: bool,
+}
+
 /// The smallest fraction `t` of a move (`posture(t)`, `t` in `(0, 1]`) at which finger
 /// `f` has a fresh hit (`hits` at `t = 1` has one), by bisection: for collision shapes
 /// until the fresh shapes penetrate by at most `contact_tolerance` (at most 60 halvings),
 /// for segments `refine_bisections` halvings (when `segments`). Returns `t` and the hits there; a fresh shape
 /// still deeper than the tolerance at the end was inside before the move (`starts_inside`).
 fn refine(
-    det: &Detector,
-    pose: &Mat4,
+    ctx: &Refine,
     f: usize,
     from: usize,
     contacts: &[FoundContact],
-    opts: &CloseOptions,
-    segments: bool,
     hits: Vec<Hit>,
     posture: &mut dyn FnMut(Real) -> Vec<Real>,
 ) -> (Real, Vec<Hit>) {
+    let Refine { det, pose, opts, segments } = *ctx;
     let fresh = |hs: &[Hit]| hs.iter().any(|h| is_fresh(h, f, from, contacts));
     let too_deep = |hs: &[Hit]| {
         hs.iter().any(|h| {
@@ -321,6 +333,7 @@ pub fn close_hand(
     }
     let offsets = model.joint_offsets();
     let det = Detector::new(model, solid, opts)?;
+    let ctx = Refine { det: &det, pose, opts, segments: true };
     let mut q = q0.to_vec();
     let mut active = active.to_vec();
     let mut contacts = vec![];
@@ -353,9 +366,9 @@ pub fn close_hand(
                     qt[k] = old + t * opts.step;
                     qt
                 };
-                let (t, hits) = refine(&det, pose, f, j, &contacts, opts, true, hits, &mut at);
+                let (t, hits) = refine(&ctx, f, j, &contacts, hits, &mut at);
                 q[k] = old + t * opts.step;
-                if let Some(m) = record_hits(model, &hits, f, &mut contacts, &mut blocked) {
+                if let Some(m) = record_hits(model, &hits, f, opts.contact_tolerance, &mut contacts, &mut blocked) {
                     for j in 0..=m {
                         if let Some(flag) = active.get_mut(model.q_index(off + j)) {
                             *flag = false;
@@ -425,6 +438,7 @@ pub fn close_hand_synergies(
     }
     let offsets = model.joint_offsets();
     let det = Detector::new(model, solid, opts)?;
+    let ctx = Refine { det: &det, pose, opts, segments: false };
     let mut z = vec![0.0; s.ncols()];
     let mut q = q0.to_vec();
     let mut stopped = vec![false; nq];
@@ -474,11 +488,11 @@ pub fn close_hand_synergies(
                 }
                 qt
             };
-            let (t, hits) = refine(&det, pose, f, 0, &contacts, opts, false, hits, &mut at);
+            let (t, hits) = refine(&ctx, f, 0, &contacts, hits, &mut at);
             if t < 1.0 {
                 q = at(t);
             }
-            if let Some(m) = record_hits(model, &hits, f, &mut contacts, &mut blocked) {
+            if let Some(m) = record_hits(model, &hits, f, opts.contact_tolerance, &mut contacts, &mut blocked) {
                 for j in 0..(m + 1).min(finger.n_joints()) {
                     let Some(flag) = stopped.get_mut(model.q_index(off + j)) else { continue };
                     *flag = true;

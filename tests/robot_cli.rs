@@ -1,0 +1,185 @@
+//! The command-line tool on robot scenes: paths relative to the scene file (the
+//! description, its collision meshes, a mesh object), `hands`, and output into a pipe the
+//! reader closes early.
+#![cfg(not(target_arch = "wasm32"))]
+
+use serde_json::{json, Value};
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_syngrasp");
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// A fresh directory under the system's temporary directory.
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("syngrasp-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The Allegro URDF and its collision mesh copied into `dir/hand/` (not a bundled path).
+fn copy_allegro(dir: &Path, with_mesh: bool) {
+    let src = Path::new(ROOT).join("models/hands/allegro_hand_urdf");
+    std::fs::create_dir_all(dir.join("hand/meshes/collision")).unwrap();
+    std::fs::copy(src.join("allegro_hand_right.urdf"), dir.join("hand/allegro.urdf")).unwrap();
+    if with_mesh {
+        std::fs::copy(src.join("meshes/collision/link_tip.obj"), dir.join("hand/meshes/collision/link_tip.obj"))
+            .unwrap();
+    }
+}
+
+const Q: [f64; 16] = [0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 1.2, 0.3, 0.2, 0.2];
+
+fn write_scene(dir: &Path, object: Value) -> PathBuf {
+    let tips: Vec<Value> = ["link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip"]
+        .iter()
+        .map(|l| json!({"link": l, "point": [0, 0, 0]}))
+        .collect();
+    let scene =
+        json!({"version": 1, "hand": {"urdf": "hand/allegro.urdf"}, "q": Q, "contacts": tips, "object": object});
+    let p = dir.join("scene.json");
+    std::fs::write(&p, scene.to_string()).unwrap();
+    p
+}
+
+/// Runs the tool in `cwd` (not the scene's directory); `(exit code, stdout, stderr)`.
+fn run(args: &[&str], cwd: &Path, stdin: Option<&str>) -> (i32, String, String) {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .current_dir(cwd)
+        .stdin(if stdin.is_some() { Stdio::piped() } else { Stdio::null() })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    if let Some(text) = stdin {
+        child.stdin.take().unwrap().write_all(text.as_bytes()).unwrap();
+    }
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn analyze_close_and_plan_read_paths_relative_to_the_scene_file() {
+    let dir = temp_dir("robot-cli");
+    copy_allegro(&dir, true);
+    // A mesh object beside the scene: an icosphere written as OBJ.
+    std::fs::create_dir_all(dir.join("objects")).unwrap();
+    let ball = syngrasp::mesh::MeshGeometry::new(syngrasp::mesh::icosphere(30.0, 3), "ball").unwrap();
+    std::fs::write(dir.join("objects/ball.obj"), syngrasp::mesh::to_obj(&ball)).unwrap();
+    let scene = write_scene(&dir, json!({"shape": "mesh", "file": "objects/ball.obj", "center": [52.0, 7.0, 9.0]}));
+    let scene = scene.to_str().unwrap();
+    let elsewhere = std::env::temp_dir();
+
+    let (code, out, err) = run(&["analyze", scene], &elsewhere, None);
+    assert_eq!(code, 0, "{err}");
+    let report: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(report["units"], "mm");
+    assert_eq!(report["hand"]["joints"].as_array().unwrap().len(), 16);
+    // The collision mesh was found beside the description: no warning about it.
+    assert!(!report["warnings"].to_string().contains("link_tip.obj"), "{}", report["warnings"]);
+
+    let (code, out, err) = run(&["close", scene], &elsewhere, None);
+    assert_eq!(code, 0, "{err}");
+    let closed: Value = serde_json::from_str(&out).unwrap();
+    let contacts = closed["contacts"].as_array().unwrap();
+    assert!(contacts.len() >= 3, "{out}");
+    assert!(contacts.iter().all(|c| c["link"].is_string() && c["point"].is_array()), "{out}");
+    // The closed scene analyses where its paths resolve (standard input: the working
+    // directory, here the scene's).
+    let (code, out, err) = run(&["analyze", "-"], &dir, Some(&out));
+    assert_eq!(code, 0, "{err}");
+    let report: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(report["nc"].as_u64().unwrap() as usize, contacts.len());
+
+    let (code, out, err) = run(&["plan", scene, "--pregrasps", "2"], &elsewhere, None);
+    assert_eq!(code, 0, "{err}");
+    let plan: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(plan["candidates"].as_array().map(|c| c.len()), Some(2), "{out}");
+
+    // Without the collision mesh the hand still loads, with a warning naming the file.
+    std::fs::remove_file(dir.join("hand/meshes/collision/link_tip.obj")).unwrap();
+    let (code, out, err) = run(&["analyze", scene], &elsewhere, None);
+    assert_eq!(code, 0, "{err}");
+    let report: Value = serde_json::from_str(&out).unwrap();
+    assert!(report["warnings"].to_string().contains("hand/meshes/collision/link_tip.obj"), "{}", report["warnings"]);
+    let (code, _, err) = run(&["close", scene], &elsewhere, None);
+    assert_eq!(code, 0, "{err}");
+
+    // A description that is not there: the field and the path looked for.
+    std::fs::remove_file(dir.join("hand/allegro.urdf")).unwrap();
+    let (code, _, err) = run(&["analyze", scene], &elsewhere, None);
+    assert_eq!(code, 2);
+    assert!(err.contains("hand.urdf") && err.contains("hand/allegro.urdf"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn hands_lists_the_builtin_and_bundled_hands() {
+    let (code, out, err) = run(&["hands"], Path::new(ROOT), None);
+    assert_eq!(code, 0, "{err}");
+    for (name, format, path, _) in syngrasp::robot::BUNDLED {
+        let line = out.lines().find(|l| l.starts_with(&format!("{name}\t"))).unwrap_or_else(|| panic!("{out}"));
+        assert!(line.contains(path) && line.contains(format.key()) && !line.contains("error"), "{line}");
+    }
+    assert!(out.lines().any(|l| l.starts_with("paradigmatic\t")));
+}
+
+/// Reads a little of the tool's output, closes the pipe and waits: the tool ends with 0
+/// and no panic, however much output was left.
+fn closes_quietly(args: &[&str], stdin: Option<String>) {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .current_dir(ROOT)
+        .stdin(if stdin.is_some() { Stdio::piped() } else { Stdio::null() })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let feeder = stdin.map(|text| {
+        let mut w = child.stdin.take().unwrap();
+        std::thread::spawn(move || {
+            let _ = w.write_all(text.as_bytes());
+        })
+    });
+    let mut out = child.stdout.take().unwrap();
+    let mut first = [0u8; 16];
+    out.read_exact(&mut first).unwrap();
+    drop(out);
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    let status = child.wait().unwrap();
+    if let Some(f) = feeder {
+        let _ = f.join();
+    }
+    assert!(!err.contains("panicked") && !err.contains("Broken pipe"), "{args:?}: {err}");
+    assert_eq!(status.code(), Some(0), "{args:?}: {err}");
+}
+
+#[test]
+fn output_into_a_pipe_closed_early_ends_quietly() {
+    // More than a pipe holds (64 KiB), so the writes meet the closed pipe.
+    let report_len = run(&["analyze", "--pretty", "-"], Path::new(ROOT), Some(&big_scene())).1.len();
+    assert!(report_len > 1 << 17, "{report_len} bytes");
+    closes_quietly(&["analyze", "--pretty", "-"], Some(big_scene()));
+    let lines: String = (0..400).map(|_| format!("{}\n", big_scene())).collect();
+    closes_quietly(&["batch"], Some(lines));
+}
+
+/// The paradigmatic hand with a contact on every link: a report of a few hundred KiB
+/// pretty-printed.
+fn big_scene() -> String {
+    let mut contacts = vec![];
+    for f in 0..5 {
+        for l in 0..4 {
+            contacts.push(json!({"finger": f, "link": l, "alpha": 0.5}));
+        }
+    }
+    json!({"version": 1, "hand": {"model": "paradigmatic"}, "q": vec![0.3; 20], "contacts": contacts}).to_string()
+}

@@ -1,0 +1,252 @@
+//! The files a robot description names: MJCF `<include>`s, collision meshes read into
+//! their convex hulls, visual meshes looked for; and every bad input of the contract
+//! (`shared/robot-hands.md`) named by its element or file.
+#![cfg(not(target_arch = "wasm32"))]
+
+use syngrasp::math::Vec3;
+use syngrasp::robot::files::MemoryFiles;
+use syngrasp::robot::{import, Format, ImportOptions, ImportedHand};
+
+fn mjcf_with(text: &str, files: &MemoryFiles, base_dir: &str) -> Result<ImportedHand, String> {
+    let opts = ImportOptions { file: "hand.xml", base_dir, files: Some(files), ..Default::default() };
+    import(Format::Mjcf, text, &opts).map_err(|e| e.to_string())
+}
+
+fn urdf_with(text: &str, files: &MemoryFiles) -> Result<ImportedHand, String> {
+    let opts = ImportOptions { file: "hand.urdf", base_dir: "robots", files: Some(files), ..Default::default() };
+    import(Format::Urdf, text, &opts).map_err(|e| e.to_string())
+}
+
+const MAIN: &str = r#"<mujoco model="two files">
+  <compiler angle="radian"/>
+  <include file="defaults.xml"/>
+  <worldbody>
+    <body name="palm">
+      <include file="parts/finger.xml"/>
+    </body>
+  </worldbody>
+</mujoco>"#;
+
+const DEFAULTS: &str = r#"<mujoco><default><joint axis="0 1 0" range="0 1.5"/></default></mujoco>"#;
+
+const FINGER: &str = r#"<mujoco>
+  <body name="prox" pos="0.01 0 0">
+    <joint name="j0"/>
+    <geom type="capsule" fromto="0 0 0 0 0 0.04" size="0.008"/>
+    <body name="dist" pos="0 0 0.04">
+      <joint name="j1"/>
+      <body name="tip" pos="0 0 0.03"/>
+    </body>
+  </body>
+</mujoco>"#;
+
+fn two_files() -> MemoryFiles {
+    let mut f = MemoryFiles::new();
+    f.insert("models/defaults.xml", DEFAULTS);
+    f.insert("models/parts/finger.xml", FINGER);
+    f
+}
+
+#[test]
+fn mjcf_include_splices_the_files_where_they_are_named() {
+    let h = mjcf_with(MAIN, &two_files(), "models").unwrap();
+    let m = &h.model;
+    assert_eq!(m.joint_names, ["j0", "j1"]);
+    // The included <default> applies: axis y, range in radians (the main file's compiler).
+    assert_eq!(m.limits, vec![(0.0, 1.5), (0.0, 1.5)]);
+    assert!((m.fingers[0].links[0].axis - Vec3::y()).norm() < 1e-15);
+    // Positions in mm: the tip 10 mm along x and 70 mm up at q = 0.
+    let kin = m.kinematics(&h.placement, &[0.0, 0.0]).unwrap();
+    let tip = kin.fingertips()[0];
+    assert!((tip - Vec3::new(10.0, 0.0, 70.0)).norm() < 1e-9, "{tip:?}");
+    // The included capsule is prox's collision geometry.
+    let prox = &m.links[m.link_index("prox").unwrap()];
+    assert_eq!(prox.collision.len(), 1);
+}
+
+#[test]
+fn mjcf_include_errors_name_the_include_and_the_file() {
+    // A missing file: the <include> (file, line, column) and the path looked for.
+    let mut only_defaults = MemoryFiles::new();
+    only_defaults.insert("models/defaults.xml", DEFAULTS);
+    let e = mjcf_with(MAIN, &only_defaults, "models").unwrap_err();
+    assert!(e.contains("hand.xml:6:") && e.contains("<include>") && e.contains("parts/finger.xml"), "{e}");
+    assert!(e.contains("not found"), "{e}");
+    // Without a file lookup an include cannot be followed, and says so.
+    let opts = ImportOptions { file: "hand.xml", ..Default::default() };
+    let e = import(Format::Mjcf, MAIN, &opts).unwrap_err().to_string();
+    assert!(e.contains("<include>") && e.contains("defaults.xml") && e.contains("no included file"), "{e}");
+    // A cycle: a.xml includes b.xml includes a.xml.
+    let mut cyc = MemoryFiles::new();
+    cyc.insert("a.xml", r#"<mujoco><include file="b.xml"/></mujoco>"#);
+    cyc.insert("b.xml", r#"<mujoco><include file="a.xml"/></mujoco>"#);
+    let main = r#"<mujoco><include file="a.xml"/><worldbody><body name="p"/></worldbody></mujoco>"#;
+    let e = mjcf_with(main, &cyc, "").unwrap_err();
+    assert!(e.contains("includes itself") && e.contains("a.xml"), "{e}");
+    // An error inside an included file names that file, line and column.
+    let mut bad = two_files();
+    bad.insert(
+        "models/parts/finger.xml",
+        FINGER.replace("<joint name=\"j1\"/>", "<joint name=\"j1\" axis=\"0 0 0\"/>"),
+    );
+    let e = mjcf_with(MAIN, &bad, "models").unwrap_err();
+    assert!(e.contains("models/parts/finger.xml:6:") && e.contains("joint 'j1'") && e.contains("axis is zero"), "{e}");
+    // The included file must be an MJCF document.
+    let mut not_mjcf = two_files();
+    not_mjcf.insert("models/defaults.xml", "<robot/>");
+    let e = mjcf_with(MAIN, &not_mjcf, "models").unwrap_err();
+    assert!(e.contains("models/defaults.xml:1:1") && e.contains("<mujoco>"), "{e}");
+    // Malformed XML in an included file: its line and column.
+    let mut broken = two_files();
+    broken.insert("models/defaults.xml", "<mujoco>\n  <default>\n</mujoco>");
+    let e = mjcf_with(MAIN, &broken, "models").unwrap_err();
+    assert!(e.contains("models/defaults.xml:3:") && e.contains("malformed XML"), "{e}");
+}
+
+#[test]
+fn mjcf_include_chains_are_bounded() {
+    // f0 includes f1 includes ... f99: deeper than the nesting limit.
+    let mut deep = MemoryFiles::new();
+    for i in 0..100 {
+        deep.insert(&format!("f{i}.xml"), format!(r#"<mujoco><include file="f{}.xml"/></mujoco>"#, i + 1));
+    }
+    let main = r#"<mujoco><include file="f0.xml"/><worldbody><body name="p"/></worldbody></mujoco>"#;
+    let e = mjcf_with(main, &deep, "").unwrap_err();
+    assert!(e.contains("nested more than") && e.contains("<include>"), "{e}");
+}
+
+/// A cube of side 20 mm (in metres), centred on the origin, as OBJ.
+fn cube_obj() -> String {
+    let mut s = String::new();
+    for i in 0..8 {
+        let c = |b: usize| if i >> b & 1 == 1 { 0.01 } else { -0.01 };
+        s.push_str(&format!("v {} {} {}\n", c(0), c(1), c(2)));
+    }
+    for f in [[1, 3, 4, 2], [5, 6, 8, 7], [1, 2, 6, 5], [3, 7, 8, 4], [1, 5, 7, 3], [2, 4, 8, 6]] {
+        s.push_str(&format!("f {} {} {}\nf {} {} {}\n", f[0], f[1], f[2], f[0], f[2], f[3]));
+    }
+    s
+}
+
+fn mesh_finger_urdf(collision: &str, visual: &str) -> String {
+    format!(
+        r#"<robot name="m"><link name="palm"/>
+        <link name="l1">
+          <visual><geometry><mesh filename="{visual}"/></geometry></visual>
+          <collision><origin xyz="0 0 0.1"/><geometry><mesh filename="{collision}" scale="2 1 1"/></geometry></collision>
+        </link>
+        <link name="tip"/>
+        <joint name="j0" type="revolute"><parent link="palm"/><child link="l1"/><axis xyz="0 1 0"/><limit lower="0" upper="1.5"/></joint>
+        <joint name="t" type="fixed"><parent link="l1"/><child link="tip"/><origin xyz="0 0 0.1"/></joint></robot>"#
+    )
+}
+
+#[test]
+fn a_urdf_collision_mesh_is_read_into_its_scaled_convex_hull() {
+    let mut files = MemoryFiles::new();
+    files.insert("robots/meshes/cube.obj", cube_obj());
+    files.insert("robots/meshes/look.obj", cube_obj());
+    let h = urdf_with(&mesh_finger_urdf("package://m/meshes/cube.obj", "meshes/look.obj"), &files).unwrap();
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    let l1 = &h.model.links[h.model.link_index("l1").unwrap()];
+    let hull = l1.collision[0].hull.as_ref().expect("the collision mesh's hull");
+    assert_eq!(hull.len(), 8);
+    // Scaled per axis (x by 2) and to mm: half extents 20, 10, 10.
+    let ext = hull.iter().fold(Vec3::zeros(), |e, p| e.sup(&p.abs()));
+    assert!((ext - Vec3::new(20.0, 10.0, 10.0)).norm() < 1e-9, "{ext:?}");
+    // The visual mesh is only looked for: it has no hull.
+    assert!(l1.visual[0].hull.is_none());
+}
+
+#[test]
+fn a_mesh_that_cannot_be_used_is_a_warning_naming_it_and_the_hand_loads() {
+    let cases: [(&str, String, &str); 5] = [
+        ("missing.obj", String::new(), "not found"),
+        ("nan.obj", cube_obj().replacen("v -0.01 -0.01 -0.01", "v nan 0 0", 1), "not a finite number"),
+        ("flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n".into(), "flat"),
+        ("degenerate.obj", format!("{}f 1 1 2\n", cube_obj()), "degenerate"),
+        ("mesh.dae", "<COLLADA/>".into(), "not an OBJ or STL"),
+    ];
+    for (name, text, needle) in cases {
+        let mut files = MemoryFiles::new();
+        if !text.is_empty() {
+            files.insert(&format!("robots/{name}"), text);
+        }
+        let h = urdf_with(&mesh_finger_urdf(name, name), &files).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let w = h.warnings.join("\n");
+        assert!(w.contains(&format!("robots/{name}")) && w.contains(needle), "{name}: {w}");
+        assert!(w.contains("link 'l1' <collision>"), "{name}: {w}");
+        let l1 = &h.model.links[h.model.link_index("l1").unwrap()];
+        assert!(l1.collision[0].hull.is_none(), "{name}");
+    }
+    // Over the triangle limit: refused with the file and its count.
+    let mut big = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    big.push_str(&"f 1 2 3\n".repeat(syngrasp::limits::MAX_MESH_TRIANGLES + 1));
+    let mut files = MemoryFiles::new();
+    files.insert("robots/big.obj", big);
+    let h = urdf_with(&mesh_finger_urdf("big.obj", "big.obj"), &files).unwrap();
+    let w = h.warnings.join("\n");
+    assert!(w.contains("robots/big.obj") && w.contains("200001 triangles, at most 200000"), "{w}");
+}
+
+#[test]
+fn bad_descriptions_name_the_element() {
+    let urdf = |body: &str| format!("<robot name='t'><link name='a'/><link name='b'/>{body}</robot>");
+    let cases_urdf = [
+        (urdf("<joint name='j' type='revolute'><child link='b'/></joint>"), "joint 'j' has no <parent>"),
+        (urdf("<joint name='j'><parent link='a'/><child link='b'/></joint>"), "joint 'j' has no type"),
+        (urdf("<joint name='j' type='hinge'><parent link='a'/><child link='b'/></joint>"), "unknown joint type 'hinge'"),
+        (
+            urdf("<joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 0'/></joint>"),
+            "joint 'j': the axis is zero",
+        ),
+        (
+            urdf("<joint name='j' type='fixed'><parent link='a'/><child link='b'/></joint><joint name='j' type='fixed'><parent link='b'/><child link='a'/></joint>"),
+            "joint 'j' is defined twice",
+        ),
+        (
+            urdf("<joint name='j' type='revolute'><parent link='a'/><child link='b'/><origin xyz='0 nan 0'/></joint>"),
+            "<origin xyz>",
+        ),
+        ("<robot name='t'><link name='a'>".into(), "hand.urdf:1:"),
+    ];
+    for (t, needle) in &cases_urdf {
+        let e = import(Format::Urdf, t, &ImportOptions { file: "hand.urdf", ..Default::default() }).unwrap_err();
+        assert!(e.to_string().contains(needle), "{e} lacks {needle}");
+        assert!(e.to_string().contains("hand.urdf:"), "{e} names no position");
+    }
+    let mj = |body: &str| format!("<mujoco><worldbody><body name='p'>{body}</body></worldbody></mujoco>");
+    let cases_mjcf = [
+        (mj("<body name='a'><joint name='j' type='screw'/></body>"), "unknown joint type 'screw'"),
+        (mj("<body name='a'><joint name='j' type='free'/></body>"), "free joint is not supported"),
+        (
+            mj("<body name='a'><joint name='j'/><body name='b'><joint name='j'/></body></body>"),
+            "joint 'j' is defined twice",
+        ),
+        (mj("<body name='a' quat='0 0 0 0'><joint/></body>"), "zero quaternion"),
+        (mj("<body name='a' euler='1 2'><joint/></body>"), "euler"),
+    ];
+    for (t, needle) in &cases_mjcf {
+        let e = import(Format::Mjcf, t, &ImportOptions { file: "hand.xml", ..Default::default() }).unwrap_err();
+        assert!(e.to_string().contains(needle), "{e} lacks {needle}");
+        assert!(e.to_string().contains("hand.xml:1:"), "{e} names no position");
+    }
+}
+
+#[test]
+fn mjcf_collision_geoms_follow_contype_and_conaffinity() {
+    let t = r#"<mujoco><worldbody><body name="p"><body name="a"><joint/>
+        <geom type="ellipsoid" size="0.01 0.02 0.03"/>
+        <geom type="box" size="0.01 0.01 0.01" contype="0" conaffinity="0"/>
+        <geom type="sphere" size="0.005" contype="0" conaffinity="1"/>
+        <geom type="sphere"/>
+        <body name="b" pos="0 0 0.05"/></body></body></worldbody></mujoco>"#;
+    let h = import(Format::Mjcf, t, &ImportOptions::default()).unwrap();
+    let a = &h.model.links[h.model.link_index("a").unwrap()];
+    let kinds: Vec<&str> = a.collision.iter().map(|g| g.kind.name()).collect();
+    // The sphere without a size is not a usable collision geom: a warning names it.
+    assert_eq!(kinds, ["ellipsoid", "sphere"]);
+    assert_eq!(a.collision[0].size, [10.0, 20.0, 30.0]);
+    assert_eq!(a.visual.len(), 1);
+    assert!(h.warnings.iter().any(|w| w.contains("sphere radius of 0 mm")), "{:?}", h.warnings);
+}
