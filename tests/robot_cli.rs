@@ -83,7 +83,7 @@ fn analyze_close_and_plan_read_paths_relative_to_the_scene_file() {
     assert_eq!(report["units"], "mm");
     assert_eq!(report["hand"]["joints"].as_array().unwrap().len(), 16);
     // The collision mesh was found beside the description: no warning about it.
-    assert!(!report["warnings"].to_string().contains("link_tip.obj"), "{}", report["warnings"]);
+    assert!(!report["warnings"].to_string().contains("collision/link_tip.obj"), "{}", report["warnings"]);
 
     let (code, out, err) = run(&["close", scene], &elsewhere, None);
     assert_eq!(code, 0, "{err}");

@@ -153,7 +153,8 @@ fn a_urdf_collision_mesh_is_read_into_its_scaled_convex_hull() {
     assert_eq!(hull.len(), 8);
     // Scaled per axis (x by 2) and to mm: half extents 20, 10, 10.
     let ext = hull.iter().fold(Vec3::zeros(), |e, p| e.sup(&p.abs()));
-    assert!((ext - Vec3::new(20.0, 10.0, 10.0)).norm() < 1e-9, "{ext:?}");
+    // mesh-loader reads single-precision coordinates.
+    assert!((ext - Vec3::new(20.0, 10.0, 10.0)).norm() < 1e-5, "{ext:?}");
     // The visual mesh is only looked for: it has no hull.
     assert!(l1.visual[0].hull.is_none());
 }
