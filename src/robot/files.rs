@@ -204,12 +204,15 @@ pub fn collision_hull(files: &dyn FileSource, path: &str, scale: &Vec3) -> std::
     Ok(out)
 }
 
+/// A collision mesh's hull, or why there is none.
+type HullResult = std::result::Result<std::sync::Arc<Vec<Vec3>>, String>;
+
 /// The mesh files of one import: collision meshes read once per file and scale (the
 /// Allegro's four fingertips share one file), visual meshes looked for; what cannot be
 /// had is a warning naming the element and the file.
 pub(crate) struct MeshFiles<'a> {
     files: Option<&'a dyn FileSource>,
-    hulls: HashMap<(String, [u64; 3]), std::result::Result<std::sync::Arc<Vec<Vec3>>, String>>,
+    hulls: HashMap<(String, [u64; 3]), HullResult>,
     missing: std::collections::HashSet<String>,
 }
 
