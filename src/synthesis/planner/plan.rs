@@ -95,6 +95,12 @@ struct ContactOut<'a> {
     alpha: Real,
     finger: usize,
     link: usize,
+    /// A collision-geometry contact of a robot hand: the named link and the point in its
+    /// frame (mm).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    link_name: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    link_point: Option<[Real; 3]>,
     #[serde(serialize_with = "ser::vec3")]
     normal: &'a Vec3,
     #[serde(serialize_with = "ser::vec3")]
@@ -133,6 +139,8 @@ impl<'a> CandidateOut<'a> {
                     alpha: k.alpha,
                     finger: k.finger,
                     link: k.link,
+                    link_name: k.named.as_ref().map(|n| n.0.as_str()),
+                    link_point: k.named.as_ref().map(|n| [n.1.x, n.1.y, n.1.z]),
                     normal: &k.normal,
                     point: &k.point,
                 })
