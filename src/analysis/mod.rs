@@ -14,6 +14,7 @@ pub mod maps;
 pub mod quality;
 pub mod stiffness;
 pub mod subspaces;
+pub mod wrench_sections;
 pub mod wrench_space;
 
 use crate::grasp::Grasp;

@@ -271,7 +271,7 @@ pub fn primitive_wrenches(
 }
 
 /// Checks the contacts and resolves the torque scale.
-fn resolve_inputs(
+pub(crate) fn resolve_inputs(
     contacts: &[WrenchContact],
     center: &Vec3,
     mu: Real,

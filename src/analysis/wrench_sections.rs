@@ -1,0 +1,502 @@
+//! Three-dimensional sections of the grasp wrench space, for drawing it: the **forces at
+//! zero torque** `{f : (f, 0) in W1}` and the **torques at zero force**
+//! `{tau : (0, tau) in W1}` of the L1 grasp wrench space `W1` of
+//! [`crate::analysis::wrench_space`] (the hull of the primitive wrenches of the
+//! linearised friction cones), with its Ferrari–Canny epsilon ball and worst direction.
+//!
+//! ## Frames and units
+//! World frame, about the object centre `o`. Forces are in newtons per unit sum of the
+//! normal contact forces (the L1 normalisation of `W1`); torques are `tau / rho` with
+//! `rho` the torque scale (a length, the same as [`WrenchQuality::torque_scale`]), so
+//! both sections are in the same units as the wrenches and as epsilon.
+//!
+//! ## Method
+//! `W1 = {w : n_i . w <= d_i}` over its facets (unit 6-D normals `n_i`, offsets `d_i`).
+//! Restricted to a 3-D coordinate subspace (`x` = the force or the torque part, the other
+//! part zero) this is `S = {x : a_i . x <= d_i}`, `a_i` the matching three coordinates of
+//! `n_i`. Under force closure every `d_i > 0`, so `S = {x : p_i . x <= 1}` with
+//! `p_i = a_i / d_i`: `S` is the polar of `P = conv{p_i}`, whose facets `b . y <= c`
+//! (`c > 0`) give the vertices `b / c` of `S`. The triangle mesh of `S` is the 3-D hull of
+//! those vertices. Both hulls are small (3-D, a few hundred points at most).
+//!
+//! The 6-D epsilon ball meets a 3-D subspace through its centre in the 3-D ball of the
+//! same radius `epsilon`, so that ball lies inside each section. The worst direction is
+//! the unit normal `n*` of the facet nearest the origin: `epsilon n*` is the boundary
+//! wrench nearest the origin (force part and torque part given separately; neither need
+//! lie in a section).
+//!
+//! Without force closure (the origin is not interior to `W1`) a section is not bounded
+//! by the polar construction (and may be empty or a single point):
+//! [`WrenchSections::NotForceClosure`] says so and gives no geometry.
+
+use crate::analysis::wrench_space::{
+    contacts_of_grasp, primitive_wrenches, resolve_inputs, WrenchContact, WrenchOptions, WRENCH_DIM,
+};
+use crate::error::{Error, Result};
+use crate::geometry::hull::ConvexHull;
+use crate::math::{Real, Vec3};
+
+/// Which 3-D section of the wrench space.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SectionKind {
+    /// Forces at zero torque: wrench coordinates 0..3.
+    Forces,
+    /// Torques (over `rho`) at zero force: wrench coordinates 3..6.
+    Torques,
+}
+
+impl SectionKind {
+    /// The first of the three wrench coordinates of the section.
+    pub fn offset(self) -> usize {
+        match self {
+            SectionKind::Forces => 0,
+            SectionKind::Torques => 3,
+        }
+    }
+
+    /// The page's label.
+    pub fn label(self) -> &'static str {
+        match self {
+            SectionKind::Forces => "forces (τ = 0)",
+            SectionKind::Torques => "torques (f = 0)",
+        }
+    }
+}
+
+/// One section as a closed convex triangle mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Section {
+    pub kind: SectionKind,
+    /// The vertices of the section (each a vertex of the polytope), in wrench units.
+    pub vertices: Vec<Vec3>,
+    /// Triangles (indices into `vertices`), counter-clockwise seen from outside.
+    pub triangles: Vec<[u32; 3]>,
+    /// The unit outward normal of each triangle.
+    pub normals: Vec<Vec3>,
+}
+
+impl Section {
+    /// The facet planes `(unit normal, offset)` of the triangles: the section is
+    /// `{x : normal . x <= offset}` for all of them.
+    pub fn planes(&self) -> Vec<(Vec3, Real)> {
+        self.triangles.iter().zip(&self.normals).map(|(t, n)| (*n, n.dot(&self.vertices[t[0] as usize]))).collect()
+    }
+
+    /// The largest distance of a vertex from the origin.
+    pub fn radius(&self) -> Real {
+        self.vertices.iter().map(|v| v.norm()).fold(0.0, Real::max)
+    }
+}
+
+/// The worst direction of the wrench space: the unit 6-D normal of the facet nearest the
+/// origin, and `epsilon` times its force and torque parts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorstDirection {
+    pub normal: [Real; 6],
+    /// `epsilon * normal[0..3]` (force units).
+    pub force: Vec3,
+    /// `epsilon * normal[3..6]` (torque over `rho`).
+    pub torque: Vec3,
+}
+
+/// The sections of a force-closure grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosureSections {
+    pub forces: Section,
+    pub torques: Section,
+    /// The L1 epsilon: the radius of the ball inside both sections.
+    pub epsilon: Real,
+    pub worst: WorstDirection,
+    /// The torque scale `rho` of the torque coordinates.
+    pub torque_scale: Real,
+}
+
+/// [`wrench_sections`]' result.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WrenchSections {
+    Closure(ClosureSections),
+    /// The origin is not interior to the wrench space: no sections. `depth` is the
+    /// smallest facet offset (negative when the origin is outside; 0 when flat).
+    NotForceClosure {
+        affine_dim: usize,
+        depth: Real,
+    },
+}
+
+/// Tolerances of the sections. `Default` gives the values the page uses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionOptions {
+    /// Coplanarity tolerance of the 3-D hulls, relative to the largest coordinate.
+    pub hull_tol: Real,
+    /// Section vertices closer than this (relative to the largest) are one vertex
+    /// (the 6-D hull's facets are triangulated, so one face gives several equal ones).
+    pub merge_tol: Real,
+    /// Seed of a joggle, if a hull needs one.
+    pub seed: u64,
+}
+
+impl Default for SectionOptions {
+    fn default() -> Self {
+        SectionOptions { hull_tol: 1e-10, merge_tol: 1e-9, seed: 1 }
+    }
+}
+
+/// The sections of the wrench space whose hull is `hull` (6-D, facets `n . w <= d`, from
+/// [`ConvexHull`]'s public facets). `force_closure_tol` is relative to `scale` (the
+/// largest wrench coordinate) as in [`WrenchOptions::force_closure_tol`]; `torque_scale`
+/// is only recorded.
+pub fn sections_of_hull(
+    hull: &ConvexHull,
+    scale: Real,
+    force_closure_tol: Real,
+    torque_scale: Real,
+    opts: &SectionOptions,
+) -> Result<WrenchSections> {
+    if hull.dim != WRENCH_DIM {
+        return Err(Error::field("hull.dim", format!("must be {WRENCH_DIM}, got {}", hull.dim)));
+    }
+    if hull.affine_dim < WRENCH_DIM || hull.facets.is_empty() {
+        return Ok(WrenchSections::NotForceClosure { affine_dim: hull.affine_dim, depth: 0.0 });
+    }
+    let (mut worst, mut depth) = (0, Real::INFINITY);
+    for (i, f) in hull.facets.iter().enumerate() {
+        if f.offset < depth {
+            depth = f.offset;
+            worst = i;
+        }
+    }
+    if !(depth > force_closure_tol * scale) {
+        return Ok(WrenchSections::NotForceClosure { affine_dim: hull.affine_dim, depth });
+    }
+    let n = &hull.facets[worst].normal;
+    let normal = [n[0], n[1], n[2], n[3], n[4], n[5]];
+    let worst = WorstDirection {
+        normal,
+        force: Vec3::new(n[0], n[1], n[2]) * depth,
+        torque: Vec3::new(n[3], n[4], n[5]) * depth,
+    };
+    Ok(WrenchSections::Closure(ClosureSections {
+        forces: section(hull, SectionKind::Forces, opts)?,
+        torques: section(hull, SectionKind::Torques, opts)?,
+        epsilon: depth,
+        worst,
+        torque_scale,
+    }))
+}
+
+/// The sections of `contacts` (points and inward normals, world frame) about `center`
+/// with friction `mu`: the primitive wrenches and torque scale of
+/// [`crate::analysis::wrench_space::wrench_quality`] with the same `opts` (`cone_edges`,
+/// `torque_scale`, `hull_tol`, `force_closure_tol`, `seed`).
+pub fn wrench_sections(
+    contacts: &[WrenchContact],
+    center: &Vec3,
+    mu: Real,
+    object_radius: Option<Real>,
+    opts: &WrenchOptions,
+    sopts: &SectionOptions,
+) -> Result<WrenchSections> {
+    let (cs, rho, _) = resolve_inputs(contacts, center, mu, object_radius, opts)?;
+    let w = primitive_wrenches(&cs, center, mu, opts.cone_edges, rho, 1.0);
+    if w.len() <= WRENCH_DIM {
+        return Ok(WrenchSections::NotForceClosure { affine_dim: w.len().saturating_sub(1), depth: 0.0 });
+    }
+    let pts: Vec<Vec<Real>> = w.iter().map(|x| x.to_vec()).collect();
+    let hull = ConvexHull::new(&pts, WRENCH_DIM, opts.hull_tol, opts.seed)?;
+    let scale = w.iter().flat_map(|x| x.iter()).fold(0.0, |a: Real, &b| a.max(b.abs())).max(Real::MIN_POSITIVE);
+    sections_of_hull(&hull, scale, opts.force_closure_tol, rho, sopts)
+}
+
+/// [`wrench_sections`] of a resolved grasp about its object centre (the solid's radius as
+/// the default torque scale, as [`crate::analysis::wrench_space::wrench_quality_of_grasp`]).
+pub fn wrench_sections_of_grasp(
+    g: &crate::grasp::Grasp,
+    mu: Real,
+    opts: &WrenchOptions,
+    sopts: &SectionOptions,
+) -> Result<WrenchSections> {
+    let cs = contacts_of_grasp(g)?;
+    wrench_sections(&cs, &g.center, mu, g.solid.as_ref().map(|s| s.radius()), opts, sopts)
+}
+
+/// Points closer than `tol` to one already kept are dropped.
+fn merged(points: impl Iterator<Item = Vec3>, tol: Real) -> Vec<Vec3> {
+    let mut out: Vec<Vec3> = Vec::new();
+    for p in points {
+        if !out.iter().any(|q| (q - p).amax() <= tol) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+fn as_rows(v: &[Vec3]) -> Vec<Vec<Real>> {
+    v.iter().map(|p| vec![p.x, p.y, p.z]).collect()
+}
+
+/// One section of a force-closure hull (every offset positive).
+fn section(hull: &ConvexHull, kind: SectionKind, opts: &SectionOptions) -> Result<Section> {
+    let o = kind.offset();
+    let what = || format!("wrench_sections.{kind:?}");
+    // The polar points p_i = a_i / d_i (the origin is interior to their hull).
+    let polar = hull.facets.iter().map(|f| Vec3::new(f.normal[o], f.normal[o + 1], f.normal[o + 2]) / f.offset);
+    let polar: Vec<Vec3> = polar.collect();
+    let pscale = polar.iter().map(|p| p.amax()).fold(0.0, Real::max);
+    let polar = merged(polar.into_iter(), opts.merge_tol * pscale);
+    let ph = ConvexHull::new(&as_rows(&polar), 3, opts.hull_tol, opts.seed)?;
+    if ph.affine_dim < 3 {
+        return Err(Error::numerical(what(), "the section is unbounded (the polar points are flat)"));
+    }
+    let mut verts = Vec::with_capacity(ph.facets.len());
+    for f in &ph.facets {
+        if !(f.offset > 0.0) {
+            return Err(Error::numerical(what(), "the origin is not inside the polar hull"));
+        }
+        verts.push(Vec3::new(f.normal[0], f.normal[1], f.normal[2]) / f.offset);
+    }
+    let vscale = verts.iter().map(|p| p.amax()).fold(0.0, Real::max);
+    let vertices = merged(verts.into_iter(), opts.merge_tol * vscale);
+    let vh = ConvexHull::new(&as_rows(&vertices), 3, opts.hull_tol, opts.seed)?;
+    if vh.affine_dim < 3 {
+        return Err(Error::numerical(what(), "the section is flat"));
+    }
+    // Keep only the vertices on the mesh, renumbered.
+    let mut index = vec![u32::MAX; vertices.len()];
+    let mut kept = Vec::new();
+    let mut triangles = Vec::with_capacity(vh.facets.len());
+    let mut normals = Vec::with_capacity(vh.facets.len());
+    for f in &vh.facets {
+        let mut t = [0u32; 3];
+        for (k, &v) in f.vertices.iter().enumerate() {
+            if index[v] == u32::MAX {
+                index[v] = kept.len() as u32;
+                kept.push(vertices[v]);
+            }
+            t[k] = index[v];
+        }
+        let n = Vec3::new(f.normal[0], f.normal[1], f.normal[2]);
+        let (a, b, c) = (kept[t[0] as usize], kept[t[1] as usize], kept[t[2] as usize]);
+        if (b - a).cross(&(c - a)).dot(&n) < 0.0 {
+            t.swap(1, 2);
+        }
+        triangles.push(t);
+        normals.push(n);
+    }
+    Ok(Section { kind, vertices: kept, triangles, normals })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    /// Six contacts on the axes of a unit sphere, normals inward.
+    fn six() -> Vec<WrenchContact> {
+        let mut cs = vec![];
+        for k in 0..3 {
+            for s in [1.0, -1.0] {
+                let mut p = Vec3::zeros();
+                p[k] = s;
+                cs.push(WrenchContact { point: p, normal: -p });
+            }
+        }
+        cs
+    }
+
+    /// Three contacts at 120° on the equator, tilted inward, plus one at the pole.
+    fn tripod() -> Vec<WrenchContact> {
+        let mut cs: Vec<WrenchContact> = (0..3)
+            .map(|i| {
+                let t = 2.0 * std::f64::consts::PI * i as Real / 3.0 + 0.3;
+                let p = Vec3::new(t.cos(), t.sin(), -0.2).normalize();
+                WrenchContact { point: p, normal: -p }
+            })
+            .collect();
+        let p = Vec3::new(0.1, -0.05, 1.0).normalize();
+        cs.push(WrenchContact { point: p, normal: -p });
+        cs
+    }
+
+    fn hull_of(cs: &[WrenchContact], mu: Real) -> (ConvexHull, Real) {
+        let w = primitive_wrenches(cs, &Vec3::zeros(), mu, 8, 1.0, 1.0);
+        let pts: Vec<Vec<Real>> = w.iter().map(|x| x.to_vec()).collect();
+        (ConvexHull::new(&pts, 6, 1e-10, 1).unwrap(), 1.0)
+    }
+
+    fn closure(cs: &[WrenchContact], mu: Real) -> ClosureSections {
+        let opts = WrenchOptions { torque_scale: Some(1.0), ..Default::default() };
+        match wrench_sections(cs, &Vec3::zeros(), mu, None, &opts, &SectionOptions::default()).unwrap() {
+            WrenchSections::Closure(c) => c,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// The section's halfspaces restricted from the 6-D hull.
+    fn restricted(h: &ConvexHull, kind: SectionKind) -> Vec<(Vec3, Real)> {
+        let o = kind.offset();
+        h.facets.iter().map(|f| (Vec3::new(f.normal[o], f.normal[o + 1], f.normal[o + 2]), f.offset)).collect()
+    }
+
+    #[test]
+    fn every_vertex_is_feasible_and_a_vertex_of_the_halfspaces() {
+        for (cs, mu) in [(six(), 0.5), (tripod(), 0.6), (tripod(), 0.3)] {
+            let (h, _) = hull_of(&cs, mu);
+            let c = closure(&cs, mu);
+            for s in [&c.forces, &c.torques] {
+                let hs = restricted(&h, s.kind);
+                let tol = 1e-9 * s.radius().max(1.0);
+                assert!(s.vertices.len() >= 4 && s.triangles.len() >= 4, "{:?}", s.kind);
+                for v in &s.vertices {
+                    let mut active = vec![];
+                    for (a, d) in &hs {
+                        let slack = d - a.dot(v);
+                        assert!(slack >= -tol, "{:?}: vertex {v:?} violates a facet by {slack}", s.kind);
+                        if slack <= tol {
+                            active.push(*a);
+                        }
+                    }
+                    // At a vertex the active normals span R^3 (at least 3 independent).
+                    let m = crate::math::Mat::from_fn(active.len(), 3, |i, j| active[i][j]);
+                    assert!(
+                        active.len() >= 3 && crate::math::rank(&m, 1e-7) == Some(3),
+                        "{:?}: {v:?} is no vertex",
+                        s.kind
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_mesh_is_closed_and_outward() {
+        let c = closure(&tripod(), 0.5);
+        for s in [&c.forces, &c.torques] {
+            // Every edge is shared by exactly two triangles, once each way round.
+            let mut edges = std::collections::HashMap::new();
+            for t in &s.triangles {
+                for k in 0..3 {
+                    *edges.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
+                }
+            }
+            for (&(a, b), &n) in &edges {
+                assert_eq!(n, 1, "{:?}: edge {a}-{b} used {n} times", s.kind);
+                assert_eq!(edges.get(&(b, a)), Some(&1), "{:?}: edge {a}-{b} is open", s.kind);
+            }
+            // Normals point away from the origin (inside), and every vertex is beneath.
+            for (n, d) in s.planes() {
+                assert!((n.norm() - 1.0).abs() < 1e-9 && d > 0.0);
+                for v in &s.vertices {
+                    assert!(n.dot(v) <= d + 1e-9);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_centrally_symmetric_grasp_has_a_centrally_symmetric_force_section() {
+        // Contacts at +-p with cones mirrored: (f, tau) -> (-f, tau) maps W1 onto itself.
+        let c = closure(&six(), 0.4);
+        let s = &c.forces;
+        let tol = 1e-9 * s.radius();
+        for v in &s.vertices {
+            assert!(s.vertices.iter().any(|u| (u + v).amax() <= tol), "{v:?} has no opposite vertex");
+        }
+        // Not trivially: the tripod's force section is not.
+        let t = closure(&tripod(), 0.5);
+        let tol = 1e-6 * t.forces.radius();
+        assert!(t.forces.vertices.iter().any(|v| !t.forces.vertices.iter().any(|u| (u + v).amax() <= tol)));
+    }
+
+    #[test]
+    fn the_epsilon_ball_fits_and_the_worst_direction_touches_the_boundary() {
+        for (cs, mu) in [(six(), 0.5), (tripod(), 0.6)] {
+            let (h, _) = hull_of(&cs, mu);
+            let c = closure(&cs, mu);
+            let eps = h.origin_depth().unwrap();
+            assert!((c.epsilon - eps).abs() <= 1e-12 * eps.max(1.0));
+            for s in [&c.forces, &c.torques] {
+                let inradius = s.planes().iter().map(|p| p.1).fold(Real::INFINITY, Real::min);
+                assert!(inradius >= c.epsilon * (1.0 - 1e-9), "{:?}: {inradius} < {}", s.kind, c.epsilon);
+            }
+            let n = &c.worst.normal;
+            assert!((n.iter().map(|x| x * x).sum::<Real>() - 1.0).abs() < 1e-9);
+            // epsilon n* is on the boundary: inside every halfspace, on at least one.
+            let w: Vec<Real> = n.iter().map(|x| x * c.epsilon).collect();
+            let slack: Vec<Real> = h.facets.iter().map(|f| f.offset - dot(&f.normal, &w)).collect();
+            assert!(slack.iter().all(|s| *s >= -1e-9) && slack.iter().any(|s| s.abs() <= 1e-9));
+            let split: Vec<Real> = c.worst.force.iter().chain(c.worst.torque.iter()).copied().collect();
+            assert!(split.iter().zip(&w).all(|(a, b)| (a - b).abs() < 1e-12));
+        }
+    }
+
+    fn dot(a: &[Real], b: &[Real]) -> Real {
+        a.iter().zip(b).map(|(x, y)| x * y).sum()
+    }
+
+    #[test]
+    fn random_points_agree_with_the_six_dimensional_halfspaces() {
+        let mut rng = SplitMix64::new(11);
+        for (cs, mu) in [(tripod(), 0.5), (six(), 0.3)] {
+            let (h, _) = hull_of(&cs, mu);
+            let c = closure(&cs, mu);
+            for s in [&c.forces, &c.torques] {
+                let hs = restricted(&h, s.kind);
+                let planes = s.planes();
+                let r = 1.3 * s.radius();
+                let band = 1e-7 * r;
+                let (mut inside, mut outside) = (0, 0);
+                for _ in 0..4000 {
+                    let x = Vec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()).map(|t| (2.0 * t - 1.0) * r);
+                    let margin6 = hs.iter().map(|(a, d)| d - a.dot(&x)).fold(Real::INFINITY, Real::min);
+                    let margin3 = planes.iter().map(|(n, d)| d - n.dot(&x)).fold(Real::INFINITY, Real::min);
+                    if margin6.abs() < band || margin3.abs() < band {
+                        continue;
+                    }
+                    assert_eq!(margin6 > 0.0, margin3 > 0.0, "{:?}: {x:?}", s.kind);
+                    if margin6 > 0.0 {
+                        inside += 1;
+                    } else {
+                        outside += 1;
+                    }
+                }
+                assert!(inside > 100 && outside > 100, "{:?}: {inside} in, {outside} out", s.kind);
+            }
+        }
+    }
+
+    #[test]
+    fn without_force_closure_there_are_no_sections() {
+        // Two contacts pushing the same way.
+        let cs = vec![
+            WrenchContact { point: Vec3::new(0.0, 0.0, 1.0), normal: Vec3::new(0.0, 0.0, -1.0) },
+            WrenchContact { point: Vec3::new(1.0, 0.0, 1.0), normal: Vec3::new(0.0, 0.0, -1.0) },
+        ];
+        let r = wrench_sections(&cs, &Vec3::zeros(), 0.5, None, &WrenchOptions::default(), &SectionOptions::default());
+        assert!(matches!(r.unwrap(), WrenchSections::NotForceClosure { .. }));
+        // Full-dimensional but the origin outside: a negative depth.
+        let mut cs = tripod();
+        cs.pop();
+        cs.push(WrenchContact { point: Vec3::new(0.0, 0.0, -1.0), normal: Vec3::new(0.0, 0.0, 1.0) });
+        let opts = WrenchOptions { torque_scale: Some(1.0), ..Default::default() };
+        let q = crate::analysis::wrench_space::wrench_quality(&cs, &Vec3::zeros(), 0.05, None, &opts).unwrap();
+        let r = wrench_sections(&cs, &Vec3::zeros(), 0.05, None, &opts, &SectionOptions::default()).unwrap();
+        assert_eq!(matches!(r, WrenchSections::Closure(_)), q.force_closure);
+        assert!(!q.force_closure);
+        // Bad input names the field.
+        let bad = [WrenchContact { point: Vec3::zeros(), normal: Vec3::zeros() }];
+        let e = wrench_sections(&bad, &Vec3::zeros(), 0.5, None, &opts, &SectionOptions::default()).unwrap_err();
+        assert_eq!(e.path(), Some("contacts[0].normal"));
+    }
+
+    #[test]
+    fn force_closure_and_epsilon_match_the_wrench_quality() {
+        let opts = WrenchOptions { torque_scale: Some(1.0), ..Default::default() };
+        let cs = tripod();
+        let q = crate::analysis::wrench_space::wrench_quality(&cs, &Vec3::zeros(), 0.5, None, &opts).unwrap();
+        let c = closure(&cs, 0.5);
+        assert!(q.force_closure);
+        assert!((q.epsilon_l1 - c.epsilon).abs() <= 1e-9 * c.epsilon);
+        assert_eq!(c.torque_scale, 1.0);
+        assert_eq!(SectionKind::Forces.label(), "forces (τ = 0)");
+    }
+}
