@@ -523,7 +523,7 @@ test('dragging a synergy slider with the mouse changes the indices shown and in 
     after.wrench_space && typeof after.wrench_space.epsilon_l1 === 'number',
     'after the release the report has the wrench space',
   );
-  assert.equal(await page.locator('#wrench-stale').count(), 0, 'no stale note after the release');
+  assert.equal(await page.locator('#wrench-pending').count(), 0, 'no drag note after the release');
   // The ghost of the reference posture is drawn and listed.
   assert.ok((await page.locator('#legend li').allTextContents()).some((t) => t.includes('reference posture')));
   noErrors(page);
@@ -551,9 +551,9 @@ test('arrow keys step the sliders with light frames until they settle; report() 
   );
   assert.equal(await page.evaluate(() => window.syngrasp.draft()), true, 'still stepping: draft frames');
   assert.equal(
-    await page.locator('#wrench-stale').count(),
+    await page.locator('#wrench-pending').count(),
     1,
-    'still stepping: the wrench space is marked as from before',
+    'still stepping: the volume and L-infinity wait for the steps to end',
   );
   const r = await report(page);
   assert.ok(r.q[5] > q0, `joint 5 moved: ${q0} -> ${r.q[5]}`);
@@ -566,7 +566,7 @@ test('arrow keys step the sliders with light frames until they settle; report() 
     false,
     'full-size frames once the steps are finished',
   );
-  assert.equal(await page.locator('#wrench-stale').count(), 0, 'no stale note once the steps are finished');
+  assert.equal(await page.locator('#wrench-pending').count(), 0, 'no drag note once the steps are finished');
   // A rejected scene in the middle of key steps leaves a complete analysis behind.
   await page.focus('#joint-5');
   await page.keyboard.press('ArrowRight');

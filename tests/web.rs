@@ -274,7 +274,7 @@ fn synergy_sliders_move_the_hand_along_q_ref_plus_s_z() {
 }
 
 #[wasm_bindgen_test]
-fn a_drag_skips_the_wrench_space_until_it_ends() {
+fn a_drag_skips_the_wrench_hull_until_it_ends() {
     let mut s = session();
     assert!(json(&s.report_json())["wrench_space"].is_object());
     s.begin_interaction();
@@ -282,7 +282,9 @@ fn a_drag_skips_the_wrench_space_until_it_ends() {
     s.set_synergy(0, 0.5).map_err(message).unwrap();
     let r = json(&s.report_json());
     assert!(r["wrench_space"].is_null(), "skipped while dragging");
-    assert_eq!(json(&s.summary_json())["wrench"]["stale"], true, "the panel keeps the last numbers, marked");
+    let w = &json(&s.summary_json())["wrench"];
+    assert!(w["pending"].is_string() && w["volume"].is_null(), "the volume waits for the release: {w}");
+    assert!(w["force_closure"].is_boolean() && w["epsilon"].is_number(), "force closure and epsilon are live: {w}");
     assert_eq!(s.analysis_count(), 3);
     assert!(s.end_interaction().map_err(message).unwrap(), "the release analyses in full");
     assert_eq!(s.analysis_count(), 4);

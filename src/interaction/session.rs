@@ -23,9 +23,10 @@ pub struct Session {
     pub synergies: SynergyState,
     pub derived: Derived,
     analyses: u32,
-    /// While a slider is dragged: analyses skip the wrench-space hull (a few ms).
+    /// While a slider is dragged: analyses find force closure and the L1 epsilon by the
+    /// exact search and skip the wrench-space hull (volume, L-infinity; a few ms).
     interactive: bool,
-    /// The last analysis skipped the wrench space (its numbers are from before).
+    /// The last analysis left the volume and the L-infinity epsilon for the drag's end.
     partial: bool,
 }
 
@@ -153,8 +154,8 @@ impl Session {
         self.analyses += 1;
         let mut derived = Derived::of(&scene, &report);
         if self.interactive {
-            // Keep the last wrench-space numbers, marked as from before the drag.
-            derived.wrench = self.derived.wrench.stale();
+            // Force closure and epsilon of this posture; the rest when the drag ends.
+            derived.wrench = summary::WrenchPanel::live(&scene, &report);
         }
         self.derived = derived;
         self.partial = self.interactive;
@@ -214,13 +215,15 @@ impl Session {
     }
 
     /// Starts a slider drag: until [`Session::end_interaction`], analyses skip the
-    /// wrench-space quality (`Options::wrench_space`; its numbers keep their last values,
-    /// marked stale), so that a frame stays short.
+    /// report's wrench-space quality (`Options::wrench_space`) and the panel's force
+    /// closure and L1 epsilon come from the exact search instead
+    /// ([`summary::WrenchPanel::live`]; the volume and the L-infinity epsilon wait for the
+    /// drag's end), so that a frame stays short.
     pub fn begin_interaction(&mut self) {
         self.interactive = true;
     }
 
-    /// Ends a slider drag: when an analysis skipped the wrench space, the current scene
+    /// Ends a slider drag: when an analysis skipped the wrench-space hull, the current scene
     /// is analysed once more in full (then the report equals the CLI's). Returns whether
     /// it analysed.
     pub fn end_interaction(&mut self) -> Result<bool> {
@@ -233,7 +236,7 @@ impl Session {
         Ok(true)
     }
 
-    /// Whether analyses currently skip the wrench space.
+    /// Whether analyses currently skip the wrench-space hull (a drag).
     pub fn is_interactive(&self) -> bool {
         self.interactive
     }
@@ -507,21 +510,32 @@ mod tests {
     }
 
     #[test]
-    fn a_drag_skips_the_wrench_space_and_its_end_completes_the_analysis() {
+    fn a_drag_keeps_force_closure_and_epsilon_live_and_its_end_completes_the_analysis() {
         let mut s = session();
-        let WrenchPanel::Available(before) = s.derived.wrench.clone() else { panic!("no wrench space") };
         s.begin_interaction();
         assert!(s.is_interactive());
-        s.set_synergy(0, 0.2).unwrap();
-        assert!(s.report.wrench_space.is_none());
-        match &s.summary().wrench {
-            WrenchPanel::Available(w) => assert!(w.stale && w.epsilon == before.epsilon),
-            other => panic!("{other:?}"),
+        let mut seen = vec![];
+        for z in [0.2, -0.6, 1.1] {
+            s.set_synergy(0, z).unwrap();
+            assert!(s.report.wrench_space.is_none(), "the report skips the hull");
+            let full = crate::analyze(&s.scene).unwrap();
+            let ws = full.wrench_space.as_ref().expect("the full analysis has the wrench space");
+            match &s.summary().wrench {
+                WrenchPanel::Available(w) => {
+                    assert_eq!(w.force_closure, ws.force_closure, "z = {z}");
+                    assert!((w.epsilon - ws.epsilon_l1).abs() <= 1e-9 * ws.epsilon_l1.max(1e-12), "z = {z}");
+                    assert!((w.torque_scale - ws.torque_scale).abs() <= 1e-12 * ws.torque_scale);
+                    assert_eq!((w.pending, &w.epsilon_linf, w.volume), (Some(summary::DRAG_PENDING), &None, None));
+                }
+                other => panic!("{other:?}"),
+            }
+            seen.push(ws.epsilon_l1);
         }
+        assert!(seen.windows(2).any(|p| p[0] != p[1]), "the drag changes epsilon: {seen:?}");
         assert!(s.end_interaction().unwrap());
         assert!(!s.is_interactive());
         assert!(s.report.wrench_space.is_some());
-        assert!(matches!(&s.derived.wrench, WrenchPanel::Available(w) if !w.stale));
+        assert!(matches!(&s.derived.wrench, WrenchPanel::Available(w) if w.pending.is_none() && w.volume.is_some()));
         assert_eq!(s.report.to_json(), crate::analyze(&s.scene).unwrap().to_json());
         assert!(!s.end_interaction().unwrap(), "nothing left to analyse");
     }

@@ -21,7 +21,7 @@ const QUALITY = [
  * first time. A slot sequence that differs (another key or shape) makes the panel
  * rebuild. Which values are shown is already in the sequence (a contact added adds its
  * row's slots; a value that becomes undefined drops its slots), so a shape key holds only
- * what changes the structure without a slot: the wrench space's stale note or its reason
+ * what changes the structure without a slot: the wrench space's drag note or its reason
  * for being unavailable, an ellipsoid's colour swatch.
  */
 class Slots {
@@ -198,8 +198,9 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
     );
 
     const w = summary.wrench ?? {};
-    // `stale` is only set when the wrench space is available, `reason` only when it is not.
-    cards.push(slots.shape(`wrench:${!!w.stale}:${w.reason ?? ''}`));
+    // `pending` is only set (during a drag) when the wrench space is available, `reason` only
+    // when it is not.
+    cards.push(slots.shape(`wrench:${w.pending ?? ''}:${w.reason ?? ''}`));
     cards.push(
       card(
         'Wrench space (Ferrari–Canny)',
@@ -224,9 +225,19 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
                         explainProps('epsilon_linf'),
                         text(
                           'wrench.epsilon_linf_range',
-                          w.epsilon_linf ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}` : '–',
+                          w.epsilon_linf
+                            ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}`
+                            : 'updated when the drag ends',
                         ),
                       ),
+                ),
+                h('dt', {}, 'volume'),
+                h(
+                  'dd',
+                  {},
+                  w.volume !== null && w.volume !== undefined
+                    ? keyed('wrench.volume', w.volume)
+                    : h('span', { class: 'note' }, text('wrench.volume_pending', 'updated when the drag ends')),
                 ),
                 h('dt', explainProps('wrench_cones'), 'cones'),
                 h(
@@ -238,8 +249,12 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
                   ),
                 ),
               ),
-              w.stale
-                ? h('p', { class: 'note', id: 'wrench-stale' }, 'From before this slider move: updated when it ends.')
+              w.pending
+                ? h(
+                    'p',
+                    { class: 'note', id: 'wrench-pending' },
+                    `Force closure and ε (L1) follow the drag; ${w.pending}.`,
+                  )
                 : null,
             ]
           : h('p', { class: 'note' }, `Not available: ${w.reason ?? 'no contacts'}.`),
