@@ -8,7 +8,7 @@ use crate::{Error, Result};
 
 /// Every layer as `(name, label)`, in the page's order. `name` is the key of
 /// [`get`], [`set`] and [`to_json`]; `label` the page's check-box text.
-pub const LAYERS: [(&str, &str); 8] = [
+pub const LAYERS: [(&str, &str); 9] = [
     ("object", "object"),
     ("normals", "contact normals"),
     ("forces", "contact forces"),
@@ -17,6 +17,7 @@ pub const LAYERS: [(&str, &str); 8] = [
     ("force_ellipsoid", "force ellipsoid"),
     ("ghost", "synergy reference (ghost)"),
     ("frames", "link frames"),
+    ("wrench_space", "wrench space (sections)"),
 ];
 
 fn slot<'a>(l: &'a mut Layers, name: &str) -> Option<&'a mut bool> {
@@ -29,6 +30,7 @@ fn slot<'a>(l: &'a mut Layers, name: &str) -> Option<&'a mut bool> {
         "force_ellipsoid" => &mut l.force_ellipsoid,
         "ghost" => &mut l.ghost,
         "frames" => &mut l.frames,
+        "wrench_space" => &mut l.wrench_space,
         _ => return None,
     })
 }
@@ -96,6 +98,7 @@ mod tests {
             frames: true,
             ghost: true,
             object: true,
+            wrench_space: true,
         };
         assert_eq!(all, on);
     }

@@ -25,6 +25,12 @@ pub enum Role {
     FrameZ,
     /// The hand at the synergies' reference posture (the "initial" hand of `SGplotSyn`).
     Ghost,
+    /// The wrench-space inset ([`super::wrench_view`]): the force section, the torque
+    /// section, the epsilon ball and the worst direction.
+    WrenchForces,
+    WrenchTorques,
+    EpsilonBall,
+    WorstDirection,
 }
 
 /// A link of the hand: finger and link index (both 0-based, as the scene's contacts).
@@ -277,6 +283,8 @@ pub struct Layers {
     pub frames: bool,
     pub ghost: bool,
     pub object: bool,
+    /// The wrench-space inset ([`super::wrench_view`]; off by default).
+    pub wrench_space: bool,
 }
 
 impl Layers {
@@ -290,11 +298,12 @@ impl Layers {
         frames: false,
         ghost: false,
         object: false,
+        wrench_space: false,
     };
 }
 
 impl Default for Layers {
-    /// Everything except the link frames (on demand).
+    /// Everything except the link frames and the wrench-space inset (on demand).
     fn default() -> Self {
         Layers {
             normals: true,
@@ -305,6 +314,7 @@ impl Default for Layers {
             frames: false,
             ghost: true,
             object: true,
+            wrench_space: false,
         }
     }
 }

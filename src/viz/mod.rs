@@ -13,13 +13,15 @@
 //!   the [`Geometry`] of a hand and of a whole analysed scene ([`scene_geometry`],
 //!   [`Layers`]);
 //! - `picking`: rays against the links ([`link_lines`], [`ray_segment`], [`pick_link`]);
-//! - `camera`: the orbiting camera ([`OrbitView`]).
+//! - `camera`: the orbiting camera ([`OrbitView`]);
+//! - [`wrench_view`]: the wrench-space inset (sections, epsilon ball, worst direction).
 //!
 //! The page's Euler angles are in [`crate::math::rotation`].
 
 mod camera;
 mod drawables;
 mod picking;
+pub mod wrench_view;
 
 pub use camera::OrbitView;
 pub use drawables::{

@@ -10,8 +10,10 @@
 //! - `material`: role colours, the full and the draft (diffuse-only GLSL) materials;
 //! - `meshes`: unit meshes, instances and the per-colour meshes rewritten in place;
 //! - `offscreen`: the off-screen target of draft frames and its blit;
+//! - `inset`: the wrench-space inset (the `wrench_space` layer) in its own viewports;
 //! - here: the [`Viewer`] handle JavaScript drives.
 
+mod inset;
 mod material;
 mod meshes;
 mod offscreen;
@@ -87,6 +89,8 @@ pub struct Viewer {
     offscreen: Option<Offscreen>,
     /// The resolution the last frame was drawn at (smaller than the drawing buffer for a draft).
     drawn: (u32, u32),
+    /// The wrench-space inset, while its layer is on.
+    inset: Option<inset::Inset>,
 }
 
 #[wasm_bindgen]
@@ -147,6 +151,7 @@ impl Viewer {
             draft_in_place: false,
             offscreen: None,
             drawn: (1, 1),
+            inset: None,
         })
     }
 
@@ -249,6 +254,10 @@ impl Viewer {
             })
             .collect();
         self.lines = viz::link_lines(g);
+        self.inset = self.layers.wrench_space.then(|| {
+            let info = viz::wrench_view::wrench_inset(g, session.scene.friction.mu);
+            inset::Inset::new(&self.context, info, self.is_draft())
+        });
         // Home: the hand and its contacts, and the object when it is drawn.
         let hand = viz::hand_geometry(g);
         self.home = hand.bounds().map(|(mut lo, mut hi)| {
@@ -267,9 +276,44 @@ impl Viewer {
 
     /// Turns a layer on or off (a name of `interaction::layers::LAYERS`: `object`,
     /// `normals`, `forces`, `cones`, `kinematic_ellipsoid`, `force_ellipsoid`, `ghost`,
-    /// `frames`). Takes effect at the next [`Viewer::show`].
+    /// `frames`, `wrench_space`). Takes effect at the next [`Viewer::show`].
     pub fn set_layer(&mut self, name: &str, on: bool) -> Result<(), JsError> {
         crate::interaction::layers::set(&mut self.layers, name, on).map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// The wrench-space inset as JSON: `{"on", "force_closure", "epsilon", "torque_scale",
+    /// "note", "panels": [{"label", "left", "bottom", "size_x", "size_y"}]}`, the panels'
+    /// regions as fractions of the frame's width and height from its lower-left corner
+    /// (`on` false and no panels while the `wrench_space` layer is off).
+    pub fn wrench_inset_json(&self) -> String {
+        let Some(inset) = &self.inset else {
+            return json_text(&serde_json::json!({ "on": false, "panels": [] }));
+        };
+        let i = &inset.info;
+        let (w, h) = (f64::from(self.width.max(1)), f64::from(self.height.max(1)));
+        let regions = inset::Inset::regions(Viewport::new_at_origo(self.width.max(1), self.height.max(1)));
+        let panels: Vec<serde_json::Value> = i
+            .panels
+            .iter()
+            .zip(regions)
+            .map(|(p, [x, y, sx, sy])| {
+                serde_json::json!({
+                    "label": p.label,
+                    "left": f64::from(x) / w,
+                    "bottom": f64::from(y) / h,
+                    "size_x": f64::from(sx) / w,
+                    "size_y": f64::from(sy) / h,
+                })
+            })
+            .collect();
+        json_text(&serde_json::json!({
+            "on": true,
+            "force_closure": i.force_closure,
+            "epsilon": i.epsilon,
+            "torque_scale": i.torque_scale,
+            "note": i.note,
+            "panels": panels,
+        }))
     }
 
     /// The layers as JSON `{"object": true, "normals": true, ...}`.
@@ -417,6 +461,9 @@ impl Viewer {
             if let Some((_, gm)) = &mut self.object {
                 gm.material = material(&self.context, Srgba::WHITE, true, on);
             }
+            if let Some(i) = self.inset.take() {
+                self.inset = Some(inset::Inset::new(&self.context, i.info, on));
+            }
         }
     }
 
@@ -519,6 +566,9 @@ impl Viewer {
         }
         let lights: [&dyn Light; 3] = [&self.ambient, &self.key, &self.fill];
         target.render(camera, objects, &lights);
+        if let (Some(inset), Some(view)) = (&self.inset, &self.view) {
+            inset.draw(target, camera.viewport(), view, &lights);
+        }
     }
 }
 
