@@ -530,6 +530,147 @@ test('dragging a synergy slider with the mouse changes the indices shown and in 
   await page.context().close();
 });
 
+/** The pixels of the wrench-space inset's panels in a full-size frame: per panel a hash and counts. */
+async function insetPixels(page) {
+  await page.waitForFunction(() => !window.syngrasp.draft());
+  return page.evaluate(() => {
+    window.syngrasp.draw();
+    const src = document.getElementById('view');
+    const { panels } = window.syngrasp.wrenchInset();
+    const copy = document.createElement('canvas');
+    copy.width = src.width;
+    copy.height = src.height;
+    const ctx = copy.getContext('2d');
+    ctx.drawImage(src, 0, 0);
+    return panels.map((p) => {
+      const w = Math.round(p.size_x * src.width);
+      const h = Math.round(p.size_y * src.height);
+      const x = Math.round(p.left * src.width);
+      const y = src.height - Math.round(p.bottom * src.height) - h;
+      const d = ctx.getImageData(x, y, w, h).data;
+      let hash = 2166136261;
+      let background = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        hash = Math.imul(hash ^ ((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]), 16777619) >>> 0;
+        if (d[i] >= 250 && d[i + 1] >= 250 && d[i + 2] >= 250) background += 1;
+      }
+      return { hash, pixels: w * h, drawn: w * h - background };
+    });
+  });
+}
+
+/** A drag of `selector`'s thumb with the real mouse to `fraction`, `inside` running before the release. */
+async function dragHolding(page, selector, fraction, inside) {
+  const el = page.locator(selector);
+  await el.scrollIntoViewIfNeeded();
+  const box = await el.boundingBox();
+  const { value, min, max } = await el.evaluate((e) => ({ value: +e.value, min: +e.min, max: +e.max }));
+  const at = (f) => box.x + 8 + f * (box.width - 16);
+  const y = box.y + box.height / 2;
+  await page.mouse.move(at((value - min) / (max - min)), y);
+  await page.mouse.down();
+  await page.mouse.move(at(fraction), y, { steps: 10 });
+  await frames(page);
+  await frames(page);
+  const seen = await inside();
+  await page.mouse.up();
+  await frames(page);
+  await frames(page);
+  return seen;
+}
+
+/** Median and largest of the drag frames' own time (analysis to drawn) and of its viewer part. */
+function dragFrameTimes(timings) {
+  const drag = timings.filter((t) => t.draft && t.keys.some((k) => !k.startsWith('~')));
+  const stat = (xs) => {
+    const s = [...xs].sort((a, b) => a - b);
+    return { median: +s[Math.floor(s.length / 2)].toFixed(2), max: +s[s.length - 1].toFixed(2) };
+  };
+  return { frames: drag.length, total: stat(drag.map((t) => t.total)), viewer: stat(drag.map((t) => t.viewer)) };
+}
+
+test('the wrench-space view: two labelled sections drawn beside the hand that follow a drag, whose force closure and epsilon are live', async () => {
+  const page = await openReady();
+  assert.equal((await report(page)).wrench_space.force_closure, true, 'the default grasp is force closure');
+  // Baseline drag frame times with the layer off.
+  await page.evaluate(() => window.syngrasp.clearTimings());
+  await dragSlider(page, '#synergy-0', 0.7, 10);
+  await frames(page);
+  const off = dragFrameTimes(await page.evaluate(() => window.syngrasp.timings()));
+  // The layer comes from the engine's list; turn it on with the mouse.
+  await page.click('#layers-menu summary');
+  await page.click('#layer-wrench_space');
+  await page.click('#layers-menu summary');
+  await frames(page);
+  const inset = await page.evaluate(() => window.syngrasp.wrenchInset());
+  assert.equal(inset.on, true);
+  assert.equal(inset.force_closure, true);
+  assert.deepEqual(
+    inset.panels.map((p) => p.label),
+    ['forces (τ = 0)', 'torques (f = 0)'],
+  );
+  assert.ok(Math.abs(inset.epsilon - (await report(page)).wrench_space.epsilon_l1) <= 1e-9 * inset.epsilon);
+  assert.ok((await page.locator('#inset-label-0').textContent()).startsWith('forces (τ = 0), ε = '));
+  assert.equal(await page.locator('#inset-label-1').textContent(), 'torques (f = 0)');
+  assert.equal(await isVisible(page, '#inset-label-1'), true);
+  const before = await insetPixels(page);
+  await shot(page, 'wrench-inset');
+  for (const p of before) assert.ok(p.drawn > 0.05 * p.pixels, `a section is drawn: ${JSON.stringify(before)}`);
+
+  // Drag the first synergy with the real mouse; look at the numbers before the release.
+  await page.evaluate(() => window.syngrasp.clearTimings());
+  const during = await dragHolding(page, '#synergy-0', 0.15, () =>
+    page.evaluate(() => ({
+      scene: window.syngrasp.scene(),
+      wrench: window.syngrasp.summary().wrench,
+      inset: window.syngrasp.wrenchInset(),
+      draft: window.syngrasp.draft(),
+      note: document.getElementById('wrench-pending')?.textContent ?? null,
+    })),
+  );
+  const on = dragFrameTimes(await page.evaluate(() => window.syngrasp.timings()));
+  console.log(`    drag frame times (ms), wrench view off: ${JSON.stringify(off)}; on: ${JSON.stringify(on)}`);
+  assert.equal(during.draft, true, 'the numbers were read during the drag');
+  assert.ok(during.note?.includes('volume: updated when the drag ends'), `the panel says what waits: ${during.note}`);
+  assert.equal(during.wrench.volume, null);
+  const after = await report(page);
+  assert.deepEqual(await scene(page), during.scene, 'the release analysed the scene of the drag');
+  assert.equal(during.wrench.force_closure, after.wrench_space.force_closure, 'force closure during the drag');
+  const eps = after.wrench_space.epsilon_l1;
+  assert.ok(
+    Math.abs(during.wrench.epsilon - eps) <= 1e-9 * eps,
+    `epsilon during the drag ${during.wrench.epsilon} vs ${eps}`,
+  );
+  assert.ok(Math.abs(during.inset.epsilon - eps) <= 1e-9 * eps, 'the drawn epsilon ball is the same epsilon');
+  assert.notEqual(eps, inset.epsilon, 'the drag changed epsilon');
+  const moved = await insetPixels(page);
+  await shot(page, 'wrench-inset-moved');
+  assert.ok(
+    moved.every((p, i) => p.hash !== before[i].hash),
+    `both sections changed on screen: ${JSON.stringify([before, moved])}`,
+  );
+  assert.equal(await page.locator('#wrench-pending').count(), 0, 'the note is gone after the release');
+
+  // Without force closure only a note is drawn.
+  await page.evaluate(async () => {
+    await window.syngrasp.load({
+      version: 1,
+      hand: { model: 'paradigmatic' },
+      contacts: [
+        { finger: 0, tip: true, type: 'hard_finger' },
+        { finger: 1, tip: true, type: 'hard_finger' },
+      ],
+    });
+  });
+  await frames(page);
+  const none = await page.evaluate(() => window.syngrasp.wrenchInset());
+  assert.deepEqual([none.force_closure, none.panels.length], [false, 0]);
+  assert.ok((await page.locator('#inset-note').textContent()).includes('not force closure'));
+  assert.equal(await page.locator('#inset-label-0').count(), 0);
+  noErrors(page);
+  await page.context().close();
+});
+
 test('arrow keys step the sliders with light frames until they settle; report() finishes them; the tabs work from the keyboard', async () => {
   // Steps settle after a minute here, so that report() is what finishes them.
   const page = await openReady('?keysettle=60000');

@@ -5,7 +5,7 @@
 import { LOCAL_PREFIX, loadStoredFragment, SceneHistory } from './scene-history.js';
 import { SyngraspApp } from './syngrasp-app.js';
 import { createAnalysisPanel } from './ui/analysis-panel.js';
-import { $, download, fill, h } from './ui/dom.js';
+import { $, download, fill, fmt, h } from './ui/dom.js';
 import { createExamplesPanel } from './ui/examples-panel.js';
 import { installExplanations } from './ui/explain.js';
 import { createGraspPanel } from './ui/grasp-panel.js';
@@ -64,6 +64,7 @@ window.syngrasp = Object.freeze({
   openHand: () => editNow((s) => s.open_hand()),
   setLayer: (name, on) => need().setLayer(name, on),
   layers: () => need().layers(),
+  wrenchInset: () => need().wrenchInset(),
   runExample: (name) => {
     need();
     return panels.examples.run(name);
@@ -162,6 +163,28 @@ function showLegend() {
     }),
   );
   list.hidden = list.childElementCount === 0;
+}
+
+let insetKey = '';
+/** The labels of the wrench-space inset over its viewports (or its note without force closure). */
+function showWrenchInset() {
+  const inset = app.wrenchInset();
+  const box = $('wrench-inset');
+  box.hidden = !inset.on;
+  const eps = inset.force_closure ? `, ε = ${fmt(inset.epsilon, 3)}` : '';
+  const key = JSON.stringify([inset.on, inset.note, inset.panels, eps]);
+  if (!inset.on || key === insetKey) return;
+  insetKey = key;
+  const view = $('view');
+  const [x0, y0, w, hgt] = [view.offsetLeft, view.offsetTop, view.clientWidth, view.clientHeight];
+  const labels = inset.panels.map((p, i) => {
+    const el = h('p', { class: 'inset-label', id: `inset-label-${i}` }, i === 0 ? `${p.label}${eps}` : p.label);
+    el.style.left = `${x0 + p.left * w + 4}px`;
+    el.style.top = `${y0 + (1 - p.bottom - p.size_y) * hgt + 2}px`;
+    return el;
+  });
+  const note = inset.note ? [h('p', { class: 'inset-note', id: 'inset-note' }, `Wrench space: ${inset.note}.`)] : [];
+  box.replaceChildren(...labels, ...note);
 }
 
 function buildLayers() {
@@ -346,6 +369,7 @@ function onChange(kind) {
     panels.grasp.update(state);
   }
   showLegend();
+  showWrenchInset();
   panels.analysis.update(app.summary(), state);
   if (kind !== 'layers') sceneHistory?.changed();
   // The inspector parses the whole report: not on every slider frame.

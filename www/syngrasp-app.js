@@ -205,8 +205,8 @@ export class SyngraspApp {
 
   /**
    * A slider drag starts: until endInteraction(), analyses skip the wrench-space hull
-   * (force closure and epsilon keep their last values, marked as such), so that every
-   * frame stays short.
+   * (force closure and epsilon come from the exact search on every frame; the volume and
+   * the L-infinity epsilon wait for the release), so that every frame stays short.
    */
   beginInteraction() {
     if (!this.#session || this.#ix.slider || this.#panic) return;
@@ -471,6 +471,14 @@ export class SyngraspApp {
 
   layers() {
     return this.#viewer ? JSON.parse(this.#call(() => this.#viewer.layers_json())) : {};
+  }
+
+  /**
+   * The wrench-space inset {on, force_closure, epsilon, torque_scale, note, panels: [{label,
+   * left, bottom, size_x, size_y}]} (regions as fractions of the view; see Viewer::wrench_inset_json).
+   */
+  wrenchInset() {
+    return this.#viewer ? JSON.parse(this.#call(() => this.#viewer.wrench_inset_json())) : { on: false, panels: [] };
   }
 
   /** The link under a point of the view (CSS pixels relative to the canvas), or null. */

@@ -165,7 +165,7 @@ pub fn sections_of_hull(
             worst = i;
         }
     }
-    if !(depth > force_closure_tol * scale) {
+    if depth.is_nan() || depth <= force_closure_tol * scale {
         return Ok(WrenchSections::NotForceClosure { affine_dim: hull.affine_dim, depth });
     }
     let n = &hull.facets[worst].normal;
@@ -249,7 +249,7 @@ fn section(hull: &ConvexHull, kind: SectionKind, opts: &SectionOptions) -> Resul
     }
     let mut verts = Vec::with_capacity(ph.facets.len());
     for f in &ph.facets {
-        if !(f.offset > 0.0) {
+        if f.offset.is_nan() || f.offset <= 0.0 {
             return Err(Error::numerical(what(), "the origin is not inside the polar hull"));
         }
         verts.push(Vec3::new(f.normal[0], f.normal[1], f.normal[2]) / f.offset);
