@@ -231,10 +231,10 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
                         ),
                       ),
                 ),
-                h('dt', {}, 'volume'),
+                h('dt', explainProps('wrench_volume'), 'volume'),
                 h(
                   'dd',
-                  {},
+                  explainProps('wrench_volume'),
                   w.volume !== null && w.volume !== undefined
                     ? keyed('wrench.volume', w.volume)
                     : h('span', { class: 'note' }, text('wrench.volume_pending', 'updated when the drag ends')),
