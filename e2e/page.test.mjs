@@ -610,7 +610,8 @@ test('the wrench-space view: two labelled sections drawn beside the hand that fo
     ['forces (τ = 0)', 'torques (f = 0)'],
   );
   assert.ok(Math.abs(inset.epsilon - (await report(page)).wrench_space.epsilon_l1) <= 1e-9 * inset.epsilon);
-  assert.ok((await page.locator('#inset-label-0').textContent()).startsWith('forces (τ = 0), ε = '));
+  assert.equal(await page.locator('#inset-label-0').textContent(), 'forces (τ = 0)');
+  assert.ok((await page.locator('#inset-eps').textContent()).startsWith('ε = '));
   assert.equal(await page.locator('#inset-label-1').textContent(), 'torques (f = 0)');
   assert.equal(await isVisible(page, '#inset-label-1'), true);
   const before = await insetPixels(page);

@@ -5,7 +5,7 @@
 import { LOCAL_PREFIX, loadStoredFragment, SceneHistory } from './scene-history.js';
 import { SyngraspApp } from './syngrasp-app.js';
 import { createAnalysisPanel } from './ui/analysis-panel.js';
-import { $, download, fill, fmt, h } from './ui/dom.js';
+import { $, download, fill, h } from './ui/dom.js';
 import { createExamplesPanel } from './ui/examples-panel.js';
 import { installExplanations } from './ui/explain.js';
 import { createGraspPanel } from './ui/grasp-panel.js';
@@ -171,18 +171,22 @@ function showWrenchInset() {
   const inset = app.wrenchInset();
   const box = $('wrench-inset');
   box.hidden = !inset.on;
-  const eps = inset.force_closure ? `, ε = ${fmt(inset.epsilon, 3)}` : '';
+  const eps = inset.force_closure ? `ε = ${inset.epsilon.toPrecision(3)} (ball)` : '';
   const key = JSON.stringify([inset.on, inset.note, inset.panels, eps]);
   if (!inset.on || key === insetKey) return;
   insetKey = key;
   const view = $('view');
   const [x0, y0, w, hgt] = [view.offsetLeft, view.offsetTop, view.clientWidth, view.clientHeight];
-  const labels = inset.panels.map((p, i) => {
-    const el = h('p', { class: 'inset-label', id: `inset-label-${i}` }, i === 0 ? `${p.label}${eps}` : p.label);
+  const at = (el, p, top) => {
     el.style.left = `${x0 + p.left * w + 4}px`;
-    el.style.top = `${y0 + (1 - p.bottom - p.size_y) * hgt + 2}px`;
+    el.style.top = `${y0 + (1 - p.bottom - (top ? p.size_y : 0)) * hgt + (top ? 2 : -20)}px`;
     return el;
-  });
+  };
+  const labels = inset.panels.map((p, i) =>
+    at(h('p', { class: 'inset-label', id: `inset-label-${i}` }, p.label), p, true),
+  );
+  if (eps && inset.panels[0])
+    labels.push(at(h('p', { class: 'inset-label', id: 'inset-eps' }, eps), inset.panels[0], false));
   const note = inset.note ? [h('p', { class: 'inset-note', id: 'inset-note' }, `Wrench space: ${inset.note}.`)] : [];
   box.replaceChildren(...labels, ...note);
 }

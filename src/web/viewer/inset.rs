@@ -1,7 +1,8 @@
 //! The wrench-space inset ([`crate::viz::wrench_view`]): each section in its own square
 //! viewport at the lower right of the frame, seen from the main camera's direction
-//! (orthographic, framed to the section), over a lighter background. Per panel two
-//! meshes: the translucent section, and the epsilon ball with the worst-direction arrow.
+//! (orthographic, framed to the section's outline on the screen), over a lighter
+//! background. Per panel three meshes: the translucent section, the translucent epsilon
+//! ball, and the worst direction's arrow (inside the ball: its parts are at most epsilon).
 
 use three_d::{
     Camera, ClearState, Context, CpuMesh, Gm, Indices, Light, Mat4, Mesh, Object, Positions, RenderTarget, ScissorBox,
@@ -18,8 +19,28 @@ const PANEL_BACKGROUND: [f32; 3] = [0.995, 0.995, 1.0];
 
 struct Panel {
     hull: Gm<Mesh, ShapeMaterial>,
-    marks: Gm<Mesh, ShapeMaterial>,
-    extent: f32,
+    ball: Gm<Mesh, ShapeMaterial>,
+    arrow: Option<Gm<Mesh, ShapeMaterial>>,
+    /// The section's vertices and the ball's radius, for the framing.
+    vertices: Vec<Vec3>,
+    radius: f32,
+    /// The largest distance of a vertex from the origin (the depth range).
+    reach: f32,
+}
+
+impl Panel {
+    /// The largest distance of the section from the origin across the line of sight `d`
+    /// (unit), at least the ball's radius.
+    fn extent_across(&self, d: Vec3) -> f32 {
+        self.vertices
+            .iter()
+            .map(|v| {
+                let along = v.x * d.x + v.y * d.y + v.z * d.z;
+                let (x, y, z) = (v.x - along * d.x, v.y - along * d.y, v.z - along * d.z);
+                (x * x + y * y + z * z).sqrt()
+            })
+            .fold(self.radius, f32::max)
+    }
 }
 
 /// The inset's GPU meshes and what it shows.
@@ -69,11 +90,12 @@ fn panel(context: &Context, p: &SectionPanel, draft: bool) -> Panel {
         colors: Some(vec![color(p.role); m.positions.len()]),
         ..Default::default()
     };
-    let mut marks = empty();
+    let mut ball = empty();
     let sphere = if draft { 8 } else { 20 };
-    let ball = Mat4::from_translation(v3(&p.ball.center)) * Mat4::from_scale(p.ball.radius as f32);
-    append(&mut marks, CpuMesh::sphere(sphere), ball, color(Role::EpsilonBall));
-    if let Some(a) = &p.arrow {
+    let t = Mat4::from_translation(v3(&p.ball.center)) * Mat4::from_scale(p.ball.radius as f32);
+    append(&mut ball, CpuMesh::sphere(sphere), t, color(Role::EpsilonBall));
+    let arrow = p.arrow.as_ref().map(|a| {
+        let mut marks = empty();
         let (tail, tip) = (v3(&a.tail), v3(&a.head));
         let len = (tip - tail).x.hypot((tip - tail).y).hypot((tip - tail).z);
         let d = (tip - tail) / len;
@@ -84,11 +106,15 @@ fn panel(context: &Context, p: &SectionPanel, draft: bool) -> Panel {
             append(&mut marks, CpuMesh::cylinder(12), stretch(tail, tip - d * head, r), c);
         }
         append(&mut marks, CpuMesh::cone(12), cone_to(tip, d, head, 2.4 * r), c);
-    }
+        Gm::new(Mesh::new(context, &marks), material(context, Srgba::WHITE, false, draft))
+    });
     Panel {
         hull: Gm::new(Mesh::new(context, &hull), material(context, Srgba::WHITE, true, draft)),
-        marks: Gm::new(Mesh::new(context, &marks), material(context, Srgba::WHITE, false, draft)),
-        extent: p.extent as f32,
+        ball: Gm::new(Mesh::new(context, &ball), material(context, Srgba::WHITE, true, draft)),
+        arrow,
+        vertices: m.positions.iter().map(v3).collect(),
+        radius: p.ball.radius as f32,
+        reach: p.extent as f32,
     }
 }
 
@@ -113,18 +139,25 @@ impl Inset {
             let (x, y) = (viewport.x + x as i32, viewport.y + y as i32);
             let scissor = ScissorBox { x, y, width: w, height: h };
             target.clear_partially(scissor, ClearState::color_and_depth(r, g, b, 1.0, 1.0));
-            let extent = p.extent.max(1e-9);
-            let eye = -dir * (4.0 * extent);
+            let extent = p.extent_across(dir).max(1e-9);
+            let reach = p.reach.max(extent);
+            // three-d scales an orthographic camera's height (not its depth range) by
+            // its distance to the target: divide it out.
+            let distance = 4.0 * reach;
+            let eye = -dir * distance;
             let camera = Camera::new_orthographic(
                 Viewport { x, y, width: w, height: h },
                 eye,
                 Vec3::new(0.0, 0.0, 0.0),
                 up,
-                2.3 * extent,
-                0.5 * extent,
-                8.0 * extent,
+                2.3 * extent / distance,
+                0.5 * reach,
+                8.0 * reach,
             );
-            let objects: [&dyn Object; 2] = [&p.marks, &p.hull];
+            let mut objects: Vec<&dyn Object> = vec![&p.hull, &p.ball];
+            if let Some(a) = &p.arrow {
+                objects.push(a);
+            }
             target.render_partially(scissor, &camera, objects, lights);
         }
     }

@@ -27,7 +27,7 @@ pub(super) fn style(role: Role) -> ([u8; 3], u8, &'static str) {
         Role::Ghost => ([0x9a, 0xa5, 0xb1], 90, "reference posture (synergy preview)"),
         Role::WrenchForces => ([0x1f, 0x77, 0xb4], 120, "force section of the wrench space (τ = 0)"),
         Role::WrenchTorques => ([0xd6, 0x61, 0x1e], 120, "torque section of the wrench space (f = 0)"),
-        Role::EpsilonBall => ([0x2c, 0xa0, 0x2c], 255, "epsilon ball"),
+        Role::EpsilonBall => ([0x2c, 0xa0, 0x2c], 140, "epsilon ball"),
         Role::WorstDirection => ([0xc0, 0x10, 0x30], 255, "worst direction (facet nearest the origin)"),
     }
 }
