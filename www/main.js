@@ -64,6 +64,7 @@ window.syngrasp = Object.freeze({
   openHand: () => editNow((s) => s.open_hand()),
   setLayer: (name, on) => need().setLayer(name, on),
   layers: () => need().layers(),
+  wrenchInset: () => need().wrenchInset(),
   runExample: (name) => {
     need();
     return panels.examples.run(name);
@@ -162,6 +163,32 @@ function showLegend() {
     }),
   );
   list.hidden = list.childElementCount === 0;
+}
+
+let insetKey = '';
+/** The labels of the wrench-space inset over its viewports (or its note without force closure). */
+function showWrenchInset() {
+  const inset = app.wrenchInset();
+  const box = $('wrench-inset');
+  box.hidden = !inset.on;
+  const eps = inset.force_closure ? `ε = ${inset.epsilon.toPrecision(3)} (ball)` : '';
+  const key = JSON.stringify([inset.on, inset.note, inset.panels, eps]);
+  if (!inset.on || key === insetKey) return;
+  insetKey = key;
+  const view = $('view');
+  const [x0, y0, w, hgt] = [view.offsetLeft, view.offsetTop, view.clientWidth, view.clientHeight];
+  const at = (el, p, top) => {
+    el.style.left = `${x0 + p.left * w + 4}px`;
+    el.style.top = `${y0 + (1 - p.bottom - (top ? p.size_y : 0)) * hgt + (top ? 2 : -20)}px`;
+    return el;
+  };
+  const labels = inset.panels.map((p, i) =>
+    at(h('p', { class: 'inset-label', id: `inset-label-${i}` }, p.label), p, true),
+  );
+  if (eps && inset.panels[0])
+    labels.push(at(h('p', { class: 'inset-label', id: 'inset-eps' }, eps), inset.panels[0], false));
+  const note = inset.note ? [h('p', { class: 'inset-note', id: 'inset-note' }, `Wrench space: ${inset.note}.`)] : [];
+  box.replaceChildren(...labels, ...note);
 }
 
 function buildLayers() {
@@ -346,6 +373,7 @@ function onChange(kind) {
     panels.grasp.update(state);
   }
   showLegend();
+  showWrenchInset();
   panels.analysis.update(app.summary(), state);
   if (kind !== 'layers') sceneHistory?.changed();
   // The inspector parses the whole report: not on every slider frame.
