@@ -11,9 +11,12 @@
 //! - [`page_defaults`]: a default solid for the current grasp, fingertip-contact scenes
 //!   for a newly chosen hand.
 //! - [`sliders`]: the joint and synergy sliders' ranges and steps.
+//! - [`robot_hands`]: the bundled robot hands' gallery, the scene of a chosen or opened
+//!   description, its visual meshes placed at the posture, a mesh object's placement.
 
 pub mod layers;
 pub mod page_defaults;
+pub mod robot_hands;
 pub mod session;
 pub mod sliders;
 pub mod summary;

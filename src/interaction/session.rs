@@ -334,6 +334,13 @@ impl Session {
         self.apply(scene)
     }
 
+    /// Sets the object from the scene format's `object` (JSON text; a mesh object, as
+    /// `robot_hands::mesh_object` gives it). Errors name the field (`object.text`).
+    pub fn set_object_json(&mut self, object_json: &str) -> Result<()> {
+        let scene = self.edited("object", parse(object_json, "object")?)?;
+        self.apply(scene)
+    }
+
     /// The contacts as the scene format writes them.
     fn contact_list(&self) -> Vec<Value> {
         self.scene.to_value()["contacts"].as_array().cloned().unwrap_or_default()

@@ -60,8 +60,9 @@ fn pair(v: &Value, path: &str) -> Result<(Real, Real)> {
 }
 
 /// The sliders of the controls' state (the session's `state_json`: `q`,
-/// `hand.fingers[].limits` and `first_joint`, `synergies.kind` and `ranges`). A joint
-/// without limits gets `[-3.15, 3.15]`.
+/// `hand.fingers[].limits` and `joints` (each joint's place in `q`; without it, `q` is
+/// finger by finger from `first_joint`), `synergies.kind` and `ranges`). A joint without
+/// limits gets `[-3.15, 3.15]`.
 pub fn sliders_of_state(state: &Value) -> Result<Sliders> {
     let q = state["q"].as_array().ok_or_else(|| Error::field("q", "expected an array"))?;
     let mut limits = vec![(-3.15, 3.15); q.len()];
@@ -69,8 +70,16 @@ pub fn sliders_of_state(state: &Value) -> Result<Sliders> {
         state["hand"]["fingers"].as_array().ok_or_else(|| Error::field("hand.fingers", "expected an array"))?;
     for (f, finger) in fingers.iter().enumerate() {
         let first = finger["first_joint"].as_u64().unwrap_or(0) as usize;
+        let places = finger["joints"].as_array();
         for (k, l) in finger["limits"].as_array().into_iter().flatten().enumerate() {
-            if let Some(slot) = limits.get_mut(first + k) {
+            let i =
+                match places {
+                    Some(p) => p.get(k).and_then(Value::as_u64).ok_or_else(|| {
+                        Error::field(format!("hand.fingers[{f}].joints[{k}]"), "expected a joint index")
+                    })? as usize,
+                    None => first + k,
+                };
+            if let Some(slot) = limits.get_mut(i) {
                 *slot = pair(l, &format!("hand.fingers[{f}].limits[{k}]"))?;
             }
         }
@@ -158,5 +167,40 @@ mod tests {
         let mut bad = state;
         bad["hand"]["fingers"][1]["limits"][0] = json!([0, "x"]);
         assert_eq!(sliders_of_state(&bad).unwrap_err().path(), Some("hand.fingers[1].limits[0]"));
+    }
+
+    /// LEAP's URDF lists each finger's side joint before its flexion joint, while the
+    /// chain from the palm meets them the other way round: `q` (document order) is not
+    /// finger by finger, and every slider must take its own joint's limits.
+    #[test]
+    fn sliders_of_the_leap_urdf_take_each_joints_own_limits() {
+        let scene = crate::Scene::from_value(&json!({
+            "version": 1, "hand": { "urdf": "models/hands/leap_hand_urdf/leap_hand_right.urdf" } }))
+        .unwrap();
+        let s = crate::interaction::Session::open(scene).unwrap();
+        let model = &s.report.grasp.model;
+        assert!(!model.q_map.is_empty(), "LEAP's q is not finger by finger");
+        let state = serde_json::to_value(s.state()).unwrap();
+        let sliders = sliders_of_state(&state).unwrap();
+        assert_eq!(sliders.joints.len(), model.nq());
+        for (i, (j, &(lo, hi))) in sliders.joints.iter().zip(&model.limits).enumerate() {
+            let want = (lo.min(hi).min(0.0), lo.max(hi).max(0.0));
+            assert_eq!((j.min, j.max), want, "joint {i} ({})", model.joint_names[i]);
+        }
+        // Each finger lists its chain's joints with their own places in q and limits.
+        let mut reordered = 0;
+        for (f, finger) in state["hand"]["fingers"].as_array().unwrap().iter().enumerate() {
+            let o = model.joint_offsets()[f];
+            for k in 0..model.fingers[f].n_joints() {
+                let i = finger["joints"][k].as_u64().unwrap() as usize;
+                assert_eq!(i, model.q_map[o + k]);
+                let (lo, hi) = model.limits[i];
+                assert_eq!(finger["limits"][k], json!([lo.min(hi), lo.max(hi)]), "finger {f} joint {k}");
+                reordered += usize::from(model.limits[o + k] != model.limits[i]);
+            }
+        }
+        assert!(reordered > 0, "limits by chain position would be other joints' limits");
+        assert_eq!(state["hand"]["joint_names"].as_array().unwrap().len(), model.nq());
+        assert_eq!(state["hand"]["joint_names"][0], json!(model.joint_names[0]));
     }
 }

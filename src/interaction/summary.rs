@@ -292,16 +292,24 @@ pub struct HandState {
     /// Whether the hand is a built-in one.
     pub builtin: bool,
     pub fingers: Vec<FingerState>,
+    /// The joint names in `q` order (the report's `hand.joints`).
+    pub joint_names: Vec<String>,
     pub kind: String,
     /// The built-in hand's name.
     pub model: Option<String>,
     pub name: String,
+    /// A robot description's source (`None` for the DH hands).
+    pub robot: Option<super::robot_hands::RobotSource>,
 }
 
 #[derive(Debug, Clone, Serialize)]
 pub struct FingerState {
-    /// Index of its first joint in `q`.
+    /// Index of its first joint in the chains (finger by finger, joint by joint; equal
+    /// to its place in `q` unless the model reorders `q`, see `joints`).
     pub first_joint: usize,
+    /// Each joint's index in `q` (a robot description's `q` is in the document order
+    /// of its joints, which need not follow the fingers).
+    pub joints: Vec<usize>,
     /// `[min, max]` per joint (sorted; `[-3.15, 3.15]` where the model has none).
     #[serde(serialize_with = "ser::pairs")]
     pub limits: Vec<[Real; 2]>,
@@ -416,9 +424,10 @@ pub fn state(scene: &Scene, report: &Report, synergies: &SynergyState) -> Sessio
         .zip(&offsets)
         .map(|(f, &o)| FingerState {
             first_joint: o,
+            joints: (0..f.n_joints()).map(|k| g.model.q_index(o + k)).collect(),
             limits: (0..f.n_joints())
                 .map(|k| {
-                    let (a, b) = g.model.limits.get(o + k).copied().unwrap_or((-3.15, 3.15));
+                    let (a, b) = g.model.limits.get(g.model.q_index(o + k)).copied().unwrap_or((-3.15, 3.15));
                     [a.min(b), a.max(b)]
                 })
                 .collect(),
@@ -453,12 +462,14 @@ pub fn state(scene: &Scene, report: &Report, synergies: &SynergyState) -> Sessio
         hand: HandState {
             builtin: matches!(scene.hand, HandSpec::Builtin(_)),
             fingers,
+            joint_names: crate::robot::report::joint_names(g),
             kind: g.model.kind.clone(),
             model: match &scene.hand {
                 HandSpec::Builtin(n) => Some(n.clone()),
                 HandSpec::Custom(_) | HandSpec::Robot(_) => None,
             },
             name: g.model.name.clone(),
+            robot: super::robot_hands::RobotSource::of(&scene.hand, g),
         },
         hand_extent: viz::hand_extent(g),
         nc: g.nc(),

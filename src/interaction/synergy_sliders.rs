@@ -58,7 +58,11 @@ impl SynergyState {
     /// The sliders of a scene and its report, following the report's posture.
     pub fn of(scene: &Scene, report: &Report) -> SynergyState {
         let g = &report.grasp;
-        let kind = SynergyKind::of(&scene.synergies);
+        let mut kind = SynergyKind::of(&scene.synergies);
+        // A robot description's couplings (mimic, equality) are its default synergies.
+        if kind == SynergyKind::Identity && g.nz() != g.nq() {
+            kind = SynergyKind::Matrix;
+        }
         let mut st =
             SynergyState { kind, s: g.s.clone(), reference: g.q_ref.clone(), z: vec![0.0; g.nz()], pinv: None };
         if kind == SynergyKind::Santello {
