@@ -454,6 +454,57 @@ export class SyngraspApp {
     return this.#call(() => wasm.hand_file_scene(text));
   }
 
+  /** The bundled robot hands [{name, label, format, path, nq, fingers}] (robot_hands::bundled). */
+  robotHands() {
+    return JSON.parse(this.#call(() => wasm.bundled_robot_hands()));
+  }
+
+  /** The size limits {description_bytes, mesh_bytes} of a robot hand's files. */
+  robotLimits() {
+    return JSON.parse(this.#call(() => wasm.robot_limits()));
+  }
+
+  /** The scene (JSON text) of a bundled robot hand: default posture, fingertip contacts. */
+  bundledHandScene(name) {
+    return this.#call(() => wasm.bundled_hand_scene(name));
+  }
+
+  /** The scene (JSON text) of a URDF/MJCF text from `source` (file name or URL), carrying the text. */
+  openedHandScene(source, text) {
+    return this.#call(() => wasm.opened_hand_scene(source, text));
+  }
+
+  /** The scene format's mesh object (JSON text) of an OBJ/STL file's bytes, placed by the engine. */
+  meshObject(file, bytes) {
+    const s = this.#need();
+    return this.#call(() => wasm.mesh_object(file, bytes, s.scene_json()));
+  }
+
+  /** The robot hand's visual meshes {needed, loaded, drawn, triangles} (null without a viewer). */
+  visualMeshes() {
+    return this.#viewer ? JSON.parse(this.#call(() => this.#viewer.visual_meshes_json())) : null;
+  }
+
+  /**
+   * Hands visual mesh files [[file, bytes]] to the viewer, then redraws once. Returns the
+   * errors [{file, message}] of the files it could not read.
+   */
+  addVisualMeshes(files) {
+    if (!this.#viewer) return [];
+    const errors = [];
+    for (const [file, bytes] of files) {
+      try {
+        this.#call(() => this.#viewer.add_visual_mesh(file, bytes));
+      } catch (e) {
+        if (e instanceof PanicError) throw e;
+        errors.push({ file, message: messageOf(e) });
+      }
+    }
+    this.#show(true);
+    this.requestRender();
+    return errors;
+  }
+
   /** The sliders' ranges {joints: [[min, max, step]] (nq), synergies: [...] (nz)} of the current state. */
   sliderRanges() {
     const s = this.#need();

@@ -9,7 +9,7 @@ use serde_json::{json, Value};
 
 use crate::grasp::{resolve_hand, Grasp};
 use crate::kinematics::HandModel;
-use crate::math::{Real, Vec3};
+use crate::math::Real;
 use crate::mesh::{MeshFormat, MeshGeometry};
 use crate::robot::{self, Format};
 use crate::scene::{HandSpec, Scene, Shape};
@@ -162,20 +162,9 @@ impl RobotSource {
             format: spec.format.key(),
             inline: spec.text.is_some(),
             path: spec.path.clone(),
-            visual_meshes: visual_meshes(&g.model),
+            visual_meshes: crate::viz::robot::visual_mesh_files(g),
         })
     }
-}
-
-/// The visual mesh files of a hand's links, each once, in the order of the links.
-pub fn visual_meshes(model: &HandModel) -> Vec<String> {
-    let mut out: Vec<String> = vec![];
-    for m in model.links.iter().flat_map(|l| &l.visual).filter_map(|g| g.mesh.as_ref()) {
-        if !out.contains(m) {
-            out.push(m.clone());
-        }
-    }
-    out
 }
 
 /// The mesh file format of a file name (`.obj`, `.stl`).
@@ -215,30 +204,6 @@ pub fn mesh_object(file: &str, bytes: &[u8], scene: &Scene) -> Result<Value> {
     }))
 }
 
-/// A visual mesh placed at the current posture: `world_from_mesh` (the link's frame, the
-/// geom's origin and its scale), for drawing.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlacedMesh {
-    pub file: String,
-    pub link: usize,
-    pub world_from_mesh: crate::math::Mat4,
-}
-
-/// Every visual mesh of the hand, placed by its link's pose at the grasp's posture.
-pub fn placed_visual_meshes(g: &Grasp) -> Vec<PlacedMesh> {
-    let mut out = vec![];
-    for (i, link) in g.model.links.iter().enumerate() {
-        let Some(frame) = g.kin.named_link_frame(&g.model, i) else { continue };
-        for geom in &link.visual {
-            let Some(file) = &geom.mesh else { continue };
-            let s = geom.scale;
-            let scale = crate::math::Mat4::new_nonuniform_scaling(&Vec3::new(s.x, s.y, s.z));
-            out.push(PlacedMesh { file: file.clone(), link: i, world_from_mesh: frame * geom.origin * scale });
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -266,30 +231,10 @@ mod tests {
             for m in &src.visual_meshes {
                 assert!(std::path::Path::new(m).is_file(), "{}: {m} is a file of the repository", b.name);
             }
-            let placed = placed_visual_meshes(&r.grasp);
+            let placed = crate::viz::robot::placed_visual_meshes(&r.grasp);
             assert!(placed.len() >= src.visual_meshes.len());
         }
         assert!(bundled_scene("shadow").unwrap_err().to_string().contains("allegro_right"));
-    }
-
-    #[test]
-    fn placed_meshes_follow_their_links_and_the_posture() {
-        let scene = bundled_scene("allegro_right").unwrap();
-        let a = crate::analyze(&scene).unwrap();
-        let mut moved = scene.clone();
-        let mut q = moved.q.clone().unwrap();
-        q[1] += 0.4;
-        moved.q = Some(q);
-        let b = crate::analyze(&moved).unwrap();
-        let (pa, pb) = (placed_visual_meshes(&a.grasp), placed_visual_meshes(&b.grasp));
-        assert_eq!(pa.len(), pb.len());
-        let changed = pa.iter().zip(&pb).filter(|(x, y)| (x.world_from_mesh - y.world_from_mesh).amax() > 1e-9).count();
-        assert!(changed > 0 && changed < pa.len(), "one finger moves: {changed} of {}", pa.len());
-        for p in &pa {
-            let frame = a.grasp.kin.named_link_frame(&a.grasp.model, p.link).unwrap();
-            let t = p.world_from_mesh.fixed_view::<3, 1>(0, 3) - frame.fixed_view::<3, 1>(0, 3);
-            assert!(t.norm() < 200.0, "a mesh sits near its link");
-        }
     }
 
     #[test]

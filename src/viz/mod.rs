@@ -13,13 +13,16 @@
 //!   the [`Geometry`] of a hand and of a whole analysed scene ([`scene_geometry`],
 //!   [`Layers`]);
 //! - `picking`: rays against the links ([`link_lines`], [`ray_segment`], [`pick_link`]);
-//! - `camera`: the orbiting camera ([`OrbitView`]).
+//! - `camera`: the orbiting camera ([`OrbitView`]);
+//! - [`robot`]: a robot hand's visual meshes placed at the posture, and its collision
+//!   primitives when the mesh files are not at hand.
 //!
 //! The page's Euler angles are in [`crate::math::rotation`].
 
 mod camera;
 mod drawables;
 mod picking;
+pub mod robot;
 
 pub use camera::OrbitView;
 pub use drawables::{

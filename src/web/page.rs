@@ -6,7 +6,7 @@
 use wasm_bindgen::prelude::*;
 
 use super::js_error;
-use crate::interaction::{layers, page_defaults, sliders};
+use crate::interaction::{layers, page_defaults, robot_hands, sliders};
 use crate::scene::HandSpec;
 
 fn parse(text: &str, what: &str) -> Result<serde_json::Value, JsError> {
@@ -52,4 +52,47 @@ pub fn hand_file_scene(text: &str) -> Result<String, JsError> {
 #[wasm_bindgen]
 pub fn slider_ranges(state_json: &str) -> Result<String, JsError> {
     sliders::sliders_of_state(&parse(state_json, "the state")?).map(|s| s.to_json().to_string()).map_err(js_error)
+}
+
+/// The bundled robot hands of the gallery as JSON `[{"name", "label", "format", "path",
+/// "nq", "fingers"}]` (`robot_hands::bundled`).
+#[wasm_bindgen]
+pub fn bundled_robot_hands() -> Result<String, JsError> {
+    robot_hands::bundled().map(|l| serde_json::json!(l).to_string()).map_err(js_error)
+}
+
+/// The scene (JSON text) of bundled robot hand `name` (or its path) at its default
+/// posture with a contact at every fingertip (`robot_hands::bundled_scene`).
+#[wasm_bindgen]
+pub fn bundled_hand_scene(name: &str) -> Result<String, JsError> {
+    robot_hands::bundled_scene(name).map(|s| s.to_json()).map_err(js_error)
+}
+
+/// The scene (JSON text) of a URDF or MJCF the user opened or the page fetched: `source`
+/// is its file name or URL, `text` the description (carried by the scene); default
+/// posture and fingertip contacts (`robot_hands::opened_scene`). Errors name the file
+/// and the element (`hand.urdf: my.urdf:12:3: ...`).
+#[wasm_bindgen]
+pub fn opened_hand_scene(source: &str, text: &str) -> Result<String, JsError> {
+    robot_hands::opened_scene(source, text).map(|s| s.to_json()).map_err(js_error)
+}
+
+/// The scene format's mesh `object` (JSON text) of an OBJ or STL file's bytes, placed and
+/// scaled for the scene of `scene_json` by the engine's default placement
+/// (`robot_hands::mesh_object`), for `Session::set_object_json`. Errors name the file.
+#[wasm_bindgen]
+pub fn mesh_object(file: &str, bytes: &[u8], scene_json: &str) -> Result<String, JsError> {
+    let scene = crate::scene::Scene::from_json(scene_json).map_err(js_error)?;
+    robot_hands::mesh_object(file, bytes, &scene).map(|v| v.to_string()).map_err(js_error)
+}
+
+/// The size limits of what the page fetches or opens for a robot hand, as JSON
+/// `{"description_bytes", "mesh_bytes"}` (`limits`; `robot-hands.md`, "Limits").
+#[wasm_bindgen]
+pub fn robot_limits() -> String {
+    serde_json::json!({
+        "description_bytes": crate::limits::MAX_DESCRIPTION_BYTES,
+        "mesh_bytes": crate::limits::MAX_MESH_BYTES,
+    })
+    .to_string()
 }

@@ -120,6 +120,12 @@ impl Session {
         self.core.set_object(&edit).map_err(js_error)
     }
 
+    /// Sets the object from the scene format's `object` (JSON text; a mesh object as
+    /// `mesh_object` gives it) and analyses. Errors name the field.
+    pub fn set_object_json(&mut self, object_json: &str) -> Result<(), JsError> {
+        self.core.set_object_json(object_json).map_err(js_error)
+    }
+
     /// Appends a contact (JSON of the scene format) and analyses.
     pub fn add_contact(&mut self, contact_json: &str) -> Result<(), JsError> {
         self.core.add_contact_json(contact_json).map_err(js_error)

@@ -3,6 +3,7 @@
 // grouped by finger within their limits, wrist pose and compliance.
 
 import { fill, fmt, h, numberInput, row, select } from './dom.js';
+import { createRobotHands } from './robot-hands.js';
 
 const DEG = 180 / Math.PI;
 
@@ -99,6 +100,7 @@ export function createHandPanel(root, app, { onError }) {
     }
   });
   const fileButton = h('label', { class: 'button', for: 'hand-file' }, 'Load hand JSON…');
+  const robot = createRobotHands(app, { onError });
 
   const synSelect = select(
     [
@@ -156,6 +158,7 @@ export function createHandPanel(root, app, { onError }) {
     h('h2', {}, 'Hand'),
     row('Hand model', handSelect, fileButton, fileInput),
     h('p', { class: 'note', id: 'hand-name' }),
+    robot.element,
     h(
       'fieldset',
       {},
@@ -196,11 +199,18 @@ export function createHandPanel(root, app, { onError }) {
     handSelect.value = hand.builtin ? hand.model : 'custom';
     root.querySelector('#hand-name').textContent = hand.builtin
       ? `${hand.name} (${hand.kind}), ${state.nq} joints, ${hand.fingers.length} fingers`
-      : `custom hand “${hand.name}”, ${state.nq} joints, ${hand.fingers.length} fingers`;
+      : `${hand.robot ? 'robot' : 'custom'} hand “${hand.name}”, ${state.nq} joints, ${hand.fingers.length} fingers`;
+    robot.rebuild(state);
     const syn = state.synergies;
     const opts = [['identity', 'none (fully actuated, S = I)']];
     if (syn.santello_available) opts.push(['santello', 'Santello (paradigmatic hand)']);
-    if (syn.kind === 'matrix') opts.push(['matrix', `from the scene (${state.nq} × ${state.nz})`]);
+    if (syn.kind === 'matrix')
+      opts.push([
+        'matrix',
+        hand.robot && !Array.isArray(app.scene()?.synergies)
+          ? `the description's couplings (${state.nq} × ${state.nz})`
+          : `from the scene (${state.nq} × ${state.nz})`,
+      ]);
     fill(
       synSelect,
       opts.map(([v, l]) => h('option', { value: v }, l)),
@@ -253,11 +263,14 @@ export function createHandPanel(root, app, { onError }) {
       hand.fingers.map((f, fi) => {
         const rows = [];
         for (let k = 0; k < f.n_joints; k++) {
-          const i = f.first_joint + k;
+          // The joint's place in q (a robot description's q is in its document order).
+          const i = f.joints ? f.joints[k] : f.first_joint + k;
+          // A robot hand's sliders are named after its joints (the report's hand.joints).
+          const name = hand.robot ? hand.joint_names?.[i] : null;
           const [min, max, step] = ranges.joints[i];
           const s = slider({
             app,
-            label: `${k + 1}`,
+            label: name ?? `${k + 1}`,
             id: `joint-${i}`,
             min,
             max,
@@ -266,7 +279,10 @@ export function createHandPanel(root, app, { onError }) {
             unit: 'rad',
             onInput: (v) => app.schedule(`q${i}`, (session) => session.set_joint(i, v)),
           });
-          s.input.setAttribute('aria-label', `${f.name || `finger ${fi + 1}`} joint ${k + 1} (rad)`);
+          s.input.setAttribute(
+            'aria-label',
+            `${f.name || `finger ${fi + 1}`} joint ${name ? `“${name}”` : k + 1} (${hand.robot ? 'rad or mm' : 'rad'})`,
+          );
           joints[i] = s;
           rows.push(s.row);
         }

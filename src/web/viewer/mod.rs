@@ -15,6 +15,7 @@
 mod material;
 mod meshes;
 mod offscreen;
+mod robot;
 
 use std::sync::Arc;
 
@@ -87,6 +88,8 @@ pub struct Viewer {
     offscreen: Option<Offscreen>,
     /// The resolution the last frame was drawn at (smaller than the drawing buffer for a draft).
     drawn: (u32, u32),
+    /// A robot hand's visual meshes (the page hands over the files' bytes).
+    visual: robot::VisualMeshes,
 }
 
 #[wasm_bindgen]
@@ -147,6 +150,7 @@ impl Viewer {
             draft_in_place: false,
             offscreen: None,
             drawn: (1, 1),
+            visual: robot::VisualMeshes::default(),
         })
     }
 
@@ -166,7 +170,13 @@ impl Viewer {
     /// hand of the synergies' reference posture). Camera as [`Viewer::set_scene`].
     pub fn show(&mut self, session: &Session, keep_view: bool) {
         let g = &session.report.grasp;
-        let geo = viz::scene_geometry(g, &session.drawing(), &self.layers);
+        let mut geo = viz::scene_geometry(g, &session.drawing(), &self.layers);
+        if !self.visual.show(g) {
+            // Without its visual meshes a robot hand shows its collision primitives.
+            let c = viz::robot::collision_geometry(g);
+            geo.segments.extend(c.segments);
+            geo.balls.extend(c.balls);
+        }
         let [mut seg, mut ball, mut head, mut gseg, mut gball, mut cone, mut ell] =
             std::array::from_fn(|_| Batch::default());
         for s in geo.segments.iter().filter(|s| (s.b - s.a).norm() > 1e-12) {
@@ -263,6 +273,23 @@ impl Viewer {
         if !keep_view || self.view.is_none() {
             self.view = self.home;
         }
+    }
+
+    /// Hands over a visual mesh file of a robot hand (its bytes, OBJ or STL by the name's
+    /// extension; `file` as the description names it, see `visual_meshes_json`). Returns
+    /// its triangle count; the next [`Viewer::show`] draws the hand's meshes once all of
+    /// them are here. Errors name the file.
+    pub fn add_visual_mesh(&mut self, file: &str, bytes: &[u8]) -> Result<u32, JsError> {
+        let draft = self.is_draft();
+        let n = self.visual.add(&self.context, file, bytes, draft).map_err(super::js_error)?;
+        Ok(n as u32)
+    }
+
+    /// The current hand's visual meshes as JSON `{"needed": [files], "loaded": [files],
+    /// "drawn": bool, "triangles": n}` (drawn: every one is loaded and drawn instead of the
+    /// collision primitives; triangles: those drawn per frame).
+    pub fn visual_meshes_json(&self) -> String {
+        self.visual.status_json()
     }
 
     /// Turns a layer on or off (a name of `interaction::layers::LAYERS`: `object`,
@@ -417,6 +444,7 @@ impl Viewer {
             if let Some((_, gm)) = &mut self.object {
                 gm.material = material(&self.context, Srgba::WHITE, true, on);
             }
+            self.visual.set_draft(&self.context, on);
         }
     }
 
@@ -518,6 +546,8 @@ impl Viewer {
             objects.push(gm);
         }
         let lights: [&dyn Light; 3] = [&self.ambient, &self.key, &self.fill];
+        // The opaque hand meshes first, so that the transparent object blends over them.
+        self.visual.render(target, camera, &lights);
         target.render(camera, objects, &lights);
     }
 }
