@@ -17,3 +17,4 @@ for _ in $(seq 100); do
   sleep 0.1
 done
 BASE_URL="http://127.0.0.1:$port/" node e2e/page.test.mjs
+BASE_URL="http://127.0.0.1:$port/" node e2e/robot-hands.test.mjs

@@ -166,7 +166,7 @@ mod tests {
         // Allegro's collision geometry is boxes and spheres: edges and balls, on the hand.
         let g = grasp(&bundled_scene("allegro_right").unwrap());
         let geo = collision_geometry(&g);
-        assert!(geo.segments.len() >= 12 && geo.segments.len() % 12 == 0, "{}", geo.segments.len());
+        assert!(geo.segments.len() >= 12 && geo.segments.len().is_multiple_of(12), "{}", geo.segments.len());
         let e = super::super::hand_extent(&g);
         let center = g.kin.joint_positions(0)[0];
         for s in &geo.segments {

@@ -1,0 +1,309 @@
+// End-to-end test of the page's robot hands and mesh objects, with the real mouse: the
+// gallery, the joint sliders named after the model's joints, the visual meshes drawn,
+// "Load object…", "Load hand…", closing the hand, the share link, ?hand=URL; and the
+// frame time and import time of the Allegro hand with its meshes (printed, not asserted).
+// scripts/e2e.sh serves www/ and sets BASE_URL.
+//
+//   BASE_URL=http://127.0.0.1:8000/ node e2e/robot-hands.test.mjs [name filter]
+
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { dragSlider, frames, launch } from './lib.mjs';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+const BASE_URL = process.env.BASE_URL;
+const OUT = path.resolve(ROOT, process.env.E2E_OUT || 'target/e2e');
+const FILTER = process.argv[2] || '';
+const TEST_TIMEOUT_MS = 120_000;
+const ALLEGRO = path.join(ROOT, 'models/hands/allegro_hand_urdf');
+
+if (!BASE_URL) {
+  console.error('BASE_URL is not set (scripts/e2e.sh serves www/ and sets it)');
+  process.exit(2);
+}
+fs.mkdirSync(OUT, { recursive: true });
+
+const browser = await launch();
+
+async function openReady(address = '') {
+  const context = await browser.newContext({ viewport: { width: 1024, height: 680 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  page.errors = [];
+  page.on('pageerror', (e) => page.errors.push(`pageerror: ${e.message}`));
+  page.on('console', (m) => {
+    if (m.type() === 'error') page.errors.push(`console.error: ${m.text()}`);
+  });
+  await page.goto(BASE_URL + address);
+  await page.waitForFunction(() => window.syngrasp);
+  await page.evaluate(() => window.syngrasp.ready);
+  return page;
+}
+
+const noErrors = (page) => assert.deepEqual(page.errors, [], 'the page logged errors');
+const report = (page) => page.evaluate(() => window.syngrasp.report());
+const scene = (page) => page.evaluate(() => window.syngrasp.scene());
+const shot = (page, name) => page.screenshot({ path: path.join(OUT, `${name}.png`) });
+
+/** Pixels of the view drawn now: how many differ from the background, and the link colour's. */
+async function viewPixels(page) {
+  await page.waitForFunction(() => !window.syngrasp.draft());
+  return page.evaluate(() => {
+    window.syngrasp.draw();
+    const src = document.getElementById('view');
+    const copy = document.createElement('canvas');
+    copy.width = src.width;
+    copy.height = src.height;
+    const ctx = copy.getContext('2d');
+    ctx.drawImage(src, 0, 0);
+    const d = ctx.getImageData(0, 0, copy.width, copy.height).data;
+    const [r0, g0, b0] = [d[0], d[1], d[2]];
+    let drawn = 0;
+    let link = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
+      if (Math.abs(r - r0) + Math.abs(g - g0) + Math.abs(b - b0) > 12) drawn += 1;
+      if (b > r + 15 && g > r && b > g && r > 40 && r < 200 && b - r < 60) link += 1;
+    }
+    return { drawn, link, pixels: d.length / 4 };
+  });
+}
+
+/** Waits until the view draws the hand's visual meshes (the note is gone). */
+async function meshesDrawn(page) {
+  await page.waitForFunction(() => document.getElementById('mesh-note').hidden, null, { timeout: 60_000 });
+}
+
+/** A binary STL of the icosahedron of circumradius `r` (mm), wound outward. */
+function icosahedronStl(r) {
+  const t = (1 + Math.sqrt(5)) / 2;
+  const raw = [
+    [-1, t, 0],
+    [1, t, 0],
+    [-1, -t, 0],
+    [1, -t, 0],
+    [0, -1, t],
+    [0, 1, t],
+    [0, -1, -t],
+    [0, 1, -t],
+    [t, 0, -1],
+    [t, 0, 1],
+    [-t, 0, -1],
+    [-t, 0, 1],
+  ];
+  const v = raw.map((p) => p.map((x) => (x * r) / Math.hypot(...p)));
+  const faces = [
+    [0, 11, 5],
+    [0, 5, 1],
+    [0, 1, 7],
+    [0, 7, 10],
+    [0, 10, 11],
+    [1, 5, 9],
+    [5, 11, 4],
+    [11, 10, 2],
+    [10, 7, 6],
+    [7, 1, 8],
+    [3, 9, 4],
+    [3, 4, 2],
+    [3, 2, 6],
+    [3, 6, 8],
+    [3, 8, 9],
+    [4, 9, 5],
+    [2, 4, 11],
+    [6, 2, 10],
+    [8, 6, 7],
+    [9, 8, 1],
+  ];
+  const buf = Buffer.alloc(84 + 50 * faces.length);
+  buf.writeUInt32LE(faces.length, 80);
+  faces.forEach((f, k) => {
+    const at = 84 + 50 * k;
+    f.forEach((i, c) => {
+      v[i].forEach((x, d) => {
+        buf.writeFloatLE(x, at + 12 + 12 * c + 4 * d);
+      });
+    });
+  });
+  return buf;
+}
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length ? s[Math.floor(s.length / 2)] : NaN;
+};
+
+const tests = [];
+const test = (name, fn) => tests.push({ name, fn });
+
+test('Allegro from the gallery: named joint sliders, visual meshes drawn, a mesh object loaded, closed, shared', async () => {
+  const page = await openReady();
+  const t0 = Date.now();
+  await page.click('#robot-gallery button[data-name="allegro_right"]');
+  const r0 = await report(page);
+  assert.equal(r0.nq, 16);
+  assert.equal(r0.hand.joints.length, 16);
+  assert.equal(r0.nc, 4, 'a contact at every fingertip');
+  // The sliders are named after the joints of the model, with their limits.
+  const labels = await page.locator('#joint-sliders .slider label').allTextContents();
+  for (const name of r0.hand.joints)
+    assert.ok(
+      labels.some((l) => l.includes(name)),
+      `a slider is named ${name}`,
+    );
+  const state = await page.evaluate(() => window.syngrasp.state());
+  assert.equal(state.hand.fingers.flatMap((f) => f.joints).length, 16, 'every joint has a slider under its finger');
+  const s0 = page.locator('#joint-0');
+  assert.ok(Number(await s0.getAttribute('min')) <= state.q[0] && state.q[0] <= Number(await s0.getAttribute('max')));
+  await meshesDrawn(page);
+  const loadMs = Date.now() - t0;
+  const withMeshes = await viewPixels(page);
+  await shot(page, 'robot-allegro-meshes');
+  assert.ok(withMeshes.drawn > 0.03 * withMeshes.pixels, `the hand is drawn: ${JSON.stringify(withMeshes)}`);
+
+  // Drag a joint slider with the mouse: the meshes move with it (frame timings).
+  await page.evaluate(() => window.syngrasp.clearTimings());
+  await dragSlider(page, '#joint-1', 0.8, 16);
+  await frames(page);
+  await frames(page);
+  const timings = await page.evaluate(() => window.syngrasp.timings());
+  assert.ok(timings.length >= 3, `${timings.length} frames`);
+  const moved = await report(page);
+  assert.notEqual(moved.q[1], r0.q[1], 'the slider moved joint 1');
+
+  // Load a mesh object through "Load object…".
+  await page.click('#tab-hand');
+  await page.setInputFiles('#mesh-object-file', {
+    name: 'icosahedron.stl',
+    mimeType: 'model/stl',
+    buffer: icosahedronStl(20),
+  });
+  await page.waitForFunction(() => window.syngrasp.scene().object.shape === 'mesh');
+  const withObject = await scene(page);
+  assert.equal(withObject.object.shape, 'mesh');
+  assert.ok(withObject.object.scale > 0);
+  // Close the hand with the button.
+  await page.click('#tab-grasp');
+  await page.click('#close-hand');
+  const closed = await report(page);
+  assert.ok(closed.nc >= 2, `contacts after closing: ${closed.nc}`);
+  assert.ok(closed.kinematic_manipulability, 'ellipsoids are defined');
+  assert.ok(closed.contacts.every((c) => typeof c.link_name === 'string'));
+  const after = await viewPixels(page);
+  await shot(page, 'robot-allegro-closed');
+  assert.ok(after.drawn > withMeshes.drawn * 0.8, 'hand, object and contacts drawn');
+
+  // Share the link; reopening it gives the same scene and report.
+  const url = await page.evaluate(() => window.syngrasp.shareUrl());
+  const again = await openReady(new URL(url).search + new URL(url).hash);
+  assert.deepEqual(await scene(again), await scene(page), 'the link reopens the scene');
+  assert.deepEqual(await report(again), await report(page), 'and its numbers');
+  await meshesDrawn(again);
+
+  // Measurements (printed): import of the bundled Allegro in the page, frames with meshes.
+  const imports = await page.evaluate(async () => {
+    const out = [];
+    for (let k = 0; k < 7; k++) {
+      const t = performance.now();
+      await window.syngrasp.load({
+        version: 1,
+        hand: { urdf: 'models/hands/allegro_hand_urdf/allegro_hand_right.urdf' },
+      });
+      out.push(performance.now() - t);
+    }
+    return out;
+  });
+  const frame = timings.filter((t) => !t.keys.includes('~end'));
+  console.log(
+    `     measured: Allegro gallery click to meshes drawn ${loadMs} ms; import+analysis in the page median ${median(imports).toFixed(1)} ms (${imports.map((x) => x.toFixed(0)).join(', ')}); slider frames with ${withMeshes ? 'meshes' : ''}: total median ${median(frame.map((t) => t.total)).toFixed(1)} ms, render median ${median(frame.map((t) => t.render)).toFixed(1)} ms, viewer median ${median(frame.map((t) => t.viewer)).toFixed(1)} ms over ${frame.length} frames`,
+  );
+  noErrors(page);
+  noErrors(again);
+  await again.context().close();
+  await page.context().close();
+});
+
+test('Load hand…: a URDF with its mesh files; a bad file keeps the scene and names the element', async () => {
+  const page = await openReady();
+  const files = [
+    path.join(ALLEGRO, 'allegro_hand_right.urdf'),
+    ...fs
+      .readdirSync(path.join(ALLEGRO, 'meshes/visual'))
+      .filter((f) => f.endsWith('.obj'))
+      .map((f) => path.join(ALLEGRO, 'meshes/visual', f)),
+  ];
+  await page.setInputFiles('#robot-hand-files', files);
+  await page.waitForFunction(() => window.syngrasp.report().nq === 16);
+  await meshesDrawn(page);
+  assert.match(await page.locator('#hand-source').textContent(), /allegro_hand_right\.urdf/);
+  const s = await scene(page);
+  assert.equal(s.hand.urdf, 'allegro_hand_right.urdf');
+  assert.ok(s.hand.text.startsWith('<?xml') || s.hand.text.includes('<robot'), 'the scene carries the description');
+  // The shared link carries the description, not the meshes: collision shapes and a note.
+  const url = await page.evaluate(() => window.syngrasp.shareUrl());
+  const again = await openReady(new URL(url).hash);
+  assert.deepEqual(await report(again), await report(page));
+  await again.waitForFunction(() => !document.getElementById('mesh-note').hidden);
+  assert.match(await again.locator('#mesh-note').textContent(), /collision shapes/);
+  const fallback = await viewPixels(again);
+  assert.ok(fallback.drawn > 0.01 * fallback.pixels, 'the collision shapes are drawn');
+  await shot(again, 'robot-opened-collision');
+  // A malformed description is refused with the file and the place; the scene stays.
+  const bad = path.join(OUT, 'broken_hand.urdf');
+  fs.writeFileSync(bad, '<robot name="x">\n  <link name="a"/>\n  <joint name="j" type="revolute">\n</robot>\n');
+  await page.setInputFiles('#robot-hand-files', [bad]);
+  await page.waitForFunction(() => !document.getElementById('message').hidden);
+  assert.match(await page.locator('#message-text').textContent(), /broken_hand\.urdf:\d+:\d+/);
+  assert.equal((await report(page)).nq, 16, 'the previous scene is kept');
+  noErrors(page);
+  noErrors(again);
+  await again.context().close();
+  await page.context().close();
+});
+
+test('?hand=URL fetches the description with a notice naming the source; LEAP URDF sliders follow its joint order', async () => {
+  const source = `${BASE_URL}models/hands/leap_hand_urdf/leap_hand_right.urdf`;
+  const page = await openReady(`?hand=${encodeURIComponent(source)}`);
+  await page.waitForFunction(() => window.syngrasp.report().nq === 16);
+  assert.match(await page.locator('#hand-source').textContent(), /leap_hand_right\.urdf/);
+  await meshesDrawn(page);
+  const state = await page.evaluate(() => window.syngrasp.state());
+  const r = await report(page);
+  // Every slider is the joint of its name, with that joint's limits.
+  for (const f of state.hand.fingers) {
+    for (const [k, i] of f.joints.entries()) {
+      const el = page.locator(`#joint-${i}`);
+      const label = await page.locator(`label[for="joint-${i}"]`).textContent();
+      assert.equal(label.trim(), r.hand.joints[i]);
+      assert.ok(Number(await el.getAttribute('min')) <= f.limits[k][0] + 1e-12);
+      assert.ok(Number(await el.getAttribute('max')) >= f.limits[k][1] - 1e-12);
+    }
+  }
+  noErrors(page);
+  await page.context().close();
+});
+
+let passed = 0;
+let failed = 0;
+for (const { name, fn } of tests.filter((t) => t.name.includes(FILTER))) {
+  const t0 = Date.now();
+  let timer;
+  try {
+    await Promise.race([
+      fn(),
+      new Promise((_, reject) => {
+        timer = setTimeout(() => reject(new Error(`timed out after ${TEST_TIMEOUT_MS} ms`)), TEST_TIMEOUT_MS);
+      }),
+    ]);
+    passed += 1;
+    console.log(`ok   ${name} (${Date.now() - t0} ms)`);
+  } catch (e) {
+    failed += 1;
+    console.log(`FAIL ${name} (${Date.now() - t0} ms)\n     ${String(e?.message).split('\n').join('\n     ')}`);
+  } finally {
+    clearTimeout(timer);
+  }
+}
+await browser.close();
+console.log(`robot hands: ${passed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
