@@ -171,7 +171,11 @@ test('Allegro from the gallery: named joint sliders, visual meshes drawn, a mesh
   const moved = await report(page);
   assert.notEqual(moved.q[1], r0.q[1], 'the slider moved joint 1');
 
-  // Load a mesh object through "Load object…".
+  // Open the hand (the planner's open posture), then load a mesh object through
+  // "Load object…": the engine places it where the open hand can close on it.
+  await page.click('#tab-grasp');
+  await page.click('#open-hand');
+  assert.equal((await report(page)).nc, 0);
   await page.click('#tab-hand');
   await page.setInputFiles('#mesh-object-file', {
     name: 'icosahedron.stl',
@@ -188,6 +192,8 @@ test('Allegro from the gallery: named joint sliders, visual meshes drawn, a mesh
   const closed = await report(page);
   assert.ok(closed.nc >= 2, `contacts after closing: ${closed.nc}`);
   assert.ok(closed.kinematic_manipulability, 'ellipsoids are defined');
+  const legend = await page.locator('#legend').textContent();
+  assert.match(legend, /manipulability ellipsoid/, 'and drawn');
   assert.ok(closed.contacts.every((c) => typeof c.link_name === 'string'));
   const after = await viewPixels(page);
   await shot(page, 'robot-allegro-closed');

@@ -29,6 +29,24 @@ pub struct RawMesh {
 /// Reads `bytes` as `format`; `name` (the file name, or `"inline"`) is what errors name.
 /// Errors are [`Error::Parse`] messages starting with `name`.
 pub fn read_mesh(bytes: &[u8], format: MeshFormat, name: &str) -> Result<RawMesh> {
+    let raw = read_triangles(bytes, format, name)?;
+    validate(&raw, name)?;
+    Ok(raw)
+}
+
+/// Reads a mesh to draw (a robot link's visual mesh): as [`read_mesh`], with the same
+/// size limits, but zero-area triangles (common in CAD exports, harmless to draw) are
+/// kept; only a mesh without triangles is refused.
+pub fn read_mesh_to_draw(bytes: &[u8], format: MeshFormat, name: &str) -> Result<RawMesh> {
+    let raw = read_triangles(bytes, format, name)?;
+    if raw.triangles.is_empty() {
+        return Err(Error::parse(format!("{name}: the mesh has no triangles")));
+    }
+    Ok(raw)
+}
+
+/// The triangles of a file, welded, with finite coordinates and indices in range.
+fn read_triangles(bytes: &[u8], format: MeshFormat, name: &str) -> Result<RawMesh> {
     let err = |m: String| Error::parse(format!("{name}: {m}"));
     if bytes.len() > limits::MAX_MESH_BYTES {
         return Err(err(format!("the mesh file is {} bytes, at most {} allowed", bytes.len(), limits::MAX_MESH_BYTES)));
@@ -95,7 +113,6 @@ pub fn read_mesh(bytes: &[u8], format: MeshFormat, name: &str) -> Result<RawMesh
             raw.triangles.push(t);
         }
     }
-    validate(&raw, name)?;
     Ok(raw)
 }
 

@@ -155,6 +155,21 @@ mod tests {
     }
 
     #[test]
+    fn every_bundled_visual_mesh_can_be_drawn() {
+        for (name, ..) in crate::robot::BUNDLED {
+            let g = grasp(&bundled_scene(name).unwrap());
+            for file in visual_mesh_files(&g) {
+                let bytes = std::fs::read(&file).unwrap();
+                let format = crate::mesh::MeshFormat::from_path(&file).unwrap();
+                let raw = crate::mesh::read::read_mesh_to_draw(&bytes, format, &file).unwrap();
+                assert!(!flat_mesh(&raw).positions.is_empty(), "{file}");
+            }
+        }
+        let e = crate::mesh::read::read_mesh_to_draw(b"v 0 0 0\n", crate::mesh::MeshFormat::Obj, "empty.obj");
+        assert!(e.unwrap_err().to_string().starts_with("empty.obj: "));
+    }
+
+    #[test]
     fn flat_normals_and_collision_primitives() {
         let raw = crate::mesh::icosphere(5.0, 1);
         let flat = flat_mesh(&raw);

@@ -34,7 +34,7 @@ impl VisualMeshes {
     /// Returns its triangle count. Errors name the file.
     pub(super) fn add(&mut self, context: &Context, file: &str, bytes: &[u8], draft: bool) -> crate::Result<usize> {
         let format = crate::interaction::robot_hands::mesh_format(file)?;
-        let raw = crate::mesh::read_mesh(bytes, format, file)?;
+        let raw = crate::mesh::read::read_mesh_to_draw(bytes, format, file)?;
         let flat = flat_mesh(&raw);
         let cpu = CpuMesh {
             positions: Positions::F32(flat.positions.iter().map(v3).collect()),
