@@ -226,6 +226,10 @@ mod tests {
             assert!(q.iter().any(|&v| v != 0.0), "{}: a flexed posture", b.name);
             // The drawing needs the visual meshes the description names, placed by the links.
             let src = RobotSource::of(&scene.hand, &r.grasp).unwrap();
+            // The sliders' names are the report's joint names, in q order.
+            let session = crate::interaction::Session::open(scene.clone()).unwrap();
+            assert_eq!(session.state().hand.joint_names, r.grasp.model.joint_names, "{}", b.name);
+            assert_eq!(session.state().hand.robot.as_ref(), Some(&src));
             assert_eq!(src.bundled, Some(b.name));
             assert!(!src.visual_meshes.is_empty(), "{}", b.name);
             for m in &src.visual_meshes {

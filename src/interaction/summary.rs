@@ -304,11 +304,11 @@ pub struct HandState {
 
 #[derive(Debug, Clone, Serialize)]
 pub struct FingerState {
-    /// Index of its first joint in the chains (finger by finger, joint by joint; equal
-    /// to its place in `q` unless the model reorders `q`, see `joints`).
+    /// Index of its first joint among the chains' joints (finger by finger, joint by
+    /// joint; the same as in `q` for every DH hand).
     pub first_joint: usize,
-    /// Each joint's index in `q` (a robot description's `q` is in the document order
-    /// of its joints, which need not follow the fingers).
+    /// Index in `q` of each of its joints (a robot description's `q` is in the document
+    /// order of its joints, which need not follow the fingers).
     pub joints: Vec<usize>,
     /// `[min, max]` per joint (sorted; `[-3.15, 3.15]` where the model has none).
     #[serde(serialize_with = "ser::pairs")]
@@ -427,7 +427,8 @@ pub fn state(scene: &Scene, report: &Report, synergies: &SynergyState) -> Sessio
             joints: (0..f.n_joints()).map(|k| g.model.q_index(o + k)).collect(),
             limits: (0..f.n_joints())
                 .map(|k| {
-                    let (a, b) = g.model.limits.get(g.model.q_index(o + k)).copied().unwrap_or((-3.15, 3.15));
+                    let (a, b) =
+                        g.model.limits.get(g.model.q_index(o + k)).copied().unwrap_or(super::sliders::UNLIMITED_JOINT);
                     [a.min(b), a.max(b)]
                 })
                 .collect(),

@@ -264,7 +264,7 @@ export function createHandPanel(root, app, { onError }) {
         const rows = [];
         for (let k = 0; k < f.n_joints; k++) {
           // The joint's place in q (a robot description's q is in its document order).
-          const i = f.joints ? f.joints[k] : f.first_joint + k;
+          const i = f.joints[k];
           // A robot hand's sliders are named after its joints (the report's hand.joints).
           const name = hand.robot ? hand.joint_names?.[i] : null;
           const [min, max, step] = ranges.joints[i];
