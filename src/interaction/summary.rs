@@ -325,10 +325,14 @@ pub struct HandState {
     /// Whether the hand is a built-in one.
     pub builtin: bool,
     pub fingers: Vec<FingerState>,
+    /// The joint names in `q` order (the report's `hand.joints`).
+    pub joint_names: Vec<String>,
     pub kind: String,
     /// The built-in hand's name.
     pub model: Option<String>,
     pub name: String,
+    /// A robot description's source (`None` for the DH hands).
+    pub robot: Option<super::robot_hands::RobotSource>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -492,12 +496,14 @@ pub fn state(scene: &Scene, report: &Report, synergies: &SynergyState) -> Sessio
         hand: HandState {
             builtin: matches!(scene.hand, HandSpec::Builtin(_)),
             fingers,
+            joint_names: crate::robot::report::joint_names(g),
             kind: g.model.kind.clone(),
             model: match &scene.hand {
                 HandSpec::Builtin(n) => Some(n.clone()),
                 HandSpec::Custom(_) | HandSpec::Robot(_) => None,
             },
             name: g.model.name.clone(),
+            robot: super::robot_hands::RobotSource::of(&scene.hand, g),
         },
         hand_extent: viz::hand_extent(g),
         nc: g.nc(),

@@ -14,7 +14,9 @@
 //!   [`Layers`]);
 //! - `picking`: rays against the links ([`link_lines`], [`ray_segment`], [`pick_link`]);
 //! - `camera`: the orbiting camera ([`OrbitView`]);
-//! - [`wrench_view`]: the wrench-space inset (sections, epsilon ball, worst direction).
+//! - [`wrench_view`]: the wrench-space inset (sections, epsilon ball, worst direction);
+//! - [`robot`]: a robot hand's visual meshes placed at the posture, and its collision
+//!   primitives when the mesh files are not at hand.
 //!
 //! The page's Euler angles are in [`crate::math::rotation`].
 
@@ -22,6 +24,7 @@ mod camera;
 mod drawables;
 mod picking;
 pub mod wrench_view;
+pub mod robot;
 
 pub use camera::OrbitView;
 pub use drawables::{

@@ -17,6 +17,7 @@ mod inset;
 mod material;
 mod meshes;
 mod offscreen;
+mod robot;
 
 use std::sync::Arc;
 
@@ -91,6 +92,8 @@ pub struct Viewer {
     drawn: (u32, u32),
     /// The wrench-space inset, while its layer is on.
     inset: Option<inset::Inset>,
+    /// A robot hand's visual meshes (the page hands over the files' bytes).
+    visual: robot::VisualMeshes,
 }
 
 #[wasm_bindgen]
@@ -152,6 +155,7 @@ impl Viewer {
             offscreen: None,
             drawn: (1, 1),
             inset: None,
+            visual: robot::VisualMeshes::default(),
         })
     }
 
@@ -171,7 +175,13 @@ impl Viewer {
     /// hand of the synergies' reference posture). Camera as [`Viewer::set_scene`].
     pub fn show(&mut self, session: &Session, keep_view: bool) {
         let g = &session.report.grasp;
-        let geo = viz::scene_geometry(g, &session.drawing(), &self.layers);
+        let mut geo = viz::scene_geometry(g, &session.drawing(), &self.layers);
+        if !self.visual.show(g) {
+            // Without its visual meshes a robot hand shows its collision primitives.
+            let c = viz::robot::collision_geometry(g);
+            geo.segments.extend(c.segments);
+            geo.balls.extend(c.balls);
+        }
         let [mut seg, mut ball, mut head, mut gseg, mut gball, mut cone, mut ell] =
             std::array::from_fn(|_| Batch::default());
         for s in geo.segments.iter().filter(|s| (s.b - s.a).norm() > 1e-12) {
@@ -272,6 +282,23 @@ impl Viewer {
         if !keep_view || self.view.is_none() {
             self.view = self.home;
         }
+    }
+
+    /// Hands over a visual mesh file of a robot hand (its bytes, OBJ or STL by the name's
+    /// extension; `file` as the description names it, see `visual_meshes_json`). Returns
+    /// its triangle count; the next [`Viewer::show`] draws the hand's meshes once all of
+    /// them are here. Errors name the file.
+    pub fn add_visual_mesh(&mut self, file: &str, bytes: &[u8]) -> Result<u32, JsError> {
+        let draft = self.is_draft();
+        let n = self.visual.add(&self.context, file, bytes, draft).map_err(super::js_error)?;
+        Ok(n as u32)
+    }
+
+    /// The current hand's visual meshes as JSON `{"needed": [files], "loaded": [files],
+    /// "drawn": bool, "triangles": n}` (drawn: every one is loaded and drawn instead of the
+    /// collision primitives; triangles: those drawn per frame).
+    pub fn visual_meshes_json(&self) -> String {
+        self.visual.status_json()
     }
 
     /// Turns a layer on or off (a name of `interaction::layers::LAYERS`: `object`,
@@ -464,6 +491,7 @@ impl Viewer {
             if let Some(i) = self.inset.take() {
                 self.inset = Some(inset::Inset::new(&self.context, i.info, on));
             }
+            self.visual.set_draft(&self.context, on);
         }
     }
 
@@ -565,6 +593,8 @@ impl Viewer {
             objects.push(gm);
         }
         let lights: [&dyn Light; 3] = [&self.ambient, &self.key, &self.fill];
+        // The opaque hand meshes first, so that the transparent object blends over them.
+        self.visual.render(target, camera, &lights);
         target.render(camera, objects, &lights);
         if let (Some(inset), Some(view)) = (&self.inset, &self.view) {
             inset.draw(target, camera.viewport(), view, &lights);
