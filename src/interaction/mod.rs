@@ -11,12 +11,15 @@
 //! - [`page_defaults`]: a default solid for the current grasp, fingertip-contact scenes
 //!   for a newly chosen hand.
 //! - [`sliders`]: the joint and synergy sliders' ranges and steps.
+//! - [`sweep`]: one slider swept over its range, each posture's quality indices and
+//!   epsilon; the singular values of `G` and `J` for the page's bar charts.
 
 pub mod layers;
 pub mod page_defaults;
 pub mod session;
 pub mod sliders;
 pub mod summary;
+pub mod sweep;
 pub mod synergy_sliders;
 
 pub use session::{CloseHand, ObjectEdit, Session};
