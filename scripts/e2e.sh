@@ -16,4 +16,7 @@ for _ in $(seq 100); do
   kill -0 "$server" 2>/dev/null || { echo "e2e: the web server died:" >&2; cat "$TARGET_DIR/e2e-server.log" >&2; exit 1; }
   sleep 0.1
 done
-BASE_URL="http://127.0.0.1:$port/" node e2e/page.test.mjs
+status=0
+BASE_URL="http://127.0.0.1:$port/" node e2e/page.test.mjs || status=1
+BASE_URL="http://127.0.0.1:$port/" node e2e/sweep.test.mjs || status=1
+exit "$status"

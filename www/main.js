@@ -12,6 +12,8 @@ import { createGraspPanel } from './ui/grasp-panel.js';
 import { createHandPanel } from './ui/hand-panel.js';
 import { createInspector } from './ui/inspector.js';
 import { createPlannerPanel } from './ui/planner-panel.js';
+import { createSpectrumCharts } from './ui/spectrum-charts.js';
+import { createSweepPanel } from './ui/sweep-panel.js';
 import { readUrlFlags } from './url-flags.js';
 
 const canvas = $('view');
@@ -72,6 +74,18 @@ window.syngrasp = Object.freeze({
     need();
     return panels.planner.run(opts);
   },
+  /** Sweeps a slider ({synergy: k, n} or {joint: i, n}); resolves with the arrays of length n. */
+  sweep: async (spec = {}) => {
+    const r = await need().sweep(spec);
+    return { values: r.values, quality: r.quality, epsilon_l1: r.epsilon_l1, force_closure: r.force_closure };
+  },
+  /** Runs a sweep from the Sweep panel (drawn there); resolves with its result. */
+  sweepPanel: (spec = {}) => {
+    need();
+    return panels.sweep.run(spec);
+  },
+  /** The singular values {G, J} of the current analysis. */
+  spectra: () => need().spectra(),
   bench: (reps = 100) => need().bench(reps),
   timings: () => need().timings(),
   clearTimings: () => need().clearTimings(),
@@ -347,6 +361,9 @@ function onChange(kind) {
   }
   showLegend();
   panels.analysis.update(app.summary(), state);
+  panels.spectra?.update();
+  if (kind === 'structure') panels.sweep?.rebuild(state);
+  else panels.sweep?.update(state);
   if (kind !== 'layers') sceneHistory?.changed();
   // The inspector parses the whole report: not on every slider frame.
   clearTimeout(inspectorTimer);
@@ -390,6 +407,8 @@ async function boot() {
       inspector: createInspector($('panel-inspector'), app, { onStatus }),
       planner: createPlannerPanel($('panel-planner'), app, { onError, onStatus }),
       examples: createExamplesPanel($('panel-examples'), app, { onError, onStatus }),
+      sweep: createSweepPanel($('panel-sweep'), app, { onError, onStatus }),
+      spectra: createSpectrumCharts($('sv-charts'), app),
     };
     setupTabs((id) => panels.inspector.setVisible(id === 'tab-inspector'));
     openFragment(location.hash.slice(1));

@@ -15,6 +15,7 @@ import { FrameTimings } from './frame-timings.js';
 import { InteractionState } from './interaction-state.js';
 import init, * as wasm from './pkg/syngrasp.js';
 import { stepPlanner } from './planner-loop.js';
+import { runSweep } from './sweep-run.js';
 import { attachCameraInput } from './ui/camera-input.js';
 import { readUrlFlags } from './url-flags.js';
 import { antialiasing, draftInPlace, viewBox } from './view-setup.js';
@@ -510,6 +511,37 @@ export class SyngraspApp {
       onProgress,
       budgetMs,
     });
+  }
+
+  /**
+   * Part of a sweep of the current scene (Session.sweep): values start..start+count of the
+   * n values of slider `kind` ('synergy' or 'joint') number `index`.
+   */
+  sweepPart(kind, index, n, start, count) {
+    const s = this.#need();
+    return this.#call(() => s.sweep(kind, index, n, start, count));
+  }
+
+  /**
+   * Sweeps a slider of the current scene ({synergy: k, n} or {joint: i, n}) in parts
+   * between tasks (sweep-run.js); rejects when an edit changes the scene meanwhile.
+   */
+  sweep(spec, { onProgress = () => {}, budgetMs = 30 } = {}) {
+    this.settle();
+    this.#need();
+    const count = this.analysisCount();
+    const session = this.#session;
+    return runSweep(spec, {
+      part: (...args) => this.sweepPart(...args),
+      isStale: () => this.#session !== session || this.analysisCount() !== count,
+      onProgress,
+      budgetMs,
+    });
+  }
+
+  /** The singular values {G, J} (descending) of the current report, or null. */
+  spectra() {
+    return this.#session ? this.#call(() => this.#session.spectra()) : null;
   }
 
   /** The scene (object) of a candidate of the last planner run, by pregrasp number. */

@@ -135,8 +135,8 @@ pub fn posture_at(session: &Session, target: SweepTarget, value: Real) -> Result
         SweepTarget::Synergy(k) => {
             let mut z = session.synergies.z.clone();
             let n = z.len();
-            *z.get_mut(k).ok_or_else(|| Error::field(format!("synergy[{k}]"), format!("the hand has {n} synergies")))? =
-                value;
+            *z.get_mut(k)
+                .ok_or_else(|| Error::field(format!("synergy[{k}]"), format!("the hand has {n} synergies")))? = value;
             session.synergies.posture(&z)
         }
         SweepTarget::Joint(i) => {

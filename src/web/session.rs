@@ -9,6 +9,7 @@ use std::ops::Deref;
 use wasm_bindgen::prelude::*;
 
 use super::js_error;
+use crate::interaction::sweep::{self, Spectra, SweepTarget};
 use crate::interaction::{self, CloseHand, ObjectEdit};
 
 /// The page's engine handle (see the module docs).
@@ -22,6 +23,12 @@ impl Deref for Session {
     fn deref(&self) -> &interaction::Session {
         &self.core
     }
+}
+
+/// A typed result as a JavaScript value (`null` for `None`, plain objects for maps).
+fn js_value<T: serde::Serialize>(v: &T) -> Result<JsValue, JsError> {
+    serde::Serialize::serialize(v, &serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&e.to_string()))
 }
 
 /// A typed view as JSON text.
@@ -171,5 +178,21 @@ impl Session {
     /// Opens the hand: the planner's initial posture of this hand and no contacts.
     pub fn open_hand(&mut self) -> Result<(), JsError> {
         self.core.open_hand().map_err(js_error)
+    }
+
+    /// Values `start..start + count` of the sweep of `target` (`"synergy"` or `"joint"`)
+    /// number `index` over `n` values of its slider's range (`interaction::sweep::sweep_part`)
+    /// as `{values, quality: {mev, gii, msvg, dtsc, uot}, epsilon_l1, force_closure,
+    /// current}` (arrays of `count` entries, `null` for an undefined index). Errors name
+    /// the field (`n`, `synergy[k]`, `joint[i]`, `start`, `target`).
+    pub fn sweep(&self, target: &str, index: usize, n: usize, start: usize, count: usize) -> Result<JsValue, JsError> {
+        let target = SweepTarget::parse(target, index).map_err(js_error)?;
+        let part = sweep::sweep_part(&self.core, target, n, start..start.saturating_add(count)).map_err(js_error)?;
+        js_value(&part)
+    }
+
+    /// The singular values (descending) of the report's `G` and `J`, as `{G: [...], J: [...]}`.
+    pub fn spectra(&self) -> Result<JsValue, JsError> {
+        js_value(&Spectra::of(&self.core.report))
     }
 }

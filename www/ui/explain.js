@@ -63,6 +63,18 @@ export const EXPLAIN = {
   grasp_stiffness:
     'Grasp stiffness K (6 × 6): the object wrench change per object displacement, Δw = K Δu, in N/mm for forces per translation and N·mm/rad for torques per rotation. Larger entries mean a stiffer grasp. Section II-D, eqs. (10)–(11).',
 
+  // Plots (sweep, singular values, planner scatter).
+  sweep_value:
+    'The swept value: the synergy activation z_k (no unit, q = q_ref + S z) or the joint angle q_i (rad), at n evenly spaced points of its slider’s range, every other input kept. Each point is the posture analysed on its own.',
+  sweep_current:
+    'The slider’s current value (the posture the report describes). Click a point of the sweep to move the slider there.',
+  singular_values_G:
+    'Singular values of the grasp matrix G (6 × nl), descending: how strongly the contact forces λ reach each object-wrench direction (N per N, mm for torques). The smallest is MSVG and σmin/σmax is GII; a zero means a wrench the contacts cannot resist. Section II-D, grasp quality.',
+  singular_values_J:
+    'Singular values of the hand Jacobian J (nl × nq), descending: contact velocity (mm/s) per joint velocity (rad/s) along each principal direction. A zero means a contact direction the joints cannot move (a singular posture). Section II-C (SGjacobianMatrix).',
+  planner_candidate:
+    'One grasp of the planner: the quality index it was ranked by against its L1 epsilon (N); filled when force closure. Click to load it.',
+
   // Inspector matrices.
   'matrix.G':
     'Grasp matrix G (6 × nl): the object wrench w = G λ (force in N, then torque in N·mm) produced by the contact forces λ. Section II-C (SGgraspMatrix), used in eq. (1).',

@@ -4,6 +4,7 @@
 // its grasp.
 
 import { fill, fmt, h, numberInput, select } from './dom.js';
+import { drawPlannerScatter } from './planner-scatter.js';
 
 const INDICES = [
   ['gii', 'GII (grasp isotropy)'],
@@ -36,6 +37,7 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
   const progress = h('progress', { id: 'plan-progress', max: '1', value: '0', 'aria-label': 'planner progress' });
   const status = h('p', { id: 'plan-status', role: 'status', class: 'note' });
   const results = h('div', { id: 'plan-results' });
+  const scatter = h('div', { id: 'plan-scatter', class: 'plot-box' });
   let running = null;
   let plan = null;
   let base = null;
@@ -58,6 +60,7 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
     ),
     h('div', { class: 'buttons' }, start, cancel, progress),
     status,
+    scatter,
     results,
   );
 
@@ -221,6 +224,7 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
           const fc = p.candidates.filter((c) => c.force_closure).length;
           status.textContent = `${p.cancelled ? 'Cancelled after' : 'Done:'} ${p.candidates.length} pregrasps in ${fmt((performance.now() - t0) / 1000, 2)} s; ${fc} force-closure grasps.${p.warnings?.length ? ` ${p.warnings.join(' ')}` : ''}`;
           renderTable();
+          drawPlannerScatter(scatter, p, { onPick: loadCandidate });
           return p;
         },
         (e) => {
