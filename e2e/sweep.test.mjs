@@ -84,7 +84,8 @@ test('a sweep run from the panel has n points; hovering shows the numbers; a cli
     assert.ok((await el.getAttribute('title'))?.length > 20, `${role} has a title`);
   }
   // The current value (z1 = 0 at Santello's mean posture) is marked.
-  assert.equal(Number(await page.locator(`${plot} [data-role="current"]`).getAttribute('data-value')), 0);
+  const z0 = Number(await page.locator(`${plot} [data-role="current"]`).getAttribute('data-value'));
+  assert.ok(Math.abs(z0) < 1e-9, `current z1 ${z0}`);
 
   // Hover a point: the tip shows that column's numbers.
   const i = 15;

@@ -46,7 +46,8 @@ function fingerprint(state, target) {
     syn.ranges = null;
     syn.residual = null;
   }
-  return JSON.stringify({ ...state, q, synergies: syn });
+  // The object's centre (through the contacts) and the hand's extent follow the posture.
+  return JSON.stringify({ ...state, q, synergies: syn, object_center: null, hand_extent: null });
 }
 
 /** The slider's current value in `state`. */
