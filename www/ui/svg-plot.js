@@ -27,14 +27,17 @@ export function s(tag, attrs = {}, ...children) {
 
 /**
  * Gives an SVG element the explanation of `key`: data-explain, a <title> child (the
- * tooltip browsers show for SVG) and the title attribute with the same text (for tests
- * and tools reading titles), and aria-describedby. `prefix` goes before the text (a
+ * tooltip browsers show for SVG), the title attribute and property with the same text
+ * (for tests and tools reading titles, as on HTML elements), and aria-describedby. `prefix` goes before the text (a
  * value, "σ1 = 3.2."). Returns el.
  */
 export function explainSvg(el, key, prefix = '') {
   const text = prefix ? `${prefix} ${explanation(key)}` : explanation(key);
   el.setAttribute('data-explain', key);
   el.setAttribute('title', text);
+  // SVG elements have no title property; give them one, so that code reading el.title
+  // (as for HTML elements) finds the text.
+  el.title = text;
   el.setAttribute('aria-describedby', explainId(key));
   let t = el.querySelector(':scope > title');
   if (!t) {
