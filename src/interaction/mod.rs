@@ -13,6 +13,8 @@
 //! - [`sliders`]: the joint and synergy sliders' ranges and steps.
 //! - [`robot_hands`]: the bundled robot hands' gallery, the scene of a chosen or opened
 //!   description, its visual meshes placed at the posture, a mesh object's placement.
+//! - [`sweep`]: one slider swept over its range, each posture's quality indices and
+//!   epsilon; the singular values of `G` and `J` for the page's bar charts.
 
 pub mod layers;
 pub mod page_defaults;
@@ -20,6 +22,7 @@ pub mod robot_hands;
 pub mod session;
 pub mod sliders;
 pub mod summary;
+pub mod sweep;
 pub mod synergy_sliders;
 
 pub use session::{CloseHand, ObjectEdit, Session};
