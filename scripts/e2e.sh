@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The end-to-end page test: serves www/ on a free port in the background (stopped on
-# exit), then runs e2e/page.test.mjs against it. Build the page first (make web).
+# exit), then runs e2e/page.test.mjs and e2e/slides.test.mjs against it. Build the page
+# first (make web).
 # Extra environment is passed on (E2E_NO_DRAW=1 runs the negative control).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
@@ -16,4 +17,8 @@ for _ in $(seq 100); do
   kill -0 "$server" 2>/dev/null || { echo "e2e: the web server died:" >&2; cat "$TARGET_DIR/e2e-server.log" >&2; exit 1; }
   sleep 0.1
 done
-BASE_URL="http://127.0.0.1:$port/" node e2e/page.test.mjs
+status=0
+BASE_URL="http://127.0.0.1:$port/" node e2e/page.test.mjs || status=1
+# The lecture tools: the planner worker, presentation mode, PNG export, framing, the 18 closings.
+BASE_URL="http://127.0.0.1:$port/" node e2e/slides.test.mjs || status=1
+exit "$status"

@@ -11,6 +11,7 @@ import { installExplanations } from './ui/explain.js';
 import { createGraspPanel } from './ui/grasp-panel.js';
 import { createHandPanel } from './ui/hand-panel.js';
 import { createInspector } from './ui/inspector.js';
+import { pngOf, setupLecture } from './ui/lecture.js';
 import { createPlannerPanel } from './ui/planner-panel.js';
 import { readUrlFlags } from './url-flags.js';
 
@@ -22,6 +23,8 @@ let app = null;
 let panels = null;
 /** Undo, redo and the address bar (scene-history.js); made once the first scene is open. */
 let sceneHistory = null;
+/** Presentation mode, framing and pictures (ui/lecture.js). */
+let lecture = null;
 let resolveReady;
 let rejectReady;
 const ready = new Promise((resolve, reject) => {
@@ -102,6 +105,26 @@ window.syngrasp = Object.freeze({
     sceneHistory.redo();
     return app.report();
   },
+  /** A PNG of the view ({scale: 2, background: 'white', as: 'dataurl' | 'blob'}; see ui/lecture.js). */
+  png: (opts = {}) => pngOf(need(), opts),
+  /** Frames the scene so that it fills the view (key F). */
+  frame: () => need().frameView(),
+  /** Presentation mode on (true) or off (false); resolves with whether it is on. */
+  present: async (on = true) => {
+    need();
+    if (on) lecture.enter();
+    else lecture.leave();
+    return lecture.active();
+  },
+  /** Where the last planner run ran: 'worker' or 'main'. */
+  plannerThread: () => need().plannerThread,
+  /** Runs "Grasp it" (the planner on the object; loads the best grasp); resolves with the candidate. */
+  graspIt: () => {
+    need();
+    return panels.grasp.graspIt();
+  },
+  /** For tests: {palmCorners, linkThickness} of the drawing. */
+  drawingInfo: () => need().drawingInfo(),
 });
 
 function showMessage(text) {
@@ -324,14 +347,6 @@ function setupFiles() {
       onError(e);
     }
   });
-  $('export-png').addEventListener('click', () => {
-    try {
-      app.renderNow({ fullSize: true });
-      download(canvas.toDataURL('image/png'), 'syngrasp-view.png');
-    } catch (e) {
-      onError(e);
-    }
-  });
 }
 
 let inspectorTimer = 0;
@@ -410,6 +425,7 @@ async function boot() {
   $('pick-mode').addEventListener('click', () => setPickMode(!app.pickMode));
   $('share').addEventListener('click', () => share().catch((e) => showMessage(e.message)));
   setupFiles();
+  lecture = setupLecture(app, { onError, setStatus });
   window.addEventListener('hashchange', () => {
     sceneHistory?.addressHandled();
     try {

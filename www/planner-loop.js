@@ -52,3 +52,29 @@ export function stepPlanner(run, { call, isCurrent, onProgress, budgetMs }) {
     },
   };
 }
+
+/**
+ * Runs the planner where it can: `inWorker()` once `ready` (a promise of whether the
+ * worker is usable) says yes, else `onThread()` (the chunked loop above). Both return
+ * {promise, cancel}. Returns {promise, cancel, where()}: where() is 'worker', 'main' or
+ * null (not decided yet). A cancel before the decision cancels the run as it starts.
+ */
+export function routePlanner({ ready, inWorker, onThread }) {
+  let cancelled = false;
+  let inner = null;
+  let where = null;
+  const promise = Promise.resolve(ready).then((ok) => {
+    where = ok ? 'worker' : 'main';
+    inner = ok ? inWorker() : onThread();
+    if (cancelled) inner.cancel();
+    return inner.promise;
+  });
+  return {
+    promise,
+    cancel: () => {
+      cancelled = true;
+      inner?.cancel();
+    },
+    where: () => where,
+  };
+}

@@ -3,7 +3,7 @@
 // wires the page's parts: the address flags (url-flags.js), the interaction state
 // (interaction-state.js: what is dragged, whether frames are drafts), the view's input
 // (ui/camera-input.js), the frame timings (frame-timings.js) and the planner loop
-// (planner-loop.js).
+// (planner-loop.js; in a worker, job-worker.js, when the page can start one).
 // Every edit goes through the Session, which analyses once; the Viewer draws from the
 // Session, so nothing is analysed twice. Slider edits are queued and applied once per
 // animation frame (the latest value wins), followed in the same frame by the panels'
@@ -13,8 +13,9 @@
 import { messageOf, PanicError, StartupError } from './errors.js';
 import { FrameTimings } from './frame-timings.js';
 import { InteractionState } from './interaction-state.js';
+import { JobWorker, workerWanted } from './job-worker.js';
 import init, * as wasm from './pkg/syngrasp.js';
-import { stepPlanner } from './planner-loop.js';
+import { routePlanner, stepPlanner } from './planner-loop.js';
 import { attachCameraInput } from './ui/camera-input.js';
 import { readUrlFlags } from './url-flags.js';
 import { antialiasing, draftInPlace, viewBox } from './view-setup.js';
@@ -49,6 +50,12 @@ export class SyngraspApp {
   #onError;
   #timings = new FrameTimings();
   #planRun = null;
+  /** The running plan's {cancel}; the worker's candidate scenes {run, scenes}; where it ran. */
+  #planHandle = null;
+  #planScenes = null;
+  #planWhere = null;
+  /** Engine jobs off the page's thread (worker.js), or null where workers are unavailable. */
+  #jobs = workerWanted() ? new JobWorker() : null;
   /** The resolution the last frame was drawn at ([width, height]). */
   #drawn = [0, 0];
   #draftInPlace = draftInPlace(this.#flags.draftStretch);
@@ -500,21 +507,58 @@ export class SyngraspApp {
   plan(opts = {}, { onProgress = () => {}, budgetMs = 12, scene = null } = {}) {
     const s = this.#need();
     const text = scene ? JSON.stringify(scene) : s.scene_json();
+    // Made here even when the worker plans: a bad scene or option fails now, with the core's message.
     const run = this.#call(() => new wasm.PlannerRun(text, JSON.stringify(opts)));
     const previous = this.#planRun;
+    this.#planHandle?.cancel();
     this.#planRun = run;
+    this.#planScenes = null;
     if (previous) previous.free();
-    return stepPlanner(run, {
-      call: (f) => this.#call(f),
-      isCurrent: () => run === this.#planRun,
-      onProgress,
-      budgetMs,
+    const isCurrent = () => run === this.#planRun;
+    const superseded = { candidates: [], cancelled: true, superseded: true };
+    const handle = routePlanner({
+      ready: this.#jobs ? this.#jobs.ready : false,
+      inWorker: () => {
+        const job = this.#jobs.run('plan', { scene: text, opts }, { onProgress: (p) => isCurrent() && onProgress(p) });
+        return {
+          cancel: job.cancel,
+          promise: job.promise.then(({ plan, scenes }) => {
+            if (!isCurrent()) return superseded;
+            this.#planScenes = { run, scenes };
+            return plan;
+          }),
+        };
+      },
+      onThread: () => stepPlanner(run, { call: (f) => this.#call(f), isCurrent, onProgress, budgetMs }),
     });
+    this.#planHandle = handle;
+    handle.promise.then(
+      () => {
+        if (isCurrent()) this.#planWhere = handle.where();
+      },
+      () => {},
+    );
+    return { promise: handle.promise, cancel: handle.cancel };
+  }
+
+  /** Where the last finished planner run ran: 'worker', 'main' (the page's thread) or null. */
+  get plannerThread() {
+    return this.#planWhere;
+  }
+
+  /**
+   * The engine's job worker (job-worker.js: run(name, args, {onProgress}) -> {promise,
+   * cancel}; jobs in worker.js), or null where the page has none (then run on this thread).
+   */
+  get jobs() {
+    return this.#jobs;
   }
 
   /** The scene (object) of a candidate of the last planner run, by pregrasp number. */
   candidateScene(pregrasp) {
     if (!this.#planRun) throw new Error('no planner run');
+    const fromWorker = this.#planScenes?.run === this.#planRun ? this.#planScenes.scenes[pregrasp] : undefined;
+    if (fromWorker !== undefined) return JSON.parse(fromWorker);
     return JSON.parse(this.#call(() => this.#planRun.candidate_scene(pregrasp)));
   }
 
@@ -522,6 +566,54 @@ export class SyngraspApp {
     if (!this.#viewer) return;
     this.#call(() => this.#viewer.reset_view());
     this.requestRender();
+  }
+
+  /** Frames the scene (hand, contacts, object) from the current direction so that it fills the view. */
+  frameView() {
+    if (!this.#viewer) return;
+    this.#call(() => this.#viewer.frame());
+    this.requestRender();
+  }
+
+  /** Radii of the links, joints, fingertips and contacts times `factor` (1: as computed); redraws. */
+  setLinkThickness(factor) {
+    if (!this.#viewer) return;
+    this.#call(() => this.#viewer.set_link_thickness(factor));
+    this.#show(true);
+    this.requestRender();
+  }
+
+  /** Details of the drawing for tests: {palmCorners, linkThickness} (null without a viewer). */
+  drawingInfo() {
+    const v = this.#viewer;
+    return v ? { palmCorners: this.#call(() => v.palm_corners()), linkThickness: v.link_thickness() } : null;
+  }
+
+  /**
+   * Draws one frame at `scale` times the drawing buffer's size, on white when `white`,
+   * hands the canvas to `read(canvas)` in the same task (the buffer is not preserved),
+   * then draws at the usual size again. Returns what `read` returned.
+   */
+  drawScaled(scale, white, read) {
+    if (!this.#viewer) throw new Error('nothing is drawn on this page (no WebGL2)');
+    this.settle();
+    this.renderNow({ fullSize: true });
+    const c = this.#canvas;
+    const [w0, h0] = [c.width, c.height];
+    const [w, h] = [Math.max(1, Math.round(w0 * scale)), Math.max(1, Math.round(h0 * scale))];
+    const v = this.#viewer;
+    try {
+      this.#call(() => v.set_white_background(Boolean(white)));
+      c.width = w;
+      c.height = h;
+      this.#call(() => v.render(w, h, true));
+      return read(c);
+    } finally {
+      if (this.#viewer) v.set_white_background(false);
+      c.width = w0;
+      c.height = h0;
+      this.renderNow();
+    }
   }
 
   /** Draws on the next animation frame (several requests make one frame). */
@@ -594,6 +686,7 @@ export class SyngraspApp {
       this.#session?.free();
       this.#planRun?.free();
     }
+    this.#jobs?.terminate();
     this.#viewer = null;
     this.#session = null;
     this.#planRun = null;

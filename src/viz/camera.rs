@@ -53,6 +53,58 @@ impl OrbitView {
         Some(Self::framing(lo, hi, margin))
     }
 
+    /// Keeps the view direction and moves the target and the distance so that `points`
+    /// (world frame), each grown by `margin`, fill `fill` (0 < fill <= 1) of the half
+    /// extents of a view of aspect `aspect` (width / height): the tightest of the two
+    /// directions touches `fill`, every point stays inside. The target ends at the centre
+    /// of the points' projected extent (two passes: the perspective shifts it a little).
+    /// The radius (zoom limits, clip planes) becomes the points' bounding radius. Nothing
+    /// changes without points or with a bad aspect or fill.
+    pub fn fit(&mut self, points: &[Vec3], margin: f64, aspect: f64, fill: f64) {
+        let ok = |x: f64| x.is_finite() && x > 0.0;
+        if points.is_empty()
+            || !ok(aspect)
+            || !ok(fill)
+            || fill > 1.0
+            || points.iter().any(|p| !p.iter().all(|x| x.is_finite()))
+        {
+            return;
+        }
+        let margin = if margin.is_finite() { margin.max(0.0) } else { 0.0 };
+        let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        let center = 0.5 * (lo + hi);
+        self.radius = (points.iter().map(|p| (p - center).norm()).fold(0.0, f64::max) + margin).max(1e-6);
+        self.target = center;
+        let t = (0.5 * self.fov_y).tan();
+        let (d, r, u) = (self.direction(), self.right(), self.up());
+        for _ in 0..3 {
+            // Distance: every point's offset within the half extents at its depth.
+            let mut distance: f64 = 0.0;
+            for p in points {
+                let v = p - self.target;
+                let (a, b, c) = (v.dot(&r).abs() + margin, v.dot(&u).abs() + margin, v.dot(&d) + margin);
+                distance = distance.max(c + a / (t * aspect * fill)).max(c + b / (t * fill));
+            }
+            self.distance = distance.max(2.0 * margin).max(1e-6);
+            // Recentre on the projected extent (in the target's depth plane).
+            let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+            for p in points {
+                let v = p - self.target;
+                let depth = (self.distance - v.dot(&d)).max(1e-9);
+                let (x, y) = (v.dot(&r) * self.distance / depth, v.dot(&u) * self.distance / depth);
+                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+            }
+            self.target += 0.5 * (x0 + x1) * r + 0.5 * (y0 + y1) * u;
+        }
+        let mut distance: f64 = 0.0;
+        for p in points {
+            let v = p - self.target;
+            let (a, b, c) = (v.dot(&r).abs() + margin, v.dot(&u).abs() + margin, v.dot(&d) + margin);
+            distance = distance.max(c + a / (t * aspect * fill)).max(c + b / (t * fill));
+        }
+        self.distance = distance.max(2.0 * margin).max(1e-6);
+    }
+
     /// Unit vector from the target to the eye.
     pub fn direction(&self) -> Vec3 {
         let (sy, cy) = self.yaw.sin_cos();
@@ -159,6 +211,52 @@ mod tests {
         assert!(u.y > 0.0, "screen up follows world +y");
         let (near, far) = v.clip();
         assert!(near > 0.0 && near < v.distance - v.radius && far > v.distance + v.radius);
+    }
+
+    #[test]
+    fn fit_fills_the_view_with_the_points_and_keeps_them_inside() {
+        // A long thin box, seen from the home direction, in a wide view.
+        let pts: Vec<Vec3> = (0..8)
+            .map(|k| {
+                Vec3::new(
+                    if k & 1 == 0 { -10.0 } else { 10.0 },
+                    if k & 2 == 0 { 0.0 } else { 120.0 },
+                    if k & 4 == 0 { -3.0 } else { 3.0 },
+                )
+            })
+            .collect();
+        let mut v = OrbitView::framing(Vec3::new(-10.0, 0.0, -3.0), Vec3::new(10.0, 120.0, 3.0), 0.0);
+        let before = v;
+        let (w, h) = (1600.0, 900.0);
+        v.fit(&pts, 1.0, w / h, 0.9);
+        assert!(v.direction() == before.direction(), "the view direction is kept");
+        assert!(
+            v.distance < before.distance,
+            "the box fits closer than its bounding sphere: {} vs {}",
+            v.distance,
+            before.distance
+        );
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for p in &pts {
+            let (x, y) = v.project(p, w, h).unwrap();
+            (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+        }
+        // Inside the 90% box, and touching it in one direction (within the margin's share).
+        assert!(
+            x0 >= 0.05 * w - 1e-6 && x1 <= 0.95 * w + 1e-6 && y0 >= 0.05 * h - 1e-6 && y1 <= 0.95 * h + 1e-6,
+            "{x0} {x1} {y0} {y1}"
+        );
+        let fill = ((x1 - x0) / w).max((y1 - y0) / h);
+        assert!(fill > 0.85, "the points fill {fill} of the view");
+        // Centred.
+        assert!(((x0 + x1) / 2.0 - w / 2.0).abs() < 0.02 * w && ((y0 + y1) / 2.0 - h / 2.0).abs() < 0.02 * h);
+        // Bad input changes nothing.
+        let kept = v;
+        v.fit(&[], 0.0, 1.0, 0.9);
+        v.fit(&pts, 0.0, f64::NAN, 0.9);
+        v.fit(&pts, 0.0, 1.0, 0.0);
+        v.fit(&[Vec3::new(f64::INFINITY, 0.0, 0.0)], 0.0, 1.0, 0.9);
+        assert_eq!(v, kept);
     }
 
     #[test]

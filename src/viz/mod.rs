@@ -13,12 +13,14 @@
 //!   the [`Geometry`] of a hand and of a whole analysed scene ([`scene_geometry`],
 //!   [`Layers`]);
 //! - `picking`: rays against the links ([`link_lines`], [`ray_segment`], [`pick_link`]);
-//! - `camera`: the orbiting camera ([`OrbitView`]).
+//! - `camera`: the orbiting camera ([`OrbitView`]);
+//! - `palm`: the palm as the convex polygon through the finger bases ([`hand_palm`]).
 //!
 //! The page's Euler angles are in [`crate::math::rotation`].
 
 mod camera;
 mod drawables;
+mod palm;
 mod picking;
 
 pub use camera::OrbitView;
@@ -26,6 +28,7 @@ pub use drawables::{
     display_ellipsoid, ellipsoid_axes, frame_axes, ghost_geometry, hand_geometry, scene_geometry, AnalysisDrawing,
     Arrow, Ball, Cone, Ellipsoid, EllipsoidAxes, Geometry, Layers, LinkId, Role, Segment,
 };
+pub use palm::{framing_points, hand_palm, palm_mesh, palm_polygon, Palm, PalmOptions};
 pub use picking::{link_lines, pick_link, ray_segment, LinkLine, Pick};
 
 use crate::grasp::Grasp;

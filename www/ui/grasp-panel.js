@@ -3,6 +3,7 @@
 // by clicking a link in the view) and friction.
 
 import { fill, fmt, h, numberInput, row, select } from './dom.js';
+import { createGraspIt } from './grasp-it.js';
 
 const TYPES = [
   ['hard_finger', 'hard finger'],
@@ -54,6 +55,7 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
   const closeButton = h('button', { type: 'button', id: 'close-hand' }, 'Close hand');
   const openButton = h('button', { type: 'button', id: 'open-hand' }, 'Open hand');
   const closeNote = h('p', { class: 'note', id: 'close-note', role: 'status' });
+  const graspIt = createGraspIt(app, { onError, onStatus });
 
   const contactsBody = h('tbody', { id: 'contacts-body' });
   const contactsTable = h(
@@ -102,8 +104,9 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       rotBox,
     ),
     objectNote,
-    h('div', { class: 'buttons' }, row('Close', closeMode), closeButton, openButton),
+    h('div', { class: 'buttons' }, row('Close', closeMode), closeButton, openButton, graspIt.button),
     closeNote,
+    graspIt.note,
     h('h2', {}, 'Contacts'),
     contactsTable,
     h(
@@ -404,5 +407,7 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       last = state;
     },
     addPicked,
+    /** Plans on the object and loads the best grasp, as the "Grasp it" button does. */
+    graspIt: () => graspIt.run(),
   };
 }

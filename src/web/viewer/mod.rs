@@ -32,12 +32,18 @@ use material::{color, material, style, ShapeMaterial};
 use meshes::{cone_to, stretch, units, v3, Batch, Shape, Tessellation, DRAFT, FULL, SHAPES};
 use offscreen::{blit_to_screen, delete_framebuffer, Offscreen};
 
-/// Background of the canvas (sRGB, 0..1).
+/// Background of the canvas (sRGB, 0..1), unless set white for an export.
 const BACKGROUND: [f32; 3] = [0.965, 0.968, 0.976];
 /// Orbit speed, radians per pixel of drag.
 const ORBIT_PER_PIXEL: f64 = 0.01;
 /// A click picks a link whose drawn cylinder passes within this many radii of the ray.
 const PICK_TOLERANCE: f64 = 2.5;
+/// The framed scene fills this fraction of the view's half width or half height.
+const FRAME_FILL: f64 = 0.92;
+/// The colour of the palm surface (sRGB): a lighter shade of the links'.
+const PALM_COLOR: [u8; 3] = [0xc3, 0xcd, 0xda];
+/// Roles drawn thicker by [`Viewer::set_link_thickness`]: the hand's skeleton and its contacts.
+const THICK_ROLES: [Role; 4] = [Role::Link, Role::Joint, Role::Fingertip, Role::Contact];
 
 /// Significant digits for the legend.
 fn sig(x: f64) -> String {
@@ -87,6 +93,16 @@ pub struct Viewer {
     offscreen: Option<Offscreen>,
     /// The resolution the last frame was drawn at (smaller than the drawing buffer for a draft).
     drawn: (u32, u32),
+    /// The clear colour (sRGB, 0..1).
+    background: [f32; 3],
+    /// Radii of the links, joints, fingertips and contacts are multiplied by this.
+    link_thickness: f64,
+    /// The palm surface: its corners (to tell when it moved) and its mesh.
+    palm: Option<(Vec<crate::math::Vec3>, Gm<Mesh, ShapeMaterial>)>,
+    /// What framing shows (the hand, its contacts, the object when drawn) and their largest radius.
+    frame_points: (Vec<crate::math::Vec3>, f64),
+    /// The next frame fits the camera to `frame_points` for its aspect (see [`OrbitView::fit`]).
+    fit_pending: bool,
 }
 
 #[wasm_bindgen]
@@ -147,6 +163,11 @@ impl Viewer {
             draft_in_place: false,
             offscreen: None,
             drawn: (1, 1),
+            background: BACKGROUND,
+            link_thickness: 1.0,
+            palm: None,
+            frame_points: (Vec::new(), 0.0),
+            fit_pending: false,
         })
     }
 
@@ -169,8 +190,9 @@ impl Viewer {
         let geo = viz::scene_geometry(g, &session.drawing(), &self.layers);
         let [mut seg, mut ball, mut head, mut gseg, mut gball, mut cone, mut ell] =
             std::array::from_fn(|_| Batch::default());
+        let thick = |role: Role, r: f64| if THICK_ROLES.contains(&role) { r * self.link_thickness } else { r };
         for s in geo.segments.iter().filter(|s| (s.b - s.a).norm() > 1e-12) {
-            let t = stretch(v3(&s.a), v3(&s.b), s.radius as f32);
+            let t = stretch(v3(&s.a), v3(&s.b), thick(s.role, s.radius) as f32);
             if s.role == Role::Ghost {
                 gseg.push(t, s.role);
             } else {
@@ -178,7 +200,7 @@ impl Viewer {
             }
         }
         for b in &geo.balls {
-            let t = Mat4::from_translation(v3(&b.center)) * Mat4::from_scale(b.radius as f32);
+            let t = Mat4::from_translation(v3(&b.center)) * Mat4::from_scale(thick(b.role, b.radius) as f32);
             if b.role == Role::Ghost {
                 gball.push(t, b.role);
             } else {
@@ -249,20 +271,62 @@ impl Viewer {
             })
             .collect();
         self.lines = viz::link_lines(g);
+        self.show_palm(g);
         // Home: the hand and its contacts, and the object when it is drawn.
         let hand = viz::hand_geometry(g);
+        let (mut points, margin) = viz::framing_points(&hand);
+        if let Some(s) = g.solid.as_ref().filter(|_| self.show_object) {
+            let e = s.radius();
+            points.extend((0..8).map(|k| {
+                let sign = |bit: usize| if k & bit == 0 { -e } else { e };
+                s.center + crate::math::Vec3::new(sign(1), sign(2), sign(4))
+            }));
+        }
+        self.frame_points = (points, margin * self.link_thickness);
         self.home = hand.bounds().map(|(mut lo, mut hi)| {
-            if let Some(s) = g.solid.as_ref().filter(|_| self.show_object) {
-                let e = crate::math::Vec3::repeat(s.radius());
-                lo = lo.inf(&(s.center - e));
-                hi = hi.sup(&(s.center + e));
+            for p in &self.frame_points.0 {
+                lo = lo.inf(p);
+                hi = hi.sup(p);
             }
-            let margin = hand.balls.iter().map(|b| b.radius).fold(0.0, f64::max);
-            OrbitView::framing(lo, hi, margin)
+            OrbitView::framing(lo, hi, self.frame_points.1)
         });
         if !keep_view || self.view.is_none() {
             self.view = self.home;
+            self.fit_pending = true;
         }
+    }
+
+    /// Frames the scene (the hand, its contacts and the drawn object) from the current
+    /// direction: the next frame moves the target and the distance so that it fills the
+    /// view ([`OrbitView::fit`]).
+    pub fn frame(&mut self) {
+        self.fit_pending = true;
+    }
+
+    /// Multiplies the radii of the links, joints, fingertips and contact points by
+    /// `factor` (1: as computed from the hand; the page offers thicker links for a
+    /// lecture hall). Values outside 0.25..=5 are clamped, non-finite ones ignored. Takes
+    /// effect at the next [`Viewer::show`].
+    pub fn set_link_thickness(&mut self, factor: f64) {
+        if factor.is_finite() {
+            self.link_thickness = factor.clamp(0.25, 5.0);
+        }
+    }
+
+    /// The factor of [`Viewer::set_link_thickness`].
+    pub fn link_thickness(&self) -> f64 {
+        self.link_thickness
+    }
+
+    /// Clears to white (`true`, for a picture on a white page) or to the page's light
+    /// grey (`false`, the default), from the next [`Viewer::render`].
+    pub fn set_white_background(&mut self, white: bool) {
+        self.background = if white { [1.0; 3] } else { BACKGROUND };
+    }
+
+    /// How many corners the drawn palm has (0 without one): for tests.
+    pub fn palm_corners(&self) -> usize {
+        self.palm.as_ref().map_or(0, |(c, _)| c.len())
     }
 
     /// Turns a layer on or off (a name of `interaction::layers::LAYERS`: `object`,
@@ -323,8 +387,14 @@ impl Viewer {
         self.width = width;
         self.height = height;
         let screen = RenderTarget::screen(&self.context, width, height);
-        let [r, g, b] = BACKGROUND;
+        let [r, g, b] = self.background;
         let background = ClearState::color_and_depth(r, g, b, 1.0, 1.0);
+        if std::mem::take(&mut self.fit_pending) {
+            if let Some(v) = &mut self.view {
+                let (points, margin) = &self.frame_points;
+                v.fit(points, *margin, f64::from(width) / f64::from(height), FRAME_FILL);
+            }
+        }
         let Some(mut camera) = self.camera(width, height) else {
             screen.clear(background);
             return;
@@ -417,6 +487,9 @@ impl Viewer {
             if let Some((_, gm)) = &mut self.object {
                 gm.material = material(&self.context, Srgba::WHITE, true, on);
             }
+            if let Some((_, gm)) = &mut self.palm {
+                gm.material = material(&self.context, Srgba::WHITE, false, on);
+            }
         }
     }
 
@@ -455,9 +528,11 @@ impl Viewer {
         }
     }
 
-    /// Back to the home view of the current scene.
+    /// Back to the home view of the current scene (its direction, framed as
+    /// [`Viewer::frame`] frames).
     pub fn reset_view(&mut self) {
         self.view = self.home;
+        self.fit_pending = true;
     }
 
     /// The legend of the current scene as JSON text:
@@ -507,12 +582,38 @@ impl Viewer {
         Some(camera)
     }
 
+    /// Keeps the palm surface ([`viz::hand_palm`]) in step with the grasp: its mesh is
+    /// made again only when its corners moved.
+    fn show_palm(&mut self, g: &crate::grasp::Grasp) {
+        let Some(palm) = viz::hand_palm(g) else {
+            self.palm = None;
+            return;
+        };
+        if self.palm.as_ref().is_some_and(|(c, _)| *c == palm.corners) {
+            return;
+        }
+        let mesh = viz::palm_mesh(&palm, 0.02 * viz::link_scale(g));
+        let [r, gr, b] = PALM_COLOR;
+        let cpu = CpuMesh {
+            positions: Positions::F32(mesh.positions.iter().map(v3).collect()),
+            indices: Indices::U32(mesh.triangles.iter().flatten().copied().collect()),
+            normals: Some(mesh.normals.iter().map(v3).collect()),
+            colors: Some(vec![Srgba::new(r, gr, b, 255); mesh.positions.len()]),
+            ..Default::default()
+        };
+        let m = material(&self.context, Srgba::WHITE, false, self.is_draft());
+        self.palm = Some((palm.corners, Gm::new(Mesh::new(&self.context, &cpu), m)));
+    }
+
     /// Draws the scene onto `target` (cleared already) with `camera`.
     fn draw(&mut self, target: &RenderTarget<'_>, camera: &Camera) {
         let (eye, draft) = (camera.position(), self.is_draft());
         let mut objects: Vec<&dyn Object> = Vec::with_capacity(SHAPES + 1);
         for shape in &mut self.shapes {
             objects.extend(shape.update(&self.context, eye, draft).iter().map(|gm| gm as &dyn Object));
+        }
+        if let Some((_, gm)) = &self.palm {
+            objects.push(gm);
         }
         if let Some((_, gm)) = self.object.as_ref().filter(|_| self.show_object) {
             objects.push(gm);
