@@ -17,25 +17,36 @@ import init, * as wasm from './pkg/syngrasp.js';
 
 /** Milliseconds of engine work per chunk (no frames to keep here: only cancel latency). */
 const CHUNK_MS = 40;
+/**
+ * At most one progress report per this many milliseconds (and the last one): each report
+ * changes the page (a progress bar, a text), and every change costs the page a new
+ * composited frame, which on a software renderer is what limits its frame rate.
+ */
+const PROGRESS_MS = 250;
 
 /**
  * The planner (wasm PlannerRun) on `scene` (JSON text) with `opts` {pregrasps, quality,
- * seed}: progress {done, total} after each chunk; the result {plan, scenes}: the plan JSON
+ * seed}: progress {done, total} (see PROGRESS_MS); the result {plan, scenes}: the plan JSON
  * (with cancelled: true when stopped early) and, by pregrasp number, each candidate's scene
  * (JSON text), so that the page can load any of them.
  */
-async function plan({ scene, opts, chunkMs = CHUNK_MS }, ctx) {
+async function plan({ scene, opts, chunkMs = CHUNK_MS, progressMs = PROGRESS_MS }, ctx) {
   const run = new wasm.PlannerRun(scene, JSON.stringify(opts ?? {}));
   try {
     let cancelled = false;
+    let reported = -Infinity;
     for (;;) {
       if (ctx.cancelled()) {
         cancelled = true;
         break;
       }
       const progress = JSON.parse(run.step(chunkMs));
-      ctx.progress(progress);
-      if (progress.done >= progress.total) break;
+      const finished = progress.done >= progress.total;
+      if (finished || performance.now() - reported >= progressMs) {
+        reported = performance.now();
+        ctx.progress(progress);
+      }
+      if (finished) break;
       await ctx.pause();
     }
     const result = JSON.parse(run.result_json());

@@ -40,8 +40,8 @@ const ORBIT_PER_PIXEL: f64 = 0.01;
 const PICK_TOLERANCE: f64 = 2.5;
 /// The framed scene fills this fraction of the view's half width or half height.
 const FRAME_FILL: f64 = 0.92;
-/// The colour of the palm surface (sRGB): a lighter shade of the links'.
-const PALM_COLOR: [u8; 3] = [0xc3, 0xcd, 0xda];
+/// The colour of the palm surface (sRGB): a neutral grey, lighter than the links.
+const PALM_COLOR: [u8; 3] = [0xbf, 0xc4, 0xcb];
 /// Roles drawn thicker by [`Viewer::set_link_thickness`]: the hand's skeleton and its contacts.
 const THICK_ROLES: [Role; 4] = [Role::Link, Role::Joint, Role::Fingertip, Role::Contact];
 
@@ -101,8 +101,9 @@ pub struct Viewer {
     palm: Option<(Vec<crate::math::Vec3>, Gm<Mesh, ShapeMaterial>)>,
     /// What framing shows (the hand, its contacts, the object when drawn) and their largest radius.
     frame_points: (Vec<crate::math::Vec3>, f64),
-    /// The next frame fits the camera to `frame_points` for its aspect (see [`OrbitView::fit`]).
-    fit_pending: bool,
+    /// The view as the last fit left it and the aspect it was fitted for: a frame of
+    /// another aspect fits again while the camera has not moved since.
+    fitted: Option<(OrbitView, f64)>,
 }
 
 #[wasm_bindgen]
@@ -167,7 +168,7 @@ impl Viewer {
             link_thickness: 1.0,
             palm: None,
             frame_points: (Vec::new(), 0.0),
-            fit_pending: false,
+            fitted: None,
         })
     }
 
@@ -292,15 +293,15 @@ impl Viewer {
         });
         if !keep_view || self.view.is_none() {
             self.view = self.home;
-            self.fit_pending = true;
+            self.fit(self.canvas_aspect());
         }
     }
 
     /// Frames the scene (the hand, its contacts and the drawn object) from the current
-    /// direction: the next frame moves the target and the distance so that it fills the
-    /// view ([`OrbitView::fit`]).
+    /// direction: moves the target and the distance so that it fills the view
+    /// ([`OrbitView::fit`]).
     pub fn frame(&mut self) {
-        self.fit_pending = true;
+        self.fit(self.canvas_aspect());
     }
 
     /// Multiplies the radii of the links, joints, fingertips and contact points by
@@ -389,11 +390,9 @@ impl Viewer {
         let screen = RenderTarget::screen(&self.context, width, height);
         let [r, g, b] = self.background;
         let background = ClearState::color_and_depth(r, g, b, 1.0, 1.0);
-        if std::mem::take(&mut self.fit_pending) {
-            if let Some(v) = &mut self.view {
-                let (points, margin) = &self.frame_points;
-                v.fit(points, *margin, f64::from(width) / f64::from(height), FRAME_FILL);
-            }
+        let aspect = f64::from(width) / f64::from(height);
+        if self.fitted.is_some_and(|(v, a)| self.view == Some(v) && a != aspect) {
+            self.fit(aspect);
         }
         let Some(mut camera) = self.camera(width, height) else {
             screen.clear(background);
@@ -532,7 +531,7 @@ impl Viewer {
     /// [`Viewer::frame`] frames).
     pub fn reset_view(&mut self) {
         self.view = self.home;
-        self.fit_pending = true;
+        self.fit(self.canvas_aspect());
     }
 
     /// The legend of the current scene as JSON text:
@@ -580,6 +579,22 @@ impl Viewer {
         self.key.direction = -(d + 0.6 * up - 0.5 * right);
         self.fill.direction = -(d - 0.3 * up + 0.8 * right);
         Some(camera)
+    }
+
+    /// The aspect (width / height) of the canvas's drawing buffer now: what framing fits
+    /// for before a frame is drawn (a frame of another size fits again, see `fitted`).
+    fn canvas_aspect(&self) -> f64 {
+        let (w, h) = (self.webgl.drawing_buffer_width().max(1), self.webgl.drawing_buffer_height().max(1));
+        f64::from(w) / f64::from(h)
+    }
+
+    /// Fits the current view to the framed points for `aspect` ([`OrbitView::fit`]).
+    fn fit(&mut self, aspect: f64) {
+        if let Some(v) = &mut self.view {
+            let (points, margin) = &self.frame_points;
+            v.fit(points, *margin, aspect, FRAME_FILL);
+            self.fitted = Some((*v, aspect));
+        }
     }
 
     /// Keeps the palm surface ([`viz::hand_palm`]) in step with the grasp: its mesh is
