@@ -954,16 +954,16 @@ test('the planner runs in chunks with progress, cancels, sorts, and a row loads 
     'the same grasps',
   );
   assert.equal(first.length, 12);
-  // Cancel a long run.
-  await page.fill('#plan-n', '2000');
+  // Cancel a long run (10000: in the worker a few thousand pregrasps take only seconds).
+  await page.fill('#plan-n', '10000');
   await page.click('#plan-start');
-  await page.waitForFunction(() => /of 2000/.test(document.getElementById('plan-status').textContent));
+  await page.waitForFunction(() => /of 10000/.test(document.getElementById('plan-status').textContent));
   await page.click('#plan-cancel', { timeout: 5000 });
   await page.waitForFunction(() => /Cancelled/.test(document.getElementById('plan-status').textContent), null, {
     timeout: 10_000,
   });
   const n = await page.locator('#plan-table tbody tr').count();
-  assert.ok(n > 0 && n < 2000, `${n} candidates after cancelling`);
+  assert.ok(n > 0 && n < 10000, `${n} candidates after cancelling`);
   // Through the API.
   const plan = await page.evaluate(() => window.syngrasp.plan({ pregrasps: 3, quality: 'gii', seed: 2 }));
   assert.equal(plan.candidates.length, 3);
