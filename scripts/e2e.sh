@@ -21,4 +21,6 @@ status=0
 BASE_URL="http://127.0.0.1:$port/" node e2e/page.test.mjs || status=1
 BASE_URL="http://127.0.0.1:$port/" node e2e/robot-hands.test.mjs || status=1
 BASE_URL="http://127.0.0.1:$port/" node e2e/sweep.test.mjs || status=1
+# The lecture tools: the planner worker, presentation mode, PNG export, framing, the 18 closings.
+BASE_URL="http://127.0.0.1:$port/" node e2e/slides.test.mjs || status=1
 exit "$status"

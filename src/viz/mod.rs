@@ -16,12 +16,14 @@
 //! - `camera`: the orbiting camera ([`OrbitView`]);
 //! - [`wrench_view`]: the wrench-space inset (sections, epsilon ball, worst direction);
 //! - [`robot`]: a robot hand's visual meshes placed at the posture, and its collision
-//!   primitives when the mesh files are not at hand.
+//!   primitives when the mesh files are not at hand;
+//! - `palm`: the palm as the convex polygon through the finger bases ([`hand_palm`]).
 //!
 //! The page's Euler angles are in [`crate::math::rotation`].
 
 mod camera;
 mod drawables;
+mod palm;
 mod picking;
 pub mod wrench_view;
 pub mod robot;
@@ -31,6 +33,7 @@ pub use drawables::{
     display_ellipsoid, ellipsoid_axes, frame_axes, ghost_geometry, hand_geometry, scene_geometry, AnalysisDrawing,
     Arrow, Ball, Cone, Ellipsoid, EllipsoidAxes, Geometry, Layers, LinkId, Role, Segment,
 };
+pub use palm::{framing_points, hand_palm, palm_mesh, palm_polygon, Palm, PalmOptions};
 pub use picking::{link_lines, pick_link, ray_segment, LinkLine, Pick};
 
 use crate::grasp::Grasp;
