@@ -474,13 +474,7 @@ fn dot6(a: &[Real; 6], b: &[Real; 6]) -> Real {
 /// Minimum over unit directions of a support function `h`, sampled at the given
 /// directions, random ones and a local pattern search from the best `starts`: an upper bound
 /// of `min_|u|=1 h(u)`.
-fn min_support(
-    h: &dyn Fn(&[Real; 6]) -> Real,
-    seeds: &[[Real; 6]],
-    samples: usize,
-    starts: usize,
-    seed: u64,
-) -> Real {
+fn min_support(h: &dyn Fn(&[Real; 6]) -> Real, seeds: &[[Real; 6]], samples: usize, starts: usize, seed: u64) -> Real {
     let mut rng = CachedGaussians::take(seed ^ 0x5eed_5eed);
     let normalize = |u: &mut [Real; 6]| {
         let n = u.iter().map(|x| x * x).sum::<Real>().sqrt();
@@ -598,8 +592,7 @@ fn linf_epsilon(
         (0..nc).map(|i| w[i * k..(i + 1) * k].iter().map(|x| dot6(u, x)).fold(0.0, Real::max)).sum()
     };
     let seeds = nearest_normals(l1_normals, opts.support_seeds);
-    let upper =
-        min_support(&h, &seeds, opts.support_samples, opts.support_refine, opts.seed).min(nc as Real * eps1);
+    let upper = min_support(&h, &seeds, opts.support_samples, opts.support_refine, opts.seed).min(nc as Real * eps1);
     warnings.push(format!(
         "the L-infinity Minkowski sum has {}^{} points (> {}): epsilon_linf is bracketed by eps1 and a sampled support function",
         per, nc, opts.linf_max_points

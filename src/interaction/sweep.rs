@@ -1,6 +1,6 @@
 //! Sweeps of one slider: the session's posture with one synergy activation or one joint
 //! moved over `n` evenly spaced values of its slider's range (as the page defines it:
-//! [`super::sliders::sliders_of_state`] of the session's state), every other input kept,
+//! [`Session::sliders`]), every other input kept,
 //! and each posture analysed for the quality indices of `J` (the report's `quality` key,
 //! by the same function), force closure and the L1 epsilon (the expanding inner
 //! polytope, [`EpsilonMethod::Search`]: exact, without the hull's volume or the
@@ -14,7 +14,7 @@ use std::ops::Range;
 use serde::Serialize;
 
 use super::session::Session;
-use super::sliders::{sliders_of_state, SliderRange};
+use super::sliders::SliderRange;
 use crate::analysis::quality::{quality_indices_of, QualityIndices};
 use crate::analysis::wrench_space::{contacts_of_grasp, epsilon_l1, EpsilonMethod, WrenchOptions};
 use crate::analysis::{Options, Prepared};
@@ -89,8 +89,7 @@ pub fn sweep_wrench_options() -> WrenchOptions {
 
 /// The slider of `target` in `session` (the page's range) and the value it has now.
 pub fn slider_of(session: &Session, target: SweepTarget) -> Result<(SliderRange, Real)> {
-    let state = serde_json::to_value(session.state()).map_err(|e| Error::parse(e.to_string()))?;
-    let sliders = sliders_of_state(&state)?;
+    let sliders = session.sliders()?;
     match target {
         SweepTarget::Synergy(k) => {
             let n = sliders.synergies.len();

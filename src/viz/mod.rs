@@ -25,8 +25,8 @@ mod camera;
 mod drawables;
 mod palm;
 mod picking;
-pub mod wrench_view;
 pub mod robot;
+pub mod wrench_view;
 
 pub use camera::OrbitView;
 pub use drawables::{

@@ -104,7 +104,12 @@ pub fn hull_summary<const N: usize>(
 }
 
 /// The construction with its joggled retries: the facets, the points used and the joggle.
-fn construct(rows: &[Pt], dim: usize, tol_rel: Real, seed: u64) -> Result<(quickhull::Built, Vec<Pt>, Real), HullError> {
+fn construct(
+    rows: &[Pt],
+    dim: usize,
+    tol_rel: Real,
+    seed: u64,
+) -> Result<(quickhull::Built, Vec<Pt>, Real), HullError> {
     let scale = rows.iter().flat_map(|p| p[..dim].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
     let scale = if scale > 0.0 { scale } else { 1.0 };
     let tol = tol_rel.max(1e-14) * scale;

@@ -93,13 +93,8 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
         (0..D).for_each(|c| centroid[c] += p[c]);
     }
     centroid[..D].iter_mut().for_each(|x| *x /= n.max(1) as Real);
-    let flat = |affine_dim: usize, interior: Pt| Built {
-        affine_dim,
-        verts: vec![],
-        normal: vec![],
-        offset: vec![],
-        interior,
-    };
+    let flat =
+        |affine_dim: usize, interior: Pt| Built { affine_dim, verts: vec![], normal: vec![], offset: vec![], interior };
     if n == 0 {
         return Ok(flat(0, centroid));
     }
@@ -109,8 +104,7 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
     // Initial simplex: farthest from the centroid, then repeatedly the point farthest
     // from the affine span of those chosen.
     let dist2 = |a: &Pt, b: &Pt| (0..D).map(|c| (a[c] - b[c]) * (a[c] - b[c])).sum::<Real>();
-    let first =
-        (0..n).max_by(|&i, &j| dist2(&pts[i], &centroid).total_cmp(&dist2(&pts[j], &centroid))).unwrap_or(0);
+    let first = (0..n).max_by(|&i, &j| dist2(&pts[i], &centroid).total_cmp(&dist2(&pts[j], &centroid))).unwrap_or(0);
     let mut simplex = [0usize; M + 1];
     simplex[0] = first;
     let mut basis = [[0.0; M]; M];
