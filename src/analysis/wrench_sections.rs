@@ -114,7 +114,7 @@ pub struct ClosureSections {
 /// [`wrench_sections`]' result.
 #[derive(Debug, Clone, PartialEq)]
 pub enum WrenchSections {
-    Closure(ClosureSections),
+    Closure(Box<ClosureSections>),
     /// The origin is not interior to the wrench space: no sections. `depth` is the
     /// smallest facet offset (negative when the origin is outside; 0 when flat).
     NotForceClosure {
@@ -175,13 +175,13 @@ pub fn sections_of_hull(
         force: Vec3::new(n[0], n[1], n[2]) * depth,
         torque: Vec3::new(n[3], n[4], n[5]) * depth,
     };
-    Ok(WrenchSections::Closure(ClosureSections {
+    Ok(WrenchSections::Closure(Box::new(ClosureSections {
         forces: section(hull, SectionKind::Forces, opts)?,
         torques: section(hull, SectionKind::Torques, opts)?,
         epsilon: depth,
         worst,
         torque_scale,
-    }))
+    })))
 }
 
 /// The sections of `contacts` (points and inward normals, world frame) about `center`
@@ -326,7 +326,7 @@ mod tests {
     fn closure(cs: &[WrenchContact], mu: Real) -> ClosureSections {
         let opts = WrenchOptions { torque_scale: Some(1.0), ..Default::default() };
         match wrench_sections(cs, &Vec3::zeros(), mu, None, &opts, &SectionOptions::default()).unwrap() {
-            WrenchSections::Closure(c) => c,
+            WrenchSections::Closure(c) => *c,
             other => panic!("{other:?}"),
         }
     }

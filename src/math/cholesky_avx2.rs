@@ -50,7 +50,7 @@ pub(super) unsafe fn factor_in_place(n: usize, a: &mut [f64]) -> bool {
         }
         let d = a[j * n + j];
         // nalgebra's test: a zero pivot, or one whose square root cannot be taken.
-        if d == 0.0 || !(d >= 0.0) {
+        if d == 0.0 || d.is_nan() || d < 0.0 {
             return false;
         }
         let root = d.sqrt();

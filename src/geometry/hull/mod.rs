@@ -249,8 +249,8 @@ impl ConvexHull {
         for f in &self.facets {
             let mut m = [[0.0; MAX_HULL_DIM]; MAX_HULL_DIM];
             for (row, &vi) in m.iter_mut().zip(&f.vertices) {
-                for c in 0..d {
-                    row[c] = self.points[vi][c] - self.interior[c];
+                for (x, (p, o)) in row[..d].iter_mut().zip(self.points[vi].iter().zip(&self.interior)) {
+                    *x = p - o;
                 }
             }
             total += det(&mut m, d).abs();
