@@ -4,6 +4,7 @@
 //! wall time per call over batches of BATCH calls (minimum, 10th percentile, median: the
 //! minimum is the figure least disturbed by other processes) and the process CPU time
 //! per call (user + system, from /proc/self/stat, over all CALLS). See BENCHMARKS.md.
+#[cfg(all(feature = "mimalloc", not(target_arch = "wasm32")))]
 #[global_allocator]
 static ALLOC: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
