@@ -191,7 +191,7 @@ test('Allegro from the gallery: named joint sliders, visual meshes drawn, a mesh
   await page.click('#close-hand');
   const closed = await report(page);
   assert.ok(closed.nc >= 2, `contacts after closing: ${closed.nc}`);
-  assert.ok(closed.kinematic_manipulability, 'ellipsoids are defined');
+  assert.ok(closed.kinematic_manipulability, `ellipsoids are defined (warnings: ${JSON.stringify(closed.warnings)})`);
   const legend = await page.locator('#legend').textContent();
   assert.match(legend, /manipulability ellipsoid/, 'and drawn');
   assert.ok(closed.contacts.every((c) => typeof c.link_name === 'string'));

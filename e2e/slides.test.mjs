@@ -35,6 +35,10 @@ const PLAN_SCENE = {
   object: { shape: 'cube', center: [-10, 60, -40], size: 50 },
 };
 
+/** Pregrasps of the run whose frames are counted: the most the planner takes, so that it
+ * is still running after the two half-second counts on a fast machine. */
+const PLAN_N = 10_000;
+
 const browser = await launch();
 
 async function openReady(query = '', { viewport = { width: 1024, height: 680 } } = {}) {
@@ -122,24 +126,31 @@ test('the planner runs in a worker: the page keeps drawing, Cancel stops it, the
     const page = await openReady(query);
     await page.evaluate((s) => window.syngrasp.load(s), PLAN_SCENE);
     await tab(page, 'planner');
-    await page.fill('#plan-n', '3000');
+    await page.fill('#plan-n', String(PLAN_N));
     await page.click('#plan-start');
-    await page.waitForFunction(() => /Evaluated \d+ of 3000/.test(document.getElementById('plan-status').textContent));
+    await page.waitForFunction(
+      (n) => new RegExp(`Evaluated \\d+ of ${n}`).test(document.getElementById('plan-status').textContent),
+      PLAN_N,
+    );
     // Frames with the view in front (another tab: the progress bar's updates cost every
     // frame a repaint, which on a software renderer under load measures the machine).
     await page.click('#tab-hand');
-    await page.waitForTimeout(300);
-    const fps = await framesIn(page, 1000);
+    await page.waitForTimeout(100);
+    const fps = 2 * (await framesIn(page, 500));
     const still = await page.locator('#plan-status').textContent();
-    assert.match(still, /Evaluated \d+ of 3000/, 'the planner was still running while frames were counted');
+    assert.match(
+      still,
+      new RegExp(`Evaluated \\d+ of ${PLAN_N}`),
+      `the planner was still running while frames were counted: ${still}`,
+    );
     await tab(page, 'planner');
-    const visible = await framesIn(page, 1000);
+    const visible = 2 * (await framesIn(page, 500));
     await page.click('#plan-cancel');
     await page.waitForFunction(() => /Cancelled/.test(document.getElementById('plan-status').textContent), null, {
       timeout: 20_000,
     });
     const rows = await page.locator('#plan-table tbody tr').count();
-    assert.ok(rows > 0 && rows < 3000, `${rows} candidates after cancelling`);
+    assert.ok(rows > 0 && rows < PLAN_N, `${rows} candidates after cancelling`);
     const where = await page.evaluate(() => window.syngrasp.plannerThread());
     return { page, fps, visible, where };
   };

@@ -20,7 +20,7 @@ if (!BASE_URL) {
 
 const browser = await launch();
 
-async function openReady() {
+async function openReady(query = '') {
   const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, deviceScaleFactor: 1 });
   const page = await context.newPage();
   page.errors = [];
@@ -28,7 +28,7 @@ async function openReady() {
   page.on('console', (m) => {
     if (m.type() === 'error') page.errors.push(`console.error: ${m.text()}`);
   });
-  await page.goto(BASE_URL);
+  await page.goto(BASE_URL + query);
   await page.waitForFunction(() => window.syngrasp);
   await page.evaluate(() => window.syngrasp.ready);
   return page;
@@ -121,6 +121,30 @@ test('a sweep run from the panel has n points; hovering shows the numbers; a cli
   assert.equal(Number(shownGii), sweep.quality.gii[i]);
   noErrors(page);
   await page.context().close();
+});
+
+test('a sweep runs in the worker, on a copy anchored as the page: the page thread gives the same numbers', async () => {
+  const pages = await Promise.all(['', '?worker=0'].map(openReady));
+  const runs = [];
+  for (const page of pages) {
+    // Off the synergies' reference, with a joint moved by hand: the sliders' anchor is
+    // the page session's own, which the worker's copy must take over.
+    await page.evaluate(() => window.syngrasp.setSynergy(0, 0.3));
+    await page.evaluate(() => window.syngrasp.setJoint(6, 0.2));
+    await page.evaluate(() => window.syngrasp.setSynergy(1, -0.2));
+    runs.push(await page.evaluate(() => window.syngrasp.sweep({ synergy: 1, n: 7 })));
+  }
+  const [worker, main] = runs;
+  assert.equal(worker.thread, 'worker');
+  assert.equal(main.thread, 'main');
+  assert.deepEqual({ ...worker, thread: null }, { ...main, thread: null });
+  // The worker's entry is the page's own analysis at that slider value.
+  const r = await pages[0].evaluate((v) => window.syngrasp.setSynergy(1, v), worker.values[3]);
+  assertReportIs(r, worker, 3, `synergy 1 = ${worker.values[3]} on the page`);
+  for (const page of pages) {
+    noErrors(page);
+    await page.context().close();
+  }
 });
 
 test('window.syngrasp.sweep gives arrays of length n equal to separate analyses; bad input names the field; n = 50 timed', async () => {

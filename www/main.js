@@ -78,10 +78,14 @@ window.syngrasp = Object.freeze({
     need();
     return panels.planner.run(opts);
   },
-  /** Sweeps a slider ({synergy: k, n} or {joint: i, n}); resolves with the arrays of length n. */
+  /**
+   * Sweeps a slider ({synergy: k, n} or {joint: i, n}); resolves with the arrays of length
+   * n and `thread`, where it ran ('worker', or 'main' without a worker).
+   */
   sweep: async (spec = {}) => {
     const r = await need().sweep(spec);
-    return { values: r.values, quality: r.quality, epsilon_l1: r.epsilon_l1, force_closure: r.force_closure };
+    const { values, quality, epsilon_l1, force_closure, thread } = r;
+    return { values, quality, epsilon_l1, force_closure, thread };
   },
   /** Runs a sweep from the Sweep panel (drawn there); resolves with its result. */
   sweepPanel: (spec = {}) => {

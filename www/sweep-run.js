@@ -1,9 +1,9 @@
 // Runs a sweep (interaction::sweep: one synergy or joint over n values of its slider's
-// range, each posture's quality indices and epsilon) in parts between tasks, so that the
-// page keeps drawing and taking input during a long sweep. The one entry point is
-// runSweep; everything it needs from the engine is `part(kind, index, n, start, count)`
-// (SyngraspApp.sweepPart, a call into the wasm Session), so it can be moved into a worker
-// that owns its own Session without changing its callers.
+// range, each posture's quality indices and epsilon) in parts, yielding between them, so
+// that whoever runs it keeps taking input: the page's worker (worker.js, on a copy of the
+// page's session) or, without one, the page's thread (between tasks). The one entry point
+// is runSweep; everything it needs from the engine is `part(kind, index, n, start, count)`
+// (a call into a wasm Session).
 
 /** What a sweep moves: {kind: 'synergy' | 'joint', index} of {synergy: k} or {joint: i}. */
 export function sweepTarget(spec) {
@@ -26,9 +26,13 @@ const yieldTask = () => new Promise((resolve) => setTimeout(resolve, 0));
  * `isStale()` true aborts (the scene changed under the sweep). Resolves with
  * {values, quality: {mev, gii, msvg, dtsc, uot}, epsilon_l1, force_closure, current}
  * (arrays of length n, null for an undefined index) and `ms`, the time it took; rejects
- * with the core's message naming the field ("n: must be 2 to 200, got 1").
+ * with the core's message naming the field ("n: must be 2 to 200, got 1"). `pause` is
+ * awaited between parts (a worker passes its own, which lets cancel messages in).
  */
-export async function runSweep(spec, { part, budgetMs = 30, onProgress = () => {}, isStale = () => false }) {
+export async function runSweep(
+  spec,
+  { part, budgetMs = 30, onProgress = () => {}, isStale = () => false, pause = yieldTask },
+) {
   const { kind, index } = sweepTarget(spec);
   const n = spec.n;
   if (!Number.isInteger(n)) throw new Error('n: expected a whole number from 2 to 200');
@@ -57,7 +61,7 @@ export async function runSweep(spec, { part, budgetMs = 30, onProgress = () => {
     // The next part fills about budgetMs at the pace measured on this one.
     count = Math.max(1, Math.floor(budgetMs / Math.max(per, 0.05)));
     if (done < n) {
-      await yieldTask();
+      await pause();
       if (isStale()) throw new Error('the scene changed during the sweep; run it again');
     }
   }

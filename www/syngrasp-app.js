@@ -57,6 +57,8 @@ export class SyngraspApp {
   #planWhere = null;
   /** Engine jobs off the page's thread (worker.js), or null where workers are unavailable. */
   #jobs = workerWanted() ? new JobWorker() : null;
+  /** The running sweep job in the worker ({promise, cancel}), if any. */
+  #sweepJob = null;
   /** The resolution the last frame was drawn at ([width, height]). */
   #drawn = [0, 0];
   #draftInPlace = draftInPlace(this.#flags.draftStretch);
@@ -624,19 +626,36 @@ export class SyngraspApp {
   }
 
   /**
-   * Sweeps a slider of the current scene ({synergy: k, n} or {joint: i, n}) in parts
-   * between tasks (sweep-run.js); rejects when an edit changes the scene meanwhile.
+   * Sweeps a slider of the current scene ({synergy: k, n} or {joint: i, n}): in the job
+   * worker on a copy of the session (its synergy sliders anchored as this one's), or on
+   * this thread between tasks where there is no worker (sweep-run.js). Rejects when an
+   * edit changes the scene meanwhile. The result carries `thread`: 'worker' or 'main'.
    */
   sweep(spec, { onProgress = () => {}, budgetMs = 30 } = {}) {
     this.settle();
-    this.#need();
+    const s = this.#need();
     const count = this.analysisCount();
     const session = this.#session;
-    return runSweep(spec, {
-      part: (...args) => this.sweepPart(...args),
-      isStale: () => this.#session !== session || this.analysisCount() !== count,
-      onProgress,
-      budgetMs,
+    const isStale = () => this.#session !== session || this.analysisCount() !== count;
+    const onThread = () =>
+      runSweep(spec, { part: (...args) => this.sweepPart(...args), isStale, onProgress, budgetMs }).then((r) =>
+        Object.assign(r, { thread: 'main' }),
+      );
+    if (!this.#jobs) return onThread();
+    const scene = s.scene_json();
+    const { reference, z } = JSON.parse(s.state_json()).synergies;
+    return Promise.resolve(this.#jobs.ready).then((ok) => {
+      if (!ok) return onThread();
+      if (isStale()) throw new Error('the scene changed during the sweep; run it again');
+      this.#sweepJob?.cancel();
+      // An edit during the sweep cancels it at its next progress report.
+      const progress = (p) => (isStale() ? job.cancel() : onProgress(p));
+      const job = this.#jobs.run('sweep', { scene, synergies: { reference, z }, spec }, { onProgress: progress });
+      this.#sweepJob = job;
+      return job.promise.then((r) => {
+        if (isStale()) throw new Error('the scene changed during the sweep; run it again');
+        return Object.assign(r, { thread: 'worker' });
+      });
     });
   }
 

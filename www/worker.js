@@ -14,6 +14,7 @@
 // the page ends this worker and starts another.
 
 import init, * as wasm from './pkg/syngrasp.js';
+import { runSweep } from './sweep-run.js';
 
 /** Milliseconds of engine work per chunk (no frames to keep here: only cancel latency). */
 const CHUNK_MS = 40;
@@ -58,8 +59,36 @@ async function plan({ scene, opts, chunkMs = CHUNK_MS, progressMs = PROGRESS_MS 
   }
 }
 
-/** The jobs this worker runs, by name (a sweep job goes here too). */
-export const JOBS = { plan };
+/**
+ * A sweep (sweep-run.js) of a copy of the page's session: `scene` (JSON text) with its
+ * synergy sliders anchored as the page's (`synergies`: {reference, z} of its state), so
+ * that the values and postures are the page's own; `spec` and the result as runSweep's.
+ * Progress {done, total} (see PROGRESS_MS). A cancelled sweep rejects.
+ */
+async function sweep({ scene, synergies, spec, budgetMs = CHUNK_MS, progressMs = PROGRESS_MS }, ctx) {
+  const session = new wasm.Session(scene);
+  try {
+    if (synergies) session.anchor_synergies(JSON.stringify(synergies));
+    let reported = -Infinity;
+    return await runSweep(spec, {
+      part: (kind, index, n, start, count) => session.sweep(kind, index, n, start, count),
+      budgetMs,
+      onProgress: (p) => {
+        if (p.done >= p.total || performance.now() - reported >= progressMs) {
+          reported = performance.now();
+          ctx.progress(p);
+        }
+      },
+      isStale: ctx.cancelled,
+      pause: ctx.pause,
+    });
+  } finally {
+    session.free();
+  }
+}
+
+/** The jobs this worker runs, by name. */
+export const JOBS = { plan, sweep };
 
 const cancelled = new Set();
 /** A macrotask break (a MessageChannel round trip: no 4 ms timer clamp) so messages get in. */

@@ -316,6 +316,34 @@ impl Session {
         self.set_z(z)
     }
 
+    /// Anchors the synergy sliders at `reference` (nq) with activations `z` (nz), as
+    /// another session's [`Session::state`] gives them, so that a copy of a session made
+    /// from its scene (a worker's) sweeps and moves the same sliders. The posture stays
+    /// the scene's; lengths and finiteness are checked (errors name `reference` or `z`).
+    pub fn anchor_synergies(&mut self, reference: Vec<Real>, z: Vec<Real>) -> Result<()> {
+        let (nq, nz) = (self.synergies.s.nrows(), self.synergies.s.ncols());
+        for (name, v, n) in [("reference", &reference, nq), ("z", &z, nz)] {
+            if v.len() != n {
+                return Err(Error::field(name, format!("expected {n} numbers, got {}", v.len())));
+            }
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(Error::field(format!("{name}[{i}]"), "not a finite number"));
+            }
+        }
+        self.synergies.reference = reference;
+        self.synergies.z = z;
+        Ok(())
+    }
+
+    /// [`Session::anchor_synergies`] of `{"reference": [...], "z": [...]}` (the `synergies`
+    /// of the state's JSON carries both).
+    pub fn anchor_synergies_json(&mut self, text: &str) -> Result<()> {
+        let v = parse(text, "synergies")?;
+        let reference = crate::json::numbers(&v["reference"], "reference", crate::limits::MAX_JOINTS)?;
+        let z = crate::json::numbers(&v["z"], "z", crate::limits::MAX_SYNERGIES)?;
+        self.anchor_synergies(reference, z)
+    }
+
     /// Chooses the synergies by the scene format's name (`"identity"`, `"santello"` for
     /// the paradigmatic hand); the posture is kept.
     pub fn set_synergies(&mut self, kind: &str) -> Result<()> {

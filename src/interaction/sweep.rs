@@ -277,6 +277,31 @@ mod tests {
     }
 
     #[test]
+    fn a_copy_from_the_scene_anchored_as_the_session_sweeps_identically() {
+        // What the page's worker does: a session from the scene's text, its synergy
+        // sliders anchored from the page session's state.
+        let mut s = session();
+        s.set_synergy(1, 0.25).unwrap();
+        s.set_joint(6, 0.3).unwrap();
+        s.set_synergy(0, -0.4).unwrap();
+        let mut copy = Session::from_json(&s.scene.to_json()).unwrap();
+        let st = s.state();
+        copy.anchor_synergies(st.synergies.reference.clone(), st.synergies.z.clone()).unwrap();
+        for t in [SweepTarget::Synergy(0), SweepTarget::Synergy(2), SweepTarget::Joint(6)] {
+            let (a, b) = (sweep(&s, t, 5).unwrap(), sweep(&copy, t, 5).unwrap());
+            assert_eq!(a.values, b.values, "{t:?}");
+            assert_eq!(a.quality.mev, b.quality.mev, "{t:?}");
+            assert_eq!(a.epsilon_l1, b.epsilon_l1, "{t:?}");
+        }
+        let nq = st.synergies.reference.len();
+        let err = copy.anchor_synergies(vec![0.0; nq + 1], st.synergies.z.clone()).unwrap_err();
+        assert_eq!(err.path(), Some("reference"));
+        let mut z = st.synergies.z.clone();
+        z[1] = Real::NAN;
+        assert_eq!(copy.anchor_synergies(st.synergies.reference.clone(), z).unwrap_err().path(), Some("z[1]"));
+    }
+
+    #[test]
     fn values_are_monotone_span_the_range_and_parts_make_the_whole() {
         let s = session();
         let t = SweepTarget::Joint(6);

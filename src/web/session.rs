@@ -116,6 +116,13 @@ impl Session {
         self.core.set_z_json(z_json).map_err(js_error)
     }
 
+    /// Anchors the synergy sliders as another session's state has them: JSON
+    /// `{"reference": [nq], "z": [nz]}` (the `synergies` of [`Session::state_json`]); the
+    /// posture stays. A worker's copy of the page's session sweeps the same sliders.
+    pub fn anchor_synergies(&mut self, synergies_json: &str) -> Result<(), JsError> {
+        self.core.anchor_synergies_json(synergies_json).map_err(js_error)
+    }
+
     /// Chooses the synergies: `"identity"` or `"santello"` (paradigmatic hand).
     pub fn set_synergies(&mut self, kind: &str) -> Result<(), JsError> {
         self.core.set_synergies(kind).map_err(js_error)
