@@ -340,8 +340,9 @@ const LINK_SAMPLES: usize = 16;
 ///   ([`crate::synthesis::planner::hand_size`]).
 /// - **Clearance**: the solid may not touch the open hand (a link that starts inside blocks
 ///   its joint without a contact): every link at `q`, sampled at [`LINK_SAMPLES`] points,
-///   must be outside it by 2 % of `r`; otherwise the solid shrinks by 10 % until it is
-///   (at most 60 times: a hand closed around the centre keeps a tiny solid).
+///   must be outside it by 2 % of `r`, and so must a robot hand's link collision shapes
+///   (which closing collides); otherwise the solid shrinks by 10 % until it is (at most
+///   60 times: a hand closed around the centre keeps a tiny solid).
 ///
 /// Errors: `q` of the wrong length or non-finite (named `q`).
 pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
@@ -460,8 +461,14 @@ impl HalfClosed {
         let open = model.kinematics(pose, q)?;
         let mut solid = Solid { shape, center: *center, size: size_of(r), rotation: *rotation, mesh: None };
         let need = CLEARANCE * r;
+        let close_opts = crate::synthesis::CloseOptions::default();
+        // A robot hand's links close by their collision shapes: those must clear it too.
+        let shapes_clear = |solid: &Solid| -> Result<bool> {
+            let detector = crate::synthesis::collide::Detector::new(model, solid, &close_opts)?;
+            Ok(!detector.shapes_within(pose, q, need))
+        };
         for _ in 0..60 {
-            if clearance(&open, model.fingers.len(), &solid) >= need {
+            if clearance(&open, model.fingers.len(), &solid) >= need && shapes_clear(&solid)? {
                 break;
             }
             r *= SHRINK;

@@ -10,13 +10,11 @@
 // update and the redraw. It never writes scene text into the page: callers show what it
 // returns with textContent.
 
+import { EngineJobs } from './engine-jobs.js';
 import { messageOf, PanicError, StartupError } from './errors.js';
 import { FrameTimings } from './frame-timings.js';
 import { InteractionState } from './interaction-state.js';
-import { JobWorker, workerWanted } from './job-worker.js';
 import init, * as wasm from './pkg/syngrasp.js';
-import { routePlanner, stepPlanner } from './planner-loop.js';
-import { runSweep } from './sweep-run.js';
 import { attachCameraInput } from './ui/camera-input.js';
 import { readUrlFlags } from './url-flags.js';
 import { antialiasing, draftInPlace, viewBox } from './view-setup.js';
@@ -50,15 +48,8 @@ export class SyngraspApp {
   #onPick;
   #onError;
   #timings = new FrameTimings();
-  #planRun = null;
-  /** The running plan's {cancel}; the worker's candidate scenes {run, scenes}; where it ran. */
-  #planHandle = null;
-  #planScenes = null;
-  #planWhere = null;
-  /** Engine jobs off the page's thread (worker.js), or null where workers are unavailable. */
-  #jobs = workerWanted() ? new JobWorker() : null;
-  /** The running sweep job in the worker ({promise, cancel}), if any. */
-  #sweepJob = null;
+  /** Planner runs and sweeps, in the worker where there is one (engine-jobs.js). */
+  #engineJobs = new EngineJobs({ call: (f) => this.#call(f) });
   /** The resolution the last frame was drawn at ([width, height]). */
   #drawn = [0, 0];
   #draftInPlace = draftInPlace(this.#flags.draftStretch);
@@ -569,43 +560,12 @@ export class SyngraspApp {
   plan(opts = {}, { onProgress = () => {}, budgetMs = 12, scene = null } = {}) {
     const s = this.#need();
     const text = scene ? JSON.stringify(scene) : s.scene_json();
-    // Made here even when the worker plans: a bad scene or option fails now, with the core's message.
-    const run = this.#call(() => new wasm.PlannerRun(text, JSON.stringify(opts)));
-    const previous = this.#planRun;
-    this.#planHandle?.cancel();
-    this.#planRun = run;
-    this.#planScenes = null;
-    if (previous) previous.free();
-    const isCurrent = () => run === this.#planRun;
-    const superseded = { candidates: [], cancelled: true, superseded: true };
-    const handle = routePlanner({
-      ready: this.#jobs ? this.#jobs.ready : false,
-      inWorker: () => {
-        const job = this.#jobs.run('plan', { scene: text, opts }, { onProgress: (p) => isCurrent() && onProgress(p) });
-        return {
-          cancel: job.cancel,
-          promise: job.promise.then(({ plan, scenes }) => {
-            if (!isCurrent()) return superseded;
-            this.#planScenes = { run, scenes };
-            return plan;
-          }),
-        };
-      },
-      onThread: () => stepPlanner(run, { call: (f) => this.#call(f), isCurrent, onProgress, budgetMs }),
-    });
-    this.#planHandle = handle;
-    handle.promise.then(
-      () => {
-        if (isCurrent()) this.#planWhere = handle.where();
-      },
-      () => {},
-    );
-    return { promise: handle.promise, cancel: handle.cancel };
+    return this.#engineJobs.plan(text, opts, { onProgress, budgetMs });
   }
 
   /** Where the last finished planner run ran: 'worker', 'main' (the page's thread) or null. */
   get plannerThread() {
-    return this.#planWhere;
+    return this.#engineJobs.plannerThread;
   }
 
   /**
@@ -613,7 +573,7 @@ export class SyngraspApp {
    * cancel}; jobs in worker.js), or null where the page has none (then run on this thread).
    */
   get jobs() {
-    return this.#jobs;
+    return this.#engineJobs.worker;
   }
 
   /**
@@ -628,7 +588,7 @@ export class SyngraspApp {
   /**
    * Sweeps a slider of the current scene ({synergy: k, n} or {joint: i, n}): in the job
    * worker on a copy of the session (its synergy sliders anchored as this one's), or on
-   * this thread between tasks where there is no worker (sweep-run.js). Rejects when an
+   * this thread between tasks where there is no worker (engine-jobs.js). Rejects when an
    * edit changes the scene meanwhile. The result carries `thread`: 'worker' or 'main'.
    */
   sweep(spec, { onProgress = () => {}, budgetMs = 30 } = {}) {
@@ -636,26 +596,14 @@ export class SyngraspApp {
     const s = this.#need();
     const count = this.analysisCount();
     const session = this.#session;
-    const isStale = () => this.#session !== session || this.analysisCount() !== count;
-    const onThread = () =>
-      runSweep(spec, { part: (...args) => this.sweepPart(...args), isStale, onProgress, budgetMs }).then((r) =>
-        Object.assign(r, { thread: 'main' }),
-      );
-    if (!this.#jobs) return onThread();
-    const scene = s.scene_json();
     const { reference, z } = JSON.parse(s.state_json()).synergies;
-    return Promise.resolve(this.#jobs.ready).then((ok) => {
-      if (!ok) return onThread();
-      if (isStale()) throw new Error('the scene changed during the sweep; run it again');
-      this.#sweepJob?.cancel();
-      // An edit during the sweep cancels it at its next progress report.
-      const progress = (p) => (isStale() ? job.cancel() : onProgress(p));
-      const job = this.#jobs.run('sweep', { scene, synergies: { reference, z }, spec }, { onProgress: progress });
-      this.#sweepJob = job;
-      return job.promise.then((r) => {
-        if (isStale()) throw new Error('the scene changed during the sweep; run it again');
-        return Object.assign(r, { thread: 'worker' });
-      });
+    return this.#engineJobs.sweep(spec, {
+      scene: s.scene_json(),
+      synergies: { reference, z },
+      part: (...args) => this.sweepPart(...args),
+      isStale: () => this.#session !== session || this.analysisCount() !== count,
+      onProgress,
+      budgetMs,
     });
   }
 
@@ -666,10 +614,7 @@ export class SyngraspApp {
 
   /** The scene (object) of a candidate of the last planner run, by pregrasp number. */
   candidateScene(pregrasp) {
-    if (!this.#planRun) throw new Error('no planner run');
-    const fromWorker = this.#planScenes?.run === this.#planRun ? this.#planScenes.scenes[pregrasp] : undefined;
-    if (fromWorker !== undefined) return JSON.parse(fromWorker);
-    return JSON.parse(this.#call(() => this.#planRun.candidate_scene(pregrasp)));
+    return this.#engineJobs.candidateScene(pregrasp);
   }
 
   resetView() {
@@ -791,14 +736,13 @@ export class SyngraspApp {
   /** Stops drawing, removes the listeners and frees the wasm handles. */
   destroy() {
     this.#stop();
-    if (!wasm.has_panicked()) {
+    const free = !wasm.has_panicked();
+    if (free) {
       this.#viewer?.destroy();
       this.#session?.free();
-      this.#planRun?.free();
     }
-    this.#jobs?.terminate();
+    this.#engineJobs.destroy({ free });
     this.#viewer = null;
     this.#session = null;
-    this.#planRun = null;
   }
 }

@@ -271,4 +271,35 @@ mod tests {
         assert!(e.contains("ball.ply"), "{e}");
         assert!(mesh_object("bad.obj", b"v 1 2\nf 1 2 3\n", &s).is_err());
     }
+
+    #[test]
+    fn a_robot_hand_opens_within_its_limits_and_a_default_solid_clears_its_collision_shapes() {
+        use crate::synthesis::collide::Detector;
+        use crate::synthesis::CloseOptions;
+        for (name, ..) in robot::BUNDLED {
+            let scene = bundled_scene(name).unwrap();
+            let model = crate::analyze(&scene).unwrap().grasp.model;
+            let q = crate::synthesis::planner::hand_defaults(&model, None).unwrap().q_init;
+            for (i, (&x, &(lo, hi))) in q.iter().zip(&model.limits).enumerate() {
+                assert!(lo <= x && x <= hi, "{name}: q[{i}] = {x} outside [{lo}, {hi}]");
+            }
+            // A mesh object is placed as the sphere. (A cylinder's length keeps the
+            // fingertips' spread along its axis while its radius shrinks, so a hand whose
+            // links cross that axis, the Barrett's, can keep touching it.)
+            for shape in [Shape::Sphere, Shape::Cube] {
+                let p = crate::objects::default_placement(&model, &scene.pose, &q, shape).unwrap();
+                let solid = crate::scene::Solid {
+                    shape,
+                    center: p.center,
+                    size: p.size.clone(),
+                    rotation: p.rotation,
+                    mesh: None,
+                };
+                let opts = CloseOptions::default();
+                let d = Detector::new(&model, &solid, &opts).unwrap();
+                assert!(d.has_shapes(), "{name} closes by its collision shapes");
+                assert!(!d.shapes_within(&scene.pose, &q, 0.0), "{name}: the default {shape:?} touches the open hand");
+            }
+        }
+    }
 }

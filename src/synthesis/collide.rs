@@ -186,4 +186,30 @@ impl<'a> Detector<'a> {
         hits.sort_by_key(|h| h.link);
         hits
     }
+
+    /// Whether any finger link's collision shape is within `margin` (scene units) of the
+    /// object at posture `q` (nq) with the wrist at `pose`: a solid placed there would
+    /// start inside the hand or against it. `false` when no link has shapes.
+    pub fn shapes_within(&self, pose: &Mat4, q: &[Real], margin: Real) -> bool {
+        let Some(obj) = &self.object else { return false };
+        let offsets = self.model.joint_offsets();
+        self.model.fingers.iter().enumerate().any(|(f, finger)| {
+            let Some(link_shapes) = self.shapes.get(f).filter(|l| l.iter().any(|s| !s.is_empty())) else {
+                return false;
+            };
+            let off = offsets.get(f).copied().unwrap_or(0);
+            let qf: Vec<Real> =
+                (0..finger.n_joints()).map(|j| q.get(self.model.q_index(off + j)).copied().unwrap_or(0.0)).collect();
+            let frames = finger.frames(pose, &qf);
+            link_shapes.iter().enumerate().any(|(k, ls)| {
+                let (Some(fr), Some(l), Some(&qk)) = (frames.get(k), finger.links.get(k), qf.get(k)) else {
+                    return false;
+                };
+                let named = fr * l.joint_transform(qk);
+                ls.iter().any(|s| {
+                    obj.contact(&s.shape, &(named * s.local * s.origin), margin).is_some_and(|c| c.distance <= margin)
+                })
+            })
+        })
+    }
 }

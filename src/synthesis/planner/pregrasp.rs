@@ -35,7 +35,7 @@ pub fn hand_size(model: &HandModel) -> Real {
 }
 
 /// The planner defaults of `model` (see the module docs); `scene_q` is the scene's
-/// posture (zeros when `None`).
+/// posture (when `None`: zeros, clamped into the joint limits for a robot description).
 pub fn hand_defaults(model: &HandModel, scene_q: Option<&[Real]>) -> Result<HandDefaults> {
     let nq = model.nq();
     let mut q_init = match scene_q {
@@ -43,6 +43,15 @@ pub fn hand_defaults(model: &HandModel, scene_q: Option<&[Real]>) -> Result<Hand
             model.check_q(q, "q")?;
             q.to_vec()
         }
+        // A robot description's joints may not all reach zero (a thumb's rotation):
+        // its open posture is zero clamped into each joint's limits.
+        None if model.kind == "robot" => model
+            .limits
+            .iter()
+            .map(|&(lo, hi)| if lo <= hi { 0.0f64.clamp(lo, hi) } else { 0.0 })
+            .chain(std::iter::repeat(0.0))
+            .take(nq)
+            .collect(),
         None => vec![0.0; nq],
     };
     let (distance, source) = match model.kind.as_str() {
