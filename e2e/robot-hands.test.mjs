@@ -197,7 +197,11 @@ test('Allegro from the gallery: named joint sliders, visual meshes drawn, a mesh
   assert.ok(closed.contacts.every((c) => typeof c.link_name === 'string'));
   const after = await viewPixels(page);
   await shot(page, 'robot-allegro-closed');
-  assert.ok(after.drawn > withMeshes.drawn * 0.8, 'hand, object and contacts drawn');
+  // The closed hand's meshes still fill a good part of the view (curled fingers cover less
+  // of it than the open ones), with more drawn than the links: the object and the contacts.
+  const seen = `${JSON.stringify(after)} after closing, ${JSON.stringify(withMeshes)} before`;
+  assert.ok(after.link > 0.1 * after.pixels, `the hand's meshes drawn: ${seen}`);
+  assert.ok(after.drawn > after.link + 0.01 * after.pixels, `the object and contacts drawn: ${seen}`);
 
   // Share the link; reopening it gives the same scene and report.
   const url = await page.evaluate(() => window.syngrasp.shareUrl());
