@@ -44,3 +44,32 @@ export async function dragSlider(page, selector, fraction, steps = 12) {
   await page.mouse.move(at(fraction), y, { steps });
   await page.mouse.up();
 }
+
+/**
+ * Runs `tests` ([{name, fn}]) one after another, those whose name contains `filter`, each
+ * within `timeoutMs`; prints "ok"/"FAIL" with the time of each and returns {passed, failed}.
+ */
+export async function runTests(tests, { filter = '', timeoutMs }) {
+  let passed = 0;
+  let failed = 0;
+  for (const { name, fn } of tests.filter((t) => t.name.includes(filter))) {
+    const t0 = Date.now();
+    let timer;
+    try {
+      await Promise.race([
+        fn(),
+        new Promise((_, reject) => {
+          timer = setTimeout(() => reject(new Error(`timed out after ${timeoutMs} ms`)), timeoutMs);
+        }),
+      ]);
+      passed += 1;
+      console.log(`ok   ${name} (${Date.now() - t0} ms)`);
+    } catch (e) {
+      failed += 1;
+      console.log(`FAIL ${name} (${Date.now() - t0} ms)\n     ${String(e?.message).split('\n').join('\n     ')}`);
+    } finally {
+      clearTimeout(timer);
+    }
+  }
+  return { passed, failed };
+}

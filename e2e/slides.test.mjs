@@ -14,7 +14,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { frames, launch } from './lib.mjs';
+import { frames, launch, runTests } from './lib.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const BASE_URL = process.env.BASE_URL;
@@ -389,28 +389,8 @@ test('the 18 closings: every built-in hand on the sphere, cube and cylinder, by 
   await page.context().close();
 });
 
-let passed = 0;
-let failed = 0;
 const started = Date.now();
-for (const { name, fn } of tests.filter((t) => t.name.includes(FILTER))) {
-  const t0 = Date.now();
-  let timer;
-  try {
-    await Promise.race([
-      fn(),
-      new Promise((_, reject) => {
-        timer = setTimeout(() => reject(new Error(`timed out after ${TEST_TIMEOUT_MS} ms`)), TEST_TIMEOUT_MS);
-      }),
-    ]);
-    passed += 1;
-    console.log(`ok   ${name} (${Date.now() - t0} ms)`);
-  } catch (e) {
-    failed += 1;
-    console.log(`FAIL ${name} (${Date.now() - t0} ms)\n     ${String(e?.message).split('\n').join('\n     ')}`);
-  } finally {
-    clearTimeout(timer);
-  }
-}
+const { passed, failed } = await runTests(tests, { filter: FILTER, timeoutMs: TEST_TIMEOUT_MS });
 for (const n of numbers) console.log(`  ${n}`);
 await browser.close();
 console.log(`${((Date.now() - started) / 1000).toFixed(1)} s; ${passed} passed, ${failed} failed`);

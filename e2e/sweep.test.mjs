@@ -8,7 +8,7 @@
 // and "N passed, M failed"; exits 1 on a failure.
 
 import assert from 'node:assert/strict';
-import { dragSlider, frames, launch } from './lib.mjs';
+import { dragSlider, frames, launch, runTests } from './lib.mjs';
 
 const BASE_URL = process.env.BASE_URL;
 const FILTER = process.argv[2] || '';
@@ -268,27 +268,7 @@ test('the planner results are drawn as a scatter of the chosen index against eps
   await page.context().close();
 });
 
-let passed = 0;
-let failed = 0;
-for (const { name, fn } of tests.filter((t) => t.name.includes(FILTER))) {
-  const t0 = Date.now();
-  let timer;
-  try {
-    await Promise.race([
-      fn(),
-      new Promise((_, reject) => {
-        timer = setTimeout(() => reject(new Error(`timed out after ${TEST_TIMEOUT_MS} ms`)), TEST_TIMEOUT_MS);
-      }),
-    ]);
-    passed += 1;
-    console.log(`ok   ${name} (${Date.now() - t0} ms)`);
-  } catch (e) {
-    failed += 1;
-    console.log(`FAIL ${name} (${Date.now() - t0} ms)\n     ${String(e?.message).split('\n').join('\n     ')}`);
-  } finally {
-    clearTimeout(timer);
-  }
-}
+const { passed, failed } = await runTests(tests, { filter: FILTER, timeoutMs: TEST_TIMEOUT_MS });
 await browser.close();
 console.log(`${passed} passed, ${failed} failed`);
 process.exit(failed === 0 ? 0 : 1);
