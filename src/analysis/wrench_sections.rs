@@ -29,6 +29,9 @@
 //! by the polar construction (and may be empty or a single point):
 //! [`WrenchSections::NotForceClosure`] says so and gives no geometry.
 
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
 use crate::analysis::wrench_space::{
     contacts_of_grasp, primitive_wrenches, resolve_inputs, WrenchContact, WrenchOptions, WRENCH_DIM,
 };
@@ -219,11 +222,76 @@ pub fn wrench_sections_of_grasp(
     wrench_sections(&cs, &g.center, mu, g.solid.as_ref().map(|s| s.radius()), opts, sopts)
 }
 
-/// Points closer than `tol` to one already kept are dropped.
+/// The hash of a cell key that is already a mixed `u64` (SipHash, the default, cost more
+/// than the comparisons it saves).
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        let h = (self.0 ^ x).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        self.0 = h ^ (h >> 29);
+    }
+}
+
+/// Points within `tol` (largest coordinate difference) of one already kept are dropped;
+/// the first of each cluster is kept, in input order. The kept points are binned in cubes
+/// of side `2 tol`, so a point is compared only with those of the 8 cubes nearest it
+/// (a 6-D hull has thousands of facets: comparing each with every kept point took most of
+/// the inset's time).
 fn merged(points: impl Iterator<Item = Vec3>, tol: Real) -> Vec<Vec3> {
     let mut out: Vec<Vec3> = Vec::new();
+    if !(tol.is_finite() && tol > 0.0) {
+        for p in points {
+            if !out.iter().any(|q| (q - p).amax() <= tol) {
+                out.push(p);
+            }
+        }
+        return out;
+    }
+    const NONE: u32 = u32::MAX;
+    // Cubes of side 2 tol: the points within tol of p lie in the cube of p or in its
+    // neighbour towards p's nearer face, along each axis (2 x 2 x 2 cubes).
+    let side = 2.0 * tol;
+    // Cells far apart may share a key: harmless, the distances decide.
+    let key = |c: [i64; 3]| {
+        (c[0] as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            ^ (c[1] as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f)
+            ^ (c[2] as u64).wrapping_mul(0x1656_67b1_9e37_79f9)
+    };
+    // The kept points of each key as a linked list: its first in `head`, the rest by `next`.
+    let mut head: HashMap<u64, u32, BuildHasherDefault<CellHasher>> = HashMap::default();
+    let mut next: Vec<u32> = Vec::new();
     for p in points {
-        if !out.iter().any(|q| (q - p).amax() <= tol) {
+        let scaled = [0, 1, 2].map(|k| p[k] / side);
+        let c = scaled.map(|x| x.floor() as i64);
+        let toward = [0, 1, 2].map(|k| if scaled[k] - (c[k] as Real) < 0.5 { -1 } else { 1 });
+        let mut near = false;
+        'search: for dx in [0, toward[0]] {
+            for dy in [0, toward[1]] {
+                for dz in [0, toward[2]] {
+                    let mut at = head.get(&key([c[0] + dx, c[1] + dy, c[2] + dz])).copied().unwrap_or(NONE);
+                    while at != NONE {
+                        if (out[at as usize] - p).amax() <= tol {
+                            near = true;
+                            break 'search;
+                        }
+                        at = next[at as usize];
+                    }
+                }
+            }
+        }
+        if !near {
+            let id = out.len() as u32;
+            next.push(head.insert(key(c), id).unwrap_or(NONE));
             out.push(p);
         }
     }
@@ -335,6 +403,38 @@ mod tests {
     fn restricted(h: &ConvexHull, kind: SectionKind) -> Vec<(Vec3, Real)> {
         let o = kind.offset();
         h.facets.iter().map(|f| (Vec3::new(f.normal[o], f.normal[o + 1], f.normal[o + 2]), f.offset)).collect()
+    }
+
+    #[test]
+    fn merging_by_cubes_keeps_what_comparing_with_every_kept_point_keeps() {
+        let naive = |pts: &[Vec3], tol: Real| {
+            let mut out: Vec<Vec3> = Vec::new();
+            for p in pts {
+                if !out.iter().any(|q| (q - p).amax() <= tol) {
+                    out.push(*p);
+                }
+            }
+            out
+        };
+        let mut rng = SplitMix64::new(7);
+        for round in 0..20 {
+            // Clusters of near-duplicates (some just inside tol, some just outside) around
+            // random centres, including negative coordinates and cube boundaries.
+            let tol = 10f64.powi(-(round % 6) - 3);
+            let mut pts = vec![];
+            for _ in 0..60 {
+                let c = Vec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 4.0;
+                for _ in 0..5 {
+                    let spread = if rng.next_f64() < 0.5 { 0.9 } else { 3.0 };
+                    let d = Vec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5);
+                    pts.push(c + d * (2.0 * spread * tol));
+                }
+            }
+            let fast = merged(pts.iter().copied(), tol);
+            assert_eq!(fast, naive(&pts, tol), "round {round}");
+            assert!(fast.len() < pts.len() && fast.len() > 60, "round {round}: {} kept", fast.len());
+        }
+        assert_eq!(merged([Vec3::x(), Vec3::x(), Vec3::y()].into_iter(), 0.0).len(), 2);
     }
 
     #[test]
