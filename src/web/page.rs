@@ -51,7 +51,7 @@ pub fn hand_file_scene(text: &str) -> Result<String, JsError> {
 /// "nq", "fingers"}]` (`robot_hands::bundled`).
 #[wasm_bindgen]
 pub fn bundled_robot_hands() -> Result<String, JsError> {
-    robot_hands::bundled().map(|l| serde_json::json!(l).to_string()).map_err(js_error)
+    robot_hands::bundled().map(|l| serde_json::to_string(&l).unwrap_or_default()).map_err(js_error)
 }
 
 /// The scene (JSON text) of bundled robot hand `name` (or its path) at its default
@@ -83,9 +83,14 @@ pub fn mesh_object(file: &str, bytes: &[u8], scene_json: &str) -> Result<String,
 /// `{"description_bytes", "mesh_bytes"}` (`limits`; `robot-hands.md`, "Limits").
 #[wasm_bindgen]
 pub fn robot_limits() -> String {
-    serde_json::json!({
-        "description_bytes": crate::limits::MAX_DESCRIPTION_BYTES,
-        "mesh_bytes": crate::limits::MAX_MESH_BYTES,
-    })
-    .to_string()
+    #[derive(serde::Serialize)]
+    struct RobotLimits {
+        description_bytes: usize,
+        mesh_bytes: usize,
+    }
+    let limits = RobotLimits {
+        description_bytes: crate::limits::MAX_DESCRIPTION_BYTES,
+        mesh_bytes: crate::limits::MAX_MESH_BYTES,
+    };
+    serde_json::to_string(&limits).unwrap_or_default()
 }

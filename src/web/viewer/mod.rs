@@ -378,34 +378,61 @@ impl Viewer {
     /// regions as fractions of the frame's width and height from its lower-left corner
     /// (`on` false and no panels while the `wrench_space` layer is off).
     pub fn wrench_inset_json(&self) -> String {
+        #[derive(serde::Serialize)]
+        struct Panel {
+            label: &'static str,
+            left: f64,
+            bottom: f64,
+            size_x: f64,
+            size_y: f64,
+        }
+        #[derive(serde::Serialize)]
+        struct InsetView<'a> {
+            on: bool,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            force_closure: Option<bool>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            epsilon: Option<f64>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            torque_scale: Option<Option<f64>>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            note: Option<&'a Option<String>>,
+            panels: Vec<Panel>,
+        }
         let Some(inset) = &self.inset else {
-            return json_text(&serde_json::json!({ "on": false, "panels": [] }));
+            let off = InsetView {
+                on: false,
+                force_closure: None,
+                epsilon: None,
+                torque_scale: None,
+                note: None,
+                panels: vec![],
+            };
+            return json_text(&off);
         };
         let i = &inset.info;
         let (w, h) = (f64::from(self.width.max(1)), f64::from(self.height.max(1)));
         let regions = inset::Inset::regions(Viewport::new_at_origo(self.width.max(1), self.height.max(1)));
-        let panels: Vec<serde_json::Value> = i
+        let panels = i
             .panels
             .iter()
             .zip(regions)
-            .map(|(p, [x, y, sx, sy])| {
-                serde_json::json!({
-                    "label": p.label,
-                    "left": f64::from(x) / w,
-                    "bottom": f64::from(y) / h,
-                    "size_x": f64::from(sx) / w,
-                    "size_y": f64::from(sy) / h,
-                })
+            .map(|(p, [x, y, sx, sy])| Panel {
+                label: p.label,
+                left: f64::from(x) / w,
+                bottom: f64::from(y) / h,
+                size_x: f64::from(sx) / w,
+                size_y: f64::from(sy) / h,
             })
             .collect();
-        json_text(&serde_json::json!({
-            "on": true,
-            "force_closure": i.force_closure,
-            "epsilon": i.epsilon,
-            "torque_scale": i.torque_scale,
-            "note": i.note,
-            "panels": panels,
-        }))
+        json_text(&InsetView {
+            on: true,
+            force_closure: Some(i.force_closure),
+            epsilon: Some(i.epsilon),
+            torque_scale: Some(i.torque_scale),
+            note: Some(&i.note),
+            panels,
+        })
     }
 
     /// Which layers are on, `{object: true, normals: true, ...}` (`layers::LayerStates`).

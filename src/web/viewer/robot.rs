@@ -67,8 +67,14 @@ impl VisualMeshes {
         let drawn = self.complete();
         let triangles: usize =
             if drawn { self.placed.iter().filter_map(|p| self.triangles.get(&p.file)).sum() } else { 0 };
-        serde_json::json!({ "needed": self.needed, "loaded": loaded, "drawn": drawn, "triangles": triangles })
-            .to_string()
+        #[derive(serde::Serialize)]
+        struct Status<'a> {
+            needed: &'a [String],
+            loaded: Vec<&'a String>,
+            drawn: bool,
+            triangles: usize,
+        }
+        serde_json::to_string(&Status { needed: &self.needed, loaded, drawn, triangles }).unwrap_or_default()
     }
 
     pub(super) fn set_draft(&mut self, context: &Context, draft: bool) {
