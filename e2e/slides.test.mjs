@@ -29,14 +29,13 @@ if (!BASE_URL) {
 }
 fs.mkdirSync(OUT, { recursive: true });
 
-const PLAN_SCENE = {
-  version: 1,
-  hand: { model: 'three_fingered' },
-  object: { shape: 'cube', center: [-10, 60, -40], size: 50 },
-};
+// The paradigmatic hand (20 joints, five fingers) on the sphere the engine places: each
+// pregrasp costs several times the three-fingered hand's, so that a run of PLAN_N is
+// still going when Cancel is clicked on a fast machine.
+const PLAN_SCENE = { version: 1, hand: { model: 'paradigmatic' }, object: { shape: 'sphere' } };
 
 /** Pregrasps of the run whose frames are counted: the most the planner takes, so that it
- * is still running after the two half-second counts on a fast machine. */
+ * is still running after the two half-second counts and the Cancel click. */
 const PLAN_N = 10_000;
 
 const browser = await launch();
