@@ -104,6 +104,17 @@ pub enum Job {
     Close { scene: Box<Scene>, opts: crate::synthesis::CloseOptions, synergy: bool },
 }
 
+impl Job {
+    /// The key of the job's result in its output record.
+    pub fn output_key(&self) -> &'static str {
+        match self {
+            Job::Analyze(_) => "report",
+            Job::Plan(..) => "plan",
+            Job::Close { .. } => "scene",
+        }
+    }
+}
+
 /// A parsed input line: its id and its job (or why it has none).
 #[derive(Debug, Clone)]
 pub struct Record {
@@ -254,10 +265,10 @@ pub struct Output {
 /// Runs a job.
 pub fn run_job(job: &Job) -> Result<Output> {
     match job {
-        Job::Analyze(scene) => Ok(Output { key: "report", json: crate::report::analyze(scene)?.to_json() }),
+        Job::Analyze(scene) => Ok(Output { key: job.output_key(), json: crate::report::analyze(scene)?.to_json() }),
         Job::Plan(scene, opts) => {
             let p = crate::synthesis::plan(scene, (**opts).clone())?;
-            Ok(Output { key: "plan", json: p.to_json().to_string() })
+            Ok(Output { key: job.output_key(), json: p.to_json().to_string() })
         }
         Job::Close { scene, opts, synergy } => {
             use crate::synthesis::CloseMode;
@@ -273,9 +284,42 @@ pub fn run_job(job: &Job) -> Result<Output> {
                 CloseMode::Joints
             };
             let (s, _) = crate::synthesis::close_scene(scene, &mode, opts)?;
-            Ok(Output { key: "scene", json: s.to_json() })
+            Ok(Output { key: job.output_key(), json: s.to_json() })
         }
     }
+}
+
+/// Whether a result kept to `keys` shows anything of the wrench space: its section
+/// (`wrench_space...`) or its warnings (`warnings`, `warnings.wrench_space`).
+pub fn keys_show_wrench_space(keys: &[KeyPath]) -> bool {
+    keys.iter().any(|k| match k.0.as_slice() {
+        [first, ..] if first == "wrench_space" => true,
+        [first] => first == "warnings",
+        [first, second, ..] => first == "warnings" && second == "wrench_space",
+        [] => false,
+    })
+}
+
+/// Runs a job and keeps only `keys` of its result (all of it when `None`). An analysis
+/// whose kept keys show nothing of the wrench space does not compute it (its 6-D hull is
+/// most of a report's time, and no other key depends on it): the kept numbers are those
+/// of the whole report.
+pub fn run_job_keeping(job: &Job, keys: Option<&[KeyPath]>) -> Result<Output> {
+    let Some(keys) = keys else {
+        return run_job(job);
+    };
+    let value = match job {
+        Job::Analyze(scene) => {
+            let opts = crate::analysis::Options { wrench_space: keys_show_wrench_space(keys), ..Default::default() };
+            crate::report::analyze_with(scene, &opts)?.to_value()
+        }
+        _ => {
+            let out = run_job(job)?;
+            serde_json::from_str::<Value>(&out.json)
+                .map_err(|e| Error::numerical("report", format!("cannot re-read the result: {e}")))?
+        }
+    };
+    Ok(Output { key: job.output_key(), json: filter_keys(&value, keys).to_string() })
 }
 
 /// Puts the path of an error found while running a job where the field is in the line:
@@ -309,18 +353,10 @@ pub fn output_line(rec: &Record, keys: Option<&[KeyPath]>) -> String {
 /// Runs a record: its output line and whether it is an error record.
 pub fn output(rec: &Record, keys: Option<&[KeyPath]>) -> (String, bool) {
     let id = rec.id.to_string();
-    let result = rec.job.as_ref().map_err(Clone::clone).and_then(|job| run_job(job).map_err(|e| located(e, rec)));
+    let result =
+        rec.job.as_ref().map_err(Clone::clone).and_then(|job| run_job_keeping(job, keys).map_err(|e| located(e, rec)));
     match result {
-        Ok(out) => match keys {
-            None => (format!("{{\"id\":{id},\"{}\":{}}}", out.key, out.json), false),
-            Some(keys) => match serde_json::from_str::<Value>(&out.json) {
-                Ok(v) => (format!("{{\"id\":{id},\"{}\":{}}}", out.key, filter_keys(&v, keys)), false),
-                Err(e) => (
-                    error_line(&id, &Error::numerical("report", format!("cannot re-read the result: {e}")), rec.line),
-                    true,
-                ),
-            },
-        },
+        Ok(out) => (format!("{{\"id\":{id},\"{}\":{}}}", out.key, out.json), false),
         Err(e) => (error_line(&id, &e, rec.line), true),
     }
 }
@@ -732,6 +768,32 @@ mod tests {
         assert_eq!(filter_keys(&v, &keys), json!({"a": 1, "b": {"c": 2}, "e": {"1": 20}, "x": {"y": null}}));
         assert!(parse_keys(" , ").is_err());
         assert_eq!(parse_keys("a..b").unwrap_err().path(), Some("keys"));
+    }
+
+    #[test]
+    fn keys_that_show_no_wrench_space_skip_it_and_keep_the_whole_reports_numbers() {
+        let shows = |k: &str| keys_show_wrench_space(&parse_keys(k).unwrap());
+        assert!(shows("quality,wrench_space.epsilon_l1"));
+        assert!(shows("wrench_space"));
+        assert!(shows("warnings"));
+        assert!(shows("nc,warnings.wrench_space"));
+        assert!(!shows("quality,warnings.maps,contact_forces.lambda,wrench,G.0"));
+        let keys =
+            parse_keys("nc,quality,quality_JS,contact_forces,grasp_stiffness,warnings.maps,warnings.quality").unwrap();
+        let scene: Value = serde_json::from_str(&crate::bench::reference_scene().unwrap().to_json()).unwrap();
+        let mut two = scene.clone();
+        // Two contacts: a rank-deficient G, warnings in the kept sections.
+        two["contacts"].as_array_mut().unwrap().truncate(2);
+        for scene in [scene, two] {
+            let line = json!({ "id": 1, "scene": scene }).to_string();
+            let rec = parse_line(&line, 1);
+            let job = rec.job.as_ref().unwrap();
+            let whole: Value = serde_json::from_str(&run_job(job).unwrap().json).unwrap();
+            assert!(whole["wrench_space"].is_object(), "the whole report has the wrench space");
+            let kept: Value = serde_json::from_str(&output_line(&rec, Some(&keys))).unwrap();
+            assert_eq!(kept["report"], filter_keys(&whole, &keys), "{line}");
+            assert!(kept["report"]["quality"].is_object());
+        }
     }
 
     #[test]

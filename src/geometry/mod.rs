@@ -2,3 +2,4 @@
 //! ([`hull`]), on which the wrench-space quality is built.
 
 pub mod hull;
+pub(crate) mod ridges;

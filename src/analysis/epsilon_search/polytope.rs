@@ -4,6 +4,7 @@
 use super::support::SupportFunction;
 use super::{add_to, dot, sub, EpsilonOptions, EpsilonResult, Wrench, D};
 use crate::error::{Error, Result};
+use crate::geometry::ridges::RidgeTable;
 use crate::math::Real;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -114,11 +115,11 @@ impl Polytope {
         dot(&self.normal[f], p) - self.offset[f]
     }
 
-    /// Adds the facet through `verts` (sorted here), oriented away from the interior point.
-    /// `hint`: a candidate normal, used when every vertex lies on its plane to `tiny`
-    /// (otherwise, and without one, the plane is fitted to the vertices).
-    fn add(&mut self, mut verts: [u32; D], hint: Option<Wrench>) -> std::result::Result<usize, &'static str> {
-        verts.sort_unstable();
+    /// Adds the facet through `verts` (in increasing order), oriented away from the
+    /// interior point. `hint`: a candidate normal, used when every vertex lies on its plane
+    /// to `tiny` (otherwise, and without one, the plane is fitted to the vertices).
+    fn add(&mut self, verts: [u32; D], hint: Option<Wrench>) -> std::result::Result<usize, &'static str> {
+        debug_assert!(verts.windows(2).all(|w| w[0] < w[1]));
         let fits = |h: &Wrench| -> Option<Wrench> {
             let n = dot(h, h).sqrt();
             if !(n.is_finite() && n > 0.0) {
@@ -261,7 +262,7 @@ pub(super) fn search(
     let mut stamp = 0u32;
     let mut horizon: Vec<(usize, usize)> = vec![];
     let mut new_ids: Vec<usize> = vec![];
-    let mut ridges: Vec<(u128, u32, u8)> = vec![];
+    let mut ridges: RidgeTable<{ D - 2 }> = RidgeTable::default();
     loop {
         let Some(ByOffset(d, f)) = heap.pop() else {
             return Err(numerical("no facet left"));
@@ -358,8 +359,11 @@ pub(super) fn search(
         new_ids.clear();
         for &(g0, k) in &horizon {
             let g = poly.nbr[g0][k] as usize;
-            let mut vs = poly.verts[g0];
-            vs[k] = p;
+            // The ridge's vertices (g0's without vertex k) and p, the largest id, last.
+            let old = poly.verts[g0];
+            let mut vs = [p; D];
+            vs[..k].copy_from_slice(&old[..k]);
+            vs[k..D - 1].copy_from_slice(&old[k + 1..]);
             // The plane through the ridge and p: hf n_g - hg n_f vanishes on both facets'
             // common vertices and at p (hf, hg the heights of p above f and g).
             let (hf, hg) = (poly.height(g0, &s), poly.height(g, &s));
@@ -373,29 +377,21 @@ pub(super) fn search(
         }
         // Link the new facets through their ridges containing p: the key of the ridge
         // opposite vertex k (k < D - 1) is the other four vertex ids; each occurs twice.
-        ridges.clear();
+        ridges.begin(new_ids.len() * (D - 1));
         for &id in &new_ids {
             let vs = poly.verts[id];
             for k in 0..D - 1 {
-                let key = vs[..D - 1]
-                    .iter()
-                    .enumerate()
-                    .filter(|&(i, _)| i != k)
-                    .fold(0u128, |acc, (_, &v)| acc << 32 | v as u128);
-                ridges.push((key, id as u32, k as u8));
+                let mut key = [0u32; D - 2];
+                key[..k].copy_from_slice(&vs[..k]);
+                key[k..].copy_from_slice(&vs[k + 1..D - 1]);
+                if let Some((other, slot)) = ridges.meet_in_pairs(key, id as u32, k as u8) {
+                    poly.nbr[id][k] = other;
+                    poly.nbr[other as usize][slot as usize] = id as u32;
+                }
             }
         }
-        ridges.sort_unstable_by_key(|r| r.0);
-        if !ridges.len().is_multiple_of(2) {
+        if new_ids.iter().any(|&id| poly.nbr[id].contains(&NONE)) {
             return Err(numerical("unmatched ridge"));
-        }
-        for pair in ridges.chunks(2) {
-            let ((ka, fa, sa), (kb, fb, sb)) = (pair[0], pair[1]);
-            if ka != kb {
-                return Err(numerical("unmatched ridge"));
-            }
-            poly.nbr[fa as usize][sa as usize] = fb;
-            poly.nbr[fb as usize][sb as usize] = fa;
         }
         for &g in &visible {
             poly.alive[g] = false;

@@ -4,10 +4,12 @@
 //! Storage is fixed-size per point and per facet ([`Pt`], `[u32; MAX_HULL_DIM]`) in flat
 //! arenas; the outside set of a facet is a linked list through the points (each point is
 //! in at most one list, assigned once and moved only when its facet is removed), and the
-//! new facets are linked among themselves through a hash table of their ridges.
+//! new facets are linked among themselves through a hash table of their ridges
+//! ([`crate::geometry::ridges::RidgeTable`]).
 
 use super::facet::{hyperplane, Pt, NONE};
 use super::{dot, HullError, MAX_HULL_DIM};
+use crate::geometry::ridges::{RidgeTable, NO_VERTEX};
 use crate::math::Real;
 
 const M: usize = MAX_HULL_DIM;
@@ -19,16 +21,6 @@ pub(super) struct Built {
     pub(super) normal: Vec<Pt>,
     pub(super) offset: Vec<Real>,
     pub(super) interior: Pt,
-}
-
-/// An entry of the ridge table: the ridge's vertices, the new facet and its slot
-/// (`facet == NONE` once matched).
-#[derive(Clone, Copy)]
-struct Ridge {
-    stamp: u32,
-    key: [u32; M],
-    facet: u32,
-    slot: u8,
 }
 
 /// Facets under construction.
@@ -236,7 +228,7 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
     let mut horizon: Vec<(usize, usize)> = vec![];
     let mut new_ids: Vec<usize> = vec![];
     let mut orphans: Vec<u32> = vec![];
-    let mut table: Vec<Ridge> = vec![];
+    let mut ridges: RidgeTable<M> = RidgeTable::default();
     while let Some(f0) = queue.pop() {
         if !fs.alive[f0] || fs.head[f0] == NONE {
             continue;
@@ -294,50 +286,28 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
         }
         // Link the new facets among themselves through their ridges containing p: the
         // key of the ridge opposite vertex `v != p` is the facet's other vertices without
-        // p (sorted, as the facet's); each key occurs twice. An open-addressing table,
-        // reused from step to step (an entry is live when it carries the step's stamp).
-        let want = (new_ids.len() * (d - 1) * 2).next_power_of_two().max(16);
-        if table.len() < want {
-            table = vec![Ridge { stamp: 0, key: [NONE; M], facet: NONE, slot: 0 }; want];
-        }
-        let mask = table.len() - 1;
-        let bits = table.len().trailing_zeros();
+        // p (sorted, as the facet's); each key occurs twice.
+        ridges.begin(new_ids.len() * (d - 1));
         for &a in &new_ids {
             for j in 0..d {
                 let v = fs.verts[a][j];
                 if v == p as u32 {
                     continue;
                 }
-                let mut key = [NONE; M];
+                let mut key = [NO_VERTEX; M];
                 let mut m = 0;
-                let mut hash: u64 = 0x9e37_79b9_7f4a_7c15;
                 for &w in &fs.verts[a][..D] {
                     if w != v && w != p as u32 {
                         key[m] = w;
                         m += 1;
-                        hash = (hash ^ w as u64).wrapping_mul(0x0100_0000_01b3);
                     }
                 }
-                // The high bits of a multiplicative hash (the low bits of a product only
-                // depend on the low bits of its factors).
-                let mut at = (hash.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - bits)) as usize;
-                loop {
-                    let e = &mut table[at];
-                    if e.stamp != stamp {
-                        *e = Ridge { stamp, key, facet: a as u32, slot: j as u8 };
-                        break;
-                    }
-                    if e.key == key {
-                        if e.facet == NONE {
-                            return Err(HullError::Degenerate { why: "unmatched ridge" });
-                        }
-                        let (b, sb) = (e.facet as usize, e.slot as usize);
-                        e.facet = NONE;
-                        fs.nbr[a][j] = b as u32;
-                        fs.nbr[b][sb] = a as u32;
-                        break;
-                    }
-                    at = (at + 1) & mask;
+                let met = ridges
+                    .meet(key, a as u32, j as u8)
+                    .map_err(|_| HullError::Degenerate { why: "unmatched ridge" })?;
+                if let Some((b, sb)) = met {
+                    fs.nbr[a][j] = b;
+                    fs.nbr[b as usize][sb as usize] = a as u32;
                 }
             }
         }
