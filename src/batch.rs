@@ -289,28 +289,59 @@ pub fn run_job(job: &Job) -> Result<Output> {
     }
 }
 
-/// Whether a result kept to `keys` shows anything of the wrench space: its section
-/// (`wrench_space...`) or its warnings (`warnings`, `warnings.wrench_space`).
-pub fn keys_show_wrench_space(keys: &[KeyPath]) -> bool {
-    keys.iter().any(|k| match k.0.as_slice() {
-        [first, ..] if first == "wrench_space" => true,
-        [first] => first == "warnings",
-        [first, second, ..] => first == "warnings" && second == "wrench_space",
-        [] => false,
-    })
+/// What of the wrench space a result kept to some keys shows ([`wrench_space_shown`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct WrenchSpaceShown {
+    /// Any of it: an analysis computes the wrench space (force closure and the L1
+    /// epsilon at least).
+    pub any: bool,
+    /// The L-infinity epsilon (`wrench_space.epsilon_linf...`).
+    pub linf: bool,
+    /// The volume of the L1 wrench space (`wrench_space.volume_l1`).
+    pub volume: bool,
+}
+
+/// What of the wrench space a result kept to `keys` shows: all of it for `wrench_space`,
+/// `warnings` and `warnings.wrench_space` (the warnings say what was computed).
+pub fn wrench_space_shown(keys: &[KeyPath]) -> WrenchSpaceShown {
+    const ALL: WrenchSpaceShown = WrenchSpaceShown { any: true, linf: true, volume: true };
+    let mut shown = WrenchSpaceShown::default();
+    for k in keys {
+        let segments: Vec<&str> = k.0.iter().map(String::as_str).collect();
+        match segments.as_slice() {
+            ["wrench_space"] | ["warnings"] | ["warnings", "wrench_space", ..] => return ALL,
+            ["wrench_space", "epsilon_linf", ..] => {
+                shown.any = true;
+                shown.linf = true;
+            }
+            ["wrench_space", "volume_l1", ..] => {
+                shown.any = true;
+                shown.volume = true;
+            }
+            ["wrench_space", ..] => shown.any = true,
+            _ => {}
+        }
+    }
+    shown
 }
 
 /// Runs a job and keeps only `keys` of its result (all of it when `None`). An analysis
-/// whose kept keys show nothing of the wrench space does not compute it (its 6-D hull is
-/// most of a report's time, and no other key depends on it): the kept numbers are those
-/// of the whole report.
+/// computes only the part of the wrench space its kept keys show (its 6-D hull and the
+/// L-infinity bound are most of a report's time, and no other key depends on them): the
+/// kept numbers are those of the whole report.
 pub fn run_job_keeping(job: &Job, keys: Option<&[KeyPath]>) -> Result<Output> {
     let Some(keys) = keys else {
         return run_job(job);
     };
     let value = match job {
         Job::Analyze(scene) => {
-            let opts = crate::analysis::Options { wrench_space: keys_show_wrench_space(keys), ..Default::default() };
+            let shown = wrench_space_shown(keys);
+            let opts = crate::analysis::Options {
+                wrench_space: shown.any,
+                wrench_space_linf: shown.linf,
+                wrench_space_volume: shown.volume,
+                ..Default::default()
+            };
             crate::report::analyze_with(scene, &opts)?.to_value()
         }
         _ => {
@@ -772,15 +803,37 @@ mod tests {
 
     #[test]
     fn keys_that_show_no_wrench_space_skip_it_and_keep_the_whole_reports_numbers() {
-        let shows = |k: &str| keys_show_wrench_space(&parse_keys(k).unwrap());
-        assert!(shows("quality,wrench_space.epsilon_l1"));
-        assert!(shows("wrench_space"));
-        assert!(shows("warnings"));
-        assert!(shows("nc,warnings.wrench_space"));
-        assert!(!shows("quality,warnings.maps,contact_forces.lambda,wrench,G.0"));
-        let keys =
-            parse_keys("nc,quality,quality_JS,contact_forces,grasp_stiffness,warnings.maps,warnings.quality").unwrap();
-        let scene: Value = serde_json::from_str(&crate::bench::reference_scene().unwrap().to_json()).unwrap();
+        let shown = |k: &str| {
+            let s = wrench_space_shown(&parse_keys(k).unwrap());
+            (s.any, s.linf, s.volume)
+        };
+        assert_eq!(shown("quality,wrench_space.epsilon_l1"), (true, false, false));
+        assert_eq!(shown("wrench_space.epsilon_l1,wrench_space.epsilon_linf.upper"), (true, true, false));
+        assert_eq!(shown("wrench_space.volume_l1"), (true, false, true));
+        assert_eq!(shown("wrench_space"), (true, true, true));
+        assert_eq!(shown("warnings"), (true, true, true));
+        assert_eq!(shown("nc,warnings.wrench_space"), (true, true, true));
+        assert_eq!(shown("quality,warnings.maps,contact_forces.lambda,wrench,G.0"), (false, false, false));
+        let without = "nc,quality,quality_JS,contact_forces,grasp_stiffness,warnings.maps,warnings.quality";
+        let l1 = "wrench_space.force_closure,wrench_space.epsilon_l1,wrench_space.affine_dim,quality";
+        let volume = "wrench_space.epsilon_l1,wrench_space.volume_l1";
+        let linf = "wrench_space.epsilon_l1,wrench_space.epsilon_linf";
+        let all_keys = [without, l1, volume, linf].map(|k| parse_keys(k).unwrap());
+        // Without the L-infinity epsilon the report keeps the rest and brackets it trivially.
+        let reference = crate::bench::reference_scene().unwrap();
+        let opts =
+            crate::analysis::Options { wrench_space_linf: false, wrench_space_volume: false, ..Default::default() };
+        let (part, whole) =
+            (crate::report::analyze_with(&reference, &opts).unwrap(), crate::report::analyze(&reference).unwrap());
+        let (p, w) = (part.wrench_space.as_ref().unwrap(), whole.wrench_space.as_ref().unwrap());
+        assert!(w.force_closure && p.force_closure);
+        assert_eq!((p.epsilon_l1, p.affine_dim), (w.epsilon_l1, w.affine_dim));
+        assert!(p.volume_l1.is_nan() && w.volume_l1 > 0.0);
+        assert_eq!(p.epsilon_linf.method, "NotComputed");
+        assert_eq!((p.epsilon_linf.lower, p.epsilon_linf.upper), (w.epsilon_l1, 5.0 * w.epsilon_l1));
+        assert!(p.epsilon_linf.lower <= w.epsilon_linf.lower && w.epsilon_linf.upper <= p.epsilon_linf.upper);
+        assert_ne!(w.epsilon_linf.method, "NotComputed");
+        let scene: Value = serde_json::from_str(&reference.to_json()).unwrap();
         let mut two = scene.clone();
         // Two contacts: a rank-deficient G, warnings in the kept sections.
         two["contacts"].as_array_mut().unwrap().truncate(2);
@@ -790,9 +843,11 @@ mod tests {
             let job = rec.job.as_ref().unwrap();
             let whole: Value = serde_json::from_str(&run_job(job).unwrap().json).unwrap();
             assert!(whole["wrench_space"].is_object(), "the whole report has the wrench space");
-            let kept: Value = serde_json::from_str(&output_line(&rec, Some(&keys))).unwrap();
-            assert_eq!(kept["report"], filter_keys(&whole, &keys), "{line}");
-            assert!(kept["report"]["quality"].is_object());
+            for keys in &all_keys {
+                let kept: Value = serde_json::from_str(&output_line(&rec, Some(keys))).unwrap();
+                assert_eq!(kept["report"], filter_keys(&whole, keys), "{line}");
+                assert!(kept["report"].as_object().is_some_and(|r| !r.is_empty()));
+            }
         }
     }
 

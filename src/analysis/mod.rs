@@ -134,6 +134,14 @@ pub struct Options {
     /// report. Its 6-D convex hull costs a few milliseconds, so the page turns it off while
     /// a slider is being dragged and on again when it is released.
     pub wrench_space: bool,
+    /// Within the wrench space, find the L-infinity epsilon (its bound costs about half of
+    /// the wrench space). Off, it is only bracketed by `[eps1, nc eps1]` (method
+    /// `NotComputed`, with a warning); the rest of the report is unchanged.
+    pub wrench_space_linf: bool,
+    /// Within the wrench space, compute the volume of the L1 wrench space (its full 6-D
+    /// hull, most of the rest). Off, `volume_l1` is `null` (with a warning); with the
+    /// L-infinity epsilon off too, no hull is built.
+    pub wrench_space_volume: bool,
 }
 
 impl Default for Options {
@@ -145,6 +153,8 @@ impl Default for Options {
             quality_rcond_min: 1e-10,
             subspace_rtol: 1e-9,
             wrench_space: true,
+            wrench_space_linf: true,
+            wrench_space_volume: true,
         }
     }
 }

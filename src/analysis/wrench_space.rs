@@ -63,6 +63,13 @@ pub struct WrenchOptions {
     pub exact_cones: bool,
     /// Edges of the inscribed / circumscribed polygons used for that bracket.
     pub exact_cone_edges: usize,
+    /// Compute the volume of the L1 wrench space (the full 6-D hull). When off, and no
+    /// sampled bound needs the hull's facet normals, the hull is not built and
+    /// [`WrenchQuality::volume_l1`] is NaN.
+    pub volume: bool,
+    /// Find the L-infinity epsilon at all. When off it is [`LinfMethod::NotComputed`]: only
+    /// the bracket every force-closure grasp has, `[eps1, nc eps1]`, at no cost.
+    pub linf: bool,
     /// Compute the L-infinity epsilon exactly (hull of the Minkowski sum) only when the
     /// sum has at most this many points `(k + 1)^nc`; otherwise give bounds.
     pub linf_max_points: usize,
@@ -101,6 +108,8 @@ impl Default for WrenchOptions {
             force_closure_tol: 1e-9,
             exact_cones: true,
             exact_cone_edges: 16,
+            volume: true,
+            linf: true,
             linf_max_points: 750,
             support_samples: 2000,
             support_seeds: None,
@@ -178,6 +187,9 @@ pub enum LinfMethod {
     SupportSearch,
     /// Not force closure: 0.
     NotForceClosure,
+    /// Not asked for ([`WrenchOptions::linf`] off): `lower = eps1`, `upper = nc eps1`
+    /// (each contact's set lies in the L1 set, so their sum lies in `nc` times it).
+    NotComputed,
 }
 
 /// The L-infinity epsilon: exact or bracketed.
@@ -215,7 +227,8 @@ pub struct WrenchQuality {
     pub epsilon_l1: Real,
     /// Epsilon of the L-infinity wrench space.
     pub epsilon_linf: LinfEpsilon,
-    /// 6-D volume of the L1 wrench space (0 when it is flat).
+    /// 6-D volume of the L1 wrench space (0 when it is flat; NaN when not asked for,
+    /// [`WrenchOptions::volume`]).
     pub volume_l1: Real,
     /// Exact-cone bracket, when [`WrenchOptions::exact_cones`].
     pub exact_cones: Option<ExactConeEpsilon>,
@@ -357,21 +370,30 @@ pub fn wrench_quality(
     let k = opts.cone_edges;
     let mut warnings = vec![];
     let w = primitive_wrenches(&cs, center, mu, k, rho, 1.0);
-    let l1 = epsilon_of_points(&w, opts, true, &mut warnings)?;
-    let scale = wrench_scale(&w);
-    let fc = l1.affine_dim == WRENCH_DIM && l1.depth > opts.force_closure_tol * scale;
-    let eps1 = if fc { l1.depth } else { 0.0 };
+    // Force closure and the L1 epsilon by the expanding polytope (as the planner and the
+    // page's drags find them); the full hull only where its volume or its facet normals
+    // (the seeds of the sampled bounds) are wanted.
+    let l1 = epsilon_search::epsilon_l1(&w, &search_options(opts))?;
+    let fc = l1.force_closure;
+    let eps1 = if fc { l1.epsilon } else { 0.0 };
+    let linf_bounds = fc && opts.linf && !minkowski_affordable(cs.len(), k, opts);
+    let seeds_wanted = opts.method == EpsilonMethod::Hull && (opts.exact_cones || linf_bounds);
+    let hull =
+        if opts.volume || seeds_wanted { Some(epsilon_of_points(&w, opts, opts.volume, &mut warnings)?) } else { None };
+    let normals = hull.as_ref().map_or(&[][..], |h| h.normals.as_slice());
 
     let epsilon_linf = if !fc {
         LinfEpsilon { value: Some(0.0), lower: 0.0, upper: 0.0, method: LinfMethod::NotForceClosure }
+    } else if !opts.linf {
+        LinfEpsilon { value: None, lower: eps1, upper: cs.len() as Real * eps1, method: LinfMethod::NotComputed }
     } else {
-        linf_epsilon(&w, cs.len(), k, eps1, &l1.normals, opts, &mut warnings)?
+        linf_epsilon(&w, cs.len(), k, eps1, normals, opts, &mut warnings)?
     };
 
     let exact = match (opts.exact_cones, opts.method) {
         (false, _) => None,
         (true, EpsilonMethod::Hull) => {
-            Some(exact_cone_bracket(&cs, center, mu, rho, fc, &l1.normals, opts, &mut warnings)?)
+            Some(exact_cone_bracket(&cs, center, mu, rho, fc, normals, opts, &mut warnings)?)
         }
         (true, EpsilonMethod::Search) => Some(exact_cone_search(&cs, center, mu, rho, opts, &mut warnings)?),
     };
@@ -380,7 +402,10 @@ pub fn wrench_quality(
         force_closure: fc,
         epsilon_l1: eps1,
         epsilon_linf,
-        volume_l1: l1.volume,
+        volume_l1: match (&hull, opts.volume) {
+            (Some(h), true) => h.volume,
+            _ => Real::NAN,
+        },
         exact_cones: exact,
         torque_scale: rho,
         torque_scale_source: src,
@@ -527,6 +552,16 @@ fn min_support(h: &dyn Fn(&[Real; 6]) -> Real, seeds: &[[Real; 6]], samples: usi
     best
 }
 
+/// The L-infinity Minkowski sum of `nc` contacts with `k` edges each has at most
+/// `linf_max_points` points `(k + 1)^nc`: its hull gives the exact value.
+fn minkowski_affordable(nc: usize, k: usize, opts: &WrenchOptions) -> bool {
+    minkowski_points(nc, k, opts).is_some()
+}
+
+fn minkowski_points(nc: usize, k: usize, opts: &WrenchOptions) -> Option<usize> {
+    (0..nc).try_fold(1usize, |acc, _| acc.checked_mul(k + 1)).filter(|&c| c <= opts.linf_max_points)
+}
+
 fn linf_epsilon(
     w: &[[Real; 6]],
     nc: usize,
@@ -537,8 +572,7 @@ fn linf_epsilon(
     warnings: &mut Vec<String>,
 ) -> Result<LinfEpsilon> {
     let per = k + 1;
-    let count = (0..nc).try_fold(1usize, |acc, _| acc.checked_mul(per)).filter(|&c| c <= opts.linf_max_points);
-    if let Some(count) = count {
+    if let Some(count) = minkowski_points(nc, k, opts) {
         // Every sum of one point (0 or an edge wrench) per contact.
         let mut pts: Vec<[Real; 6]> = Vec::with_capacity(count);
         let mut idx = vec![0usize; nc];

@@ -85,7 +85,8 @@ pub struct WrenchSpaceReport {
 pub struct EpsilonLinfReport {
     #[serde(serialize_with = "ser::number")]
     pub lower: Real,
-    /// `MinkowskiHull`, `SupportSearch`, `SupportBounds` or `NotForceClosure`.
+    /// `MinkowskiHull`, `SupportSearch`, `SupportBounds`, `NotForceClosure` or
+    /// `NotComputed` (`Options::wrench_space_linf` off).
     pub method: String,
     #[serde(serialize_with = "ser::number")]
     pub upper: Real,

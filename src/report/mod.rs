@@ -350,8 +350,8 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
         // (`EpsilonMethod::Search`) costs 1.5-20 ms at 5-10 contacts, several times the
         // rest of the report. The upper bound is the support function at the normals of
         // the 16 L1 facets nearest the origin, refined locally from the best one (no
-        // random directions). The L1 hull is built anyway, for the volume, and gives the
-        // exact L1 epsilon and force closure.
+        // random directions). Force closure and the L1 epsilon come from the expanding
+        // polytope; the L1 hull is built for the volume and those normals.
         let wo = crate::analysis::wrench_space::WrenchOptions {
             exact_cones: false,
             linf_max_points: 100,
@@ -359,8 +359,19 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
             support_seeds: Some(16),
             support_refine: 1,
             method: crate::analysis::wrench_space::EpsilonMethod::Hull,
+            linf: opts.wrench_space_linf,
+            volume: opts.wrench_space_volume,
             ..Default::default()
         };
+        if !opts.wrench_space_volume {
+            w.add("wrench_space", "volume_l1 not computed (Options::wrench_space_volume is off)");
+        }
+        if !opts.wrench_space_linf {
+            w.add(
+                "wrench_space",
+                "epsilon_linf not computed (Options::wrench_space_linf is off): bracketed by eps1 and nc eps1",
+            );
+        }
         match crate::analysis::wrench_space::wrench_quality_of_grasp(&g, scene.friction.mu, &wo) {
             Ok(q) => {
                 for m in &q.warnings {
