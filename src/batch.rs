@@ -327,8 +327,9 @@ pub fn wrench_space_shown(keys: &[KeyPath]) -> WrenchSpaceShown {
 
 /// Runs a job and keeps only `keys` of its result (all of it when `None`). An analysis
 /// computes only the part of the wrench space its kept keys show (its 6-D hull and the
-/// L-infinity bound are most of a report's time, and no other key depends on them): the
-/// kept numbers are those of the whole report.
+/// L-infinity bound are most of a report's time, and no other key depends on them), and
+/// only the wrench space when every kept key is in it: the kept numbers are those of the
+/// whole report.
 pub fn run_job_keeping(job: &Job, keys: Option<&[KeyPath]>) -> Result<Output> {
     let Some(keys) = keys else {
         return run_job(job);
@@ -342,7 +343,15 @@ pub fn run_job_keeping(job: &Job, keys: Option<&[KeyPath]>) -> Result<Output> {
                 wrench_space_volume: shown.volume,
                 ..Default::default()
             };
-            crate::report::analyze_with(scene, &opts)?.to_value()
+            if keys.iter().all(|k| k.0.first().is_some_and(|s| s == "wrench_space")) {
+                // Only the wrench space is kept: the rest of the report is not computed.
+                let (section, _) = crate::report::wrench_space_only(scene, &opts)?;
+                let section = serde_json::to_value(&section)
+                    .map_err(|e| Error::numerical("report", format!("cannot write the wrench space: {e}")))?;
+                Value::Object(serde_json::Map::from_iter([("wrench_space".to_string(), section)]))
+            } else {
+                crate::report::analyze_with(scene, &opts)?.to_value()
+            }
         }
         _ => {
             let out = run_job(job)?;
@@ -818,7 +827,8 @@ mod tests {
         let l1 = "wrench_space.force_closure,wrench_space.epsilon_l1,wrench_space.affine_dim,quality";
         let volume = "wrench_space.epsilon_l1,wrench_space.volume_l1";
         let linf = "wrench_space.epsilon_l1,wrench_space.epsilon_linf";
-        let all_keys = [without, l1, volume, linf].map(|k| parse_keys(k).unwrap());
+        let only = "wrench_space.force_closure,wrench_space.epsilon_l1";
+        let all_keys = [without, l1, volume, linf, only].map(|k| parse_keys(k).unwrap());
         // Without the L-infinity epsilon the report keeps the rest and brackets it trivially.
         let reference = crate::bench::reference_scene().unwrap();
         let opts =
@@ -837,6 +847,14 @@ mod tests {
         let mut two = scene.clone();
         // Two contacts: a rank-deficient G, warnings in the kept sections.
         two["contacts"].as_array_mut().unwrap().truncate(2);
+        // A scene the analysis refuses is the same error record with any keys.
+        let bad =
+            r#"{"id":"b","scene":{"version":1,"hand":{"model":"paradigmatic"},"contacts":[{"finger":9,"tip":true}]}}"#;
+        let rec = parse_line(bad, 4);
+        assert!(output(&rec, None).1, "the scene is refused");
+        for keys in &all_keys {
+            assert_eq!(output_line(&rec, Some(keys)), output_line(&rec, None));
+        }
         for scene in [scene, two] {
             let line = json!({ "id": 1, "scene": scene }).to_string();
             let rec = parse_line(&line, 1);

@@ -194,6 +194,79 @@ impl Serialize for Report {
     }
 }
 
+/// The `wrench_space` section of the report of grasp `g` with friction `mu` (force
+/// closure and the Ferrari-Canny epsilons of hard-finger cones), its warnings added to `w`;
+/// `None` when `opts.wrench_space` is off or the grasp has no force model.
+fn wrench_space_section(
+    g: &Grasp,
+    mu: crate::math::Real,
+    opts: &Options,
+    w: &mut Warnings,
+) -> Option<WrenchSpaceReport> {
+    if !opts.wrench_space {
+        w.add("wrench_space", "not computed (Options::wrench_space is off)");
+        None
+    } else if g.nc() > 0 && g.normals.iter().all(|n| n.is_some()) {
+        // The hull of the (k+1)^nc Minkowski points is only affordable for two contacts
+        // (81 points); beyond that the report brackets the L-infinity epsilon by support
+        // bounds: the exact search on the sum's support function
+        // (`EpsilonMethod::Search`) costs 1.5-20 ms at 5-10 contacts, several times the
+        // rest of the report. The upper bound is the support function at the normals of
+        // the 16 L1 facets nearest the origin, refined locally from the best one (no
+        // random directions). Force closure and the L1 epsilon come from the expanding
+        // polytope; the L1 hull is built for the volume and those normals.
+        let wo = crate::analysis::wrench_space::WrenchOptions {
+            exact_cones: false,
+            linf_max_points: 100,
+            support_samples: 0,
+            support_seeds: Some(16),
+            support_refine: 1,
+            method: crate::analysis::wrench_space::EpsilonMethod::Hull,
+            linf: opts.wrench_space_linf,
+            volume: opts.wrench_space_volume,
+            ..Default::default()
+        };
+        if !opts.wrench_space_volume {
+            w.add("wrench_space", "volume_l1 not computed (Options::wrench_space_volume is off)");
+        }
+        if !opts.wrench_space_linf {
+            w.add(
+                "wrench_space",
+                "epsilon_linf not computed (Options::wrench_space_linf is off): bracketed by eps1 and nc eps1",
+            );
+        }
+        match crate::analysis::wrench_space::wrench_quality_of_grasp(g, mu, &wo) {
+            Ok(q) => {
+                for m in &q.warnings {
+                    w.add("wrench_space", m.clone());
+                }
+                Some(WrenchSpaceReport::of(&q, mu))
+            }
+            Err(e) => {
+                w.add("wrench_space", e.to_string());
+                None
+            }
+        }
+    } else {
+        let why = if g.nc() == 0 {
+            "no contacts"
+        } else {
+            "some contact normal is undefined (a contact at the object centre)"
+        };
+        w.add("wrench_space", why);
+        None
+    }
+}
+
+/// The `wrench_space` section alone, as [`analyze_with`] computes it (the same numbers
+/// and warnings for that key), without the rest of the report.
+pub fn wrench_space_only(scene: &Scene, opts: &Options) -> Result<(Option<WrenchSpaceReport>, Warnings)> {
+    let g = Grasp::from_scene(scene)?;
+    let mut w = Warnings::default();
+    let section = wrench_space_section(&g, scene.friction.mu, opts, &mut w);
+    Ok((section, w))
+}
+
 /// Analyses a scene with the default [`Options`].
 pub fn analyze(scene: &Scene) -> Result<Report> {
     analyze_with(scene, &Options::default())
@@ -339,55 +412,7 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
         }
     };
 
-    // Wrench-space quality (force closure, Ferrari-Canny epsilon), hard-finger cones.
-    let wrench_space = if !opts.wrench_space {
-        w.add("wrench_space", "not computed (Options::wrench_space is off)");
-        None
-    } else if nc > 0 && normals_defined {
-        // The hull of the (k+1)^nc Minkowski points is only affordable for two contacts
-        // (81 points); beyond that the report brackets the L-infinity epsilon by support
-        // bounds: the exact search on the sum's support function
-        // (`EpsilonMethod::Search`) costs 1.5-20 ms at 5-10 contacts, several times the
-        // rest of the report. The upper bound is the support function at the normals of
-        // the 16 L1 facets nearest the origin, refined locally from the best one (no
-        // random directions). Force closure and the L1 epsilon come from the expanding
-        // polytope; the L1 hull is built for the volume and those normals.
-        let wo = crate::analysis::wrench_space::WrenchOptions {
-            exact_cones: false,
-            linf_max_points: 100,
-            support_samples: 0,
-            support_seeds: Some(16),
-            support_refine: 1,
-            method: crate::analysis::wrench_space::EpsilonMethod::Hull,
-            linf: opts.wrench_space_linf,
-            volume: opts.wrench_space_volume,
-            ..Default::default()
-        };
-        if !opts.wrench_space_volume {
-            w.add("wrench_space", "volume_l1 not computed (Options::wrench_space_volume is off)");
-        }
-        if !opts.wrench_space_linf {
-            w.add(
-                "wrench_space",
-                "epsilon_linf not computed (Options::wrench_space_linf is off): bracketed by eps1 and nc eps1",
-            );
-        }
-        match crate::analysis::wrench_space::wrench_quality_of_grasp(&g, scene.friction.mu, &wo) {
-            Ok(q) => {
-                for m in &q.warnings {
-                    w.add("wrench_space", m.clone());
-                }
-                Some(WrenchSpaceReport::of(&q, scene.friction.mu))
-            }
-            Err(e) => {
-                w.add("wrench_space", e.to_string());
-                None
-            }
-        }
-    } else {
-        w.add("wrench_space", no_force_model);
-        None
-    };
+    let wrench_space = wrench_space_section(&g, scene.friction.mu, opts, &mut w);
 
     // Homogeneous solution and manipulability.
     // The homogeneous system needs no inverse, so it exists for singular grasps too.
