@@ -343,6 +343,9 @@ const LINK_SAMPLES: usize = 16;
 ///   must be outside it by 2 % of `r`, and so must a robot hand's link collision shapes
 ///   (which closing collides); otherwise the solid shrinks by 10 % until it is (at most
 ///   60 times: a hand closed around the centre keeps a tiny solid).
+/// - **Another axis**: a cube or cylinder that had to shrink below [`SHRUNK`] of the
+///   aperture (its axis runs through the open fingers) is tried with each of its other two
+///   axes as its axis, and the largest of the three is kept.
 ///
 /// Errors: `q` of the wrong length or non-finite (named `q`).
 pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
@@ -359,7 +362,48 @@ pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shap
         .unwrap_or_else(|| z.cross(&Vec3::y()).normalize());
     let rotation = Mat3::from_columns(&[x, z.cross(&x), z]);
     let size = h.fitted_size(model, pose, q, shape, &center, &rotation)?;
+    // Along the mean flexion axis a cylinder (or cube) can run through the open fingers
+    // themselves (a robot hand whose fingers spread sideways) and shrink to almost nothing
+    // before it clears them; the approach direction then gives the larger solid.
+    // A cylinder or cube along the chosen axis can run through the open fingers themselves
+    // (a robot hand whose fingers spread sideways, or whose axes disagree and leave the
+    // approach direction) and shrink to almost nothing before it clears them: the object's
+    // two other axes are tried as its axis then, and the largest solid is kept.
+    if shape != Shape::Sphere && solid_radius(shape, &size) < SHRUNK * h.aperture(model, &center, &z) {
+        let (mut best, mut best_size) = (rotation, size);
+        // Cyclic permutations of the columns keep the frame right-handed.
+        for turned in [
+            Mat3::from_columns(&[
+                rotation.column(1).into_owned(),
+                rotation.column(2).into_owned(),
+                rotation.column(0).into_owned(),
+            ]),
+            Mat3::from_columns(&[
+                rotation.column(2).into_owned(),
+                rotation.column(0).into_owned(),
+                rotation.column(1).into_owned(),
+            ]),
+        ] {
+            let other = h.fitted_size(model, pose, q, shape, &center, &turned)?;
+            if solid_radius(shape, &other) > solid_radius(shape, &best_size) {
+                (best, best_size) = (turned, other);
+            }
+        }
+        return Ok(Placement { center, size: best_size, rotation: best });
+    }
     Ok(Placement { center, size, rotation })
+}
+
+/// A default solid shrunk below this fraction of the hand's aperture to clear the open
+/// hand is tried along the approach direction too ([`default_placement`]).
+const SHRUNK: Real = 0.25;
+
+/// The radius of a default solid of `size` (sphere and cylinder radius, half a cube's side).
+fn solid_radius(shape: Shape, size: &[Real]) -> Real {
+    match shape {
+        Shape::Cube => 0.5 * size.first().copied().unwrap_or(0.0),
+        _ => size.first().copied().unwrap_or(0.0),
+    }
 }
 
 /// The default size of a `shape` placed at `center` with `rotation` (`world_from_object`)
@@ -421,6 +465,24 @@ impl HalfClosed {
         Ok(HalfClosed { tips: kin.fingertips(), cage, axis })
     }
 
+    /// The aperture radius about the axis through `center` along unit `z`: the mean
+    /// distance of the half-closed fingertips from it (15 % of the hand's reach when they
+    /// do not spread).
+    fn aperture(&self, model: &HandModel, center: &Vec3, z: &Vec3) -> Real {
+        let n = self.tips.len().max(1) as Real;
+        let radial = |p: &Vec3| {
+            let d = p - center;
+            (d - z * z.dot(&d)).norm()
+        };
+        let r = self.tips.iter().map(radial).sum::<Real>() / n;
+        let reach = hand_size(model);
+        if r.is_nan() || r <= 0.02 * reach {
+            0.15 * reach
+        } else {
+            r
+        }
+    }
+
     /// The aperture-sized solid about `center`, shrunk until the open hand clears it.
     fn fitted_size(
         &self,
@@ -438,19 +500,10 @@ impl HalfClosed {
             ));
         }
         let z: Vec3 = rotation.column(2).into_owned();
-        let n = self.tips.len().max(1) as Real;
-        let radial = |p: &Vec3| {
-            let d = p - center;
-            (d - z * z.dot(&d)).norm()
-        };
         let along: Vec<Real> = self.tips.iter().map(|p| z.dot(&(p - center))).collect();
         let spread = along.iter().fold(Real::NEG_INFINITY, |m, &v| m.max(v))
             - along.iter().fold(Real::INFINITY, |m, &v| m.min(v));
-        let mut r = self.tips.iter().map(radial).sum::<Real>() / n;
-        let reach = hand_size(model);
-        if r.is_nan() || r <= 0.02 * reach {
-            r = 0.15 * reach;
-        }
+        let mut r = self.aperture(model, center, &z);
         let size_of = |r: Real| match shape {
             Shape::Sphere => vec![r],
             Shape::Cube => vec![2.0 * r; 3],

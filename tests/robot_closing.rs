@@ -206,3 +206,15 @@ fn close_hand_takes_the_model_directly() {
     assert_eq!(cl.contacts.len(), 1);
     assert!(((cl.contacts[0].point - c).norm() - 15.0).abs() < 1e-2);
 }
+
+#[test]
+fn a_default_cylinder_that_would_run_through_the_open_fingers_takes_another_axis() {
+    // The Allegro at q = 0: its closing axes disagree, so the default axis is the approach
+    // direction, along which a cylinder pierces the open fingers and shrank to 0.12 mm.
+    let scene =
+        Scene::from_value(&json!({"version": 1, "hand": {"urdf": ALLEGRO}, "object": {"shape": "cylinder"}})).unwrap();
+    let ObjectSpec::Solid(solid) = &scene.object else { panic!("a solid: {:?}", scene.object) };
+    assert!(solid.size[0] > 10.0, "radius {:?} mm", solid.size);
+    let (_, closure) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+    assert!(closure.fingers_in_contact() >= 3, "{closure:?}");
+}
