@@ -373,13 +373,26 @@ pub fn wrench_quality(
     // Force closure and the L1 epsilon by the expanding polytope (as the planner and the
     // page's drags find them); the full hull only where its volume or its facet normals
     // (the seeds of the sampled bounds) are wanted.
-    let l1 = epsilon_search::epsilon_l1(&w, &search_options(opts))?;
-    let fc = l1.force_closure;
-    let eps1 = if fc { l1.epsilon } else { 0.0 };
+    // Where the polytope fails numerically (a degenerate input the hull survives by
+    // joggling), the hull decides.
+    let searched = epsilon_search::epsilon_l1(&w, &search_options(opts)).ok();
+    let mut hull = None;
+    let (fc, eps1, affine_dim) = match &searched {
+        Some(l1) => (l1.force_closure, if l1.force_closure { l1.epsilon } else { 0.0 }, l1.affine_dim),
+        None => {
+            warnings.push("the L1 epsilon search failed numerically: force closure and epsilon by the hull".into());
+            let h = epsilon_of_points(&w, opts, opts.volume, &mut warnings)?;
+            let fc = h.affine_dim == WRENCH_DIM && h.depth > opts.force_closure_tol * wrench_scale(&w);
+            let found = (fc, if fc { h.depth } else { 0.0 }, h.affine_dim);
+            hull = Some(h);
+            found
+        }
+    };
     let linf_bounds = fc && opts.linf && !minkowski_affordable(cs.len(), k, opts);
     let seeds_wanted = opts.method == EpsilonMethod::Hull && (opts.exact_cones || linf_bounds);
-    let hull =
-        if opts.volume || seeds_wanted { Some(epsilon_of_points(&w, opts, opts.volume, &mut warnings)?) } else { None };
+    if hull.is_none() && (opts.volume || seeds_wanted) {
+        hull = Some(epsilon_of_points(&w, opts, opts.volume, &mut warnings)?);
+    }
     let normals = hull.as_ref().map_or(&[][..], |h| h.normals.as_slice());
 
     let epsilon_linf = if !fc {
@@ -410,7 +423,7 @@ pub fn wrench_quality(
         torque_scale: rho,
         torque_scale_source: src,
         cone_edges: k,
-        affine_dim: l1.affine_dim,
+        affine_dim,
         warnings,
     })
 }
