@@ -77,15 +77,18 @@ impl OrbitView {
         self.target = center;
         let t = (0.5 * self.fov_y).tan();
         let (d, r, u) = (self.direction(), self.right(), self.up());
-        for _ in 0..3 {
-            // Distance: every point's offset within the half extents at its depth.
+        // Distance: every point's offset within the half extents at its depth.
+        let distance_for = |target: &Vec3| {
             let mut distance: f64 = 0.0;
             for p in points {
-                let v = p - self.target;
+                let v = p - target;
                 let (a, b, c) = (v.dot(&r).abs() + margin, v.dot(&u).abs() + margin, v.dot(&d) + margin);
                 distance = distance.max(c + a / (t * aspect * fill)).max(c + b / (t * fill));
             }
-            self.distance = distance.max(2.0 * margin).max(1e-6);
+            distance.max(2.0 * margin).max(1e-6)
+        };
+        for _ in 0..3 {
+            self.distance = distance_for(&self.target);
             // Recentre on the projected extent (in the target's depth plane).
             let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
             for p in points {
@@ -96,13 +99,7 @@ impl OrbitView {
             }
             self.target += 0.5 * (x0 + x1) * r + 0.5 * (y0 + y1) * u;
         }
-        let mut distance: f64 = 0.0;
-        for p in points {
-            let v = p - self.target;
-            let (a, b, c) = (v.dot(&r).abs() + margin, v.dot(&u).abs() + margin, v.dot(&d) + margin);
-            distance = distance.max(c + a / (t * aspect * fill)).max(c + b / (t * fill));
-        }
-        self.distance = distance.max(2.0 * margin).max(1e-6);
+        self.distance = distance_for(&self.target);
     }
 
     /// Unit vector from the target to the eye.

@@ -2,6 +2,7 @@
 // one) with the planner tab's settings, and loads the best grasp it finds.
 
 import { fmt, h } from './dom.js';
+import { sceneToPlan } from './planner-panel.js';
 
 /** The planner tab's settings when its inputs exist, else the planner's defaults. */
 function settings() {
@@ -35,14 +36,7 @@ export function createGraspIt(app, { onError, onStatus }) {
 
   function run() {
     if (running) return running;
-    let scene = app.scene();
-    if (
-      base &&
-      /\(pregrasp offset\)$/.test(scene.hand?.name ?? '') &&
-      JSON.stringify(scene.object) === JSON.stringify(base.object)
-    ) {
-      scene = base;
-    }
+    const scene = sceneToPlan(app.scene(), base);
     const opts = settings();
     let handle;
     try {

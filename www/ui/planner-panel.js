@@ -26,6 +26,22 @@ const COLUMNS = [
   ['contacts', 'nc', (c) => c.contacts.length],
 ];
 
+/**
+ * The scene to plan from: `current`, unless it is a loaded planner result (its hand
+ * carries the pregrasp offset) on the object planned before, whose planning would offset
+ * the hand twice; then the scene planned before, `base`.
+ */
+export function sceneToPlan(current, base) {
+  if (
+    base &&
+    /\(pregrasp offset\)$/.test(current.hand?.name ?? '') &&
+    JSON.stringify(current.object) === JSON.stringify(base.object)
+  ) {
+    return base;
+  }
+  return current;
+}
+
 export function createPlannerPanel(root, app, { onError, onStatus }) {
   const n = numberInput(20, { min: 1, max: 10000, step: 1, label: 'number of pregrasps' });
   n.id = 'plan-n';
@@ -185,14 +201,7 @@ export function createPlannerPanel(root, app, { onError, onStatus }) {
     }
     // A loaded result carries the planner's hand (with the pregrasp offset applied):
     // planning again from it would offset it twice, so start from the scene planned before.
-    let scene = app.scene();
-    if (
-      base &&
-      /\(pregrasp offset\)$/.test(scene.hand?.name ?? '') &&
-      JSON.stringify(scene.object) === JSON.stringify(base.object)
-    ) {
-      scene = base;
-    }
+    const scene = sceneToPlan(app.scene(), base);
     let handle;
     try {
       handle = app.plan(opts, {
