@@ -64,25 +64,62 @@ fn barrier(sigma: Real, k: Real) -> (Real, Real) {
 /// `SGVcost`: the sum over contacts and constraints of the barrier, for
 /// `lambda = lambda0 + E y`; also its gradient with respect to `y`.
 pub fn cost(lambda0: &Vector, e: &Mat, y: &Vector, normals: &[Vec3], o: &ForceOptions) -> (Real, Vector) {
-    let lambda = lambda0 + e * y;
-    let mut total = 0.0;
-    let mut dl = Vector::zeros(lambda.len());
-    let alpha = 1.0 / (1.0 + o.mu * o.mu).sqrt();
-    for (i, n) in normals.iter().enumerate() {
-        let f = force(&lambda, i);
-        let norm = f.norm();
-        let unit = if norm > 0.0 { f / norm } else { Vec3::zeros() };
-        let s = constraints(&f, n, o);
-        let grads = [-n, unit, unit * alpha - n];
-        for (sj, gj) in s.iter().zip(grads.iter()) {
-            let (v, dv) = barrier(*sj, o.margin);
-            total += v;
-            for r in 0..3 {
-                dl[3 * i + r] += dv * gj[r];
+    let mut c = Cost::new(lambda0, e, normals, o);
+    let mut grad = vec![0.0; e.ncols()];
+    let f = c.eval(y.as_slice(), &mut grad);
+    (f, Vector::from_vec(grad))
+}
+
+/// [`cost`] with its work vectors kept between evaluations (the optimiser evaluates it a
+/// few hundred times per grasp).
+struct Cost<'a> {
+    lambda0: &'a Vector,
+    e: &'a Mat,
+    normals: &'a [Vec3],
+    o: &'a ForceOptions,
+    lambda: Vec<Real>,
+    dl: Vec<Real>,
+}
+
+impl<'a> Cost<'a> {
+    fn new(lambda0: &'a Vector, e: &'a Mat, normals: &'a [Vec3], o: &'a ForceOptions) -> Cost<'a> {
+        let nl = lambda0.len();
+        Cost { lambda0, e, normals, o, lambda: vec![0.0; nl], dl: vec![0.0; nl] }
+    }
+
+    /// The cost at `y` (nh); its gradient is written to `grad` (nh).
+    fn eval(&mut self, y: &[Real], grad: &mut [Real]) -> Real {
+        let (e, o) = (self.e, self.o);
+        self.lambda.copy_from_slice(self.lambda0.as_slice());
+        for (col, &yj) in e.column_iter().zip(y) {
+            self.lambda.iter_mut().zip(col.iter()).for_each(|(l, c)| *l += c * yj);
+        }
+        self.dl.iter_mut().for_each(|x| *x = 0.0);
+        let mut total = 0.0;
+        let alpha = 1.0 / (1.0 + o.mu * o.mu).sqrt();
+        for (i, n) in self.normals.iter().enumerate() {
+            let f = Vec3::new(self.lambda[3 * i], self.lambda[3 * i + 1], self.lambda[3 * i + 2]);
+            let norm = f.norm();
+            let unit = if norm > 0.0 { f / norm } else { Vec3::zeros() };
+            let s = constraints(&f, n, o);
+            let grads = [-n, unit, unit * alpha - n];
+            for (sj, gj) in s.iter().zip(grads.iter()) {
+                let (v, dv) = barrier(*sj, o.margin);
+                total += v;
+                for r in 0..3 {
+                    self.dl[3 * i + r] += dv * gj[r];
+                }
             }
         }
+        for (g, col) in grad.iter_mut().zip(e.column_iter()) {
+            *g = col.iter().zip(&self.dl).map(|(c, d)| c * d).sum();
+        }
+        total
     }
-    (total, e.transpose() * dl)
+}
+
+fn dot(a: &[Real], b: &[Real]) -> Real {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// One contact's force against its friction cone (`SGcheckAngle`, `SGcheckFriction`).
@@ -165,50 +202,76 @@ pub fn best_internal_forces(
             target[3 * i + r] = mid * n[r];
         }
     }
-    let mut y = if nh > 0 { e.transpose() * (&target - &lambda0) } else { Vector::zeros(0) };
-    let (mut f, mut grad) = cost(&lambda0, e, &y, normals, o);
-    let mut h_inv = Mat::identity(nh, nh) * (1.0 / (grad.norm().max(1.0)));
+    let y0 = if nh > 0 { e.transpose() * (&target - &lambda0) } else { Vector::zeros(0) };
+    let mut c = Cost::new(&lambda0, e, normals, o);
+    let mut y = y0.as_slice().to_vec();
+    let mut grad = vec![0.0; nh];
+    let mut f = c.eval(&y, &mut grad);
+    // The inverse Hessian approximation (nh x nh, row-major) and the step's work vectors.
+    let mut h_inv = vec![0.0; nh * nh];
+    let scaled_identity = |h: &mut [Real], v: Real| {
+        h.iter_mut().for_each(|x| *x = 0.0);
+        (0..nh).for_each(|i| h[i * nh + i] = v);
+    };
+    scaled_identity(&mut h_inv, 1.0 / dot(&grad, &grad).sqrt().max(1.0));
+    let [mut dir, mut yn, mut gn, mut hy, mut s, mut yk] = std::array::from_fn(|_| vec![0.0; nh]);
+    let times = |h: &[Real], v: &[Real], out: &mut [Real]| {
+        for (i, x) in out.iter_mut().enumerate() {
+            *x = dot(&h[i * nh..(i + 1) * nh], v);
+        }
+    };
     let mut it = 0;
     while it < o.max_iter && nh > 0 {
         it += 1;
-        if grad.norm() <= o.grad_tol * f.abs().max(1.0) {
+        let gnorm = dot(&grad, &grad).sqrt();
+        if gnorm <= o.grad_tol * f.abs().max(1.0) {
             break;
         }
-        let mut dir = -(&h_inv * &grad);
-        if dir.dot(&grad) >= 0.0 {
-            h_inv = Mat::identity(nh, nh) * (1.0 / grad.norm().max(1e-300));
-            dir = -(&h_inv * &grad);
+        times(&h_inv, &grad, &mut dir);
+        dir.iter_mut().for_each(|x| *x = -*x);
+        if dot(&dir, &grad) >= 0.0 {
+            scaled_identity(&mut h_inv, 1.0 / gnorm.max(1e-300));
+            times(&h_inv, &grad, &mut dir);
+            dir.iter_mut().for_each(|x| *x = -*x);
         }
         let mut t = 1.0;
-        let slope = dir.dot(&grad);
+        let slope = dot(&dir, &grad);
         let mut accepted = None;
         for _ in 0..60 {
-            let yn = &y + &dir * t;
-            let (fn_, gn) = cost(&lambda0, e, &yn, normals, o);
+            yn.iter_mut().zip(y.iter().zip(&dir)).for_each(|(n, (a, d))| *n = a + d * t);
+            let fn_ = c.eval(&yn, &mut gn);
             if fn_.is_finite() && fn_ <= f + 1e-4 * t * slope {
-                accepted = Some((yn, fn_, gn));
+                accepted = Some(fn_);
                 break;
             }
             t *= 0.5;
         }
-        let Some((yn, fn_, gn)) = accepted else { break };
-        let s = &yn - &y;
-        let yk = &gn - &grad;
-        let sy = s.dot(&yk);
+        let Some(fn_) = accepted else { break };
+        // The BFGS update of the inverse Hessian, H' = (I - rho s y') H (I - rho y s') +
+        // rho s s' with s = yn - y, y = gn - grad, expanded to rank-two terms (O(nh^2)).
+        s.iter_mut().zip(yn.iter().zip(&y)).for_each(|(x, (a, b))| *x = a - b);
+        yk.iter_mut().zip(gn.iter().zip(&grad)).for_each(|(x, (a, b))| *x = a - b);
+        let sy = dot(&s, &yk);
         if sy > 1e-300 {
             let rho = 1.0 / sy;
-            let i = Mat::identity(nh, nh);
-            let a = &i - &s * yk.transpose() * rho;
-            h_inv = &a * &h_inv * a.transpose() + &s * s.transpose() * rho;
+            times(&h_inv, &yk, &mut hy);
+            let yhy = dot(&yk, &hy);
+            let ss = rho * rho * yhy + rho;
+            for i in 0..nh {
+                for j in 0..nh {
+                    h_inv[i * nh + j] += ss * s[i] * s[j] - rho * (s[i] * hy[j] + hy[i] * s[j]);
+                }
+            }
         }
         let done = (f - fn_).abs() <= 1e-15 * f.abs().max(1e-300);
-        y = yn;
+        std::mem::swap(&mut y, &mut yn);
+        std::mem::swap(&mut grad, &mut gn);
         f = fn_;
-        grad = gn;
         if done {
             break;
         }
     }
+    let y = Vector::from_vec(y);
     let lambda = &lambda0 + e * &y;
     let friction = check_friction(&lambda, normals, o);
     let feasible =

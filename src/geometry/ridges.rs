@@ -24,6 +24,9 @@ struct Entry<const K: usize> {
 /// The ridge keys of one step, each expected exactly twice.
 pub struct RidgeTable<const K: usize> {
     entries: Vec<Entry<K>>,
+    /// The step uses the first `mask + 1` entries (a power of two sized to its ridges, so
+    /// that a small step after a large one stays in cache).
+    mask: usize,
     stamp: u32,
 }
 
@@ -34,7 +37,7 @@ pub struct ThirdFacetOnRidge;
 
 impl<const K: usize> Default for RidgeTable<K> {
     fn default() -> Self {
-        RidgeTable { entries: vec![], stamp: 0 }
+        RidgeTable { entries: vec![], mask: 0, stamp: 0 }
     }
 }
 
@@ -46,6 +49,7 @@ impl<const K: usize> RidgeTable<K> {
             self.entries = vec![Entry { stamp: 0, key: [NO_VERTEX; K], facet: NO_VERTEX, slot: 0 }; want];
             self.stamp = 0;
         }
+        self.mask = want - 1;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             // The stamp wrapped: entries of an old step could carry it.
@@ -58,6 +62,7 @@ impl<const K: usize> RidgeTable<K> {
     /// [`NO_VERTEX`]) of `facet`, where it is the neighbour slot `slot`. Returns the facet
     /// and slot that offered the same key earlier in this step (`None` for the first
     /// offer); a third offer is an error. Call [`RidgeTable::begin`] first.
+    #[inline]
     pub fn meet(&mut self, key: [u32; K], facet: u32, slot: u8) -> Result<Option<(u32, u8)>, ThirdFacetOnRidge> {
         self.offer(key, facet, slot, true)
     }
@@ -66,10 +71,12 @@ impl<const K: usize> RidgeTable<K> {
     /// offers (the first with the second, the third with the fourth, ...): a horizon that
     /// touches itself along a ridge, which the expanding polytope of the epsilon search
     /// tolerates (a curved set's support points can make it).
+    #[inline]
     pub fn meet_in_pairs(&mut self, key: [u32; K], facet: u32, slot: u8) -> Option<(u32, u8)> {
         self.offer(key, facet, slot, false).unwrap_or(None)
     }
 
+    #[inline(always)]
     fn offer(
         &mut self,
         key: [u32; K],
@@ -81,8 +88,8 @@ impl<const K: usize> RidgeTable<K> {
         for &v in key.iter().take_while(|&&v| v != NO_VERTEX) {
             hash = (hash ^ v as u64).wrapping_mul(0x0100_0000_01b3);
         }
-        let mask = self.entries.len() - 1;
-        let bits = self.entries.len().trailing_zeros();
+        let mask = self.mask;
+        let bits = (mask + 1).trailing_zeros();
         // The high bits of a multiplicative hash (the low bits of a product only depend on
         // the low bits of its factors).
         let mut at = (hash.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - bits)) as usize;

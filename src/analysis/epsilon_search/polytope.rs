@@ -98,6 +98,7 @@ impl Ord for ByOffset {
 
 /// The inner polytope: simplicial facets with sorted vertex ids, the neighbour opposite
 /// each vertex, unit outward normal and offset (`{x : normal.x <= offset}`).
+#[derive(Default)]
 struct Polytope {
     pts: Vec<Wrench>,
     verts: Vec<[u32; D]>,
@@ -111,6 +112,19 @@ struct Polytope {
 }
 
 impl Polytope {
+    /// Empties the polytope (keeping its storage) for a search from `interior`.
+    fn reset(&mut self, interior: Wrench, tiny: Real) {
+        self.pts.clear();
+        self.verts.clear();
+        self.nbr.clear();
+        self.normal.clear();
+        self.offset.clear();
+        self.alive.clear();
+        self.live = 0;
+        self.interior = interior;
+        self.tiny = tiny;
+    }
+
     fn height(&self, f: usize, p: &Wrench) -> Real {
         dot(&self.normal[f], p) - self.offset[f]
     }
@@ -192,12 +206,53 @@ fn hyperplane(pts: &[Wrench], verts: &[u32; D], tiny: Real) -> Option<Wrench> {
     (n.is_finite() && n > 0.0).then(|| y.map(|x| x / n))
 }
 
+/// The storage of one search, kept per thread from search to search: a search creates
+/// thousands of facets (the L-infinity set's), and fresh vectors for each cost page faults
+/// and regrowth.
+#[derive(Default)]
+struct Scratch {
+    poly: Polytope,
+    heap: BinaryHeap<ByOffset>,
+    visible: Vec<usize>,
+    mark: Vec<u32>,
+    horizon: Vec<(usize, usize)>,
+    new_ids: Vec<usize>,
+    ridges: RidgeTable<{ D - 2 }>,
+}
+
+/// Facets whose storage a thread keeps after a search (a few MB); a larger search's is
+/// given back.
+const KEPT_FACETS: usize = 1 << 15;
+
+thread_local! {
+    static SCRATCH: std::cell::Cell<Option<Scratch>> = const { std::cell::Cell::new(None) };
+}
+
+/// The search for the facet of the set nearest the origin (see [`super::epsilon_of_support`]),
+/// in the thread's kept storage.
 pub(super) fn search(
     set: &dyn SupportFunction,
     samples: &[Wrench],
     scale: Real,
     rtol: Option<Real>,
     opts: &EpsilonOptions,
+) -> Result<EpsilonResult> {
+    let mut scratch = SCRATCH.with(|c| c.take()).unwrap_or_default();
+    let found = search_in(set, samples, scale, rtol, opts, &mut scratch);
+    if scratch.poly.offset.capacity() > KEPT_FACETS {
+        scratch = Scratch::default();
+    }
+    SCRATCH.with(|c| c.set(Some(scratch)));
+    found
+}
+
+fn search_in(
+    set: &dyn SupportFunction,
+    samples: &[Wrench],
+    scale: Real,
+    rtol: Option<Real>,
+    opts: &EpsilonOptions,
+    scratch: &mut Scratch,
 ) -> Result<EpsilonResult> {
     let tol = opts.coplanar_tol.max(1e-14) * scale;
     let fc_tol = opts.force_closure_tol * scale;
@@ -230,17 +285,9 @@ pub(super) fn search(
     let mut interior = [0.0; D];
     simplex.iter().for_each(|&i| add_to(&mut interior, &samples[i]));
     interior.iter_mut().for_each(|x| *x /= (D + 1) as Real);
-    let mut poly = Polytope {
-        pts: simplex.iter().map(|&i| samples[i]).collect(),
-        verts: vec![],
-        nbr: vec![],
-        normal: vec![],
-        offset: vec![],
-        alive: vec![],
-        live: 0,
-        interior,
-        tiny: tol * 1e-3,
-    };
+    let Scratch { poly, heap, visible, mark, horizon, new_ids, ridges } = scratch;
+    poly.reset(interior, tol * 1e-3);
+    poly.pts.extend(simplex.iter().map(|&i| samples[i]));
     // Facet i of the simplex omits vertex i; its neighbour opposite vertex v is facet v.
     for i in 0..=D {
         let mut vs = [0u32; D];
@@ -254,15 +301,13 @@ pub(super) fn search(
         let id = poly.add(vs, None).map_err(numerical)?;
         poly.nbr[id] = poly.verts[id];
     }
-    let mut heap: BinaryHeap<ByOffset> = (0..=D).map(|f| ByOffset(poly.offset[f], f as u32)).collect();
+    heap.clear();
+    heap.extend((0..=D).map(|f| ByOffset(poly.offset[f], f as u32)));
     let mut best_upper = (Real::INFINITY, [0.0; D]);
     let mut iterations = 0;
-    let mut visible: Vec<usize> = vec![];
-    let mut mark: Vec<u32> = vec![];
+    // Marks are compared with a stamp that restarts with each search.
+    mark.clear();
     let mut stamp = 0u32;
-    let mut horizon: Vec<(usize, usize)> = vec![];
-    let mut new_ids: Vec<usize> = vec![];
-    let mut ridges: RidgeTable<{ D - 2 }> = RidgeTable::default();
     loop {
         let Some(ByOffset(d, f)) = heap.pop() else {
             return Err(numerical("no facet left"));
@@ -357,7 +402,7 @@ pub(super) fn search(
             }
         }
         new_ids.clear();
-        for &(g0, k) in &horizon {
+        for &(g0, k) in horizon.iter() {
             let g = poly.nbr[g0][k] as usize;
             // The ridge's vertices (g0's without vertex k) and p, the largest id, last.
             let old = poly.verts[g0];
@@ -378,7 +423,7 @@ pub(super) fn search(
         // Link the new facets through their ridges containing p: the key of the ridge
         // opposite vertex k (k < D - 1) is the other four vertex ids; each occurs twice.
         ridges.begin(new_ids.len() * (D - 1));
-        for &id in &new_ids {
+        for &id in new_ids.iter() {
             let vs = poly.verts[id];
             for k in 0..D - 1 {
                 let mut key = [0u32; D - 2];
@@ -393,7 +438,7 @@ pub(super) fn search(
         if new_ids.iter().any(|&id| poly.nbr[id].contains(&NONE)) {
             return Err(numerical("unmatched ridge"));
         }
-        for &g in &visible {
+        for &g in visible.iter() {
             poly.alive[g] = false;
         }
         poly.live -= visible.len();

@@ -24,7 +24,8 @@ pub(super) struct Built {
 }
 
 /// Facets under construction.
-struct Arena<const D: usize> {
+#[derive(Default)]
+struct Arena {
     verts: Vec<[u32; M]>,
     nbr: Vec<[u32; M]>,
     normal: Vec<Pt>,
@@ -37,9 +38,10 @@ struct Arena<const D: usize> {
     far: Vec<(Real, u32)>,
 }
 
-impl<const D: usize> Arena<D> {
+impl Arena {
+    /// The height of `p` above facet `f`'s plane (`D` leading coordinates).
     #[inline]
-    fn height(&self, f: usize, p: &Pt) -> Real {
+    fn height<const D: usize>(&self, f: usize, p: &Pt) -> Real {
         dot(&self.normal[f][..D], &p[..D]) - self.offset[f]
     }
 
@@ -56,6 +58,87 @@ impl<const D: usize> Arena<D> {
         if h > self.far[f].0 {
             self.far[f] = (h, i);
         }
+    }
+
+    fn clear(&mut self) {
+        self.verts.clear();
+        self.nbr.clear();
+        self.normal.clear();
+        self.offset.clear();
+        self.alive.clear();
+        self.head.clear();
+        self.tail.clear();
+        self.far.clear();
+    }
+
+    fn reserve(&mut self, facets: usize) {
+        self.verts.reserve(facets);
+        self.nbr.reserve(facets);
+        self.normal.reserve(facets);
+        self.offset.reserve(facets);
+        self.alive.reserve(facets);
+        self.head.reserve(facets);
+        self.tail.reserve(facets);
+        self.far.reserve(facets);
+    }
+
+    fn shrink_to(&mut self, facets: usize) {
+        self.verts.shrink_to(facets);
+        self.nbr.shrink_to(facets);
+        self.normal.shrink_to(facets);
+        self.offset.shrink_to(facets);
+        self.alive.shrink_to(facets);
+        self.head.shrink_to(facets);
+        self.tail.shrink_to(facets);
+        self.far.shrink_to(facets);
+    }
+}
+
+/// The storage of one construction, kept per thread from hull to hull: a wrench-space hull
+/// of 40-80 points creates thousands of facets, and fresh arenas for each cost page faults
+/// and regrowth (a third of the hull's time when the report was profiled).
+#[derive(Default)]
+struct Scratch {
+    fs: Arena,
+    next: Vec<u32>,
+    in_simplex: Vec<bool>,
+    queue: Vec<usize>,
+    visit_mark: Vec<u32>,
+    visible: Vec<usize>,
+    horizon: Vec<(usize, usize)>,
+    new_ids: Vec<usize>,
+    orphans: Vec<u32>,
+    /// Ridge keys: a facet's vertices without the new point and one other (`d - 2 <= M - 2`).
+    ridges: RidgeTable<{ M - 2 }>,
+}
+
+/// Facets whose storage a thread keeps after a hull (about 10 MB); a larger hull's is
+/// given back.
+const KEPT_FACETS: usize = 1 << 16;
+
+thread_local! {
+    static SCRATCH: std::cell::Cell<Option<Scratch>> = const { std::cell::Cell::new(None) };
+}
+
+impl Scratch {
+    /// The thread's kept storage (or new storage, the first time), emptied.
+    fn take() -> Scratch {
+        let mut s = SCRATCH.with(|c| c.take()).unwrap_or_default();
+        s.fs.clear();
+        s.queue.clear();
+        // Marks are compared with a stamp that restarts with each hull.
+        s.visit_mark.clear();
+        s
+    }
+
+    fn give_back(mut self) {
+        if self.fs.offset.capacity() > KEPT_FACETS {
+            self.fs.clear();
+            self.fs.shrink_to(KEPT_FACETS);
+            self.visit_mark.clear();
+            self.visit_mark.shrink_to(KEPT_FACETS);
+        }
+        SCRATCH.with(|c| c.set(Some(self)));
     }
 }
 
@@ -76,8 +159,16 @@ pub(super) fn build(pts: &[Pt], d: usize, tol: Real) -> Result<Built, HullError>
     }
 }
 
-/// [`build`] in dimension `D` (a constant, so that the loops over coordinates unroll).
+/// [`build`] in dimension `D` (a constant, so that the loops over coordinates unroll), in
+/// the thread's kept storage.
 fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
+    let mut scratch = Scratch::take();
+    let built = build_with::<D>(pts, tol, &mut scratch);
+    scratch.give_back();
+    built
+}
+
+fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> Result<Built, HullError> {
     let d = D;
     let n = pts.len();
     let mut centroid = [0.0; M];
@@ -131,20 +222,12 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
     interior[..D].iter_mut().for_each(|x| *x /= (d + 1) as Real);
     let tiny = tol * 1e-3;
 
-    let mut fs: Arena<D> = Arena {
-        verts: Vec::with_capacity(64 * n),
-        nbr: Vec::with_capacity(64 * n),
-        normal: Vec::with_capacity(64 * n),
-        offset: Vec::with_capacity(64 * n),
-        alive: Vec::with_capacity(64 * n),
-        head: Vec::with_capacity(64 * n),
-        tail: Vec::with_capacity(64 * n),
-        far: Vec::with_capacity(64 * n),
-    };
+    let Scratch { fs, next, in_simplex, queue, visit_mark, visible, horizon, new_ids, orphans, ridges } = scratch;
+    fs.reserve(64 * n);
     // Adds a facet (vertices sorted in place); returns its id.
     // `hint`: a candidate normal (from the two facets of the horizon ridge), used when it
     // fits the vertices to `tiny`; otherwise the normal is computed from the vertices.
-    let add = |fs: &mut Arena<D>, verts: &mut [u32; M], hint: Option<&Pt>| -> Result<usize, HullError> {
+    let add = |fs: &mut Arena, verts: &mut [u32; M], hint: Option<&Pt>| -> Result<usize, HullError> {
         let vs = &mut verts[..D];
         // Insertion sort (d is small).
         for i in 1..d {
@@ -196,7 +279,7 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
                 m += 1;
             }
         }
-        add(&mut fs, &mut verts, None)?;
+        add(fs, &mut verts, None)?;
     }
     for i in 0..=d {
         for k in 0..d {
@@ -205,30 +288,26 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
             fs.nbr[i][k] = j as u32;
         }
     }
-    let mut next = vec![NONE; n];
-    let mut in_simplex = vec![false; n];
+    next.clear();
+    next.resize(n, NONE);
+    in_simplex.clear();
+    in_simplex.resize(n, false);
     simplex.iter().for_each(|&i| in_simplex[i] = true);
     for i in 0..n {
         if in_simplex[i] {
             continue;
         }
         for f in 0..=d {
-            let h = fs.height(f, &pts[i]);
+            let h = fs.height::<D>(f, &pts[i]);
             if h > tol {
-                fs.push_outside(f, i as u32, h, &mut next);
+                fs.push_outside(f, i as u32, h, next);
                 break;
             }
         }
     }
-    let mut queue: Vec<usize> = (0..=d).collect();
-    let mut visit_mark: Vec<u32> = vec![];
+    queue.extend(0..=d);
     let mut stamp: u32 = 0;
     let max_facets = 2_000_000usize;
-    let mut visible: Vec<usize> = vec![];
-    let mut horizon: Vec<(usize, usize)> = vec![];
-    let mut new_ids: Vec<usize> = vec![];
-    let mut orphans: Vec<u32> = vec![];
-    let mut ridges: RidgeTable<M> = RidgeTable::default();
     while let Some(f0) = queue.pop() {
         if !fs.alive[f0] || fs.head[f0] == NONE {
             continue;
@@ -255,7 +334,7 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
                 if visit_mark[g] == stamp {
                     continue;
                 }
-                if fs.height(g, &pp) > tol {
+                if fs.height::<D>(g, &pp) > tol {
                     visit_mark[g] = stamp;
                     visible.push(g);
                 } else {
@@ -265,15 +344,15 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
         }
         // One new facet per horizon ridge, linked to the facet beyond the ridge.
         new_ids.clear();
-        for &(f, k) in &horizon {
+        for &(f, k) in horizon.iter() {
             let g = fs.nbr[f][k] as usize;
             let mut verts = fs.verts[f];
             verts[k] = p as u32;
             // The new plane contains the ridge and p: hf n_g - hg n_f (outward).
-            let (hf, hg) = (fs.height(f, &pp), fs.height(g, &pp));
+            let (hf, hg) = (fs.height::<D>(f, &pp), fs.height::<D>(g, &pp));
             let mut hint = [0.0; M];
             (0..D).for_each(|i| hint[i] = hf * fs.normal[g][i] - hg * fs.normal[f][i]);
-            let id = add(&mut fs, &mut verts, Some(&hint))?;
+            let id = add(fs, &mut verts, Some(&hint))?;
             let pos_p =
                 fs.verts[id][..D].iter().position(|&v| v == p as u32).ok_or(HullError::Degenerate { why: "apex" })?;
             fs.nbr[id][pos_p] = g as u32;
@@ -288,13 +367,13 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
         // key of the ridge opposite vertex `v != p` is the facet's other vertices without
         // p (sorted, as the facet's); each key occurs twice.
         ridges.begin(new_ids.len() * (d - 1));
-        for &a in &new_ids {
+        for &a in new_ids.iter() {
             for j in 0..d {
                 let v = fs.verts[a][j];
                 if v == p as u32 {
                     continue;
                 }
-                let mut key = [NO_VERTEX; M];
+                let mut key = [NO_VERTEX; M - 2];
                 let mut m = 0;
                 for &w in &fs.verts[a][..D] {
                     if w != v && w != p as u32 {
@@ -316,7 +395,7 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
         }
         // Reassign the outside points of the visible facets.
         orphans.clear();
-        for &f in &visible {
+        for &f in visible.iter() {
             fs.alive[f] = false;
             let mut i = fs.head[f];
             while i != NONE {
@@ -325,15 +404,15 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
             }
             fs.head[f] = NONE;
         }
-        for &i in &orphans {
+        for &i in orphans.iter() {
             if i as usize == p {
                 continue;
             }
             let q = &pts[i as usize];
-            for &id in &new_ids {
-                let h = fs.height(id, q);
+            for &id in new_ids.iter() {
+                let h = fs.height::<D>(id, q);
                 if h > tol {
-                    fs.push_outside(id, i, h, &mut next);
+                    fs.push_outside(id, i, h, next);
                     break;
                 }
             }
