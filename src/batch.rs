@@ -325,24 +325,56 @@ pub fn wrench_space_shown(keys: &[KeyPath]) -> WrenchSpaceShown {
     shown
 }
 
+/// The analysis options that compute what a report kept to `keys` shows and no more: the
+/// parts of the wrench space of [`wrench_space_shown`], and the subspaces, the best internal
+/// forces and the homogeneous solution (with the manipulabilities) only when a kept key is
+/// in them (`warnings` whole asks for everything, `warnings.K` for `K`'s section). The
+/// sections left out are the costly ones no kept key depends on, so the kept numbers are
+/// those of the whole report.
+pub fn options_for_keys(keys: &[KeyPath]) -> crate::analysis::Options {
+    let shown = wrench_space_shown(keys);
+    let mut opts = crate::analysis::Options {
+        wrench_space: shown.any,
+        wrench_space_linf: shown.linf,
+        wrench_space_volume: shown.volume,
+        subspaces: false,
+        contact_forces: false,
+        homogeneous_solution: false,
+        ..Default::default()
+    };
+    for k in keys {
+        let key = match k.0.as_slice() {
+            [w] if w == "warnings" => return crate::analysis::Options::default(),
+            [w, key, ..] if w == "warnings" => key,
+            [key, ..] => key,
+            [] => continue,
+        };
+        match key.as_str() {
+            "internal_forces" | "grasp_analysis" | "controllable_internal_forces" | "rigid_body_motions" => {
+                opts.subspaces = true
+            }
+            "contact_forces" => opts.contact_forces = true,
+            "quasistatic_hsolution" | "kinematic_manipulability" | "force_manipulability" => {
+                opts.homogeneous_solution = true
+            }
+            _ => {}
+        }
+    }
+    opts
+}
+
 /// Runs a job and keeps only `keys` of its result (all of it when `None`). An analysis
-/// computes only the part of the wrench space its kept keys show (its 6-D hull and the
-/// L-infinity bound are most of a report's time, and no other key depends on them), and
-/// only the wrench space when every kept key is in it: the kept numbers are those of the
-/// whole report.
+/// computes only what its kept keys show ([`options_for_keys`]: the 6-D hull and the
+/// L-infinity bound are most of a report's time, the best internal forces and the
+/// homogeneous solution most of the rest), and only the wrench space when every kept key
+/// is in it: the kept numbers are those of the whole report.
 pub fn run_job_keeping(job: &Job, keys: Option<&[KeyPath]>) -> Result<Output> {
     let Some(keys) = keys else {
         return run_job(job);
     };
     let value = match job {
         Job::Analyze(scene) => {
-            let shown = wrench_space_shown(keys);
-            let opts = crate::analysis::Options {
-                wrench_space: shown.any,
-                wrench_space_linf: shown.linf,
-                wrench_space_volume: shown.volume,
-                ..Default::default()
-            };
+            let opts = options_for_keys(keys);
             if keys.iter().all(|k| k.0.first().is_some_and(|s| s == "wrench_space")) {
                 // Only the wrench space is kept: the rest of the report is not computed.
                 let (section, _) = crate::report::wrench_space_only(scene, &opts)?;
@@ -828,7 +860,23 @@ mod tests {
         let volume = "wrench_space.epsilon_l1,wrench_space.volume_l1";
         let linf = "wrench_space.epsilon_l1,wrench_space.epsilon_linf";
         let only = "wrench_space.force_closure,wrench_space.epsilon_l1";
-        let all_keys = [without, l1, volume, linf, only].map(|k| parse_keys(k).unwrap());
+        // Keys of the subspaces, the best internal forces and the homogeneous solution.
+        let subspaces = "nc,internal_forces,rigid_body_motions.Zrb,warnings.controllable_internal_forces";
+        let forces = "quality.mev,contact_forces.lambda,warnings.contact_forces";
+        let hsolution = "quasistatic_hsolution.nh,force_manipulability.values,warnings.kinematic_manipulability";
+        let mixed = "grasp_analysis.E,wrench_space.epsilon_l1,kinematic_manipulability";
+        let all_keys =
+            [without, l1, volume, linf, only, subspaces, forces, hsolution, mixed].map(|k| parse_keys(k).unwrap());
+        let sections = |k: &str| {
+            let o = options_for_keys(&parse_keys(k).unwrap());
+            (o.subspaces, o.contact_forces, o.homogeneous_solution, o.wrench_space)
+        };
+        assert_eq!(sections(subspaces), (true, false, false, false));
+        assert_eq!(sections(forces), (false, true, false, false));
+        assert_eq!(sections(hsolution), (false, false, true, false));
+        assert_eq!(sections(mixed), (true, false, true, true));
+        assert_eq!(sections("nc,quality,G,maps.P,warnings.maps"), (false, false, false, false));
+        assert_eq!(sections("nc,warnings"), (true, true, true, true));
         // Without the L-infinity epsilon the report keeps the rest and brackets it trivially.
         let reference = crate::bench::reference_scene().unwrap();
         let opts =

@@ -142,6 +142,16 @@ pub struct Options {
     /// hull, most of the rest). Off, `volume_l1` is `null` (with a warning); with the
     /// L-infinity epsilon off too, no hull is built.
     pub wrench_space_volume: bool,
+    /// Compute the report's subspaces: `internal_forces` (`grasp_analysis`),
+    /// `controllable_internal_forces` and `rigid_body_motions`. Off, their keys are `null`
+    /// with a warning, unless the best internal forces need them as their basis.
+    pub subspaces: bool,
+    /// Compute the best internal forces (`contact_forces`). Off, the key is `null` with a
+    /// warning.
+    pub contact_forces: bool,
+    /// Compute the homogeneous solution (`quasistatic_hsolution`) and the kinematic and
+    /// force manipulability built on it. Off, their keys are `null` with a warning.
+    pub homogeneous_solution: bool,
 }
 
 impl Default for Options {
@@ -155,6 +165,9 @@ impl Default for Options {
             wrench_space: true,
             wrench_space_linf: true,
             wrench_space_volume: true,
+            subspaces: true,
+            contact_forces: true,
+            homogeneous_solution: true,
         }
     }
 }

@@ -340,8 +340,16 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
         }
     });
 
-    // Subspaces.
-    let grasp_analysis = if nc > 0 {
+    // Subspaces (also the basis of the best internal forces).
+    let subspaces = opts.subspaces || opts.contact_forces;
+    if !subspaces {
+        for k in ["internal_forces", "controllable_internal_forces", "rigid_body_motions"] {
+            w.add(k, "not computed (Options::subspaces is off)");
+        }
+    }
+    let grasp_analysis = if !subspaces {
+        None
+    } else if nc > 0 {
         Some(GraspAnalysis::of(subspace_analysis::internal_forces(&g, opts)))
     } else {
         w.add("internal_forces", "no contacts");
@@ -349,6 +357,7 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
     };
     let mut force_basis: Option<(&Mat, &'static str)> = grasp_analysis.as_ref().map(|ga| (&ga.e, "E"));
     let (controllable_internal_forces, rigid_body_motions) = match &maps {
+        _ if !subspaces => (None, None),
         Some(m) => {
             let (es, rb) = subspace_analysis::controllable_internal_forces_and_rigid_body_motions(m, opts);
             let nh = es.ncols();
@@ -372,6 +381,10 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
 
     // Best internal forces within the friction cones (eq. 9 parametrisation).
     let contact_forces = match force_basis {
+        _ if !opts.contact_forces => {
+            w.add("contact_forces", "not computed (Options::contact_forces is off)");
+            None
+        }
         Some((e, basis)) if normals_defined && nc > 0 => {
             let normals: Vec<Vec3> = g.normals.iter().flatten().copied().collect();
             let fo = force_analysis::ForceOptions {
@@ -416,7 +429,7 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
 
     // Homogeneous solution and manipulability.
     // The homogeneous system needs no inverse, so it exists for singular grasps too.
-    let gamma = if nc == 0 {
+    let gamma = if nc == 0 || !opts.homogeneous_solution {
         None
     } else {
         match hsolution::homogeneous_solution(&g, opts) {
@@ -460,7 +473,9 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
         }
         None => {
             for k in ["quasistatic_hsolution", "kinematic_manipulability", "force_manipulability"] {
-                if nc == 0 {
+                if !opts.homogeneous_solution {
+                    w.add(k, "not computed (Options::homogeneous_solution is off)");
+                } else if nc == 0 {
                     w.add(k, "no contacts");
                 } else if k != "quasistatic_hsolution" {
                     w.add(k, "the homogeneous solution is undefined for this grasp");
