@@ -8,22 +8,61 @@
 //! so a step costs a hash per ridge instead of a sort of all of them. Both the hull
 //! ([`crate::geometry::hull`]) and the expanding polytope of the epsilon search
 //! (`analysis::epsilon_search`) link their facets with it.
+//!
+//! A ridge is keyed by its vertex ids other than the new point's: an array ([`RidgeKey`]
+//! for `[u32; K]`, padded with [`NO_VERTEX`]), or those ids packed into one `u64`
+//! ([`packed_bits`]) when they fit, which makes hashing and comparing a key one operation
+//! (the linking is most of a hull's time).
 
 /// An unused vertex id: pads a ridge key shorter than `K`.
 pub const NO_VERTEX: u32 = u32::MAX;
 
-#[derive(Clone, Copy)]
-struct Entry<const K: usize> {
+/// A ridge's key: equal for the two facets of a ridge, different for different ridges.
+pub trait RidgeKey: Copy + PartialEq + Default {
+    /// A hash of the key (the table takes the high bits of its product with a constant).
+    fn hash(&self) -> u64;
+}
+
+impl<const K: usize> RidgeKey for [u32; K]
+where
+    [u32; K]: Default,
+{
+    #[inline]
+    fn hash(&self) -> u64 {
+        let mut hash: u64 = 0x9e37_79b9_7f4a_7c15;
+        for &v in self.iter().take_while(|&&v| v != NO_VERTEX) {
+            hash = (hash ^ v as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+        hash
+    }
+}
+
+impl RidgeKey for u64 {
+    #[inline]
+    fn hash(&self) -> u64 {
+        *self ^ (*self >> 32)
+    }
+}
+
+/// Bits per vertex id when `len` ids below `ids` are packed into a `u64` key, or `None`
+/// when they do not fit (then the key is an array).
+pub fn packed_bits(len: usize, ids: usize) -> Option<u32> {
+    let bits = (64 / len.max(1)).min(32) as u32;
+    ((ids as u64) <= (1u64 << bits)).then_some(bits)
+}
+
+#[derive(Clone, Copy, Default)]
+struct Entry<Key> {
     stamp: u32,
-    key: [u32; K],
+    key: Key,
     /// `NO_VERTEX` once the ridge has met its second facet.
     facet: u32,
     slot: u8,
 }
 
 /// The ridge keys of one step, each expected exactly twice.
-pub struct RidgeTable<const K: usize> {
-    entries: Vec<Entry<K>>,
+pub struct RidgeTable<Key> {
+    entries: Vec<Entry<Key>>,
     /// The step uses the first `mask + 1` entries (a power of two sized to its ridges, so
     /// that a small step after a large one stays in cache).
     mask: usize,
@@ -35,18 +74,18 @@ pub struct RidgeTable<const K: usize> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ThirdFacetOnRidge;
 
-impl<const K: usize> Default for RidgeTable<K> {
+impl<Key> Default for RidgeTable<Key> {
     fn default() -> Self {
         RidgeTable { entries: vec![], mask: 0, stamp: 0 }
     }
 }
 
-impl<const K: usize> RidgeTable<K> {
+impl<Key: RidgeKey> RidgeTable<Key> {
     /// Starts a step that will insert at most `ridges` keys (half of them are matches).
     pub fn begin(&mut self, ridges: usize) {
         let want = (ridges * 2).next_power_of_two().max(16);
         if self.entries.len() < want {
-            self.entries = vec![Entry { stamp: 0, key: [NO_VERTEX; K], facet: NO_VERTEX, slot: 0 }; want];
+            self.entries = vec![Entry { facet: NO_VERTEX, ..Default::default() }; want];
             self.stamp = 0;
         }
         self.mask = want - 1;
@@ -58,12 +97,12 @@ impl<const K: usize> RidgeTable<K> {
         }
     }
 
-    /// Offers the ridge `key` (the ridge's vertex ids in increasing order, padded with
-    /// [`NO_VERTEX`]) of `facet`, where it is the neighbour slot `slot`. Returns the facet
-    /// and slot that offered the same key earlier in this step (`None` for the first
-    /// offer); a third offer is an error. Call [`RidgeTable::begin`] first.
+    /// Offers the ridge `key` (for an array, the ridge's vertex ids in increasing order,
+    /// padded with [`NO_VERTEX`]) of `facet`, where it is the neighbour slot `slot`.
+    /// Returns the facet and slot that offered the same key earlier in this step (`None`
+    /// for the first offer); a third offer is an error. Call [`RidgeTable::begin`] first.
     #[inline]
-    pub fn meet(&mut self, key: [u32; K], facet: u32, slot: u8) -> Result<Option<(u32, u8)>, ThirdFacetOnRidge> {
+    pub fn meet(&mut self, key: Key, facet: u32, slot: u8) -> Result<Option<(u32, u8)>, ThirdFacetOnRidge> {
         self.offer(key, facet, slot, true)
     }
 
@@ -72,27 +111,17 @@ impl<const K: usize> RidgeTable<K> {
     /// touches itself along a ridge, which the expanding polytope of the epsilon search
     /// tolerates (a curved set's support points can make it).
     #[inline]
-    pub fn meet_in_pairs(&mut self, key: [u32; K], facet: u32, slot: u8) -> Option<(u32, u8)> {
+    pub fn meet_in_pairs(&mut self, key: Key, facet: u32, slot: u8) -> Option<(u32, u8)> {
         self.offer(key, facet, slot, false).unwrap_or(None)
     }
 
     #[inline(always)]
-    fn offer(
-        &mut self,
-        key: [u32; K],
-        facet: u32,
-        slot: u8,
-        strict: bool,
-    ) -> Result<Option<(u32, u8)>, ThirdFacetOnRidge> {
-        let mut hash: u64 = 0x9e37_79b9_7f4a_7c15;
-        for &v in key.iter().take_while(|&&v| v != NO_VERTEX) {
-            hash = (hash ^ v as u64).wrapping_mul(0x0100_0000_01b3);
-        }
+    fn offer(&mut self, key: Key, facet: u32, slot: u8, strict: bool) -> Result<Option<(u32, u8)>, ThirdFacetOnRidge> {
         let mask = self.mask;
         let bits = (mask + 1).trailing_zeros();
         // The high bits of a multiplicative hash (the low bits of a product only depend on
         // the low bits of its factors).
-        let mut at = (hash.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - bits)) as usize;
+        let mut at = (key.hash().wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - bits)) as usize;
         loop {
             let e = &mut self.entries[at];
             if e.stamp != self.stamp {
@@ -120,7 +149,7 @@ mod tests {
 
     #[test]
     fn each_key_meets_its_first_offer_once_and_a_third_offer_is_refused() {
-        let mut t: RidgeTable<3> = RidgeTable::default();
+        let mut t: RidgeTable<[u32; 3]> = RidgeTable::default();
         t.begin(6);
         assert_eq!(t.meet([1, 2, NO_VERTEX], 10, 0), Ok(None));
         assert_eq!(t.meet([1, 3, NO_VERTEX], 11, 1), Ok(None));
@@ -137,7 +166,7 @@ mod tests {
 
     #[test]
     fn in_pairs_a_key_offered_four_times_makes_two_pairs_in_order() {
-        let mut t: RidgeTable<2> = RidgeTable::default();
+        let mut t: RidgeTable<[u32; 2]> = RidgeTable::default();
         t.begin(8);
         assert_eq!(t.meet_in_pairs([4, 5], 1, 0), None);
         assert_eq!(t.meet_in_pairs([4, 5], 2, 1), Some((1, 0)));
@@ -149,7 +178,7 @@ mod tests {
 
     #[test]
     fn many_keys_in_a_small_table_all_find_their_pairs() {
-        let mut t: RidgeTable<2> = RidgeTable::default();
+        let mut t: RidgeTable<[u32; 2]> = RidgeTable::default();
         let n = 500u32;
         t.begin(2 * n as usize);
         for i in 0..n {
@@ -162,12 +191,28 @@ mod tests {
 
     #[test]
     fn a_wrapped_stamp_does_not_revive_old_keys() {
-        let mut t: RidgeTable<1> = RidgeTable::default();
+        let mut t: RidgeTable<[u32; 1]> = RidgeTable::default();
         t.begin(4);
         assert_eq!(t.meet([7], 1, 0), Ok(None));
         t.stamp = u32::MAX;
         t.begin(4);
         assert_eq!(t.stamp, 1);
         assert_eq!(t.meet([7], 2, 0), Ok(None));
+    }
+
+    #[test]
+    fn packed_keys_pair_as_arrays_do() {
+        assert_eq!(packed_bits(4, 1 << 16), Some(16));
+        assert_eq!(packed_bits(4, (1 << 16) + 1), None);
+        assert_eq!(packed_bits(0, usize::MAX >> 1), None);
+        assert_eq!(packed_bits(1, u32::MAX as usize), Some(32));
+        let pack = |ids: [u32; 4]| ids.iter().fold(0u64, |k, &v| (k << 16) | v as u64);
+        let mut t: RidgeTable<u64> = RidgeTable::default();
+        t.begin(8);
+        assert_eq!(t.meet(pack([1, 2, 3, 65535]), 1, 0), Ok(None));
+        assert_eq!(t.meet(pack([1, 2, 4, 65535]), 2, 3), Ok(None));
+        assert_eq!(t.meet(pack([1, 2, 3, 65535]), 3, 1), Ok(Some((1, 0))));
+        assert_eq!(t.meet(pack([1, 2, 3, 65535]), 4, 1), Err(ThirdFacetOnRidge));
+        assert_eq!(t.meet(pack([1, 2, 4, 65535]), 5, 2), Ok(Some((2, 3))));
     }
 }

@@ -4,7 +4,7 @@
 use super::support::SupportFunction;
 use super::{add_to, dot, sub, EpsilonOptions, EpsilonResult, Wrench, D};
 use crate::error::{Error, Result};
-use crate::geometry::ridges::RidgeTable;
+use crate::geometry::ridges::{packed_bits, RidgeKey, RidgeTable};
 use crate::math::Real;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -217,7 +217,10 @@ struct Scratch {
     mark: Vec<u32>,
     horizon: Vec<(usize, usize)>,
     new_ids: Vec<usize>,
-    ridges: RidgeTable<{ D - 2 }>,
+    /// Ridge keys (a new facet's vertex ids without the apex and one other), packed into a
+    /// `u64` while the ids fit, an array beyond.
+    packed: RidgeTable<u64>,
+    ridges: RidgeTable<[u32; D - 2]>,
 }
 
 /// Facets whose storage a thread keeps after a search (a few MB); a larger search's is
@@ -285,7 +288,7 @@ fn search_in(
     let mut interior = [0.0; D];
     simplex.iter().for_each(|&i| add_to(&mut interior, &samples[i]));
     interior.iter_mut().for_each(|x| *x /= (D + 1) as Real);
-    let Scratch { poly, heap, visible, mark, horizon, new_ids, ridges } = scratch;
+    let Scratch { poly, heap, visible, mark, horizon, new_ids, packed, ridges } = scratch;
     poly.reset(interior, tol * 1e-3);
     poly.pts.extend(simplex.iter().map(|&i| samples[i]));
     // Facet i of the simplex omits vertex i; its neighbour opposite vertex v is facet v.
@@ -420,20 +423,10 @@ fn search_in(
             poly.nbr[g][slot] = id as u32;
             new_ids.push(id);
         }
-        // Link the new facets through their ridges containing p: the key of the ridge
-        // opposite vertex k (k < D - 1) is the other four vertex ids; each occurs twice.
-        ridges.begin(new_ids.len() * (D - 1));
-        for &id in new_ids.iter() {
-            let vs = poly.verts[id];
-            for k in 0..D - 1 {
-                let mut key = [0u32; D - 2];
-                key[..k].copy_from_slice(&vs[..k]);
-                key[k..].copy_from_slice(&vs[k + 1..D - 1]);
-                if let Some((other, slot)) = ridges.meet_in_pairs(key, id as u32, k as u8) {
-                    poly.nbr[id][k] = other;
-                    poly.nbr[other as usize][slot as usize] = id as u32;
-                }
-            }
+        // Link the new facets through their ridges containing p.
+        match packed_bits(D - 2, poly.pts.len()) {
+            Some(bits) => link_cone(poly, new_ids, packed, |ids| ids.iter().fold(0u64, |k, &w| (k << bits) | w as u64)),
+            None => link_cone(poly, new_ids, ridges, |ids| *ids),
         }
         if new_ids.iter().any(|&id| poly.nbr[id].contains(&NONE)) {
             return Err(numerical("unmatched ridge"));
@@ -443,5 +436,30 @@ fn search_in(
         }
         poly.live -= visible.len();
         heap.extend(new_ids.iter().map(|&id| ByOffset(poly.offset[id], id as u32)));
+    }
+}
+
+/// Links the new facets `new_ids` (the cone from the newest vertex, the last of each
+/// facet's) among themselves: the key of the ridge opposite vertex `k < D - 1` is made by
+/// `key_of` from the other four vertex ids; each key occurs twice (or in pairs, where the
+/// horizon touches itself).
+fn link_cone<Key: RidgeKey>(
+    poly: &mut Polytope,
+    new_ids: &[usize],
+    ridges: &mut RidgeTable<Key>,
+    key_of: impl Fn(&[u32; D - 2]) -> Key,
+) {
+    ridges.begin(new_ids.len() * (D - 1));
+    for &id in new_ids {
+        let vs = poly.verts[id];
+        for k in 0..D - 1 {
+            let mut ids = [0u32; D - 2];
+            ids[..k].copy_from_slice(&vs[..k]);
+            ids[k..].copy_from_slice(&vs[k + 1..D - 1]);
+            if let Some((other, slot)) = ridges.meet_in_pairs(key_of(&ids), id as u32, k as u8) {
+                poly.nbr[id][k] = other;
+                poly.nbr[other as usize][slot as usize] = id as u32;
+            }
+        }
     }
 }

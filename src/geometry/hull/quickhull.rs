@@ -9,7 +9,7 @@
 
 use super::facet::{hyperplane, Pt, NONE};
 use super::{dot, HullError, MAX_HULL_DIM};
-use crate::geometry::ridges::{RidgeTable, NO_VERTEX};
+use crate::geometry::ridges::{packed_bits, RidgeKey, RidgeTable, NO_VERTEX};
 use crate::math::Real;
 
 const M: usize = MAX_HULL_DIM;
@@ -108,8 +108,10 @@ struct Scratch {
     horizon: Vec<(usize, usize)>,
     new_ids: Vec<usize>,
     orphans: Vec<u32>,
-    /// Ridge keys: a facet's vertices without the new point and one other (`d - 2 <= M - 2`).
-    ridges: RidgeTable<{ M - 2 }>,
+    /// Ridge keys: a facet's vertices without the new point and one other (`d - 2 <= M - 2`
+    /// ids), packed into a `u64` when they fit, an array otherwise.
+    packed: RidgeTable<u64>,
+    ridges: RidgeTable<[u32; M - 2]>,
 }
 
 /// Facets whose storage a thread keeps after a hull (about 10 MB); a larger hull's is
@@ -222,7 +224,9 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
     interior[..D].iter_mut().for_each(|x| *x /= (d + 1) as Real);
     let tiny = tol * 1e-3;
 
-    let Scratch { fs, next, in_simplex, queue, visit_mark, visible, horizon, new_ids, orphans, ridges } = scratch;
+    let Scratch { fs, next, in_simplex, queue, visit_mark, visible, horizon, new_ids, orphans, packed, ridges } =
+        scratch;
+    let bits = packed_bits(D.saturating_sub(2), n);
     fs.reserve(64 * n);
     // Adds a facet (vertices sorted in place); returns its id.
     // `hint`: a candidate normal (from the two facets of the horizon ridge), used when it
@@ -363,32 +367,16 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
             fs.nbr[g][slot] = id as u32;
             new_ids.push(id);
         }
-        // Link the new facets among themselves through their ridges containing p: the
-        // key of the ridge opposite vertex `v != p` is the facet's other vertices without
-        // p (sorted, as the facet's); each key occurs twice.
-        ridges.begin(new_ids.len() * (d - 1));
-        for &a in new_ids.iter() {
-            for j in 0..d {
-                let v = fs.verts[a][j];
-                if v == p as u32 {
-                    continue;
-                }
-                let mut key = [NO_VERTEX; M - 2];
-                let mut m = 0;
-                for &w in &fs.verts[a][..D] {
-                    if w != v && w != p as u32 {
-                        key[m] = w;
-                        m += 1;
-                    }
-                }
-                let met = ridges
-                    .meet(key, a as u32, j as u8)
-                    .map_err(|_| HullError::Degenerate { why: "unmatched ridge" })?;
-                if let Some((b, sb)) = met {
-                    fs.nbr[a][j] = b;
-                    fs.nbr[b as usize][sb as usize] = a as u32;
-                }
+        // Link the new facets among themselves through their ridges containing p.
+        match bits {
+            Some(bits) => {
+                link_cone::<D, u64>(fs, new_ids, p as u32, packed, |ids| ids.fold(0u64, |k, w| (k << bits) | w as u64))?
             }
+            None => link_cone::<D, [u32; M - 2]>(fs, new_ids, p as u32, ridges, |ids| {
+                let mut key = [NO_VERTEX; M - 2];
+                key.iter_mut().zip(ids).for_each(|(k, w)| *k = w);
+                key
+            })?,
         }
         if new_ids.iter().any(|&a| fs.nbr[a][..D].contains(&NONE)) {
             return Err(HullError::Degenerate { why: "unmatched ridge" });
@@ -435,4 +423,34 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         out.offset.push(fs.offset[f]);
     }
     Ok(out)
+}
+
+/// Links the new facets `new_ids` (the cone from apex `p`) among themselves: the key of a
+/// facet's ridge opposite vertex `v != p` is made by `key_of` from the facet's other
+/// vertices without `p` (in increasing order, as the facet's); each key occurs twice.
+fn link_cone<const D: usize, Key: RidgeKey>(
+    fs: &mut Arena,
+    new_ids: &[usize],
+    p: u32,
+    ridges: &mut RidgeTable<Key>,
+    key_of: impl Fn(&mut dyn Iterator<Item = u32>) -> Key,
+) -> Result<(), HullError> {
+    ridges.begin(new_ids.len() * (D - 1));
+    for &a in new_ids {
+        let verts = fs.verts[a];
+        for j in 0..D {
+            let v = verts[j];
+            if v == p {
+                continue;
+            }
+            let key = key_of(&mut verts[..D].iter().copied().filter(|&w| w != v && w != p));
+            let met =
+                ridges.meet(key, a as u32, j as u8).map_err(|_| HullError::Degenerate { why: "unmatched ridge" })?;
+            if let Some((b, sb)) = met {
+                fs.nbr[a][j] = b;
+                fs.nbr[b as usize][sb as usize] = a as u32;
+            }
+        }
+    }
+    Ok(())
 }
