@@ -313,6 +313,14 @@ const CLEARANCE: Real = 0.02;
 const SHRINK: Real = 0.9;
 /// Points tested per link for the clearance.
 const LINK_SAMPLES: usize = 16;
+/// Steps of the meeting-point search among the fingertips' closing paths.
+const CONVERGE_ITERATIONS: usize = 30;
+/// A closing path enters a solid whose radius is this times the path's distance from the
+/// centre.
+const PATH_ENTRY: Real = 1.2;
+/// At most this many closing steps per joint are followed (a joint's whole range at
+/// the default step is 63).
+const MAX_PATH_STEPS: usize = 100;
 
 /// The default placement of a `shape` for the hand `model` with the wrist at `pose`
 /// (`world_from_wrist`) and the hand open at posture `q` (nq; rad), placed so that
@@ -346,56 +354,76 @@ const LINK_SAMPLES: usize = 16;
 /// - **Another axis**: a cube or cylinder that had to shrink below [`SHRUNK`] of the
 ///   aperture (its axis runs through the open fingers) is tried with each of its other two
 ///   axes as its axis, and the largest of the three is kept.
+/// - **Where the fingertips meet**: the hand is closed on that solid; when fewer than
+///   three fingers touch it (all the moving ones, with fewer) or it gets fewer than three
+///   contacts (a hand whose fingertips pass beside the cage's centroid), the solid moves
+///   to where the fingertips' closing paths come nearest each other (or stays at the
+///   centroid), sized so that the second, third, ... nearest path enters it
+///   ([`PATH_ENTRY`]) and shrunk to clear the open hand, along each of its three axes;
+///   the candidate whose closing reaches most (force closure at the default friction,
+///   then fingers, then contacts) replaces it when it reaches more. Hands that pass
+///   (every built-in hand) keep the centroid placement.
 ///
 /// Errors: `q` of the wrong length or non-finite (named `q`).
 pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
     let h = HalfClosed::of(model, pose, q)?;
-    let center = h.cage.iter().fold(Vec3::zeros(), |a, b| a + b) / h.cage.len().max(1) as Real;
-    let toward = center - translation(pose);
-    let z = match h.axis {
-        Some(a) => a,
-        None => toward.try_normalize(1e-9).unwrap_or_else(|| rotation(pose).column(2).into_owned()),
+    let first = h.cage_placement(model, pose, q, shape)?;
+    h.converged(model, pose, q, shape, first)
+}
+
+/// What closing on a candidate placement reaches, compared in this order: force closure
+/// (with the scene format's default friction), fingers in contact, contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Reach {
+    force_closure: bool,
+    fingers: usize,
+    contacts: usize,
+}
+
+/// Closing on `p` from `q` as the page's "Close hand" does; `None` when closing or the
+/// wrench space refuses it (the candidate is then not taken).
+fn reach(model: &HandModel, pose: &Mat4, q: &[Real], active: &[bool], shape: Shape, p: &Placement) -> Option<Reach> {
+    use crate::analysis::wrench_space::{epsilon_l1, WrenchContact, WrenchOptions};
+    let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
+    let c = crate::synthesis::close_hand(model, pose, q, &solid, active, &crate::synthesis::CloseOptions::default())
+        .ok()?;
+    let force_closure = c.fingers_in_contact() >= 2 && {
+        let cs: Vec<WrenchContact> = c
+            .contacts
+            .iter()
+            .map(|k| WrenchContact { point: k.point, normal: solid.inward_normal(&k.point) })
+            .collect();
+        let mu = crate::scene::FrictionSpec::default().mu;
+        epsilon_l1(&cs, &solid.center, mu, Some(solid.radius()), &WrenchOptions::default()).ok()?.0
     };
-    let x = (toward - z * z.dot(&toward))
-        .try_normalize(1e-9)
-        .or_else(|| z.cross(&Vec3::x()).try_normalize(1e-9))
-        .unwrap_or_else(|| z.cross(&Vec3::y()).normalize());
-    let rotation = Mat3::from_columns(&[x, z.cross(&x), z]);
-    let size = h.fitted_size(model, pose, q, shape, &center, &rotation)?;
-    // Along the mean flexion axis a cylinder (or cube) can run through the open fingers
-    // themselves (a robot hand whose fingers spread sideways) and shrink to almost nothing
-    // before it clears them; the approach direction then gives the larger solid.
-    // A cylinder or cube along the chosen axis can run through the open fingers themselves
-    // (a robot hand whose fingers spread sideways, or whose axes disagree and leave the
-    // approach direction) and shrink to almost nothing before it clears them: the object's
-    // two other axes are tried as its axis then, and the largest solid is kept.
-    if shape != Shape::Sphere && solid_radius(shape, &size) < SHRUNK * h.aperture(model, &center, &z) {
-        let (mut best, mut best_size) = (rotation, size);
-        // Cyclic permutations of the columns keep the frame right-handed.
-        for turned in [
-            Mat3::from_columns(&[
-                rotation.column(1).into_owned(),
-                rotation.column(2).into_owned(),
-                rotation.column(0).into_owned(),
-            ]),
-            Mat3::from_columns(&[
-                rotation.column(2).into_owned(),
-                rotation.column(0).into_owned(),
-                rotation.column(1).into_owned(),
-            ]),
-        ] {
-            let other = h.fitted_size(model, pose, q, shape, &center, &turned)?;
-            if solid_radius(shape, &other) > solid_radius(shape, &best_size) {
-                (best, best_size) = (turned, other);
-            }
+    Some(Reach { force_closure, fingers: c.fingers_in_contact(), contacts: c.contacts.len() })
+}
+
+/// The nearest point to `c` of the polyline `path`.
+fn nearest_on(path: &[Vec3], c: &Vec3) -> Vec3 {
+    let mut best = path.first().copied().unwrap_or(*c);
+    for w in path.windows(2) {
+        let d = w[1] - w[0];
+        let len2 = d.norm_squared();
+        let t = if len2 > 0.0 { ((c - w[0]).dot(&d) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        let p = w[0] + d * t;
+        if (p - c).norm() < (best - c).norm() {
+            best = p;
         }
-        return Ok(Placement { center, size: best_size, rotation: best });
     }
-    Ok(Placement { center, size, rotation })
+    best
+}
+
+/// Cyclic permutations of a frame's columns (right-handed still): the same frame with its
+/// x, then its y axis as the object's axis.
+fn turned_frames(r: &Mat3) -> [Mat3; 2] {
+    let col = |k: usize| r.column(k).into_owned();
+    [Mat3::from_columns(&[col(1), col(2), col(0)]), Mat3::from_columns(&[col(2), col(0), col(1)])]
 }
 
 /// A default solid shrunk below this fraction of the hand's aperture to clear the open
-/// hand is tried along the approach direction too ([`default_placement`]).
+/// hand is tried along its other axes too ([`default_placement`]); no solid placed where
+/// the closing paths meet starts smaller.
 const SHRUNK: Real = 0.25;
 
 /// The radius of a default solid of `size` (sphere and cylinder radius, half a cube's side).
@@ -429,6 +457,8 @@ struct HalfClosed {
     cage: Vec<Vec3>,
     /// Unit; `None` when the closing axes do not agree (or no joint closes).
     axis: Option<Vec3>,
+    /// The closing joints ([`default_active_joints`] at `q`).
+    active: Vec<bool>,
 }
 
 impl HalfClosed {
@@ -462,7 +492,124 @@ impl HalfClosed {
         let agree = closing > 0 && axis.norm() >= AXES_AGREE * closing as Real;
         let axis = if agree { axis.try_normalize(1e-9) } else { None };
         let cage = (0..model.fingers.len()).flat_map(|f| kin.joint_positions(f).into_iter().skip(1)).collect();
-        Ok(HalfClosed { tips: kin.fingertips(), cage, axis })
+        Ok(HalfClosed { tips: kin.fingertips(), cage, axis, active })
+    }
+
+    /// The placement from the half-closed cage (see [`default_placement`]).
+    fn cage_placement(&self, model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
+        let center = self.cage.iter().fold(Vec3::zeros(), |a, b| a + b) / self.cage.len().max(1) as Real;
+        let toward = center - translation(pose);
+        let z = match self.axis {
+            Some(a) => a,
+            None => toward.try_normalize(1e-9).unwrap_or_else(|| rotation(pose).column(2).into_owned()),
+        };
+        let x = (toward - z * z.dot(&toward))
+            .try_normalize(1e-9)
+            .or_else(|| z.cross(&Vec3::x()).try_normalize(1e-9))
+            .unwrap_or_else(|| z.cross(&Vec3::y()).normalize());
+        let rotation = Mat3::from_columns(&[x, z.cross(&x), z]);
+        let size = self.fitted_size(model, pose, q, shape, &center, &rotation)?;
+        // A cylinder or cube along the chosen axis can run through the open fingers
+        // themselves (a robot hand whose fingers spread sideways, or whose axes disagree and
+        // leave the approach direction) and shrink to almost nothing before it clears them:
+        // the object's two other axes are tried as its axis then, and the largest solid is
+        // kept.
+        if shape != Shape::Sphere && solid_radius(shape, &size) < SHRUNK * self.aperture(model, &center, &z) {
+            let (mut best, mut best_size) = (rotation, size);
+            for turned in turned_frames(&rotation) {
+                let other = self.fitted_size(model, pose, q, shape, &center, &turned)?;
+                if solid_radius(shape, &other) > solid_radius(shape, &best_size) {
+                    (best, best_size) = (turned, other);
+                }
+            }
+            return Ok(Placement { center, size: best_size, rotation: best });
+        }
+        Ok(Placement { center, size, rotation })
+    }
+
+    /// Each finger's fingertip path while the hand closes on nothing: every closing joint
+    /// stepped as [`crate::synthesis::close_hand`] steps it, until the step would leave its
+    /// limits. A finger that no joint moves has a path of one point.
+    fn closing_paths(&self, model: &HandModel, pose: &Mat4, q: &[Real]) -> Result<Vec<Vec<Vec3>>> {
+        let step = crate::synthesis::CloseOptions::default().step;
+        let steps: Vec<usize> = q
+            .iter()
+            .zip(&self.active)
+            .zip(&model.limits)
+            .map(|((&x, &a), &(l0, l1))| {
+                let room = l0.max(l1) - x;
+                if a && room >= step {
+                    // The step that would leave the limits is not taken.
+                    ((room / step).floor() as usize).min(MAX_PATH_STEPS)
+                } else {
+                    0
+                }
+            })
+            .collect();
+        let n = steps.iter().copied().max().unwrap_or(0);
+        let mut paths = vec![Vec::with_capacity(n + 1); model.fingers.len()];
+        for s in 0..=n {
+            let qs: Vec<Real> = q.iter().zip(&steps).map(|(&x, &m)| x + step * s.min(m) as Real).collect();
+            for (path, tip) in paths.iter_mut().zip(model.kinematics(pose, &qs)?.fingertips()) {
+                if path.last().is_none_or(|p: &Vec3| (p - tip).norm() > 0.0) {
+                    path.push(tip);
+                }
+            }
+        }
+        Ok(paths)
+    }
+
+    /// `first` unless closing on it touches fewer than three fingers (all the moving
+    /// fingers of a hand with fewer) or makes fewer than three contacts: then the solid is
+    /// centred where the fingertips' closing paths come nearest to each other and sized so
+    /// that two, three, ... of those paths enter it (and the open hand clears it), along
+    /// `first`'s axis or its other two; the candidate closing reaches most ([`Reach`]) is
+    /// kept, `first` when none reaches more.
+    fn converged(
+        &self,
+        model: &HandModel,
+        pose: &Mat4,
+        q: &[Real],
+        shape: Shape,
+        first: Placement,
+    ) -> Result<Placement> {
+        let paths: Vec<Vec<Vec3>> = self.closing_paths(model, pose, q)?.into_iter().filter(|p| p.len() > 1).collect();
+        if paths.len() < 2 {
+            return Ok(first);
+        }
+        let Some(mut best_reach) = reach(model, pose, q, &self.active, shape, &first) else { return Ok(first) };
+        if best_reach.fingers >= paths.len().min(3) && best_reach.contacts >= 3 {
+            return Ok(first);
+        }
+        // Where the paths converge: alternately the nearest point of each path and their mean.
+        let mut center = first.center;
+        for _ in 0..CONVERGE_ITERATIONS {
+            let near: Vec<Vec3> = paths.iter().map(|p| nearest_on(p, &center)).collect();
+            center = near.iter().fold(Vec3::zeros(), |a, b| a + b) / near.len() as Real;
+        }
+        let mut d: Vec<Real> = paths.iter().map(|p| (nearest_on(p, &center) - center).norm()).collect();
+        d.sort_by(Real::total_cmp);
+        let mut frames = vec![first.rotation];
+        if shape != Shape::Sphere {
+            frames.extend(turned_frames(&first.rotation));
+        }
+        let first_axis: Vec3 = first.rotation.column(2).into_owned();
+        let centers = [center, first.center];
+        let mut best = first;
+        for (c, &dk) in centers.iter().flat_map(|c| d.iter().skip(1).map(move |dk| (c, dk))) {
+            // Paths that meet at the centre itself would leave a speck.
+            let r0 = PATH_ENTRY * dk.max(SHRUNK * self.aperture(model, c, &first_axis));
+            for rotation in &frames {
+                let size = self.fitted_size_from(r0, model, pose, q, shape, c, rotation)?;
+                let candidate = Placement { center: *c, size, rotation: *rotation };
+                if let Some(r) = reach(model, pose, q, &self.active, shape, &candidate) {
+                    if r > best_reach {
+                        (best, best_reach) = (candidate, r);
+                    }
+                }
+            }
+        }
+        Ok(best)
     }
 
     /// The aperture radius about the axis through `center` along unit `z`: the mean
@@ -493,6 +640,22 @@ impl HalfClosed {
         center: &Vec3,
         rotation: &Mat3,
     ) -> Result<Vec<Real>> {
+        let r0 = self.aperture(model, center, &rotation.column(2).into_owned());
+        self.fitted_size_from(r0, model, pose, q, shape, center, rotation)
+    }
+
+    /// The solid of radius `r0` about `center`, shrunk until the open hand clears it.
+    #[allow(clippy::too_many_arguments)]
+    fn fitted_size_from(
+        &self,
+        r0: Real,
+        model: &HandModel,
+        pose: &Mat4,
+        q: &[Real],
+        shape: Shape,
+        center: &Vec3,
+        rotation: &Mat3,
+    ) -> Result<Vec<Real>> {
         if shape == Shape::Mesh {
             return Err(crate::error::Error::field(
                 "object.shape",
@@ -503,7 +666,7 @@ impl HalfClosed {
         let along: Vec<Real> = self.tips.iter().map(|p| z.dot(&(p - center))).collect();
         let spread = along.iter().fold(Real::NEG_INFINITY, |m, &v| m.max(v))
             - along.iter().fold(Real::INFINITY, |m, &v| m.min(v));
-        let mut r = self.aperture(model, center, &z);
+        let mut r = r0;
         let size_of = |r: Real| match shape {
             Shape::Sphere => vec![r],
             Shape::Cube => vec![2.0 * r; 3],

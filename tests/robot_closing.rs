@@ -218,3 +218,67 @@ fn a_default_cylinder_that_would_run_through_the_open_fingers_takes_another_axis
     let (_, closure) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
     assert!(closure.fingers_in_contact() >= 3, "{closure:?}");
 }
+
+/// One bundled hand's default closings: its name, the fingers whose tips the closing
+/// moves, and per shape the fingers in contact and the contacts.
+type DefaultClosings = (&'static str, usize, Vec<(Shape, usize, usize)>);
+
+/// Each bundled hand at the page's default posture, closed on every default solid as the
+/// page closes it.
+fn bundled_default_closings() -> Vec<DefaultClosings> {
+    use syngrasp::interaction::{page_defaults::default_solid, robot_hands::bundled_scene};
+    syngrasp::robot::BUNDLED
+        .iter()
+        .map(|&(name, ..)| {
+            let mut scene = bundled_scene(name).unwrap();
+            scene.contacts.clear();
+            let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
+            let q = scene.q.clone().unwrap();
+            // Closing on nothing: every closing joint to its limit.
+            let active = syngrasp::synthesis::default_active_joints(&model, &scene.pose, &q).unwrap();
+            let far = sphere(Vec3::new(1e6, 0.0, 0.0), 1.0);
+            let free = close_hand(&model, &scene.pose, &q, &far, &active, &CloseOptions::default()).unwrap();
+            let tips = |q: &[f64]| model.kinematics(&scene.pose, q).unwrap().fingertips();
+            let moving = tips(&q).iter().zip(tips(&free.q)).filter(|(a, b)| (*a - b).norm() > 1.0).count();
+            let shapes = [Shape::Sphere, Shape::Cube, Shape::Cylinder]
+                .into_iter()
+                .map(|shape| {
+                    let d = default_solid(shape, &scene).unwrap();
+                    let mut s = scene.clone();
+                    s.object = ObjectSpec::Solid(Solid {
+                        shape,
+                        center: d.center,
+                        size: d.size,
+                        rotation: d.rotation,
+                        mesh: None,
+                    });
+                    let c = closed(&s, &CloseOptions::default());
+                    (shape, c.fingers_in_contact(), c.contacts.len())
+                })
+                .collect();
+            (name, moving, shapes)
+        })
+        .collect()
+}
+
+#[test]
+fn every_finger_pair_the_closing_moves_touches_each_default_solid() {
+    let all = bundled_default_closings();
+    eprintln!("{all:?}");
+    for (name, moving, shapes) in &all {
+        for &(shape, fingers, contacts) in shapes {
+            if *moving >= 2 {
+                // Three fingers (or all that move) and three contacts: the solid sits where the
+                // closing fingertips meet, not beside their paths.
+                assert!(
+                    fingers >= (*moving).min(3) && contacts >= 3,
+                    "{name} {shape:?}: {fingers} fingers, {contacts} contacts ({moving} fingers move)"
+                );
+            } else {
+                assert_eq!(contacts, 0, "{name} {shape:?}");
+            }
+        }
+    }
+    // The LEAP hands close three fingers or more: each format places its solids so.
+    assert!(all.iter().filter(|(_, moving, _)| *moving >= 3).count() >= 3, "{:?}", all);
+}
