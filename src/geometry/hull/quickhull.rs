@@ -369,12 +369,14 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         }
         // Link the new facets among themselves through their ridges containing p.
         match bits {
-            Some(bits) => {
-                link_cone::<D, u64>(fs, new_ids, p as u32, packed, |ids| ids.fold(0u64, |k, w| (k << bits) | w as u64))?
-            }
-            None => link_cone::<D, [u32; M - 2]>(fs, new_ids, p as u32, ridges, |ids| {
+            Some(bits) => link_cone::<D, u64>(fs, new_ids, p as u32, packed, |rest, k| {
+                let pack = |ids: &[u32], key: u64| ids.iter().fold(key, |key, &w| (key << bits) | w as u64);
+                pack(&rest[k + 1..], pack(&rest[..k], 0))
+            })?,
+            None => link_cone::<D, [u32; M - 2]>(fs, new_ids, p as u32, ridges, |rest, k| {
                 let mut key = [NO_VERTEX; M - 2];
-                key.iter_mut().zip(ids).for_each(|(k, w)| *k = w);
+                key[..k].copy_from_slice(&rest[..k]);
+                key[k..rest.len() - 1].copy_from_slice(&rest[k + 1..]);
                 key
             })?,
         }
@@ -426,24 +428,26 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
 }
 
 /// Links the new facets `new_ids` (the cone from apex `p`) among themselves: the key of a
-/// facet's ridge opposite vertex `v != p` is made by `key_of` from the facet's other
-/// vertices without `p` (in increasing order, as the facet's); each key occurs twice.
+/// facet's ridge opposite vertex `v != p` is made by `key_of(rest, k)` from the facet's
+/// vertices without `p` (`rest`, in increasing order, as the facet's) and without the
+/// `k`-th of them (`v`); each key occurs twice.
 fn link_cone<const D: usize, Key: RidgeKey>(
     fs: &mut Arena,
     new_ids: &[usize],
     p: u32,
     ridges: &mut RidgeTable<Key>,
-    key_of: impl Fn(&mut dyn Iterator<Item = u32>) -> Key,
+    key_of: impl Fn(&[u32], usize) -> Key,
 ) -> Result<(), HullError> {
     ridges.begin(new_ids.len() * (D - 1));
     for &a in new_ids {
         let verts = fs.verts[a];
-        for j in 0..D {
-            let v = verts[j];
-            if v == p {
-                continue;
-            }
-            let key = key_of(&mut verts[..D].iter().copied().filter(|&w| w != v && w != p));
+        let at_p = verts[..D].iter().position(|&w| w == p).ok_or(HullError::Degenerate { why: "apex" })?;
+        let mut rest = [0u32; M];
+        rest[..at_p].copy_from_slice(&verts[..at_p]);
+        rest[at_p..D - 1].copy_from_slice(&verts[at_p + 1..D]);
+        for k in 0..D - 1 {
+            let j = if k < at_p { k } else { k + 1 };
+            let key = key_of(&rest[..D - 1], k);
             let met =
                 ridges.meet(key, a as u32, j as u8).map_err(|_| HullError::Degenerate { why: "unmatched ridge" })?;
             if let Some((b, sb)) = met {
