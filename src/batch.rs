@@ -299,17 +299,22 @@ pub struct WrenchSpaceShown {
     pub linf: bool,
     /// The volume of the L1 wrench space (`wrench_space.volume_l1`).
     pub volume: bool,
+    /// The epsilon of exact circular cones (`wrench_space.epsilon_exact_cones`), which the
+    /// whole report leaves out unless asked for: only a key naming it asks for it.
+    pub exact_cones: bool,
 }
 
-/// What of the wrench space a result kept to `keys` shows: all of it for `wrench_space`,
-/// `warnings` and `warnings.wrench_space` (the warnings say what was computed).
+/// What of the wrench space a result kept to `keys` shows: all the whole report has of it
+/// for `wrench_space`, `warnings` and `warnings.wrench_space` (the warnings say what was
+/// computed); the exact-cone epsilon only for a key under `wrench_space.epsilon_exact_cones`.
 pub fn wrench_space_shown(keys: &[KeyPath]) -> WrenchSpaceShown {
-    const ALL: WrenchSpaceShown = WrenchSpaceShown { any: true, linf: true, volume: true };
     let mut shown = WrenchSpaceShown::default();
     for k in keys {
         let segments: Vec<&str> = k.0.iter().map(String::as_str).collect();
         match segments.as_slice() {
-            ["wrench_space"] | ["warnings"] | ["warnings", "wrench_space", ..] => return ALL,
+            ["wrench_space"] | ["warnings"] | ["warnings", "wrench_space", ..] => {
+                (shown.any, shown.linf, shown.volume) = (true, true, true)
+            }
             ["wrench_space", "epsilon_linf", ..] => {
                 shown.any = true;
                 shown.linf = true;
@@ -317,6 +322,10 @@ pub fn wrench_space_shown(keys: &[KeyPath]) -> WrenchSpaceShown {
             ["wrench_space", "volume_l1", ..] => {
                 shown.any = true;
                 shown.volume = true;
+            }
+            ["wrench_space", "epsilon_exact_cones", ..] => {
+                shown.any = true;
+                shown.exact_cones = true;
             }
             ["wrench_space", ..] => shown.any = true,
             _ => {}
@@ -337,6 +346,7 @@ pub fn options_for_keys(keys: &[KeyPath]) -> crate::analysis::Options {
         wrench_space: shown.any,
         wrench_space_linf: shown.linf,
         wrench_space_volume: shown.volume,
+        wrench_space_exact_cones: shown.exact_cones,
         subspaces: false,
         contact_forces: false,
         homogeneous_solution: false,
@@ -344,7 +354,9 @@ pub fn options_for_keys(keys: &[KeyPath]) -> crate::analysis::Options {
     };
     for k in keys {
         let key = match k.0.as_slice() {
-            [w] if w == "warnings" => return crate::analysis::Options::default(),
+            [w] if w == "warnings" => {
+                return crate::analysis::Options { wrench_space_exact_cones: shown.exact_cones, ..Default::default() }
+            }
             [w, key, ..] if w == "warnings" => key,
             [key, ..] => key,
             [] => continue,
@@ -877,6 +889,10 @@ mod tests {
         assert_eq!(sections(mixed), (true, false, true, true));
         assert_eq!(sections("nc,quality,G,maps.P,warnings.maps"), (false, false, false, false));
         assert_eq!(sections("nc,warnings"), (true, true, true, true));
+        let exact = |k: &str| options_for_keys(&parse_keys(k).unwrap()).wrench_space_exact_cones;
+        assert!(!exact("wrench_space,warnings") && !exact("wrench_space.epsilon_l1"));
+        assert!(exact("wrench_space.epsilon_exact_cones.value,wrench_space"));
+        assert!(exact("wrench_space,wrench_space.epsilon_exact_cones"));
         // Without the L-infinity epsilon the report keeps the rest and brackets it trivially.
         let reference = crate::bench::reference_scene().unwrap();
         let opts =

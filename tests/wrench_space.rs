@@ -296,3 +296,34 @@ fn hull_epsilon_agrees_with_the_support_function_on_random_grasps() {
     }
     assert!(fc_count >= 5, "the sample has force-closure grasps ({fc_count})");
 }
+
+/// The report's exact-cone epsilon (asked for with `Options::wrench_space_exact_cones`)
+/// lies between the epsilons of the inscribed and the circumscribed linearised cones
+/// (k edges on the circle of radius mu, and on mu / cos(pi / k)), within its tolerance,
+/// and the key is absent unless asked for.
+#[test]
+fn the_reports_exact_cone_epsilon_lies_between_inscribed_and_circumscribed_cones() {
+    use syngrasp::analysis::Options;
+    let scene = syngrasp::bench::reference_scene().unwrap();
+    let plain = syngrasp::analyze(&scene).unwrap();
+    assert!(plain.wrench_space.as_ref().unwrap().epsilon_exact_cones.is_none());
+    assert!(!plain.to_json().contains("epsilon_exact_cones"));
+    let opts = Options { wrench_space_exact_cones: true, ..Options::default() };
+    let r = syngrasp::report::analyze_with(&scene, &opts).unwrap();
+    let w = r.wrench_space.as_ref().unwrap();
+    let exact = w.epsilon_exact_cones.as_ref().unwrap();
+    let value = exact.value.expect("the search converges on the reference scene");
+    assert!(exact.lower <= value && value <= exact.upper);
+    assert!(exact.upper - exact.lower <= exact.rtol * exact.upper);
+    let g = &r.grasp;
+    let cs = contacts_of_grasp(g).unwrap();
+    let k = WrenchOptions::default().cone_edges;
+    let eps = |mu: f64| epsilon_l1(&cs, &g.center, mu, None, &WrenchOptions::default()).unwrap();
+    let (fc, inscribed, rho) = eps(scene.friction.mu);
+    let (_, circumscribed, _) = eps(scene.friction.mu / (std::f64::consts::PI / k as f64).cos());
+    assert!(fc && (rho - w.torque_scale).abs() <= 1e-12 * rho);
+    assert_eq!(inscribed, w.epsilon_l1);
+    assert!(inscribed < exact.lower && exact.upper < circumscribed, "{inscribed} {exact:?} {circumscribed}");
+    // The rest of the report is the same.
+    assert_eq!(r.wrench_space.as_ref().map(|w| w.epsilon_l1), plain.wrench_space.as_ref().map(|w| w.epsilon_l1));
+}

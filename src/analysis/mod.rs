@@ -142,6 +142,12 @@ pub struct Options {
     /// hull, most of the rest). Off, `volume_l1` is `null` (with a warning); with the
     /// L-infinity epsilon off too, no hull is built.
     pub wrench_space_volume: bool,
+    /// Within the wrench space, also the L1 epsilon of exact circular friction cones (the
+    /// Coulomb cones the linearised ones approximate), by the expanding polytope on their
+    /// closed-form support function, certified to `1e-6` relative
+    /// (`wrench_space.epsilon_exact_cones`; about as long again as the L1 search). Off by
+    /// default: the key is then absent.
+    pub wrench_space_exact_cones: bool,
     /// Compute the report's subspaces: `internal_forces` (`grasp_analysis`),
     /// `controllable_internal_forces` and `rigid_body_motions`. Off, their keys are `null`
     /// with a warning, unless the best internal forces need them as their basis.
@@ -165,6 +171,7 @@ impl Default for Options {
             wrench_space: true,
             wrench_space_linf: true,
             wrench_space_volume: true,
+            wrench_space_exact_cones: false,
             subspaces: true,
             contact_forces: true,
             homogeneous_solution: true,

@@ -657,6 +657,21 @@ fn search_options(opts: &WrenchOptions) -> epsilon_search::EpsilonOptions {
     }
 }
 
+/// The L1 epsilon of exact circular friction cones of grasp `g` with friction `mu`, by
+/// the search on the cones' closed-form support function to `1e-6` relative (`value`
+/// when converged, always the bracket `lower..upper`), with the torque scale and contacts
+/// [`wrench_quality_of_grasp`] uses; the search's warnings are added to `warnings`.
+pub fn exact_cone_epsilon_of_grasp(
+    g: &crate::grasp::Grasp,
+    mu: Real,
+    opts: &WrenchOptions,
+    warnings: &mut Vec<String>,
+) -> Result<ExactConeEpsilon> {
+    let contacts = contacts_of_grasp(g)?;
+    let (cs, rho, _) = resolve_inputs(&contacts, &g.center, mu, g.solid.as_ref().map(|s| s.radius()), opts)?;
+    exact_cone_search(&cs, &g.center, mu, rho, opts, warnings)
+}
+
 /// The exact-cone epsilon by the search on the cones' closed-form support function.
 fn exact_cone_search(
     cs: &[WrenchContact],

@@ -15,6 +15,8 @@ const USAGE: &str = "usage: syngrasp <command> [args]
 commands:
   analyze SCENE.json [--pretty]   print the analysis report of a scene as JSON
                                   (SCENE.json may be - for standard input)
+      --exact-cones               also the L1 epsilon of exact circular friction cones
+                                  (wrench_space.epsilon_exact_cones, to 1e-6 relative)
   plan SCENE.json [options]       grasp planner on the scene's hand and solid object: print
                                   every candidate ranked best first, as JSON
       --pregrasps N               random pregrasps (default 10, at most 10000)
@@ -292,14 +294,19 @@ fn finish(result: syngrasp::Result<serde_json::Value>, pretty: bool) -> ExitCode
     }
 }
 
-/// `syngrasp analyze SCENE.json [--pretty]`. Every error, the analysis's included, is bad
-/// input (exit 2).
+/// `syngrasp analyze SCENE.json [--pretty] [--exact-cones]`. Every error, the analysis's
+/// included, is bad input (exit 2).
 fn cli_analyze(args: &[String]) -> ExitCode {
     let mut path = None;
     let mut pretty = false;
+    let mut opts = syngrasp::analysis::Options::default();
     let parsed: Result<(), String> = args.iter().try_for_each(|a| match a.as_str() {
         "--pretty" => {
             pretty = true;
+            Ok(())
+        }
+        "--exact-cones" => {
+            opts.wrench_space_exact_cones = true;
             Ok(())
         }
         s => positional(&mut path, s, "analyze"),
@@ -308,7 +315,7 @@ fn cli_analyze(args: &[String]) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    match syngrasp::analyze(&scene) {
+    match syngrasp::report::analyze_with(&scene, &opts) {
         Ok(r) => emit(&format!("{}\n", if pretty { r.to_json_pretty() } else { r.to_json() })),
         Err(e) => bad_input(&e.to_string()),
     }

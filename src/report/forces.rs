@@ -70,6 +70,10 @@ pub struct WrenchSpaceReport {
     pub cone_edges: usize,
     #[serde(serialize_with = "ser::number")]
     pub epsilon_l1: Real,
+    /// The L1 epsilon of exact circular cones, when asked for
+    /// (`Options::wrench_space_exact_cones`; the key is absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub epsilon_exact_cones: Option<ExactConesReport>,
     pub epsilon_linf: EpsilonLinfReport,
     pub force_closure: bool,
     pub mu: Real,
@@ -78,6 +82,20 @@ pub struct WrenchSpaceReport {
     pub torque_scale_source: &'static str,
     #[serde(serialize_with = "ser::number")]
     pub volume_l1: Real,
+}
+
+/// The L1 epsilon of exact circular cones: `value` within `rtol` (relative) when the search
+/// converged (`null` otherwise), always bracketed by `lower` and `upper`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExactConesReport {
+    #[serde(serialize_with = "ser::number")]
+    pub lower: Real,
+    #[serde(serialize_with = "ser::number")]
+    pub rtol: Real,
+    #[serde(serialize_with = "ser::number")]
+    pub upper: Real,
+    #[serde(serialize_with = "ser::opt_number")]
+    pub value: Option<Real>,
 }
 
 /// The L-infinity epsilon: exact (`value`) or bracketed.
@@ -100,6 +118,7 @@ impl WrenchSpaceReport {
             affine_dim: q.affine_dim,
             cone_edges: q.cone_edges,
             epsilon_l1: q.epsilon_l1,
+            epsilon_exact_cones: None,
             epsilon_linf: EpsilonLinfReport {
                 lower: q.epsilon_linf.lower,
                 method: format!("{:?}", q.epsilon_linf.method),

@@ -11,7 +11,7 @@ pub mod ser;
 mod subspaces;
 
 pub use compliance::{MapsReport, QualityReport, QuasistaticResponse};
-pub use forces::{ContactForces, EpsilonLinfReport, FrictionReport, WrenchSpaceReport};
+pub use forces::{ContactForces, EpsilonLinfReport, ExactConesReport, FrictionReport, WrenchSpaceReport};
 pub use grasp_data::{ContactReport, FingerReport, HandReport, Kinematics, Matrices};
 pub use subspaces::{
     ControllableInternalForces, GraspAnalysis, HomogeneousSolutionReport, ManipulabilityReport, RigidBodyMotions,
@@ -240,7 +240,24 @@ fn wrench_space_section(
                 for m in &q.warnings {
                     w.add("wrench_space", m.clone());
                 }
-                Some(WrenchSpaceReport::of(&q, mu))
+                let mut section = WrenchSpaceReport::of(&q, mu);
+                if opts.wrench_space_exact_cones {
+                    let mut found = vec![];
+                    let exact = crate::analysis::wrench_space::exact_cone_epsilon_of_grasp(g, mu, &wo, &mut found);
+                    found.iter().for_each(|m| w.add("wrench_space", m.clone()));
+                    match exact {
+                        Ok(e) => {
+                            section.epsilon_exact_cones = Some(ExactConesReport {
+                                lower: e.lower,
+                                rtol: crate::analysis::epsilon_search::EpsilonOptions::default().exact_cone_rtol,
+                                upper: e.upper,
+                                value: e.value,
+                            })
+                        }
+                        Err(e) => w.add("wrench_space", format!("epsilon_exact_cones: {e}")),
+                    }
+                }
+                Some(section)
             }
             Err(e) => {
                 w.add("wrench_space", e.to_string());
