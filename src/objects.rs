@@ -9,6 +9,7 @@ use crate::error::Result;
 use crate::kinematics::{HandKinematics, HandModel};
 use crate::math::{rotation, translation, Mat3, Mat4, Real, Vec3};
 use crate::scene::{Shape, Solid};
+use crate::synthesis::close::{closing_directions, closing_start};
 use crate::synthesis::default_active_joints;
 use crate::synthesis::planner::hand_size;
 
@@ -327,9 +328,12 @@ const MAX_PATH_STEPS: usize = 100;
 /// closing the hand joint by joint ([`crate::synthesis::close_hand`] on
 /// [`crate::synthesis::default_active_joints`], the page's "Close hand") closes on it.
 ///
-/// - **Half-closed hand**: every closing joint halfway from `q` to its limit in the
-///   closing direction (the planner's centring posture,
-///   [`crate::synthesis::planner::finger_centre`]); the other joints at `q`.
+/// - **Half-closed hand**: every closing joint halfway from `q` to its limit in its
+///   closing direction ([`crate::synthesis::close::closing_directions`]: the upper limit
+///   for a DH hand; for a robot description the one its finger curls towards; the
+///   planner's centring posture, [`crate::synthesis::planner::finger_centre`]); the other
+///   joints at `q`. A robot description's `q` is first clamped into its limits, as
+///   closing clamps it ([`crate::synthesis::close::closing_start`]).
 /// - **Centre**: the centroid of the half-closed hand's link frame origins (every DH frame
 ///   origin after the finger bases, fingertips included): the middle of the cage the
 ///   curling links form, where they wrap around an object.
@@ -366,6 +370,8 @@ const MAX_PATH_STEPS: usize = 100;
 ///
 /// Errors: `q` of the wrong length or non-finite (named `q`).
 pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
+    model.check_q(q, "q")?;
+    let q = &closing_start(model, q);
     let h = HalfClosed::of(model, pose, q)?;
     let first = h.cage_placement(model, pose, q, shape)?;
     h.converged(model, pose, q, shape, first)
@@ -437,7 +443,8 @@ fn solid_radius(shape: Shape, size: &[Real]) -> Real {
 /// The default size of a `shape` placed at `center` with `rotation` (`world_from_object`)
 /// by the hand `model` at `pose`, open at `q`: as [`default_placement`], with the aperture
 /// measured about `center` and perpendicular to the object's z axis, and the same
-/// clearance from the open hand. Errors: `q` of the wrong length or non-finite.
+/// clearance from the open hand (a robot description's `q` clamped into its limits first).
+/// Errors: `q` of the wrong length or non-finite.
 pub fn default_size(
     model: &HandModel,
     pose: &Mat4,
@@ -446,6 +453,8 @@ pub fn default_size(
     center: &Vec3,
     rotation: &Mat3,
 ) -> Result<Vec<Real>> {
+    model.check_q(q, "q")?;
+    let q = &closing_start(model, q);
     HalfClosed::of(model, pose, q)?.fitted_size(model, pose, q, shape, center, rotation)
 }
 
@@ -457,42 +466,54 @@ struct HalfClosed {
     cage: Vec<Vec3>,
     /// Unit; `None` when the closing axes do not agree (or no joint closes).
     axis: Option<Vec3>,
-    /// The closing joints ([`default_active_joints`] at `q`).
+    /// The closing joints ([`default_active_joints`] at `q`; `q` order).
     active: Vec<bool>,
+    /// Each joint's closing direction at `q` (`q` order, [`closing_directions`]).
+    directions: Vec<Real>,
+}
+
+/// The limit a joint closes towards: the upper one in direction `+1`, the lower in `-1`.
+fn closing_limit((l0, l1): (Real, Real), direction: Real) -> Real {
+    if direction > 0.0 {
+        l0.max(l1)
+    } else {
+        l0.min(l1)
+    }
 }
 
 impl HalfClosed {
     fn of(model: &HandModel, pose: &Mat4, q: &[Real]) -> Result<Self> {
         model.check_q(q, "q")?;
         let active = default_active_joints(model, pose, q)?;
+        let directions = closing_directions(model, pose, q)?;
         let q_half: Vec<Real> = q
             .iter()
-            .zip(&active)
+            .zip(active.iter().zip(&directions))
             .zip(&model.limits)
-            .map(|((&x, &a), &(l0, l1))| if a { x + 0.5 * (l0.max(l1) - x) } else { x })
+            .map(|((&x, (&a, &d)), &l)| if a { x + 0.5 * (closing_limit(l, d) - x) } else { x })
             .collect();
         let kin = model.kinematics(pose, &q_half)?;
         // The mean closing axis, each axis turned to agree with the sum so far.
         let mut axis = Vec3::zeros();
         let mut closing = 0;
-        let mut k = 0;
+        let mut e = 0;
         for (f, finger) in model.fingers.iter().enumerate() {
             for (j, link) in finger.links.iter().enumerate() {
-                if active.get(k).copied().unwrap_or(false) {
+                if active.get(model.q_index(e)).copied().unwrap_or(false) {
                     if let Some(frame) = kin.frames.get(f).and_then(|fr| fr.get(j)) {
                         let a = (rotation(frame) * link.axis).normalize();
                         axis += if axis.dot(&a) < 0.0 { -a } else { a };
                         closing += 1;
                     }
                 }
-                k += 1;
+                e += 1;
             }
         }
         // Axes are unit (normalised: some built-in bases are orthonormal to a few digits).
         let agree = closing > 0 && axis.norm() >= AXES_AGREE * closing as Real;
         let axis = if agree { axis.try_normalize(1e-9) } else { None };
         let cage = (0..model.fingers.len()).flat_map(|f| kin.joint_positions(f).into_iter().skip(1)).collect();
-        Ok(HalfClosed { tips: kin.fingertips(), cage, axis, active })
+        Ok(HalfClosed { tips: kin.fingertips(), cage, axis, active, directions })
     }
 
     /// The placement from the half-closed cage (see [`default_placement`]).
@@ -528,16 +549,17 @@ impl HalfClosed {
     }
 
     /// Each finger's fingertip path while the hand closes on nothing: every closing joint
-    /// stepped as [`crate::synthesis::close_hand`] steps it, until the step would leave its
-    /// limits. A finger that no joint moves has a path of one point.
+    /// stepped as [`crate::synthesis::close_hand`] steps it (in its closing direction),
+    /// until the step would leave its limits. A finger that no joint moves has a path of
+    /// one point.
     fn closing_paths(&self, model: &HandModel, pose: &Mat4, q: &[Real]) -> Result<Vec<Vec<Vec3>>> {
         let step = crate::synthesis::CloseOptions::default().step;
         let steps: Vec<usize> = q
             .iter()
-            .zip(&self.active)
+            .zip(self.active.iter().zip(&self.directions))
             .zip(&model.limits)
-            .map(|((&x, &a), &(l0, l1))| {
-                let room = l0.max(l1) - x;
+            .map(|((&x, (&a, &d)), &l)| {
+                let room = d * (closing_limit(l, d) - x);
                 if a && room >= step {
                     // The step that would leave the limits is not taken.
                     ((room / step).floor() as usize).min(MAX_PATH_STEPS)
@@ -549,7 +571,12 @@ impl HalfClosed {
         let n = steps.iter().copied().max().unwrap_or(0);
         let mut paths = vec![Vec::with_capacity(n + 1); model.fingers.len()];
         for s in 0..=n {
-            let qs: Vec<Real> = q.iter().zip(&steps).map(|(&x, &m)| x + step * s.min(m) as Real).collect();
+            let qs: Vec<Real> = q
+                .iter()
+                .zip(&steps)
+                .zip(&self.directions)
+                .map(|((&x, &m), &d)| x + d * step * s.min(m) as Real)
+                .collect();
             for (path, tip) in paths.iter_mut().zip(model.kinematics(pose, &qs)?.fingertips()) {
                 if path.last().is_none_or(|p: &Vec3| (p - tip).norm() > 0.0) {
                     path.push(tip);

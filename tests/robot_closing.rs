@@ -220,8 +220,9 @@ fn a_default_cylinder_that_would_run_through_the_open_fingers_takes_another_axis
 }
 
 /// One bundled hand's default closings: its name, the fingers whose tips the closing
-/// moves, and per shape the fingers in contact and the contacts.
-type DefaultClosings = (&'static str, usize, Vec<(Shape, usize, usize)>);
+/// moves, and per shape the fingers in contact, the contacts and force closure (the
+/// report's `wrench_space.force_closure`).
+type DefaultClosings = (&'static str, usize, Vec<(Shape, usize, usize, bool)>);
 
 /// Each bundled hand at the page's default posture, closed on every default solid as the
 /// page closes it.
@@ -252,8 +253,10 @@ fn bundled_default_closings() -> Vec<DefaultClosings> {
                         rotation: d.rotation,
                         mesh: None,
                     });
-                    let c = closed(&s, &CloseOptions::default());
-                    (shape, c.fingers_in_contact(), c.contacts.len())
+                    let (grasp, c) = close_scene(&s, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+                    let fc = c.contacts.len() > 1
+                        && analyze(&grasp).unwrap().wrench_space.as_ref().is_some_and(|w| w.force_closure);
+                    (shape, c.fingers_in_contact(), c.contacts.len(), fc)
                 })
                 .collect();
             (name, moving, shapes)
@@ -266,19 +269,46 @@ fn every_finger_pair_the_closing_moves_touches_each_default_solid() {
     let all = bundled_default_closings();
     eprintln!("{all:?}");
     for (name, moving, shapes) in &all {
-        for &(shape, fingers, contacts) in shapes {
-            if *moving >= 2 {
-                // Three fingers (or all that move) and three contacts: the solid sits where the
-                // closing fingertips meet, not beside their paths.
-                assert!(
-                    fingers >= (*moving).min(3) && contacts >= 3,
-                    "{name} {shape:?}: {fingers} fingers, {contacts} contacts ({moving} fingers move)"
-                );
-            } else {
-                assert_eq!(contacts, 0, "{name} {shape:?}");
-            }
+        // Each joint closes the way its finger curls in, whatever sign its file gives its
+        // flexion (the Barrett's are negative): three fingers or more move.
+        assert!(*moving >= 3, "{name}: {moving} fingers move");
+        for &(shape, fingers, contacts, _) in shapes {
+            // Three fingers and three contacts: the solid sits where the closing fingertips
+            // meet, not beside their paths.
+            assert!(fingers >= 3 && contacts >= 3, "{name} {shape:?}: {fingers} fingers, {contacts} contacts");
         }
     }
-    // The LEAP hands close three fingers or more: each format places its solids so.
-    assert!(all.iter().filter(|(_, moving, _)| *moving >= 3).count() >= 3, "{:?}", all);
+    let force_closure = |name: &str, shape: Shape| {
+        all.iter().find(|h| h.0 == name).and_then(|h| h.2.iter().find(|s| s.0 == shape)).is_some_and(|s| s.3)
+    };
+    assert!(force_closure("allegro_right", Shape::Sphere), "{all:?}");
+    assert!(force_closure("barrett", Shape::Sphere) && force_closure("barrett", Shape::Cylinder), "{all:?}");
+}
+
+#[test]
+fn closing_a_robot_hand_from_the_scene_default_posture_starts_inside_its_limits() {
+    // No `q`: the scene's zeros, where the Allegro thumb's rotation (joint_12.0, limits
+    // [0.263, 1.396]) is outside its range. Closing starts from zero clamped into the
+    // limits, as the page's "Open hand" does.
+    let scene =
+        Scene::from_value(&json!({"version": 1, "hand": {"urdf": ALLEGRO}, "object": {"shape": "sphere"}})).unwrap();
+    let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
+    let (closed, closure) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+    let thumb = model.joint_names.iter().position(|n| n == "joint_12.0").unwrap();
+    assert!((closure.q[thumb] - model.limits[thumb].0).abs() < 1e-12, "{:?}", closure.q);
+    let q = closed.q.unwrap();
+    assert!(q.iter().zip(&model.limits).all(|(&x, &(lo, hi))| (lo..=hi).contains(&x)), "{q:?}");
+    assert!(closure.fingers_in_contact() >= 2, "{closure:?}");
+    // The Barrett flat open at zero closes its fingers upwards (negative angles) and
+    // grasps its default sphere with all three.
+    let barrett = Scene::from_value(&json!({"version": 1, "hand": {"urdf": "models/hands/barrett_hand_urdf/bhand_model.urdf"}, "object": {"shape": "sphere"}}))
+        .unwrap();
+    let model = syngrasp::grasp::resolve_hand(&barrett.hand).unwrap();
+    let (_, c) = close_scene(&barrett, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+    assert_eq!(c.fingers_in_contact(), 3, "{c:?}");
+    for (name, &x) in model.joint_names.iter().zip(&c.q) {
+        if !name.ends_with("prox_joint") {
+            assert!(x < 0.0, "{name} at {x}");
+        }
+    }
 }

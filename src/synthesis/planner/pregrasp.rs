@@ -5,7 +5,7 @@ use super::OffsetMode;
 use crate::error::Result;
 use crate::kinematics::HandModel;
 use crate::math::{homogeneous, rot_x, rot_y, rot_z, rotation, translation, Mat3, Mat4, Real, Vec3};
-use crate::synthesis::close::default_active_joints;
+use crate::synthesis::close::{closing_directions, closing_start, default_active_joints};
 use std::f64::consts::PI;
 
 /// The toolbox's planner settings of a hand, or the defaults for other hands.
@@ -75,17 +75,21 @@ pub fn hand_defaults(model: &HandModel, scene_q: Option<&[Real]>) -> Result<Hand
 }
 
 /// The x-y part (wrist frame) of the mean fingertip of `model` at the half-closed
-/// posture: every closing joint halfway from `q_init` to its limit in the closing
-/// direction (the sign of `step`).
+/// posture: every closing joint halfway from `q_init` (a robot description's clamped
+/// into its limits, as closing clamps it) to its limit in the closing direction (the
+/// sign of `step` times the joint's [`closing_directions`]).
 pub fn finger_centre(model: &HandModel, q_init: &[Real], active: &[bool], step: Real) -> Result<Vec3> {
+    model.check_q(q_init, "q")?;
+    let q_init = closing_start(model, q_init);
+    let directions = closing_directions(model, &Mat4::identity(), &q_init)?;
     let q: Vec<Real> = q_init
         .iter()
-        .zip(active)
+        .zip(active.iter().zip(&directions))
         .zip(&model.limits)
-        .map(|((&q, &a), &(l0, l1))| {
+        .map(|((&q, (&a, &d)), &(l0, l1))| {
             let (lo, hi) = (l0.min(l1), l0.max(l1));
             if a {
-                q + 0.5 * (if step > 0.0 { hi } else { lo } - q)
+                q + 0.5 * (if step * d > 0.0 { hi } else { lo } - q)
             } else {
                 q
             }
