@@ -386,8 +386,9 @@ struct Reach {
     contacts: usize,
 }
 
-/// Closing on `p` from `q` as the page's "Close hand" does; `None` when closing or the
-/// wrench space refuses it (the candidate is then not taken).
+/// Closing on `p` from `q` as the page's "Close hand" does; `None` when closing refuses it
+/// (the candidate is then not taken); contacts the wrench space refuses count as not in
+/// force closure.
 fn reach(model: &HandModel, pose: &Mat4, q: &[Real], active: &[bool], shape: Shape, p: &Placement) -> Option<Reach> {
     use crate::analysis::wrench_space::{epsilon_l1, WrenchContact, WrenchOptions};
     let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
@@ -400,7 +401,7 @@ fn reach(model: &HandModel, pose: &Mat4, q: &[Real], active: &[bool], shape: Sha
             .map(|k| WrenchContact { point: k.point, normal: solid.inward_normal(&k.point) })
             .collect();
         let mu = crate::scene::FrictionSpec::default().mu;
-        epsilon_l1(&cs, &solid.center, mu, Some(solid.radius()), &WrenchOptions::default()).ok()?.0
+        epsilon_l1(&cs, &solid.center, mu, Some(solid.radius()), &WrenchOptions::default()).is_ok_and(|r| r.0)
     };
     Some(Reach { force_closure, fingers: c.fingers_in_contact(), contacts: c.contacts.len() })
 }

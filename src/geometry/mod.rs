@@ -2,4 +2,5 @@
 //! ([`hull`]), on which the wrench-space quality is built.
 
 pub mod hull;
+pub(crate) mod kept;
 pub(crate) mod ridges;

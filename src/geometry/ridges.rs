@@ -51,6 +51,13 @@ pub fn packed_bits(len: usize, ids: usize) -> Option<u32> {
     ((ids as u64) <= (1u64 << bits)).then_some(bits)
 }
 
+/// The key of the vertex ids `parts` (one after the other) packed `bits` to an id (see
+/// [`packed_bits`]).
+#[inline]
+pub fn pack_ids(bits: u32, parts: &[&[u32]]) -> u64 {
+    parts.iter().flat_map(|p| p.iter()).fold(0u64, |key, &w| (key << bits) | w as u64)
+}
+
 #[derive(Clone, Copy, Default)]
 struct Entry<Key> {
     stamp: u32,
@@ -206,7 +213,7 @@ mod tests {
         assert_eq!(packed_bits(4, (1 << 16) + 1), None);
         assert_eq!(packed_bits(0, usize::MAX >> 1), None);
         assert_eq!(packed_bits(1, u32::MAX as usize), Some(32));
-        let pack = |ids: [u32; 4]| ids.iter().fold(0u64, |k, &v| (k << 16) | v as u64);
+        let pack = |ids: [u32; 4]| pack_ids(16, &[&ids[..2], &ids[2..]]);
         let mut t: RidgeTable<u64> = RidgeTable::default();
         t.begin(8);
         assert_eq!(t.meet(pack([1, 2, 3, 65535]), 1, 0), Ok(None));

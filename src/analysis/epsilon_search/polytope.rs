@@ -4,7 +4,8 @@
 use super::support::SupportFunction;
 use super::{add_to, dot, sub, EpsilonOptions, EpsilonResult, Wrench, D};
 use crate::error::{Error, Result};
-use crate::geometry::ridges::{packed_bits, RidgeKey, RidgeTable};
+use crate::geometry::kept::{with_kept, KeptSlot};
+use crate::geometry::ridges::{pack_ids, packed_bits, RidgeKey, RidgeTable};
 use crate::math::Real;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -228,7 +229,7 @@ struct Scratch {
 const KEPT_FACETS: usize = 1 << 15;
 
 thread_local! {
-    static SCRATCH: std::cell::Cell<Option<Scratch>> = const { std::cell::Cell::new(None) };
+    static SCRATCH: KeptSlot<Scratch> = const { std::cell::Cell::new(None) };
 }
 
 /// The search for the facet of the set nearest the origin (see [`super::epsilon_of_support`]),
@@ -240,13 +241,11 @@ pub(super) fn search(
     rtol: Option<Real>,
     opts: &EpsilonOptions,
 ) -> Result<EpsilonResult> {
-    let mut scratch = SCRATCH.with(|c| c.take()).unwrap_or_default();
-    let found = search_in(set, samples, scale, rtol, opts, &mut scratch);
-    if scratch.poly.offset.capacity() > KEPT_FACETS {
-        scratch = Scratch::default();
-    }
-    SCRATCH.with(|c| c.set(Some(scratch)));
-    found
+    with_kept(
+        &SCRATCH,
+        |scratch| search_in(set, samples, scale, rtol, opts, scratch),
+        |scratch| scratch.poly.offset.capacity() <= KEPT_FACETS,
+    )
 }
 
 fn search_in(
@@ -425,7 +424,7 @@ fn search_in(
         }
         // Link the new facets through their ridges containing p.
         match packed_bits(D - 2, poly.pts.len()) {
-            Some(bits) => link_cone(poly, new_ids, packed, |ids| ids.iter().fold(0u64, |k, &w| (k << bits) | w as u64)),
+            Some(bits) => link_cone(poly, new_ids, packed, |ids| pack_ids(bits, &[ids])),
             None => link_cone(poly, new_ids, ridges, |ids| *ids),
         }
         if new_ids.iter().any(|&id| poly.nbr[id].contains(&NONE)) {

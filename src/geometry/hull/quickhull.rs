@@ -9,7 +9,8 @@
 
 use super::facet::{hyperplane, Pt, NONE};
 use super::{dot, HullError, MAX_HULL_DIM};
-use crate::geometry::ridges::{packed_bits, RidgeKey, RidgeTable, NO_VERTEX};
+use crate::geometry::kept::{with_kept, KeptSlot};
+use crate::geometry::ridges::{pack_ids, packed_bits, RidgeKey, RidgeTable, NO_VERTEX};
 use crate::math::Real;
 
 const M: usize = MAX_HULL_DIM;
@@ -81,17 +82,6 @@ impl Arena {
         self.tail.reserve(facets);
         self.far.reserve(facets);
     }
-
-    fn shrink_to(&mut self, facets: usize) {
-        self.verts.shrink_to(facets);
-        self.nbr.shrink_to(facets);
-        self.normal.shrink_to(facets);
-        self.offset.shrink_to(facets);
-        self.alive.shrink_to(facets);
-        self.head.shrink_to(facets);
-        self.tail.shrink_to(facets);
-        self.far.shrink_to(facets);
-    }
 }
 
 /// The storage of one construction, kept per thread from hull to hull: a wrench-space hull
@@ -119,28 +109,16 @@ struct Scratch {
 const KEPT_FACETS: usize = 1 << 16;
 
 thread_local! {
-    static SCRATCH: std::cell::Cell<Option<Scratch>> = const { std::cell::Cell::new(None) };
+    static SCRATCH: KeptSlot<Scratch> = const { std::cell::Cell::new(None) };
 }
 
 impl Scratch {
-    /// The thread's kept storage (or new storage, the first time), emptied.
-    fn take() -> Scratch {
-        let mut s = SCRATCH.with(|c| c.take()).unwrap_or_default();
-        s.fs.clear();
-        s.queue.clear();
+    /// Empties the kept storage for a new hull.
+    fn reset(&mut self) {
+        self.fs.clear();
+        self.queue.clear();
         // Marks are compared with a stamp that restarts with each hull.
-        s.visit_mark.clear();
-        s
-    }
-
-    fn give_back(mut self) {
-        if self.fs.offset.capacity() > KEPT_FACETS {
-            self.fs.clear();
-            self.fs.shrink_to(KEPT_FACETS);
-            self.visit_mark.clear();
-            self.visit_mark.shrink_to(KEPT_FACETS);
-        }
-        SCRATCH.with(|c| c.set(Some(self)));
+        self.visit_mark.clear();
     }
 }
 
@@ -164,10 +142,14 @@ pub(super) fn build(pts: &[Pt], d: usize, tol: Real) -> Result<Built, HullError>
 /// [`build`] in dimension `D` (a constant, so that the loops over coordinates unroll), in
 /// the thread's kept storage.
 fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
-    let mut scratch = Scratch::take();
-    let built = build_with::<D>(pts, tol, &mut scratch);
-    scratch.give_back();
-    built
+    with_kept(
+        &SCRATCH,
+        |scratch| {
+            scratch.reset();
+            build_with::<D>(pts, tol, scratch)
+        },
+        |scratch| scratch.fs.offset.capacity() <= KEPT_FACETS,
+    )
 }
 
 fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> Result<Built, HullError> {
@@ -227,7 +209,8 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
     let Scratch { fs, next, in_simplex, queue, visit_mark, visible, horizon, new_ids, orphans, packed, ridges } =
         scratch;
     let bits = packed_bits(D.saturating_sub(2), n);
-    fs.reserve(64 * n);
+    // A hint (the storage grows as needed), within what the thread keeps.
+    fs.reserve((64 * n).min(KEPT_FACETS));
     // Adds a facet (vertices sorted in place); returns its id.
     // `hint`: a candidate normal (from the two facets of the horizon ridge), used when it
     // fits the vertices to `tiny`; otherwise the normal is computed from the vertices.
@@ -370,8 +353,7 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         // Link the new facets among themselves through their ridges containing p.
         match bits {
             Some(bits) => link_cone::<D, u64>(fs, new_ids, p as u32, packed, |rest, k| {
-                let pack = |ids: &[u32], key: u64| ids.iter().fold(key, |key, &w| (key << bits) | w as u64);
-                pack(&rest[k + 1..], pack(&rest[..k], 0))
+                pack_ids(bits, &[&rest[..k], &rest[k + 1..]])
             })?,
             None => link_cone::<D, [u32; M - 2]>(fs, new_ids, p as u32, ridges, |rest, k| {
                 let mut key = [NO_VERTEX; M - 2];
