@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::kinematics::{HandKinematics, HandModel};
 use crate::math::{rotation, translation, Mat3, Mat4, Real, Vec3};
 use crate::scene::{Shape, Solid};
-use crate::synthesis::close::{closing_directions, closing_start};
+use crate::synthesis::close::{closing_directions, closing_limit, closing_start, half_closed};
 use crate::synthesis::default_active_joints;
 use crate::synthesis::planner::hand_size;
 
@@ -473,26 +473,12 @@ struct HalfClosed {
     directions: Vec<Real>,
 }
 
-/// The limit a joint closes towards: the upper one in direction `+1`, the lower in `-1`.
-fn closing_limit((l0, l1): (Real, Real), direction: Real) -> Real {
-    if direction > 0.0 {
-        l0.max(l1)
-    } else {
-        l0.min(l1)
-    }
-}
-
 impl HalfClosed {
     fn of(model: &HandModel, pose: &Mat4, q: &[Real]) -> Result<Self> {
         model.check_q(q, "q")?;
         let active = default_active_joints(model, pose, q)?;
         let directions = closing_directions(model, pose, q)?;
-        let q_half: Vec<Real> = q
-            .iter()
-            .zip(active.iter().zip(&directions))
-            .zip(&model.limits)
-            .map(|((&x, (&a, &d)), &l)| if a { x + 0.5 * (closing_limit(l, d) - x) } else { x })
-            .collect();
+        let q_half = half_closed(model, q, &active, &directions);
         let kin = model.kinematics(pose, &q_half)?;
         // The mean closing axis, each axis turned to agree with the sum so far.
         let mut axis = Vec3::zeros();

@@ -318,6 +318,28 @@ fn ordered(l: (Real, Real)) -> (Real, Real) {
     (l.0.min(l.1), l.0.max(l.1))
 }
 
+/// The end of the joint interval `limits` (either order) that a joint stepping in
+/// `direction` (`+1` or `-1`) closes towards.
+pub fn closing_limit(limits: (Real, Real), direction: Real) -> Real {
+    let (lo, hi) = ordered(limits);
+    if direction > 0.0 {
+        hi
+    } else {
+        lo
+    }
+}
+
+/// The half-closed posture: every `active` joint of `q` halfway to its [`closing_limit`]
+/// in `directions` (nq each, `q` order), the others as they are. The placement of default
+/// objects and the planner's finger centre are taken there.
+pub fn half_closed(model: &HandModel, q: &[Real], active: &[bool], directions: &[Real]) -> Vec<Real> {
+    q.iter()
+        .zip(active.iter().zip(directions))
+        .zip(&model.limits)
+        .map(|((&x, (&a, &d)), &l)| if a { x + 0.5 * (closing_limit(l, d) - x) } else { x })
+        .collect()
+}
+
 fn check_inputs(model: &HandModel, q0: &[Real], solid: &Solid, opts: &CloseOptions) -> Result<()> {
     model.check_q(q0, "q")?;
     if model.limits.len() != model.nq() {
@@ -730,6 +752,10 @@ mod tests {
         assert_eq!(active, [true, false, true, true]);
     }
 
+    fn sphere_at(center: Vec3, radius: Real) -> Solid {
+        Solid { shape: Shape::Sphere, center, size: vec![radius], rotation: crate::math::Mat3::identity(), mesh: None }
+    }
+
     /// Two opposed fingers (at x = -30 and x = +30 mm, 60 mm long along z, turning about
     /// y), whose files give flexion opposite signs, as a parallel gripper's do.
     fn gripper(left: &str, right: &str) -> HandModel {
@@ -754,13 +780,7 @@ mod tests {
         let both = gripper(r#"lower="-1.5" upper="1.5""#, r#"lower="-1.5" upper="1.5""#);
         assert_eq!(closing_directions(&both, &pose, &[0.0, 0.0]).unwrap(), [1.0, -1.0]);
         // Closing on a sphere between the fingers: both touch it.
-        let solid = Solid {
-            shape: Shape::Sphere,
-            center: Vec3::new(0.0, 0.0, 45.0),
-            size: vec![12.0],
-            rotation: crate::math::Mat3::identity(),
-            mesh: None,
-        };
+        let solid = sphere_at(Vec3::new(0.0, 0.0, 45.0), 12.0);
         let active = default_active_joints(&model, &pose, &[0.0, 0.0]).unwrap();
         let c = close_hand(&model, &pose, &[0.0, 0.0], &solid, &active, &CloseOptions::default()).unwrap();
         assert_eq!(c.fingers_in_contact(), 2, "{c:?}");
@@ -782,13 +802,7 @@ mod tests {
         let pose = Mat4::identity();
         assert_eq!(closing_directions(&model, &pose, &[0.0, 0.0]).unwrap(), [1.0, -1.0]);
         // Both curl up (+z) and meet on a sphere above the palm.
-        let solid = Solid {
-            shape: Shape::Sphere,
-            center: Vec3::new(0.0, 0.0, 45.0),
-            size: vec![20.0],
-            rotation: crate::math::Mat3::identity(),
-            mesh: None,
-        };
+        let solid = sphere_at(Vec3::new(0.0, 0.0, 45.0), 20.0);
         let c = close_hand(&model, &pose, &[0.0, 0.0], &solid, &[true, true], &CloseOptions::default()).unwrap();
         assert_eq!(c.fingers_in_contact(), 2, "{c:?}");
     }

@@ -5,7 +5,7 @@ use super::OffsetMode;
 use crate::error::Result;
 use crate::kinematics::HandModel;
 use crate::math::{homogeneous, rot_x, rot_y, rot_z, rotation, translation, Mat3, Mat4, Real, Vec3};
-use crate::synthesis::close::{closing_directions, closing_start, default_active_joints};
+use crate::synthesis::close::{closing_directions, closing_start, default_active_joints, half_closed};
 use std::f64::consts::PI;
 
 /// The toolbox's planner settings of a hand, or the defaults for other hands.
@@ -82,19 +82,8 @@ pub fn finger_centre(model: &HandModel, q_init: &[Real], active: &[bool], step: 
     model.check_q(q_init, "q")?;
     let q_init = closing_start(model, q_init);
     let directions = closing_directions(model, &Mat4::identity(), &q_init)?;
-    let q: Vec<Real> = q_init
-        .iter()
-        .zip(active.iter().zip(&directions))
-        .zip(&model.limits)
-        .map(|((&q, (&a, &d)), &(l0, l1))| {
-            let (lo, hi) = (l0.min(l1), l0.max(l1));
-            if a {
-                q + 0.5 * (if step * d > 0.0 { hi } else { lo } - q)
-            } else {
-                q
-            }
-        })
-        .collect();
+    let stepped: Vec<Real> = directions.iter().map(|d| d * step.signum()).collect();
+    let q = half_closed(model, &q_init, active, &stepped);
     let tips = model.kinematics(&Mat4::identity(), &q)?.fingertips();
     let c = tips.iter().fold(Vec3::zeros(), |a, b| a + b) / tips.len().max(1) as Real;
     Ok(Vec3::new(c.x, c.y, 0.0))
