@@ -1,0 +1,75 @@
+//! Force closure and the L1 epsilon: [`epsilon_l1`] (the expanding polytope, or the
+//! hull), and the epsilon, affine dimension, volume and facets of the hull of a set of
+//! wrenches that the other parts share.
+
+use super::{primitive_wrenches, resolve_inputs, search_options, EpsilonMethod, WrenchContact};
+use super::{WrenchOptions, WRENCH_DIM};
+use crate::analysis::epsilon_search;
+use crate::error::Result;
+use crate::geometry::hull::hull_summary;
+use crate::math::{Real, Vec3};
+
+/// Force closure and the L1 epsilon only (the cheap part of
+/// [`wrench_quality`](super::wrench_quality)), as the planner uses:
+/// `(force_closure, epsilon_l1, torque_scale)`.
+pub fn epsilon_l1(
+    contacts: &[WrenchContact],
+    center: &Vec3,
+    mu: Real,
+    object_radius: Option<Real>,
+    opts: &WrenchOptions,
+) -> Result<(bool, Real, Real)> {
+    let (cs, rho, _) = resolve_inputs(contacts, center, mu, object_radius, opts)?;
+    let w = primitive_wrenches(&cs, center, mu, opts.cone_edges, rho, 1.0);
+    if opts.method == EpsilonMethod::Search {
+        let r = epsilon_search::epsilon_l1(&w, &search_options(opts))?;
+        return Ok((r.force_closure, r.epsilon, rho));
+    }
+    let mut warnings = vec![];
+    let l1 = epsilon_of_points(&w, opts, false, &mut warnings)?;
+    let fc = l1.affine_dim == WRENCH_DIM && l1.depth > opts.force_closure_tol * wrench_scale(&w);
+    Ok((fc, if fc { l1.depth } else { 0.0 }, rho))
+}
+
+pub(super) fn wrench_scale(w: &[[Real; 6]]) -> Real {
+    w.iter().flat_map(|x| x.iter()).fold(0.0, |a: Real, &b| a.max(b.abs())).max(Real::MIN_POSITIVE)
+}
+
+pub(super) struct HullEpsilon {
+    pub(super) affine_dim: usize,
+    /// Min facet offset (distance origin -> facet plane, negative if outside); 0 if flat.
+    pub(super) depth: Real,
+    pub(super) volume: Real,
+    /// Facet normals and offsets.
+    pub(super) normals: Vec<([Real; 6], Real)>,
+}
+
+pub(super) fn epsilon_of_points(
+    w: &[[Real; 6]],
+    opts: &WrenchOptions,
+    want_volume: bool,
+    warnings: &mut Vec<String>,
+) -> Result<HullEpsilon> {
+    if w.len() <= WRENCH_DIM {
+        return Ok(HullEpsilon { affine_dim: w.len().saturating_sub(1), depth: 0.0, volume: 0.0, normals: vec![] });
+    }
+    let hull = hull_summary(w, opts.hull_tol, opts.seed, want_volume)?;
+    if hull.joggle > 0.0 {
+        warnings.push(format!("the wrench hull was computed on input joggled by {:.1e} (relative)", hull.joggle));
+    }
+    if hull.affine_dim < WRENCH_DIM {
+        return Ok(HullEpsilon { affine_dim: hull.affine_dim, depth: 0.0, volume: 0.0, normals: vec![] });
+    }
+    let depth = hull.offsets.iter().copied().fold(Real::INFINITY, Real::min);
+    let normals = hull
+        .normals
+        .iter()
+        .zip(&hull.offsets)
+        .map(|(n, &o)| {
+            let mut a = [0.0; 6];
+            a.copy_from_slice(&n[..6]);
+            (a, o)
+        })
+        .collect();
+    Ok(HullEpsilon { affine_dim: WRENCH_DIM, depth, volume: hull.volume, normals })
+}

@@ -1,0 +1,92 @@
+//! The L-infinity epsilon: exact from the hull of the Minkowski sum when it is small
+//! enough, else by the expanding polytope on the sum's support function, or bracketed by
+//! the L1 epsilon and a sampled support function (the hull method).
+
+use super::support::{dot6, min_support, nearest_normals};
+use super::{search_options, EpsilonMethod, LinfEpsilon, LinfMethod, WrenchOptions};
+use crate::analysis::epsilon_search;
+use crate::error::Result;
+use crate::geometry::hull::hull_summary;
+use crate::math::Real;
+
+/// The L-infinity Minkowski sum of `nc` contacts with `k` edges each has at most
+/// `linf_max_points` points `(k + 1)^nc`: its hull gives the exact value.
+pub(super) fn minkowski_affordable(nc: usize, k: usize, opts: &WrenchOptions) -> bool {
+    minkowski_points(nc, k, opts).is_some()
+}
+
+fn minkowski_points(nc: usize, k: usize, opts: &WrenchOptions) -> Option<usize> {
+    (0..nc).try_fold(1usize, |acc, _| acc.checked_mul(k + 1)).filter(|&c| c <= opts.linf_max_points)
+}
+
+pub(super) fn linf_epsilon(
+    w: &[[Real; 6]],
+    nc: usize,
+    k: usize,
+    eps1: Real,
+    l1_normals: &[([Real; 6], Real)],
+    opts: &WrenchOptions,
+    warnings: &mut Vec<String>,
+) -> Result<LinfEpsilon> {
+    let per = k + 1;
+    if let Some(count) = minkowski_points(nc, k, opts) {
+        // Every sum of one point (0 or an edge wrench) per contact.
+        let mut pts: Vec<[Real; 6]> = Vec::with_capacity(count);
+        let mut idx = vec![0usize; nc];
+        for _ in 0..count {
+            let mut p = [0.0; 6];
+            for (i, &j) in idx.iter().enumerate() {
+                if j > 0 {
+                    let wij = &w[i * k + j - 1];
+                    p.iter_mut().zip(wij).for_each(|(a, b)| *a += b);
+                }
+            }
+            pts.push(p);
+            for d in idx.iter_mut() {
+                *d += 1;
+                if *d < per {
+                    break;
+                }
+                *d = 0;
+            }
+        }
+        let hull = hull_summary(&pts, opts.hull_tol, opts.seed, false)?;
+        if hull.joggle > 0.0 {
+            warnings
+                .push(format!("the L-infinity hull was computed on input joggled by {:.1e} (relative)", hull.joggle));
+        }
+        let v = hull.offsets.iter().copied().fold(Real::INFINITY, Real::min).max(0.0);
+        return Ok(LinfEpsilon { value: Some(v), lower: v, upper: v, method: LinfMethod::MinkowskiHull });
+    }
+    if opts.method == EpsilonMethod::Search {
+        let r = epsilon_search::epsilon_linf(w, k, &search_options(opts))?;
+        if !r.converged {
+            warnings.push(format!(
+                "the L-infinity search stopped after {} support queries: epsilon_linf is bracketed",
+                r.iterations
+            ));
+            return Ok(LinfEpsilon {
+                value: None,
+                lower: r.lower.max(eps1),
+                upper: r.upper.max(eps1),
+                method: LinfMethod::SupportSearch,
+            });
+        }
+        return Ok(LinfEpsilon {
+            value: Some(r.epsilon),
+            lower: r.epsilon,
+            upper: r.epsilon,
+            method: LinfMethod::SupportSearch,
+        });
+    }
+    let h = |u: &[Real; 6]| -> Real {
+        (0..nc).map(|i| w[i * k..(i + 1) * k].iter().map(|x| dot6(u, x)).fold(0.0, Real::max)).sum()
+    };
+    let seeds = nearest_normals(l1_normals, opts.support_seeds);
+    let upper = min_support(&h, &seeds, opts.support_samples, opts.support_refine, opts.seed).min(nc as Real * eps1);
+    warnings.push(format!(
+        "the L-infinity Minkowski sum has {}^{} points (> {}): epsilon_linf is bracketed by eps1 and a sampled support function",
+        per, nc, opts.linf_max_points
+    ));
+    Ok(LinfEpsilon { value: None, lower: eps1, upper: upper.max(eps1), method: LinfMethod::SupportBounds })
+}
