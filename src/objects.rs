@@ -358,6 +358,9 @@ const MAX_PATH_STEPS: usize = 100;
 /// - **Another axis**: a cube or cylinder that had to shrink below [`SHRUNK`] of the
 ///   aperture (its axis runs through the open fingers) is tried with each of its other two
 ///   axes as its axis, and the largest of the three is kept.
+/// - **Out of the palm**: a solid in a robot hand's palm shapes (the collision shapes of
+///   its links that no joint moves) moves out along its outward normal where it is deepest
+///   until it rests on the palm ([`against_palm`]); so does every candidate below.
 /// - **Where the fingertips meet**: the hand is closed on that solid; when fewer than
 ///   three fingers touch it (all the moving ones, with fewer) or it gets fewer than three
 ///   contacts (a hand whose fingertips pass beside the cage's centroid), the solid moves
@@ -367,13 +370,20 @@ const MAX_PATH_STEPS: usize = 100;
 ///   the candidate whose closing reaches most (force closure at the default friction,
 ///   then fingers, then contacts) replaces it when it reaches more. Hands that pass
 ///   (every built-in hand) keep the centroid placement.
+/// - **Against the palm**: when closing on the solid so placed does not reach force
+///   closure and the hand has palm collision shapes (a robot description's links that no
+///   joint moves), the solid is moved along its outward normal where it is nearest the
+///   palm until it rests on it; that placement is taken when closing on it (the palm
+///   touching is a contact there) reaches force closure. Fingers that curl towards the
+///   palm all push the solid the same way: a power grasp holds it against the palm. The
+///   built-in hands have no palm shapes.
 ///
 /// Errors: `q` of the wrong length or non-finite (named `q`).
 pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
     model.check_q(q, "q")?;
     let q = &closing_start(model, q);
     let h = HalfClosed::of(model, pose, q)?;
-    let first = h.cage_placement(model, pose, q, shape)?;
+    let first = out_of_palm(model, pose, shape, h.cage_placement(model, pose, q, shape)?);
     h.converged(model, pose, q, shape, first)
 }
 
@@ -405,6 +415,46 @@ fn reach(model: &HandModel, pose: &Mat4, q: &[Real], active: &[bool], shape: Sha
     };
     Some(Reach { force_closure, fingers: c.fingers_in_contact(), contacts: c.contacts.len() })
 }
+
+/// `p` moved towards the palm (the collision shapes of the links no joint moves) until it
+/// rests on it, `PALM_GAP` away from the nearest shape; `None` when the hand has no palm
+/// shapes or the solid does not settle.
+fn against_palm(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Option<Placement> {
+    let opts = crate::synthesis::CloseOptions::default();
+    let gap = PALM_GAP * opts.contact_tolerance;
+    let search = 2.0 * hand_size(model);
+    let mut center = p.center;
+    for _ in 0..PALM_ITERATIONS {
+        let solid = Solid { shape, center, size: p.size.clone(), rotation: p.rotation, mesh: None };
+        let detector = crate::synthesis::collide::Detector::new(model, &solid, &opts).ok()?;
+        let nearest = detector.palm_hits(pose, search).into_iter().min_by(|a, b| a.distance.total_cmp(&b.distance))?;
+        if (nearest.distance - gap).abs() <= gap {
+            return Some(Placement { center, ..p.clone() });
+        }
+        // Along the object's outward normal where it is nearest the palm.
+        center -= nearest.normal * (nearest.distance - gap);
+    }
+    None
+}
+
+/// `p`, or where [`against_palm`] moves it when it starts in the palm's shapes.
+fn out_of_palm(model: &HandModel, pose: &Mat4, shape: Shape, p: Placement) -> Placement {
+    let opts = crate::synthesis::CloseOptions::default();
+    let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
+    let Ok(detector) = crate::synthesis::collide::Detector::new(model, &solid, &opts) else { return p };
+    if detector.palm_hits(pose, 0.0).iter().all(|h| h.distance >= 0.0) {
+        return p;
+    }
+    against_palm(model, pose, shape, &p).unwrap_or(p)
+}
+
+/// Moves of [`against_palm`] (one settles a sphere; a cube or cylinder turning its
+/// nearest point takes a few).
+const PALM_ITERATIONS: usize = 8;
+
+/// [`against_palm`]'s gap from the palm, as a fraction of closing's contact tolerance: the
+/// palm then touches within the tolerance.
+const PALM_GAP: Real = 0.5;
 
 /// The nearest point to `c` of the polyline `path`.
 fn nearest_on(path: &[Vec3], c: &Vec3) -> Vec3 {
@@ -578,7 +628,9 @@ impl HalfClosed {
     /// centred where the fingertips' closing paths come nearest to each other and sized so
     /// that two, three, ... of those paths enter it (and the open hand clears it), along
     /// `first`'s axis or its other two; the candidate closing reaches most ([`Reach`]) is
-    /// kept, `first` when none reaches more.
+    /// kept, `first` when none reaches more. When the one kept is not in force closure
+    /// and the hand has palm shapes, the same solid rested on the palm ([`against_palm`])
+    /// replaces it if closing on it reaches force closure.
     fn converged(
         &self,
         model: &HandModel,
@@ -591,10 +643,44 @@ impl HalfClosed {
         if paths.len() < 2 {
             return Ok(first);
         }
-        let Some(mut best_reach) = reach(model, pose, q, &self.active, shape, &first) else { return Ok(first) };
-        if best_reach.fingers >= paths.len().min(3) && best_reach.contacts >= 3 {
-            return Ok(first);
+        let Some(first_reach) = reach(model, pose, q, &self.active, shape, &first) else { return Ok(first) };
+        let passes = first_reach.fingers >= paths.len().min(3) && first_reach.contacts >= 3;
+        let (mut best, mut best_reach) = (first.clone(), first_reach);
+        if !passes {
+            (best, best_reach) = self.where_paths_meet(model, pose, q, shape, &paths, first, first_reach)?;
         }
+        if best_reach.force_closure {
+            return Ok(best);
+        }
+        // Fingers that all push the solid the same way (towards the palm) hold it only
+        // with the palm behind it: rested on the palm, the candidate is taken when the
+        // closing then reaches force closure.
+        if let Some(rested) = against_palm(model, pose, shape, &best) {
+            if let Some(r) = reach(model, pose, q, &self.active, shape, &rested).filter(|r| r.force_closure) {
+                if r > best_reach {
+                    return Ok(rested);
+                }
+            }
+        }
+        Ok(best)
+    }
+
+    /// The candidates of [`Self::converged`] for a `first` that does not pass: centred
+    /// where the closing `paths` come nearest to each other or at `first`'s centre, sized
+    /// so that two, three, ... paths enter them, along each of `first`'s axes; the best
+    /// by [`Reach`] with what it reaches (`first` and `first_reach` when none reaches more).
+    #[allow(clippy::too_many_arguments)]
+    fn where_paths_meet(
+        &self,
+        model: &HandModel,
+        pose: &Mat4,
+        q: &[Real],
+        shape: Shape,
+        paths: &[Vec<Vec3>],
+        first: Placement,
+        first_reach: Reach,
+    ) -> Result<(Placement, Reach)> {
+        let mut best_reach = first_reach;
         // Where the paths converge: alternately the nearest point of each path and their mean.
         let mut center = first.center;
         for _ in 0..CONVERGE_ITERATIONS {
@@ -615,7 +701,7 @@ impl HalfClosed {
             let r0 = PATH_ENTRY * dk.max(SHRUNK * self.aperture(model, c, &first_axis));
             for rotation in &frames {
                 let size = self.fitted_size_from(r0, model, pose, q, shape, c, rotation)?;
-                let candidate = Placement { center: *c, size, rotation: *rotation };
+                let candidate = out_of_palm(model, pose, shape, Placement { center: *c, size, rotation: *rotation });
                 if let Some(r) = reach(model, pose, q, &self.active, shape, &candidate) {
                     if r > best_reach {
                         (best, best_reach) = (candidate, r);
@@ -623,7 +709,7 @@ impl HalfClosed {
                 }
             }
         }
-        Ok(best)
+        Ok((best, best_reach))
     }
 
     /// The aperture radius about the axis through `center` along unit `z`: the mean

@@ -281,8 +281,64 @@ fn every_finger_pair_the_closing_moves_touches_each_default_solid() {
     let force_closure = |name: &str, shape: Shape| {
         all.iter().find(|h| h.0 == name).and_then(|h| h.2.iter().find(|s| s.0 == shape)).is_some_and(|s| s.3)
     };
-    assert!(force_closure("allegro_right", Shape::Sphere), "{all:?}");
-    assert!(force_closure("barrett", Shape::Sphere) && force_closure("barrett", Shape::Cylinder), "{all:?}");
+    // Where the fingers alone all push the solid towards the palm (both LEAPs), the solid
+    // rests on the palm and the palm's touch is a contact: every bundled hand holds the
+    // default sphere and cylinder in force closure.
+    for (name, ..) in &all {
+        assert!(force_closure(name, Shape::Sphere) && force_closure(name, Shape::Cylinder), "{name}: {all:?}");
+    }
+}
+
+#[test]
+fn a_solid_against_the_palm_gives_a_palm_contact_with_zero_jacobian_rows() {
+    use syngrasp::interaction::{page_defaults::default_solid, robot_hands::bundled_scene};
+    let mut scene = bundled_scene("leap_right_urdf").unwrap();
+    scene.contacts.clear();
+    let d = default_solid(Shape::Sphere, &scene).unwrap();
+    let solid = Solid { shape: Shape::Sphere, center: d.center, size: d.size, rotation: d.rotation, mesh: None };
+    scene.object = ObjectSpec::Solid(solid.clone());
+    let (grasp, closure) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+    let palm: Vec<_> = closure.contacts.iter().filter(|c| c.palm).collect();
+    assert!(!palm.is_empty(), "{closure:?}");
+    let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
+    for c in &palm {
+        // On a link no joint moves, on the sphere's surface, pushing towards its centre.
+        let (name, _) = c.named.as_ref().unwrap();
+        let link = model.links.iter().find(|l| &l.name == name).unwrap();
+        assert!(link.attach.is_none(), "{name}");
+        assert!(((c.point - solid.center).norm() - solid.size[0]).abs() < 1e-2, "{c:?}");
+        let n = c.normal.unwrap();
+        assert!(n.dot(&(solid.center - c.point).normalize()) > 0.999, "{c:?}");
+    }
+    // The palm is not a finger, and its contact rows of J are zero.
+    let fingers: std::collections::BTreeSet<usize> =
+        closure.contacts.iter().filter(|c| !c.palm).map(|c| c.finger).collect();
+    assert_eq!(closure.fingers_in_contact(), fingers.len());
+    let g = syngrasp::grasp::Grasp::from_scene(&grasp).unwrap();
+    let i = g.contacts.iter().position(|c| c.palm).unwrap();
+    assert!(g.j.rows(3 * i, 3).iter().all(|&x| x == 0.0));
+    let r = analyze(&grasp).unwrap();
+    assert!(r.wrench_space.as_ref().is_some_and(|w| w.force_closure));
+}
+
+#[test]
+fn a_default_solid_clears_the_palm() {
+    // The open hand's palm shapes clear the default solid as its fingers' do: closing
+    // never starts with the solid inside the palm.
+    use syngrasp::interaction::{page_defaults::default_solid, robot_hands::bundled_scene};
+    for (name, ..) in syngrasp::robot::BUNDLED {
+        let scene = bundled_scene(name).unwrap();
+        for shape in [Shape::Sphere, Shape::Cube, Shape::Cylinder] {
+            let d = default_solid(shape, &scene).unwrap();
+            let solid = Solid { shape, center: d.center, size: d.size, rotation: d.rotation, mesh: None };
+            let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
+            let opts = CloseOptions::default();
+            let det = syngrasp::synthesis::collide::Detector::new(&model, &solid, &opts).unwrap();
+            let deepest = det.palm_hits(&scene.pose, 1e3).iter().map(|h| h.distance).fold(f64::INFINITY, f64::min);
+            // Resting on the palm (half the contact tolerance away) or clear of it.
+            assert!(deepest >= 0.0, "{name} {shape:?}: {deepest} mm");
+        }
+    }
 }
 
 #[test]

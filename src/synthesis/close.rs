@@ -30,8 +30,13 @@
 //! each joint closes in the direction that brings its finger towards the grasp
 //! ([`closing_directions`]), and closing starts from the posture clamped into the
 //! limits ([`closing_start`]). The DH hands close as the toolbox does.
+//!
+//! **The palm**: the collision shapes of the links no joint moves do not close, but where
+//! one touches the object when closing ends (within `contact_tolerance`, or pressed into
+//! it) it is a contact too, on that link ([`FoundContact::palm`]; its rows of `J` are
+//! zero): a power grasp holds the object between the fingers and the palm.
 
-use super::collide::{Detector, Hit};
+use super::collide::{Detector, Hit, PalmHit};
 use super::contact::ContactOptions;
 use crate::error::{Error, Result};
 use crate::kinematics::{HandModel, JacobianConvention};
@@ -113,6 +118,9 @@ pub struct FoundContact {
     pub normal: Option<Vec3>,
     /// A collision shape's contact: the shape's index among the hand's shapes.
     pub shape: Option<usize>,
+    /// A contact on a link no joint moves (the palm): `finger` and `link` are 0 and mean
+    /// nothing, `named` names the link.
+    pub palm: bool,
 }
 
 /// Why closing stopped.
@@ -157,9 +165,9 @@ impl Closure {
             .collect()
     }
 
-    /// How many distinct fingers touch the object.
+    /// How many distinct fingers touch the object (the palm is none).
     pub fn fingers_in_contact(&self) -> usize {
-        let mut f: Vec<usize> = self.contacts.iter().map(|c| c.finger).collect();
+        let mut f: Vec<usize> = self.contacts.iter().filter(|c| !c.palm).map(|c| c.finger).collect();
         f.sort_unstable();
         f.dedup();
         f.len()
@@ -398,9 +406,31 @@ fn record_hits(
             named,
             normal: h.shape.as_ref().map(|s| s.normal),
             shape: h.shape.as_ref().map(|s| s.id),
+            palm: false,
         });
     }
     m
+}
+
+/// The palm's contacts where closing ended: every palm shape within `tolerance` of the
+/// object or in it ([`Detector::palm_hits`]), at the object's surface point with its
+/// inward normal.
+fn palm_contacts(model: &HandModel, det: &Detector, pose: &Mat4, tolerance: Real) -> Vec<FoundContact> {
+    det.palm_hits(pose, tolerance)
+        .into_iter()
+        .filter_map(|PalmHit { id, named, point, link_point, normal, .. }| {
+            Some(FoundContact {
+                finger: 0,
+                link: 0,
+                alpha: 0.0,
+                point,
+                named: Some((model.links.get(named)?.name.clone(), link_point)),
+                normal: Some(normal),
+                shape: Some(id),
+                palm: true,
+            })
+        })
+        .collect()
 }
 
 /// What [`refine`] needs besides the finger and its move.
@@ -493,6 +523,7 @@ pub fn close_hand(
     let mut sweeps = 0;
     while active.iter().any(|&a| a) {
         if sweeps >= opts.max_sweeps {
+            contacts.extend(palm_contacts(model, &det, pose, opts.contact_tolerance));
             let contacts = refresh_points(model, pose, &q, contacts)?;
             return Ok(Closure { q, contacts, sweeps, stop: StopReason::MaxSweeps, blocked_inside: blocked });
         }
@@ -531,6 +562,7 @@ pub fn close_hand(
             }
         }
     }
+    contacts.extend(palm_contacts(model, &det, pose, opts.contact_tolerance));
     let contacts = refresh_points(model, pose, &q, contacts)?;
     Ok(Closure { q, contacts, sweeps, stop: StopReason::AllStopped, blocked_inside: blocked })
 }
@@ -655,6 +687,7 @@ pub fn close_hand_synergies(
             }
         }
     };
+    contacts.extend(palm_contacts(model, &det, pose, opts.contact_tolerance));
     let contacts = refresh_points(model, pose, &q, contacts)?;
     Ok(Closure { q, contacts, sweeps, stop, blocked_inside: blocked })
 }

@@ -17,6 +17,11 @@
 //! [`super::CloseOptions::contact_tolerance`], so the link point lies on the object's
 //! surface to that tolerance.
 //!
+//! The links no joint moves (the palm and what is fixed to it) do not close, but a palm
+//! shape touching the object at the end of closing is a contact too ([`Detector::palm_hits`]):
+//! the power grasps that wrap an object against the palm need it, since fingers alone all
+//! push the object the same way, towards the palm.
+//!
 //! An MJCF ellipsoid is collided as the convex hull of 642 points on it (an icosphere of
 //! level 3 scaled by its half axes): inside it by at most about 0.3% of its largest half
 //! axis.
@@ -78,7 +83,36 @@ struct LinkShape {
     shape: PreparedShape,
 }
 
-/// The detector of one closing: the object prepared once, each finger link's shapes.
+/// One shape of a link no joint moves (the palm).
+struct PalmShape {
+    id: usize,
+    named: usize,
+    /// `root_from_named_link` (`NamedLink::local`; the root is at the hand's `pose`).
+    local: Mat4,
+    /// `named_link_from_shape`.
+    origin: Mat4,
+    shape: PreparedShape,
+}
+
+/// Where a palm shape touches (or comes nearest to) the object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PalmHit {
+    /// Index of the shape among the hand's prepared shapes (after the finger links').
+    pub id: usize,
+    /// Index of the named link that carries the shape (`HandModel::links`).
+    pub named: usize,
+    /// The object's surface point (world).
+    pub point: Vec3,
+    /// The shape's witness point in the named link's frame (mm).
+    pub link_point: Vec3,
+    /// Unit inward normal of the object at `point`.
+    pub normal: Vec3,
+    /// Signed distance (mm): negative when the shape penetrates the object.
+    pub distance: Real,
+}
+
+/// The detector of one closing: the object prepared once, each finger link's shapes and
+/// the palm's.
 pub struct Detector<'a> {
     model: &'a HandModel,
     solid: &'a Solid,
@@ -86,6 +120,7 @@ pub struct Detector<'a> {
     object: Option<PreparedObject<'a>>,
     /// Per finger, per link.
     shapes: Vec<Vec<Vec<LinkShape>>>,
+    palm: Vec<PalmShape>,
 }
 
 /// The collision primitive of a geom (`None`: a mesh without its hull).
@@ -113,9 +148,9 @@ impl<'a> Detector<'a> {
     pub fn new(model: &'a HandModel, solid: &'a Solid, opts: &'a CloseOptions) -> Result<Self> {
         let mut shapes: Vec<Vec<Vec<LinkShape>>> =
             model.fingers.iter().map(|f| f.links.iter().map(|_| vec![]).collect()).collect();
-        let wanted =
-            opts.collision_geometry && model.links.iter().any(|l| l.attach.is_some() && !l.collision.is_empty());
+        let wanted = opts.collision_geometry && model.links.iter().any(|l| !l.collision.is_empty());
         let object = if wanted { Some(PreparedObject::new(solid)?) } else { None };
+        let mut palm = vec![];
         if let Some(obj) = &object {
             let mut id = 0;
             for (ni, nl) in model.links.iter().enumerate() {
@@ -129,8 +164,46 @@ impl<'a> Detector<'a> {
                     }
                 }
             }
+            for (ni, nl) in model.links.iter().enumerate().filter(|(_, l)| l.attach.is_none()) {
+                for (gi, g) in nl.collision.iter().enumerate() {
+                    let Some(cs) = collision_shape(g) else { continue };
+                    let Ok(shape) = obj.prepare(&cs, &format!("{}.collision[{gi}]", nl.name)) else { continue };
+                    palm.push(PalmShape { id, named: ni, local: nl.local, origin: g.origin, shape });
+                    id += 1;
+                }
+            }
         }
-        Ok(Detector { model, solid, opts, object, shapes })
+        Ok(Detector { model, solid, opts, object, shapes, palm })
+    }
+
+    /// Whether the palm (the links no joint moves) has collision shapes.
+    pub fn has_palm_shapes(&self) -> bool {
+        !self.palm.is_empty()
+    }
+
+    /// The palm shapes within `within` (mm) of the object with the hand's root at `pose`,
+    /// touching or penetrating included, in the order of the hand's links and shapes.
+    pub fn palm_hits(&self, pose: &Mat4, within: Real) -> Vec<PalmHit> {
+        let Some(obj) = &self.object else { return vec![] };
+        self.palm
+            .iter()
+            .filter_map(|s| {
+                let named = pose * s.local;
+                let c = obj.contact(&s.shape, &(named * s.origin), within.max(0.0))?;
+                if c.distance > within {
+                    return None;
+                }
+                let inv = named.try_inverse().unwrap_or_else(Mat4::identity);
+                Some(PalmHit {
+                    id: s.id,
+                    named: s.named,
+                    point: c.point,
+                    link_point: (inv * c.shape_point.push(1.0)).xyz(),
+                    normal: c.normal,
+                    distance: c.distance,
+                })
+            })
+            .collect()
     }
 
     /// Whether any link closes by its collision geometry.
@@ -189,7 +262,7 @@ impl<'a> Detector<'a> {
 
     /// Whether any finger link's collision shape is within `margin` (scene units) of the
     /// object at posture `q` (nq) with the wrist at `pose`: a solid placed there would
-    /// start inside the hand or against it. `false` when no link has shapes.
+    /// start inside the fingers or against them. `false` when no link has shapes.
     pub fn shapes_within(&self, pose: &Mat4, q: &[Real], margin: Real) -> bool {
         let Some(obj) = &self.object else { return false };
         let offsets = self.model.joint_offsets();

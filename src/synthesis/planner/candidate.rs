@@ -16,6 +16,8 @@ pub struct CandidateContact {
     /// A contact of a robot hand's collision geometry: the named link and the point in its
     /// frame (mm), as the scene's `{"link": NAME, "point": [..]}`.
     pub named: Option<(String, Vec3)>,
+    /// A contact on a link no joint moves (the palm): `finger` and `link` mean nothing.
+    pub palm: bool,
 }
 
 /// One closed pregrasp.

@@ -93,8 +93,9 @@ struct QualityOut {
 struct ContactOut<'a> {
     #[serde(serialize_with = "ser::number")]
     alpha: Real,
-    finger: usize,
-    link: usize,
+    /// `null` for a palm contact (as the report's contacts).
+    finger: Option<usize>,
+    link: Option<usize>,
     /// A collision-geometry contact of a robot hand: the named link and the point in its
     /// frame (mm).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -137,8 +138,8 @@ impl<'a> CandidateOut<'a> {
                 .iter()
                 .map(|k| ContactOut {
                     alpha: k.alpha,
-                    finger: k.finger,
-                    link: k.link,
+                    finger: (!k.palm).then_some(k.finger),
+                    link: (!k.palm).then_some(k.link),
                     link_name: k.named.as_ref().map(|n| n.0.as_str()),
                     link_point: k.named.as_ref().map(|n| [n.1.x, n.1.y, n.1.z]),
                     normal: &k.normal,
@@ -162,8 +163,9 @@ impl<'a> CandidateOut<'a> {
 
 /// A candidate as JSON (`rank` is its position in the ranking): `{"rank", "pregrasp",
 /// "usable", "quality": {mev, gii, msvg, dtsc, uot}, "q", "pose", "contacts": [{finger,
-/// link, alpha, point, normal}], "fingers_in_contact", "force_closure", "epsilon",
-/// "sweeps", "warnings"}`.
+/// link, alpha, point, normal, link_name?, link_point?}], "fingers_in_contact",
+/// "force_closure", "epsilon", "sweeps", "warnings"}` (a palm contact's `finger` and
+/// `link` are `null`).
 pub fn candidate_to_json(c: &Candidate, rank: usize, quality: QualityIndex, force_closure_first: bool) -> Value {
     serde_json::to_value(CandidateOut::new(c, rank, quality, force_closure_first)).unwrap_or_default()
 }

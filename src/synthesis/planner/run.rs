@@ -226,6 +226,7 @@ impl Planner {
                 point: c.point,
                 normal: n.unwrap_or_else(|| self.solid.inward_normal(&c.point)),
                 named: found.named.clone(),
+                palm: c.palm,
             })
             .collect();
         let (force_closure, epsilon) = if contacts.len() >= 2 {
