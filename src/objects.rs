@@ -373,8 +373,10 @@ const MAX_PATH_STEPS: usize = 100;
 /// - **Against the palm**: when closing on the solid so placed does not reach force
 ///   closure and the hand has palm collision shapes (a robot description's links that no
 ///   joint moves), the solid is moved along its outward normal where it is nearest the
-///   palm until it rests on it; that placement is taken when closing on it (the palm
-///   touching is a contact there) reaches force closure. Fingers that curl towards the
+///   palm until it rests on it (a cube also turned about the direction to the palm by
+///   45, 22.5 and 67.5 degrees, [`PALM_TURNS`]: which faces the fingers meet decides
+///   whether they hold it); the first of those placements whose closing (the palm
+///   touching is a contact there) reaches force closure is taken. Fingers that curl towards the
 ///   palm all push the solid the same way: a power grasp holds it against the palm. The
 ///   built-in hands have no palm shapes.
 ///
@@ -436,6 +438,31 @@ fn against_palm(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> 
     }
     None
 }
+
+/// `p` and, for a cube, `p` turned about the direction to the palm by the angles of
+/// [`PALM_TURNS`]: which faces the fingers meet decides whether they hold it.
+fn palm_turns(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Vec<Placement> {
+    let mut out = vec![p.clone()];
+    if shape != Shape::Cube {
+        return out;
+    }
+    let opts = crate::synthesis::CloseOptions::default();
+    let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
+    let Ok(detector) = crate::synthesis::collide::Detector::new(model, &solid, &opts) else { return out };
+    let search = 2.0 * hand_size(model);
+    let Some(nearest) = detector.palm_hits(pose, search).into_iter().min_by(|a, b| a.distance.total_cmp(&b.distance))
+    else {
+        return out;
+    };
+    let Some(axis) = nearest.normal.try_normalize(1e-9) else { return out };
+    for angle in PALM_TURNS {
+        out.push(Placement { rotation: crate::math::axis_angle(&axis, angle.to_radians()) * p.rotation, ..p.clone() });
+    }
+    out
+}
+
+/// The turns (degrees) of a cube tried against the palm after its own orientation.
+const PALM_TURNS: [Real; 3] = [45.0, 22.5, 67.5];
 
 /// `p`, or where [`against_palm`] moves it when it starts in the palm's shapes.
 fn out_of_palm(model: &HandModel, pose: &Mat4, shape: Shape, p: Placement) -> Placement {
@@ -655,7 +682,8 @@ impl HalfClosed {
         // Fingers that all push the solid the same way (towards the palm) hold it only
         // with the palm behind it: rested on the palm, the candidate is taken when the
         // closing then reaches force closure.
-        if let Some(rested) = against_palm(model, pose, shape, &best) {
+        for turned in palm_turns(model, pose, shape, &best) {
+            let Some(rested) = against_palm(model, pose, shape, &turned) else { continue };
             if let Some(r) = reach(model, pose, q, &self.active, shape, &rested).filter(|r| r.force_closure) {
                 if r > best_reach {
                     return Ok(rested);
