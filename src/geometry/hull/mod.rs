@@ -92,7 +92,7 @@ pub fn hull_summary<const N: usize>(
         })
         .collect();
     let (built, pts, joggle) = construct(&rows, N, tol_rel, seed)?;
-    let volume = if with_volume { volume_of(&pts, &built, N) } else { 0.0 };
+    let volume = if with_volume { volume_of::<N>(&pts, &built) } else { 0.0 };
     Ok(HullSummary {
         dim: N,
         affine_dim: built.affine_dim,
@@ -136,33 +136,42 @@ fn construct(
     built.map(|b| (b, pts, joggle))
 }
 
-/// The volume of a built hull: the sum over facets of the simplices spanned by the facet
-/// and the interior point.
-fn volume_of(pts: &[Pt], b: &quickhull::Built, d: usize) -> Real {
-    if b.affine_dim < d {
+/// The volume of a built hull in dimension `D`: the sum over facets of the simplices
+/// spanned by the facet and the interior point.
+fn volume_of<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
+    if b.affine_dim < D {
         return 0.0;
     }
-    let fact: Real = (1..=d).map(|i| i as Real).product();
+    let fact: Real = (1..=D).map(|i| i as Real).product();
+    let c = &b.interior;
     let mut total = 0.0;
     for vs in &b.verts {
-        let mut m = [[0.0; MAX_HULL_DIM]; MAX_HULL_DIM];
-        for (row, &vi) in m.iter_mut().zip(&vs[..d]) {
-            for c in 0..d {
-                row[c] = pts[vi as usize][c] - b.interior[c];
+        let mut m = [[0.0; D]; D];
+        for (row, &vi) in m.iter_mut().zip(&vs[..D]) {
+            let p = &pts[vi as usize];
+            for k in 0..D {
+                row[k] = p[k] - c[k];
             }
         }
-        total += det(&mut m, d).abs();
+        total += lu_det(&mut m).abs();
     }
     total / fact
 }
 
-/// [`det`] of the leading `D x D` block (`D` a constant: unrolled loops on a copy), the
-/// same operations.
+/// [`det`] of the leading `D x D` block, on a copy.
 fn det_in<const D: usize>(src: &[[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real {
     let mut m = [[0.0; D]; D];
     for (row, s) in m.iter_mut().zip(src) {
         row.copy_from_slice(&s[..D]);
     }
+    lu_det(&mut m)
+}
+
+/// The determinant of `m` (destroyed) by Gaussian elimination with partial pivoting, `D` a
+/// constant so that every loop unrolls: [`det`]'s operations, without its loops' bounds
+/// and its zero-factor test (subtracting a zero multiple changes no finite entry), and
+/// the columns left of the pivot's, never read again, not updated.
+fn lu_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
     let mut sign = 1.0;
     let mut prod = 1.0;
     for col in 0..D {
@@ -184,10 +193,8 @@ fn det_in<const D: usize>(src: &[[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real {
         let pr = m[col];
         for row in m.iter_mut().skip(col + 1) {
             let f = row[col] / p;
-            if f != 0.0 {
-                for c in col..D {
-                    row[c] -= f * pr[c];
-                }
+            for c in col + 1..D {
+                row[c] -= f * pr[c];
             }
         }
     }
