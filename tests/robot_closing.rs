@@ -322,6 +322,11 @@ fn a_solid_against_the_palm_gives_a_palm_contact_with_zero_jacobian_rows() {
     assert!(g.j.rows(3 * i, 3).iter().all(|&x| x == 0.0));
     let r = analyze(&grasp).unwrap();
     assert!(r.wrench_space.as_ref().is_some_and(|w| w.force_closure));
+    // The page's contact list tells a palm contact from a finger link's.
+    let state = serde_json::to_value(syngrasp::interaction::Session::open(grasp).unwrap().state()).unwrap();
+    let listed = state["contacts"].as_array().unwrap();
+    assert_eq!(listed.iter().filter(|c| c["palm"] == true).count(), palm.len(), "{listed:?}");
+    assert!(listed.iter().filter(|c| c["palm"] == false).all(|c| c["link_name"].is_string()), "{listed:?}");
 }
 
 #[test]

@@ -308,6 +308,8 @@ pub enum ContactState {
         link_name: String,
         #[serde(serialize_with = "ser::vec3")]
         point: Vec3,
+        /// On a link no joint moves (its rows of `J` are zero).
+        palm: bool,
         #[serde(rename = "type")]
         kind: &'static str,
     },
@@ -475,7 +477,8 @@ pub fn state(scene: &Scene, report: &Report, synergies: &SynergyState) -> Sessio
         .map(|c| {
             let (link, alpha, tip) = match &c.place {
                 ContactPlace::Named { link, point } => {
-                    return ContactState::Named { link_name: link.clone(), point: *point, kind: c.kind.name() };
+                    let palm = g.model.links.iter().any(|l| &l.name == link && l.attach.is_none());
+                    return ContactState::Named { link_name: link.clone(), point: *point, palm, kind: c.kind.name() };
                 }
                 ContactPlace::Tip => {
                     (g.model.fingers.get(c.finger).map(|f| f.n_joints().saturating_sub(1)).unwrap_or(0), 1.0, true)

@@ -265,7 +265,8 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
 
   /** A contact on a robot hand's link by name, at a point of the link's frame (read only but for removal). */
   function namedContactRow(c, i) {
-    const where = `${c.link_name} at [${c.point.map((x) => Number(x.toFixed(2))).join(', ')}]`;
+    const palm = c.palm ? ' (palm: no joint moves it)' : '';
+    const where = `${c.link_name}${palm} at [${c.point.map((x) => Number(x.toFixed(2))).join(', ')}]`;
     return h(
       'tr',
       { dataset: { index: String(i) } },
