@@ -287,9 +287,11 @@ fn every_finger_pair_the_closing_moves_touches_each_default_solid() {
     for (name, ..) in &all {
         assert!(force_closure(name, Shape::Sphere) && force_closure(name, Shape::Cylinder), "{name}: {all:?}");
     }
-    // A cube turned about the direction to the palm until its faces meet the opposing
-    // fingers: the Allegro's and the Barrett's.
-    assert!(force_closure("allegro_right", Shape::Cube) && force_closure("barrett", Shape::Cube), "{all:?}");
+    // And the cube, turned (about the direction to the palm, or tilted) until its faces
+    // and edges meet the opposing fingers.
+    for (name, ..) in &all {
+        assert!(force_closure(name, Shape::Cube), "{name}: {all:?}");
+    }
 }
 
 #[test]

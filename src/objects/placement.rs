@@ -89,12 +89,12 @@ const MAX_PATH_STEPS: usize = 100;
 /// - **Against the palm**: when closing on the solid so placed does not reach force
 ///   closure and the hand has palm collision shapes (a robot description's links that no
 ///   joint moves), the solid is moved along its outward normal where it is nearest the
-///   palm until it rests on it (a cube also turned about the direction to the palm by
-///   45, 22.5 and 67.5 degrees, [`PALM_TURNS`]: which faces the fingers meet decides
-///   whether they hold it); the first of those placements whose closing (the palm
-///   touching is a contact there) reaches force closure is taken. Fingers that curl towards the
-///   palm all push the solid the same way: a power grasp holds it against the palm. The
-///   built-in hands have no palm shapes.
+///   palm until it rests on it (a cube also turned by 45, 22.5 and 67.5 degrees about
+///   the direction to the palm, then about each of its axes, [`PALM_TURNS`]: which faces
+///   and edges the fingers meet decides whether they hold it); the first of those
+///   placements whose closing (the palm touching is a contact there) reaches force
+///   closure is taken. Fingers that curl towards the palm all push the solid the same
+///   way: a power grasp holds it against the palm. The built-in hands have no palm shapes.
 ///
 /// Errors: `q` of the wrong length or non-finite (named `q`).
 pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
@@ -155,8 +155,9 @@ fn against_palm(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> 
     None
 }
 
-/// `p` and, for a cube, `p` turned about the direction to the palm by the angles of
-/// [`PALM_TURNS`]: which faces the fingers meet decides whether they hold it.
+/// `p` and, for a cube, `p` turned by the angles of [`PALM_TURNS`] about the direction to
+/// the palm, then about each of the cube's axes: which faces and edges the fingers meet
+/// decides whether they hold it.
 fn palm_turns(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Vec<Placement> {
     let mut out = vec![p.clone()];
     if shape != Shape::Cube {
@@ -170,14 +171,28 @@ fn palm_turns(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Ve
     else {
         return out;
     };
-    let Some(axis) = nearest.normal.try_normalize(1e-9) else { return out };
-    for angle in PALM_TURNS {
-        out.push(Placement { rotation: crate::math::axis_angle(&axis, angle.to_radians()) * p.rotation, ..p.clone() });
+    let Some(toward_palm) = nearest.normal.try_normalize(1e-9) else { return out };
+    // About the direction to the palm first (the face against it stays), then about the
+    // cube's own axes (a tilt: an edge or corner towards the palm).
+    let axes = [
+        toward_palm,
+        p.rotation.column(0).into_owned(),
+        p.rotation.column(1).into_owned(),
+        p.rotation.column(2).into_owned(),
+    ];
+    for axis in &axes {
+        for angle in PALM_TURNS {
+            out.push(Placement {
+                rotation: crate::math::axis_angle(axis, angle.to_radians()) * p.rotation,
+                ..p.clone()
+            });
+        }
     }
     out
 }
 
-/// The turns (degrees) of a cube tried against the palm after its own orientation.
+/// The turns (degrees) of a cube tried against the palm after its own orientation, about
+/// each axis of [`palm_turns`].
 const PALM_TURNS: [Real; 3] = [45.0, 22.5, 67.5];
 
 /// `p`, or where [`against_palm`] moves it when it starts in the palm's shapes.
