@@ -281,16 +281,15 @@ fn every_finger_pair_the_closing_moves_touches_each_default_solid() {
     let force_closure = |name: &str, shape: Shape| {
         all.iter().find(|h| h.0 == name).and_then(|h| h.2.iter().find(|s| s.0 == shape)).is_some_and(|s| s.3)
     };
-    // Where the fingers alone all push the solid towards the palm (both LEAPs), the solid
-    // rests on the palm and the palm's touch is a contact: every bundled hand holds the
-    // default sphere and cylinder in force closure.
-    for (name, ..) in &all {
-        assert!(force_closure(name, Shape::Sphere) && force_closure(name, Shape::Cylinder), "{name}: {all:?}");
-    }
-    // And the cube, turned (about the direction to the palm, or tilted) until its faces
-    // and edges meet the opposing fingers.
-    for (name, ..) in &all {
-        assert!(force_closure(name, Shape::Cube), "{name}: {all:?}");
+    // Where the fingers alone all push the solid towards the palm (the LEAP URDF), the
+    // solid rests on the palm and the palm's touch is a contact; a cube is turned (about
+    // the direction to the palm, or tilted) until its faces and edges meet the opposing
+    // fingers. The LEAP MJCF's open fingers are in any solid resting on its palm at every
+    // size tried, so it keeps its placements, none in force closure.
+    for name in ["allegro_right", "barrett", "leap_right_urdf"] {
+        for shape in [Shape::Sphere, Shape::Cube, Shape::Cylinder] {
+            assert!(force_closure(name, shape), "{name} {shape:?}: {all:?}");
+        }
     }
 }
 
@@ -315,10 +314,11 @@ fn a_solid_against_the_palm_gives_a_palm_contact_with_zero_jacobian_rows() {
         let n = c.normal.unwrap();
         assert!(n.dot(&(solid.center - c.point).normalize()) > 0.999, "{c:?}");
     }
-    // The palm is not a finger, and its contact rows of J are zero.
-    let fingers: std::collections::BTreeSet<usize> =
-        closure.contacts.iter().filter(|c| !c.palm).map(|c| c.finger).collect();
-    assert_eq!(closure.fingers_in_contact(), fingers.len());
+    // The palm is not a finger (its placeholder finger 0 is not counted), and its contact
+    // rows of J are zero.
+    let mut palm_only = closure.clone();
+    palm_only.contacts.retain(|c| c.palm);
+    assert_eq!(palm_only.fingers_in_contact(), 0);
     let g = syngrasp::grasp::Grasp::from_scene(&grasp).unwrap();
     let i = g.contacts.iter().position(|c| c.palm).unwrap();
     assert!(g.j.rows(3 * i, 3).iter().all(|&x| x == 0.0));
@@ -328,13 +328,37 @@ fn a_solid_against_the_palm_gives_a_palm_contact_with_zero_jacobian_rows() {
     let state = serde_json::to_value(syngrasp::interaction::Session::open(grasp).unwrap().state()).unwrap();
     let listed = state["contacts"].as_array().unwrap();
     assert_eq!(listed.iter().filter(|c| c["palm"] == true).count(), palm.len(), "{listed:?}");
-    assert!(listed.iter().filter(|c| c["palm"] == false).all(|c| c["link_name"].is_string()), "{listed:?}");
+    for c in listed {
+        let link = model.links.iter().find(|l| Some(l.name.as_str()) == c["link_name"].as_str()).unwrap();
+        assert_eq!(c["palm"] == true, link.attach.is_none(), "{c}");
+    }
 }
 
 #[test]
-fn a_default_solid_clears_the_palm() {
-    // The open hand's palm shapes clear the default solid as its fingers' do: closing
-    // never starts with the solid inside the palm.
+fn a_solid_pressed_into_the_palm_gives_no_palm_contact_inside_it() {
+    // As a finger link that starts inside: no contact at a point within the object.
+    use syngrasp::interaction::{page_defaults::default_solid, robot_hands::bundled_scene};
+    let mut scene = bundled_scene("leap_right_urdf").unwrap();
+    scene.contacts.clear();
+    let d = default_solid(Shape::Sphere, &scene).unwrap();
+    let mut solid = Solid { shape: Shape::Sphere, center: d.center, size: d.size, rotation: d.rotation, mesh: None };
+    scene.object = ObjectSpec::Solid(solid.clone());
+    let (_, rested) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+    let palm = rested.contacts.iter().find(|c| c.palm).expect("a palm contact where the sphere rests");
+    // 3 mm further into the palm, along the palm's push.
+    solid.center -= palm.normal.unwrap() * 3.0;
+    scene.object = ObjectSpec::Solid(solid.clone());
+    let (_, pressed) = close_scene(&scene, &CloseMode::Joints, &CloseOptions::default()).unwrap();
+    assert!(pressed.contacts.iter().all(|c| !c.palm), "{:?}", pressed.contacts);
+    for c in &pressed.contacts {
+        assert!((c.point - solid.center).norm() > solid.size[0] - 1e-2, "{c:?}");
+    }
+}
+
+#[test]
+fn a_default_solid_clears_the_palm_and_the_open_fingers() {
+    // A default solid starts inside neither the palm nor the open fingers (a solid rested
+    // on the palm is kept only where the fingers leave it free): closing blocks no link.
     use syngrasp::interaction::{page_defaults::default_solid, robot_hands::bundled_scene};
     for (name, ..) in syngrasp::robot::BUNDLED {
         let scene = bundled_scene(name).unwrap();
@@ -347,6 +371,16 @@ fn a_default_solid_clears_the_palm() {
             let deepest = det.palm_hits(&scene.pose, 1e3).iter().map(|h| h.distance).fold(f64::INFINITY, f64::min);
             // Resting on the palm (half the contact tolerance away) or clear of it.
             assert!(deepest >= 0.0, "{name} {shape:?}: {deepest} mm");
+            // Never inside the open fingers: closing blocks no link.
+            assert!(
+                !det.shapes_within(&scene.pose, scene.q.as_ref().unwrap(), -opts.contact_tolerance),
+                "{name} {shape:?}"
+            );
+            let mut s = scene.clone();
+            s.contacts.clear();
+            s.object = ObjectSpec::Solid(solid.clone());
+            let (_, closure) = close_scene(&s, &CloseMode::Joints, &opts).unwrap();
+            assert!(closure.blocked_inside.is_empty(), "{name} {shape:?}: {:?}", closure.blocked_inside);
         }
     }
 }

@@ -213,7 +213,7 @@ impl Grasp {
         let g = &g_tilde * h.transpose();
         let j_tilde = hand_jacobian_tilde(&model, &kin, &contacts, convention);
         for (i, f) in model.fingers.iter().enumerate() {
-            let used = contacts.iter().any(|c| c.finger == i);
+            let used = contacts.iter().any(|c| !c.palm && c.finger == i);
             if used && crate::math::rotation(&f.base).determinant() < 0.0 && convention == JacobianConvention::Toolbox {
                 warnings.push(format!(
                     "finger {i} ({}): its base frame is a reflection (det -1); as in SynGrasp its Jacobian columns turn right-handedly about z, the opposite sign of the derivative of its forward kinematics",

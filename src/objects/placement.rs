@@ -101,7 +101,7 @@ pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shap
     model.check_q(q, "q")?;
     let q = &closing_start(model, q);
     let h = HalfClosed::of(model, pose, q)?;
-    let first = out_of_palm(model, pose, shape, h.cage_placement(model, pose, q, shape)?);
+    let first = out_of_palm(model, pose, q, shape, h.cage_placement(model, pose, q, shape)?);
     h.converged(model, pose, q, shape, first)
 }
 
@@ -195,15 +195,51 @@ fn palm_turns(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Ve
 /// each axis of [`palm_turns`].
 const PALM_TURNS: [Real; 3] = [45.0, 22.5, 67.5];
 
-/// `p`, or where [`against_palm`] moves it when it starts in the palm's shapes.
-fn out_of_palm(model: &HandModel, pose: &Mat4, shape: Shape, p: Placement) -> Placement {
+/// `p`, or where [`against_palm`] moves it when it starts in the palm's shapes and the
+/// open hand at `q` clears it there ([`clears_open_hand`]).
+fn out_of_palm(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape, p: Placement) -> Placement {
     let opts = crate::synthesis::CloseOptions::default();
     let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
     let Ok(detector) = crate::synthesis::collide::Detector::new(model, &solid, &opts) else { return p };
     if detector.palm_hits(pose, 0.0).iter().all(|h| h.distance >= 0.0) {
         return p;
     }
-    against_palm(model, pose, shape, &p).unwrap_or(p)
+    rest_on_palm(model, pose, q, shape, &p).unwrap_or(p)
+}
+
+/// `p` rested on the palm ([`against_palm`]) where the open hand at `q` clears it
+/// ([`clears_open_hand`]), shrunk by [`SHRINK`] (at most [`PALM_SHRINKS`] times) while the
+/// open fingers are in the way; `None` when no size fits between the palm and them.
+fn rest_on_palm(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape, p: &Placement) -> Option<Placement> {
+    let mut size = p.size.clone();
+    for _ in 0..=PALM_SHRINKS {
+        let sized = Placement { size: size.clone(), ..p.clone() };
+        if let Some(rested) = against_palm(model, pose, shape, &sized) {
+            if clears_open_hand(model, pose, q, shape, &rested) {
+                return Some(rested);
+            }
+        }
+        size.iter_mut().for_each(|x| *x *= SHRINK);
+    }
+    None
+}
+
+/// How many times [`rest_on_palm`] shrinks a solid (by [`SHRINK`]: down to about 0.35 of
+/// its size).
+const PALM_SHRINKS: usize = 10;
+
+/// Whether the open hand at `q` leaves the solid `p` resting on the palm free: its links
+/// (sampled segments) outside it by [`CLEARANCE`] of its radius, as the clearance step
+/// requires, and no finger collision shape in it by more than closing's contact tolerance
+/// (a finger's base shapes on the palm, as the LEAP's, may touch a solid on the palm:
+/// closing then finds that contact).
+fn clears_open_hand(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape, p: &Placement) -> bool {
+    let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
+    let need = CLEARANCE * solid_radius(shape, &p.size);
+    let opts = crate::synthesis::CloseOptions::default();
+    let Ok(open) = model.kinematics(pose, q) else { return false };
+    let Ok(detector) = crate::synthesis::collide::Detector::new(model, &solid, &opts) else { return false };
+    clearance(&open, model.fingers.len(), &solid) >= need && !detector.shapes_within(pose, q, -opts.contact_tolerance)
 }
 
 /// Moves of [`against_palm`] (one settles a sphere; a cube or cylinder turning its
@@ -414,7 +450,7 @@ impl HalfClosed {
         // with the palm behind it: rested on the palm, the candidate is taken when the
         // closing then reaches force closure.
         for turned in palm_turns(model, pose, shape, &best) {
-            let Some(rested) = against_palm(model, pose, shape, &turned) else { continue };
+            let Some(rested) = rest_on_palm(model, pose, q, shape, &turned) else { continue };
             if let Some(r) = reach(model, pose, q, &self.active, shape, &rested).filter(|r| r.force_closure) {
                 if r > best_reach {
                     return Ok(rested);
@@ -460,7 +496,7 @@ impl HalfClosed {
             let r0 = PATH_ENTRY * dk.max(SHRUNK * self.aperture(model, c, &first_axis));
             for rotation in &frames {
                 let size = self.fitted_size_from(r0, model, pose, q, shape, c, rotation)?;
-                let candidate = out_of_palm(model, pose, shape, Placement { center: *c, size, rotation: *rotation });
+                let candidate = out_of_palm(model, pose, q, shape, Placement { center: *c, size, rotation: *rotation });
                 if let Some(r) = reach(model, pose, q, &self.active, shape, &candidate) {
                     if r > best_reach {
                         (best, best_reach) = (candidate, r);

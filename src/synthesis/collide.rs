@@ -176,11 +176,6 @@ impl<'a> Detector<'a> {
         Ok(Detector { model, solid, opts, object, shapes, palm })
     }
 
-    /// Whether the palm (the links no joint moves) has collision shapes.
-    pub fn has_palm_shapes(&self) -> bool {
-        !self.palm.is_empty()
-    }
-
     /// The palm shapes within `within` (mm) of the object with the hand's root at `pose`,
     /// touching or penetrating included, in the order of the hand's links and shapes.
     pub fn palm_hits(&self, pose: &Mat4, within: Real) -> Vec<PalmHit> {
@@ -262,7 +257,8 @@ impl<'a> Detector<'a> {
 
     /// Whether any finger link's collision shape is within `margin` (scene units) of the
     /// object at posture `q` (nq) with the wrist at `pose`: a solid placed there would
-    /// start inside the fingers or against them. `false` when no link has shapes.
+    /// start inside the fingers or against them. A negative `margin` asks for a shape in
+    /// the object by more than `-margin`. `false` when no link has shapes.
     pub fn shapes_within(&self, pose: &Mat4, q: &[Real], margin: Real) -> bool {
         let Some(obj) = &self.object else { return false };
         let offsets = self.model.joint_offsets();
@@ -280,7 +276,8 @@ impl<'a> Detector<'a> {
                 };
                 let named = fr * l.joint_transform(qk);
                 ls.iter().any(|s| {
-                    obj.contact(&s.shape, &(named * s.local * s.origin), margin).is_some_and(|c| c.distance <= margin)
+                    obj.contact(&s.shape, &(named * s.local * s.origin), margin.max(0.0))
+                        .is_some_and(|c| c.distance <= margin)
                 })
             })
         })

@@ -169,7 +169,9 @@ fn det_in<const D: usize>(src: &[[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real {
 
 /// The determinant of `m` (destroyed) by Gaussian elimination with partial pivoting, `D` a
 /// constant so that every loop unrolls: [`det`]'s operations, without its loops' bounds
-/// and its zero-factor test (subtracting a zero multiple changes no finite entry), and
+/// and its zero-factor test (subtracting a zero multiple changes no finite entry; an
+/// entry overflowed to infinity would become NaN, which finite hull input of ordinary
+/// magnitude never reaches), and
 /// the columns left of the pivot's, never read again, not updated.
 fn lu_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
     let mut sign = 1.0;
@@ -275,8 +277,8 @@ impl ConvexHull {
     }
 }
 
-/// Determinant by Gaussian elimination with partial pivoting (destroys `m`, the leading
-/// `d x d` block, rows first).
+/// Determinant by Gaussian elimination with partial pivoting of the leading `d x d` block
+/// of `m` (rows first; destroyed, except for `d` = 3, 6 and 7, which work on a copy).
 fn det(m: &mut [[Real; MAX_HULL_DIM]; MAX_HULL_DIM], d: usize) -> Real {
     match d {
         3 => return det_in::<3>(m),

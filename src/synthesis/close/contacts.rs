@@ -61,11 +61,19 @@ pub(super) fn record_hits(
 }
 
 /// The palm's contacts where closing ended: every palm shape within `tolerance` of the
-/// object or in it ([`Detector::palm_hits`]), at the object's surface point with its
-/// inward normal.
+/// object's surface, outside or in it ([`Detector::palm_hits`]), at the object's surface
+/// point with its inward normal. A shape deeper in (the object placed into the palm) gives
+/// no contact, as a finger link that starts inside; hits on one link within
+/// [`PALM_MERGE`] of an earlier one (overlapping shapes of one palm) are that contact.
 pub(super) fn palm_contacts(model: &HandModel, det: &Detector, pose: &Mat4, tolerance: Real) -> Vec<FoundContact> {
-    det.palm_hits(pose, tolerance)
-        .into_iter()
+    let mut kept: Vec<PalmHit> = vec![];
+    for h in det.palm_hits(pose, tolerance) {
+        let merged = kept.iter().any(|k| k.named == h.named && (k.point - h.point).norm() <= PALM_MERGE);
+        if h.distance >= -tolerance && !merged {
+            kept.push(h);
+        }
+    }
+    kept.into_iter()
         .filter_map(|PalmHit { id, named, point, link_point, normal, .. }| {
             Some(FoundContact {
                 finger: 0,
@@ -80,6 +88,9 @@ pub(super) fn palm_contacts(model: &HandModel, det: &Detector, pose: &Mat4, tole
         })
         .collect()
 }
+
+/// Palm hits on one link closer than this (mm) are one contact ([`palm_contacts`]).
+pub(super) const PALM_MERGE: Real = 1.0;
 
 /// What [`refine`] needs besides the finger and its move.
 #[derive(Clone, Copy)]

@@ -91,9 +91,9 @@ struct QualityOut {
 
 #[derive(Serialize)]
 struct ContactOut<'a> {
-    #[serde(serialize_with = "ser::number")]
-    alpha: Real,
-    /// `null` for a palm contact (as the report's contacts).
+    #[serde(serialize_with = "ser::opt_number")]
+    alpha: Option<Real>,
+    /// `null` for a palm contact (as the report's contacts), as `alpha`.
     finger: Option<usize>,
     link: Option<usize>,
     /// A collision-geometry contact of a robot hand: the named link and the point in its
@@ -137,7 +137,7 @@ impl<'a> CandidateOut<'a> {
                 .contacts
                 .iter()
                 .map(|k| ContactOut {
-                    alpha: k.alpha,
+                    alpha: (!k.palm).then_some(k.alpha),
                     finger: (!k.palm).then_some(k.finger),
                     link: (!k.palm).then_some(k.link),
                     link_name: k.named.as_ref().map(|n| n.0.as_str()),
@@ -164,8 +164,8 @@ impl<'a> CandidateOut<'a> {
 /// A candidate as JSON (`rank` is its position in the ranking): `{"rank", "pregrasp",
 /// "usable", "quality": {mev, gii, msvg, dtsc, uot}, "q", "pose", "contacts": [{finger,
 /// link, alpha, point, normal, link_name?, link_point?}], "fingers_in_contact",
-/// "force_closure", "epsilon", "sweeps", "warnings"}` (a palm contact's `finger` and
-/// `link` are `null`).
+/// "force_closure", "epsilon", "sweeps", "warnings"}` (a palm contact's `finger`, `link`
+/// and `alpha` are `null`).
 pub fn candidate_to_json(c: &Candidate, rank: usize, quality: QualityIndex, force_closure_first: bool) -> Value {
     serde_json::to_value(CandidateOut::new(c, rank, quality, force_closure_first)).unwrap_or_default()
 }

@@ -214,18 +214,21 @@ impl Planner {
         } else {
             quality_indices(&g.g, &g.j, &self.opts.analysis)
         };
+        // The grasp drops a repeated contact: each kept one takes its name from the found
+        // contact at its point (the same link frame and point make both), not by position.
+        let found_at =
+            |p: &Vec3| closure.contacts.iter().min_by(|a, b| (a.point - p).norm().total_cmp(&(b.point - p).norm()));
         let contacts: Vec<CandidateContact> = g
             .contacts
             .iter()
             .zip(&g.normals)
-            .zip(&closure.contacts)
-            .map(|((c, n), found)| CandidateContact {
+            .map(|(c, n)| CandidateContact {
                 finger: c.finger,
                 link: c.link,
                 alpha: c.alpha,
                 point: c.point,
                 normal: n.unwrap_or_else(|| self.solid.inward_normal(&c.point)),
-                named: found.named.clone(),
+                named: if c.link_name.is_some() { found_at(&c.point).and_then(|f| f.named.clone()) } else { None },
                 palm: c.palm,
             })
             .collect();
