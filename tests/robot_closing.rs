@@ -369,6 +369,12 @@ fn a_default_solid_clears_the_palm_and_the_open_fingers() {
             let opts = CloseOptions::default();
             let det = syngrasp::synthesis::collide::Detector::new(&model, &solid, &opts).unwrap();
             let deepest = det.palm_hits(&scene.pose, 1e3).iter().map(|h| h.distance).fold(f64::INFINITY, f64::min);
+            // The palm-only detector the placement uses sees the same palm.
+            let palm_only = syngrasp::synthesis::collide::Detector::palm_only(&model, &solid, &opts).unwrap();
+            let seen = |d: &syngrasp::synthesis::collide::Detector| {
+                d.palm_hits(&scene.pose, 1e3).into_iter().map(|h| (h.named, h.point, h.distance)).collect::<Vec<_>>()
+            };
+            assert_eq!(seen(&palm_only), seen(&det), "{name} {shape:?}");
             // Resting on the palm (half the contact tolerance away) or clear of it.
             assert!(deepest >= 0.0, "{name} {shape:?}: {deepest} mm");
             // Never inside the open fingers: closing blocks no link.

@@ -144,7 +144,7 @@ fn against_palm(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> 
     let mut center = p.center;
     for _ in 0..PALM_ITERATIONS {
         let solid = Solid { shape, center, size: p.size.clone(), rotation: p.rotation, mesh: None };
-        let detector = crate::synthesis::collide::Detector::new(model, &solid, &opts).ok()?;
+        let detector = crate::synthesis::collide::Detector::palm_only(model, &solid, &opts).ok()?;
         let nearest = detector.palm_hits(pose, search).into_iter().min_by(|a, b| a.distance.total_cmp(&b.distance))?;
         if (nearest.distance - gap).abs() <= gap {
             return Some(Placement { center, ..p.clone() });
@@ -165,7 +165,7 @@ fn palm_turns(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Ve
     }
     let opts = crate::synthesis::CloseOptions::default();
     let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
-    let Ok(detector) = crate::synthesis::collide::Detector::new(model, &solid, &opts) else { return out };
+    let Ok(detector) = crate::synthesis::collide::Detector::palm_only(model, &solid, &opts) else { return out };
     let search = 2.0 * hand_size(model);
     let Some(nearest) = detector.palm_hits(pose, search).into_iter().min_by(|a, b| a.distance.total_cmp(&b.distance))
     else {
@@ -200,7 +200,7 @@ const PALM_TURNS: [Real; 3] = [45.0, 22.5, 67.5];
 fn out_of_palm(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape, p: Placement) -> Placement {
     let opts = crate::synthesis::CloseOptions::default();
     let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
-    let Ok(detector) = crate::synthesis::collide::Detector::new(model, &solid, &opts) else { return p };
+    let Ok(detector) = crate::synthesis::collide::Detector::palm_only(model, &solid, &opts) else { return p };
     if detector.palm_hits(pose, 0.0).iter().all(|h| h.distance >= 0.0) {
         return p;
     }

@@ -146,6 +146,17 @@ impl<'a> Detector<'a> {
     /// `opts.collision_geometry`). A shape that cannot be prepared (a degenerate hull) is
     /// left out: its link closes by its segment.
     pub fn new(model: &'a HandModel, solid: &'a Solid, opts: &'a CloseOptions) -> Result<Self> {
+        Self::with_shapes(model, solid, opts, true)
+    }
+
+    /// A detector of the palm's shapes only ([`Self::palm_hits`]; its fingers close by
+    /// nothing): where only the palm is asked about, it skips preparing every finger
+    /// shape. Its shape ids are its own.
+    pub fn palm_only(model: &'a HandModel, solid: &'a Solid, opts: &'a CloseOptions) -> Result<Self> {
+        Self::with_shapes(model, solid, opts, false)
+    }
+
+    fn with_shapes(model: &'a HandModel, solid: &'a Solid, opts: &'a CloseOptions, fingers: bool) -> Result<Self> {
         let mut shapes: Vec<Vec<Vec<LinkShape>>> =
             model.fingers.iter().map(|f| f.links.iter().map(|_| vec![]).collect()).collect();
         let wanted = opts.collision_geometry && model.links.iter().any(|l| !l.collision.is_empty());
@@ -153,7 +164,7 @@ impl<'a> Detector<'a> {
         let mut palm = vec![];
         if let Some(obj) = &object {
             let mut id = 0;
-            for (ni, nl) in model.links.iter().enumerate() {
+            for (ni, nl) in model.links.iter().enumerate().filter(|_| fingers) {
                 let Some((f, k)) = nl.attach else { continue };
                 for (gi, g) in nl.collision.iter().enumerate() {
                     let Some(cs) = collision_shape(g) else { continue };
