@@ -6,6 +6,7 @@ use crate::kinematics::{HandKinematics, HandModel};
 use crate::math::{rotation, translation, Mat3, Mat4, Real, Vec3};
 use crate::scene::{Shape, Solid};
 use crate::synthesis::close::{closing_directions, closing_limit, closing_start, half_closed};
+use crate::synthesis::collide::PalmHit;
 use crate::synthesis::default_active_joints;
 use crate::synthesis::planner::hand_size;
 
@@ -19,6 +20,13 @@ pub struct Placement {
     pub size: Vec<Real>,
     /// `world_from_object`: the object's z axis along the hand's mean flexion axis.
     pub rotation: Mat3,
+}
+
+impl Placement {
+    /// The solid of `shape` so placed and sized.
+    fn solid(&self, shape: Shape) -> Solid {
+        Solid { shape, center: self.center, size: self.size.clone(), rotation: self.rotation, mesh: None }
+    }
 }
 
 /// The closing joints' axes agree (the fingers curl in parallel planes) when the length of
@@ -119,7 +127,7 @@ struct Reach {
 /// force closure.
 fn reach(model: &HandModel, pose: &Mat4, q: &[Real], active: &[bool], shape: Shape, p: &Placement) -> Option<Reach> {
     use crate::analysis::wrench_space::{epsilon_l1, WrenchContact, WrenchOptions};
-    let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
+    let solid = p.solid(shape);
     let c = crate::synthesis::close_hand(model, pose, q, &solid, active, &crate::synthesis::CloseOptions::default())
         .ok()?;
     let force_closure = c.fingers_in_contact() >= 2 && {
@@ -138,21 +146,25 @@ fn reach(model: &HandModel, pose: &Mat4, q: &[Real], active: &[bool], shape: Sha
 /// rests on it, `PALM_GAP` away from the nearest shape; `None` when the hand has no palm
 /// shapes or the solid does not settle.
 fn against_palm(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Option<Placement> {
-    let opts = crate::synthesis::CloseOptions::default();
-    let gap = PALM_GAP * opts.contact_tolerance;
-    let search = 2.0 * hand_size(model);
-    let mut center = p.center;
+    let gap = PALM_GAP * crate::synthesis::CloseOptions::default().contact_tolerance;
+    let mut at = p.clone();
     for _ in 0..PALM_ITERATIONS {
-        let solid = Solid { shape, center, size: p.size.clone(), rotation: p.rotation, mesh: None };
-        let detector = crate::synthesis::collide::Detector::palm_only(model, &solid, &opts).ok()?;
-        let nearest = detector.palm_hits(pose, search).into_iter().min_by(|a, b| a.distance.total_cmp(&b.distance))?;
+        let nearest = nearest_palm(model, pose, &at.solid(shape))?;
         if (nearest.distance - gap).abs() <= gap {
-            return Some(Placement { center, ..p.clone() });
+            return Some(at);
         }
         // Along the object's outward normal where it is nearest the palm.
-        center -= nearest.normal * (nearest.distance - gap);
+        at.center -= nearest.normal * (nearest.distance - gap);
     }
     None
+}
+
+/// The palm shape's hit nearest `solid` (within twice the hand's reach), by a detector of
+/// the palm's shapes only; `None` when the hand has no palm shapes.
+fn nearest_palm(model: &HandModel, pose: &Mat4, solid: &Solid) -> Option<PalmHit> {
+    let opts = crate::synthesis::CloseOptions::default();
+    let detector = crate::synthesis::collide::Detector::palm_only(model, solid, &opts).ok()?;
+    detector.palm_hits(pose, 2.0 * hand_size(model)).into_iter().min_by(|a, b| a.distance.total_cmp(&b.distance))
 }
 
 /// `p` and, for a cube, `p` turned by the angles of [`PALM_TURNS`] about the direction to
@@ -163,15 +175,10 @@ fn palm_turns(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Ve
     if shape != Shape::Cube {
         return out;
     }
-    let opts = crate::synthesis::CloseOptions::default();
-    let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
-    let Ok(detector) = crate::synthesis::collide::Detector::palm_only(model, &solid, &opts) else { return out };
-    let search = 2.0 * hand_size(model);
-    let Some(nearest) = detector.palm_hits(pose, search).into_iter().min_by(|a, b| a.distance.total_cmp(&b.distance))
+    let Some(toward_palm) = nearest_palm(model, pose, &p.solid(shape)).and_then(|h| h.normal.try_normalize(1e-9))
     else {
         return out;
     };
-    let Some(toward_palm) = nearest.normal.try_normalize(1e-9) else { return out };
     // About the direction to the palm first (the face against it stays), then about the
     // cube's own axes (a tilt: an edge or corner towards the palm).
     let axes = [
@@ -198,10 +205,7 @@ const PALM_TURNS: [Real; 3] = [45.0, 22.5, 67.5];
 /// `p`, or where [`against_palm`] moves it when it starts in the palm's shapes and the
 /// open hand at `q` clears it there ([`clears_open_hand`]).
 fn out_of_palm(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape, p: Placement) -> Placement {
-    let opts = crate::synthesis::CloseOptions::default();
-    let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
-    let Ok(detector) = crate::synthesis::collide::Detector::palm_only(model, &solid, &opts) else { return p };
-    if detector.palm_hits(pose, 0.0).iter().all(|h| h.distance >= 0.0) {
+    if !nearest_palm(model, pose, &p.solid(shape)).is_some_and(|h| h.distance < 0.0) {
         return p;
     }
     rest_on_palm(model, pose, q, shape, &p).unwrap_or(p)
@@ -234,7 +238,7 @@ const PALM_SHRINKS: usize = 10;
 /// (a finger's base shapes on the palm, as the LEAP's, may touch a solid on the palm:
 /// closing then finds that contact).
 fn clears_open_hand(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape, p: &Placement) -> bool {
-    let solid = Solid { shape, center: p.center, size: p.size.clone(), rotation: p.rotation, mesh: None };
+    let solid = p.solid(shape);
     let need = CLEARANCE * solid_radius(shape, &p.size);
     let opts = crate::synthesis::CloseOptions::default();
     let Ok(open) = model.kinematics(pose, q) else { return false };
