@@ -130,7 +130,7 @@ fn allegro_closes_on_a_sphere_with_its_collision_geometry() {
     let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
     // The fingertips' collision mesh was read (embedded) into its hull.
     let tip = &model.links[model.link_index("link_3.0_tip").unwrap()];
-    assert!(tip.collision.iter().any(|g| g.hull.as_ref().is_some_and(|h| h.len() >= 4)));
+    assert!(tip.collision.iter().any(|g| g.hull.as_ref().is_some_and(|h| h.points().len() >= 4)));
     let opts = CloseOptions::default();
     let closure = closed(&scene, &opts);
     assert!(closure.fingers_in_contact() >= 3, "{closure:?}");

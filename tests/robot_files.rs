@@ -150,9 +150,9 @@ fn a_urdf_collision_mesh_is_read_into_its_scaled_convex_hull() {
     assert!(h.warnings.is_empty(), "{:?}", h.warnings);
     let l1 = &h.model.links[h.model.link_index("l1").unwrap()];
     let hull = l1.collision[0].hull.as_ref().expect("the collision mesh's hull");
-    assert_eq!(hull.len(), 8);
+    assert_eq!(hull.points().len(), 8);
     // Scaled per axis (x by 2) and to mm: half extents 20, 10, 10.
-    let ext = hull.iter().fold(Vec3::zeros(), |e, p| e.sup(&p.abs()));
+    let ext = hull.vertices().fold(Vec3::zeros(), |e, p| e.sup(&p.abs()));
     // mesh-loader reads single-precision coordinates.
     assert!((ext - Vec3::new(20.0, 10.0, 10.0)).norm() < 1e-5, "{ext:?}");
     // The visual mesh is only looked for: it has no hull.

@@ -9,6 +9,8 @@
 //!   read; a [`crate::scene::Solid`] of shape `mesh` holds one.
 //! - [`shapes`]: posed collision primitives (box, cylinder, sphere, capsule, convex mesh)
 //!   against an object, for hands whose links have collision geometry.
+//! - [`climbing_hull`]: a convex mesh for those queries whose support point is found by
+//!   climbing its vertex graph.
 //!
 //! **Placement and units.** A file vertex `v` is at `center + R (scale v)` in the world
 //! (`R` the object's `rotation`, `scale` the scene's, e.g. 1000 for a file in metres, since
@@ -22,6 +24,7 @@
 //! still works where its surface is, with inside/outside as its pseudo-normals say;
 //! [`MeshGeometry::open_edges`] counts the edges that do not have exactly two triangles.
 
+pub mod climbing_hull;
 pub mod read;
 pub mod shapes;
 

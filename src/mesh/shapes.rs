@@ -13,10 +13,11 @@
 
 use crate::error::{Error, Result};
 use crate::math::{rotation, translation, Mat3, Mat4, Real, Vec3};
+use crate::mesh::climbing_hull::ClimbingHull;
 use crate::mesh::{from_p, to_p};
 use crate::scene::{Shape, Solid};
-use parry3d_f64::math::{Mat3 as PMat3, Pose, Rot3};
-use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Shape as PShape};
+use parry3d_f64::math::{Mat3 as PMat3, Pose, Rot3, Vector};
+use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, Shape as PShape};
 
 /// A collision primitive in its own frame (millimetres). Axes of revolution are the
 /// shape's z axis, as URDF and MJCF give cylinders and capsules.
@@ -32,6 +33,8 @@ pub enum CollisionShape {
     Capsule { radius: Real, half_length: Real },
     /// The convex hull of these points.
     ConvexMesh { points: Vec<Vec3> },
+    /// A convex hull built before (a robot description's collision mesh, built at import).
+    Hull(std::sync::Arc<ClimbingHull>),
 }
 
 /// A collision shape posed in the world.
@@ -104,11 +107,29 @@ fn parry_shape(shape: &CollisionShape, s: Real, path: &str) -> Result<(Box<dyn P
                 return Err(Error::field(format!("{path}.points"), "must be finite (and not too many)"));
             }
             let pts: Vec<_> = points.iter().map(|p| to_p(&(p / s))).collect();
-            let hull = ConvexPolyhedron::from_convex_hull(&pts)
+            let hull = ClimbingHull::from_points(&pts)
+                .ok_or_else(|| Error::field(format!("{path}.points"), "have no convex hull with volume"))?;
+            (Box::new(hull), Mat3::identity())
+        }
+        CollisionShape::Hull(hull) => {
+            let hull = hull
+                .scaled(1.0 / s)
                 .ok_or_else(|| Error::field(format!("{path}.points"), "have no convex hull with volume"))?;
             (Box::new(hull), Mat3::identity())
         }
     })
+}
+
+/// A sphere holding `points`: the middle of their bounding box and the largest distance
+/// from it (the origin and 0 for no point).
+fn bounding_sphere(points: impl Iterator<Item = Vec3> + Clone) -> (Vec3, Real) {
+    let lo = points.clone().fold(Vec3::repeat(Real::INFINITY), |m, p| m.inf(&p));
+    let hi = points.clone().fold(Vec3::repeat(Real::NEG_INFINITY), |m, p| m.sup(&p));
+    if !lo.iter().all(|x| x.is_finite()) {
+        return (Vec3::zeros(), 0.0);
+    }
+    let c = 0.5 * (lo + hi);
+    (c, points.map(|p| (p - c).norm()).fold(0.0, Real::max))
 }
 
 /// The object's parry shape: owned for a primitive solid, borrowed for a mesh (its
@@ -135,15 +156,16 @@ pub struct PreparedObject<'a> {
 
 /// A collision primitive prepared against one object: its parry shape (scaled by the
 /// object's `1 / scale`), the rotation taking parry's axis of revolution to the
-/// primitive's, and the radius of a sphere about its origin holding it (mm).
+/// primitive's, and a sphere holding it (mm, in the shape's frame).
 pub struct PreparedShape {
     shape: Box<dyn PShape>,
     rotation: Mat3,
+    center: Vec3,
     radius: Real,
 }
 
 impl PreparedShape {
-    /// Radius (mm) of a sphere about the shape's origin that holds it.
+    /// Radius (mm) of a sphere about [`Self::center`] that holds the shape.
     pub fn radius(&self) -> Real {
         self.radius
     }
@@ -185,43 +207,54 @@ impl<'a> PreparedObject<'a> {
         })
     }
 
-    fn parry(&self) -> &dyn PShape {
-        match &self.shape {
-            ObjectShape::Owned(b) => b.as_ref(),
-            ObjectShape::Mesh(m) => *m,
-        }
-    }
-
     /// Prepares a collision primitive for queries against this object; errors name `path`.
     pub fn prepare(&self, shape: &CollisionShape, path: &str) -> Result<PreparedShape> {
         let (p, rotation) = parry_shape(shape, self.scale, path)?;
-        let radius = match shape {
-            CollisionShape::Box { half_extents } => half_extents.norm(),
-            CollisionShape::Sphere { radius } => *radius,
-            CollisionShape::Cylinder { radius, half_length } => radius.hypot(*half_length),
-            CollisionShape::Capsule { radius, half_length } => radius + half_length,
-            CollisionShape::ConvexMesh { points } => points.iter().map(|p| p.norm()).fold(0.0, Real::max),
+        let (center, radius) = match shape {
+            CollisionShape::Box { half_extents } => (Vec3::zeros(), half_extents.norm()),
+            CollisionShape::Sphere { radius } => (Vec3::zeros(), *radius),
+            CollisionShape::Cylinder { radius, half_length } => (Vec3::zeros(), radius.hypot(*half_length)),
+            CollisionShape::Capsule { radius, half_length } => (Vec3::zeros(), radius + half_length),
+            CollisionShape::ConvexMesh { points } => bounding_sphere(points.iter().copied()),
+            CollisionShape::Hull(hull) => bounding_sphere(hull.vertices()),
         };
-        Ok(PreparedShape { shape: p, rotation, radius })
+        Ok(PreparedShape { shape: p, rotation, center, radius })
+    }
+
+    /// The parry pose of a shape posed at `world_from_shape`, in the object's parry frame;
+    /// `None` when the two bounding spheres are more than `margin` (mm) apart.
+    fn shape_pose(&self, shape: &PreparedShape, world_from_shape: &Mat4, margin: Real) -> Option<Pose> {
+        let center = (world_from_shape * shape.center.push(1.0)).xyz();
+        if (center - self.center).norm() > self.radius + shape.radius + margin {
+            return None;
+        }
+        let r = rotation(world_from_shape);
+        let t = translation(world_from_shape);
+        let back = self.rotation.transpose();
+        let local_t = back * (t - self.center) / self.scale;
+        let local_r = back * r * shape.rotation;
+        Some(Pose::from_parts(to_p(&local_t), quat(&local_r)))
     }
 
     /// The contact of a prepared shape posed at `world_from_shape` (rigid; not checked)
     /// with the object, when the two are within `prediction` (mm) or penetrate; `shape` of
     /// the result is 0. `None` as well when the shapes' bounding spheres are apart.
     pub fn contact(&self, shape: &PreparedShape, world_from_shape: &Mat4, prediction: Real) -> Option<ShapeContact> {
-        let r = rotation(world_from_shape);
-        let t = translation(world_from_shape);
-        if (t - self.center).norm() > self.radius + shape.radius + prediction {
-            return None;
-        }
+        let shape_pose = self.shape_pose(shape, world_from_shape, prediction)?;
         let s = self.scale;
-        let back = self.rotation.transpose();
-        let local_t = back * (t - self.center) / s;
-        let local_r = back * r * shape.rotation;
-        let shape_pose = Pose::from_parts(to_p(&local_t), quat(&local_r));
-        let c =
-            parry3d_f64::query::contact(&self.pose, self.parry(), &shape_pose, shape.shape.as_ref(), prediction / s)
-                .ok()??;
+        let c = match &self.shape {
+            ObjectShape::Mesh(mesh) => {
+                mesh_contact(mesh, &self.pose, &shape_pose, shape.shape.as_ref(), prediction / s)?
+            }
+            ObjectShape::Owned(solid) => parry3d_f64::query::contact(
+                &self.pose,
+                solid.as_ref(),
+                &shape_pose,
+                shape.shape.as_ref(),
+                prediction / s,
+            )
+            .ok()??,
+        };
         let world = |p: Vec3| self.center + self.rotation * (p * s);
         Some(ShapeContact {
             shape: 0,
@@ -231,6 +264,47 @@ impl<'a> PreparedObject<'a> {
             distance: c.dist * s,
         })
     }
+}
+
+/// The contact of a convex shape at `shape_pose` with a triangle mesh at `mesh_pose`,
+/// within `prediction` (all in the mesh's parry units): what parry's composite-shape
+/// contact gives (the deepest or nearest of the contacts with the triangles whose boxes
+/// meet the shape's, in the order of its bounding volume hierarchy), without asking GJK
+/// about the triangles whose bounding box, in the shape's frame, misses the shape's own box
+/// (loosened by `prediction`). The shape's box in the mesh's frame, which is all parry's
+/// hierarchy is asked, holds hundreds of triangles of a fine mesh where a turned link
+/// nears its surface; its own box holds a few.
+fn mesh_contact(
+    mesh: &parry3d_f64::shape::TriMesh,
+    mesh_pose: &Pose,
+    shape_pose: &Pose,
+    shape: &dyn PShape,
+    prediction: Real,
+) -> Option<parry3d_f64::query::Contact> {
+    let pose12 = mesh_pose.inv_mul(shape_pose);
+    let aabb = parry3d_f64::bounding_volume::BoundingVolume::loosened(&shape.compute_aabb(&pose12), prediction);
+    let inverse = pose12.inverse();
+    let local = shape.compute_local_aabb();
+    let (lo, hi) = (local.mins - Vector::splat(prediction), local.maxs + Vector::splat(prediction));
+    let mut best: Option<parry3d_f64::query::Contact> = None;
+    for id in mesh.bvh().intersect_aabb(&aabb) {
+        let triangle = mesh.triangle(id);
+        // The triangle's box in the shape's frame against the shape's own (oriented) box.
+        let [a, b, c] = [inverse * triangle.a, inverse * triangle.b, inverse * triangle.c];
+        if a.min(b).min(c).cmpgt(hi).any() || a.max(b).max(c).cmplt(lo).any() {
+            continue;
+        }
+        let Ok(Some(c)) = parry3d_f64::query::contact(&Pose::IDENTITY, &triangle, &pose12, shape, prediction) else {
+            continue;
+        };
+        if best.is_none_or(|b| c.dist < b.dist) {
+            best = Some(c);
+        }
+    }
+    best.map(|mut c| {
+        c.transform1_by_mut(mesh_pose);
+        c
+    })
 }
 
 /// Contacts of every posed shape of `shapes` with `object`: those within `prediction`

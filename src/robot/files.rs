@@ -11,6 +11,7 @@
 
 use crate::limits;
 use crate::math::{Real, Vec3};
+use crate::mesh::climbing_hull::ClimbingHull;
 use crate::mesh::{read_mesh, MeshFormat};
 use std::collections::HashMap;
 
@@ -173,11 +174,11 @@ pub fn bundled_files() -> &'static dyn FileSource {
     &BundledFiles
 }
 
-/// The convex hull (its vertices) of the mesh file at `path`, scaled per axis by `scale`
-/// (the file's units to mm), as MuJoCo collides mesh geoms: read through `files` (OBJ or
-/// STL, checked as mesh objects are: size and triangle limits, finite coordinates, no
-/// degenerate triangle). The error says why, for the importer's warning.
-pub fn collision_hull(files: &dyn FileSource, path: &str, scale: &Vec3) -> std::result::Result<Vec<Vec3>, String> {
+/// The convex hull of the mesh file at `path`, scaled per axis by `scale` (the file's
+/// units to mm), as MuJoCo collides mesh geoms: read through `files` (OBJ or STL, checked
+/// as mesh objects are: size and triangle limits, finite coordinates, no degenerate
+/// triangle). The error says why, for the importer's warning.
+pub fn collision_hull(files: &dyn FileSource, path: &str, scale: &Vec3) -> std::result::Result<ClimbingHull, String> {
     let format = MeshFormat::from_path(path)
         .ok_or_else(|| "not an OBJ or STL file (collision meshes are read from OBJ and STL)".to_string())?;
     let bytes = files.read(path, limits::MAX_MESH_BYTES)?;
@@ -187,25 +188,22 @@ pub fn collision_hull(files: &dyn FileSource, path: &str, scale: &Vec3) -> std::
         .iter()
         .map(|v| crate::mesh::to_p(&Vec3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z)))
         .collect();
-    let (hull, _) = parry3d_f64::transformation::try_convex_hull(&pts).map_err(|e| format!("no convex hull: {e:?}"))?;
-    if hull.len() < 4 {
-        return Err("the mesh is flat: its convex hull has no volume".into());
-    }
-    let out: Vec<Vec3> = hull.into_iter().map(crate::mesh::from_p).collect();
+    let flat = || "the mesh is flat: its convex hull has no volume".to_string();
+    let hull = ClimbingHull::from_points(&pts).ok_or_else(flat)?;
     let (mut lo, mut hi) = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY));
-    for p in &out {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
+    for p in hull.vertices() {
+        lo = lo.inf(&p);
+        hi = hi.sup(&p);
     }
     let e = hi - lo;
-    if e.min() <= 1e-9 * e.max() {
-        return Err("the mesh is flat: its convex hull has no volume".into());
+    if hull.points().len() < 4 || e.min() <= 1e-9 * e.max() {
+        return Err(flat());
     }
-    Ok(out)
+    Ok(hull)
 }
 
 /// A collision mesh's hull, or why there is none.
-type HullResult = std::result::Result<std::sync::Arc<Vec<Vec3>>, String>;
+type HullResult = std::result::Result<std::sync::Arc<ClimbingHull>, String>;
 
 /// The mesh files of one import: collision meshes read once per file and scale (the
 /// Allegro's four fingertips share one file), visual meshes looked for; what cannot be
@@ -229,7 +227,7 @@ impl<'a> MeshFiles<'a> {
         scale: &Vec3,
         what: &str,
         warnings: &mut Vec<String>,
-    ) -> Option<std::sync::Arc<Vec<Vec3>>> {
+    ) -> Option<std::sync::Arc<ClimbingHull>> {
         let files = self.files?;
         let key = (path.to_string(), [scale.x.to_bits(), scale.y.to_bits(), scale.z.to_bits()]);
         let first = !self.hulls.contains_key(&key);

@@ -19,6 +19,7 @@ pub mod urdf;
 use crate::error::{Error, Result};
 use crate::kinematics::HandModel;
 use crate::math::{Mat3, Mat4, Real, Vec3};
+use crate::mesh::climbing_hull::ClimbingHull;
 
 /// Metres (the descriptions' unit) to millimetres (the engine's).
 pub const MM_PER_M: Real = 1000.0;
@@ -82,11 +83,11 @@ pub struct Geom {
     pub mesh: Option<String>,
     /// The mesh's scale (metres to mm included: a mesh in metres has `scale` 1000).
     pub scale: Vec3,
-    /// A collision mesh's convex hull (its vertices, in the geom's frame, mm, scaled), as
-    /// MuJoCo collides mesh geoms; read at import through [`ImportOptions::files`]. `None`
-    /// for primitives, visual meshes and a collision mesh that could not be read (a
-    /// warning of the import; the link then closes by its segment).
-    pub hull: Option<std::sync::Arc<Vec<Vec3>>>,
+    /// A collision mesh's convex hull (in the geom's frame, mm, scaled), as MuJoCo collides
+    /// mesh geoms; read at import through [`ImportOptions::files`]. `None` for primitives,
+    /// visual meshes and a collision mesh that could not be read (a warning of the import;
+    /// the link then closes by its segment).
+    pub hull: Option<std::sync::Arc<ClimbingHull>>,
 }
 
 /// Checks the sizes of a collision primitive (positive, finite); the message says which.

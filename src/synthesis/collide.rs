@@ -137,7 +137,7 @@ pub fn collision_shape(g: &Geom) -> Option<CollisionShape> {
                 points: raw.vertices.iter().map(|p| Vec3::new(p.x * a, p.y * b, p.z * c)).collect(),
             }
         }
-        GeomKind::Mesh => CollisionShape::ConvexMesh { points: g.hull.as_ref()?.to_vec() },
+        GeomKind::Mesh => CollisionShape::Hull(g.hull.clone()?),
     })
 }
 

@@ -106,11 +106,9 @@ pub fn closing_directions(model: &HandModel, pose: &Mat4, q: &[Real]) -> Result<
     for (i, nl) in model.links.iter().enumerate() {
         let (Some((f, l)), Some(frame)) = (nl.attach, kin.named_link_frame(model, i)) else { continue };
         for g in &nl.collision {
-            let local = g
-                .hull
-                .as_ref()
-                .filter(|h| !h.is_empty())
-                .map_or(Vec3::zeros(), |h| h.iter().fold(Vec3::zeros(), |a, b| a + b) / h.len() as Real);
+            let local = g.hull.as_ref().filter(|h| !h.points().is_empty()).map_or(Vec3::zeros(), |h| {
+                h.points().iter().fold(Vec3::zeros(), |a, b| a + crate::mesh::from_p(*b)) / h.points().len() as Real
+            });
             points.push((f, l, (frame * g.origin * local.push(1.0)).xyz()));
         }
     }
