@@ -418,3 +418,33 @@ fn closing_a_robot_hand_from_the_scene_default_posture_starts_inside_its_limits(
         }
     }
 }
+
+/// The planner on a robot description puts the object where its default placement would
+/// (the wrist's `-z`, the toolbox hands' rule, is behind the Allegro's palm): every
+/// pregrasp has the object at the same place in the hand, turned, and the sphere, the same
+/// in every turn, is held in every one.
+#[test]
+fn the_planner_puts_the_object_at_a_robot_hands_grasp_point() {
+    use syngrasp::synthesis::planner::{grasp_point, hand_defaults};
+    use syngrasp::synthesis::{Planner, PlannerOptions};
+    let scene = allegro_on(json!({"shape": "sphere"}));
+    let ObjectSpec::Solid(solid) = &scene.object else { panic!("not a solid") };
+    let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
+    let defaults = hand_defaults(&model, scene.q.as_deref()).unwrap();
+    assert_eq!(defaults.distance, 0.0, "{}", defaults.source);
+    let target = grasp_point(&model, &defaults.q_init, solid, 0.0).unwrap();
+    // The scene's sphere is placed by the same rule at the identity pose.
+    assert!((target - solid.center).norm() < 1e-9, "{target:?} vs {:?}", solid.center);
+    let mut planner = Planner::new(&scene, PlannerOptions { pregrasps: 6, ..Default::default() }).unwrap();
+    planner.run().unwrap();
+    for c in planner.candidates() {
+        let inverse = c.pose.try_inverse().unwrap();
+        let in_hand = (inverse * solid.center.push(1.0)).xyz();
+        assert!((in_hand - target).norm() < 1e-9, "pregrasp {}: {in_hand:?}", c.pregrasp);
+        assert!(c.force_closure && c.fingers_in_contact >= 3, "pregrasp {}: {c:?}", c.pregrasp);
+    }
+    // A larger object backs off from the wrist by its excess radius, and `D` adds to it.
+    let bigger = Solid { size: vec![solid.size[0] + 10.0], ..solid.clone() };
+    let out = grasp_point(&model, &defaults.q_init, &bigger, 5.0).unwrap();
+    assert!((out.norm() - target.norm() - 15.0).abs() < 1e-9, "{out:?} vs {target:?}");
+}

@@ -24,7 +24,7 @@ pub struct Placement {
 
 impl Placement {
     /// The solid of `shape` so placed and sized.
-    fn solid(&self, shape: Shape) -> Solid {
+    pub fn solid(&self, shape: Shape) -> Solid {
         Solid { shape, center: self.center, size: self.size.clone(), rotation: self.rotation, mesh: None }
     }
 }

@@ -31,6 +31,19 @@
 //! | `DLR` | 10 | scene `q` | toolbox | no |
 //! | `Modular` (modular, underactuated1) | 20 | scene `q` | none | yes |
 //! | anything else (human24, custom hands) | 10 % of the hand size | scene `q` | none | yes |
+//! | `robot` (URDF, MJCF) | 0 | scene `q` | none | grasp point |
+//!
+//! A robot description's palm faces wherever its file says, not the wrist's `-z` as the
+//! toolbox's hands: its pregrasps put the object's centre at the **grasp point**
+//! ([`grasp_point`]), where [`crate::objects::default_placement`] puts a solid of the
+//! object's shape in the hand open at the initial posture (between the fingers, against
+//! the palm where that holds it), backed off from the wrist by `D` plus the amount by which
+//! the object is larger than that solid; each pregrasp turns the hand about the object's
+//! centre by its random rotation. Setting [`PlannerOptions::centering`] gives the rule of
+//! the other hands instead. On the bundled hands at the page's default posture (20
+//! pregrasps of the default sphere, cube and cylinder each), force closure was reached in
+//! 8 of the 12 hand and object pairs, where the wrist's `-z` rule reached it in none (most
+//! pregrasps put the object behind the palm).
 //!
 //! The first three rows are the toolbox's placement. For `Modular` the toolbox's offset
 //! moves the fingers past the object: in our runs (50 pregrasps each of a 35 mm sphere,
@@ -91,6 +104,6 @@ pub use candidate::{Candidate, CandidateContact};
 pub use options::{OffsetMode, Orientations, PlannerClosing, PlannerOptions};
 pub use plan::{candidate_to_json, hand_to_json, paper_example, plan, Plan};
 pub use pregrasp::{
-    apply_offset, evaluate_offset, finger_centre, hand_defaults, hand_size, pregrasp_pose, HandDefaults,
+    apply_offset, evaluate_offset, finger_centre, grasp_point, hand_defaults, hand_size, pregrasp_pose, HandDefaults,
 };
 pub use run::Planner;

@@ -58,7 +58,9 @@ pub struct PlannerOptions {
     pub offset: Option<OffsetMode>,
     /// Shift each pregrasp sideways (in the wrist's x-y plane) so that the object lies
     /// under the centroid of the half-closed fingertips instead of on the wrist's z axis;
-    /// `None` = the hand default (off for the toolbox's hand types, on for the others).
+    /// `None` = the hand default (off for the toolbox's hand types, on for the others; a
+    /// robot description's pregrasps put the object at its grasp point instead, see
+    /// [`super::grasp_point`], unless this is set).
     pub centering: Option<bool>,
     pub orientations: Orientations,
     /// Explicit pregrasp wrist poses (`world_from_wrist`) instead of the random cloud, e.g.

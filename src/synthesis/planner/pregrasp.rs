@@ -5,6 +5,7 @@ use super::OffsetMode;
 use crate::error::Result;
 use crate::kinematics::HandModel;
 use crate::math::{homogeneous, rot_x, rot_y, rot_z, rotation, translation, Mat3, Mat4, Real, Vec3};
+use crate::scene::{Shape, Solid};
 use crate::synthesis::close::{closing_directions, closing_start, default_active_joints, half_closed};
 use std::f64::consts::PI;
 
@@ -64,6 +65,7 @@ pub fn hand_defaults(model: &HandModel, scene_q: Option<&[Real]>) -> Result<Hand
         "3Fingered" => (25.0, "toolbox (3Fingered)".to_string()),
         "DLR" => (10.0, "toolbox (DLR)".to_string()),
         "Modular" => (20.0, "toolbox (Modular)".to_string()),
+        "robot" => (0.0, "robot description (D = 0: the object where its default placement puts it)".to_string()),
         _ => (0.1 * hand_size(model), "default (D = 10% of the hand size)".to_string()),
     };
     let active = default_active_joints(model, &Mat4::identity(), &q_init)?;
@@ -87,6 +89,21 @@ pub fn finger_centre(model: &HandModel, q_init: &[Real], active: &[bool], step: 
     let tips = model.kinematics(&Mat4::identity(), &q)?.fingertips();
     let c = tips.iter().fold(Vec3::zeros(), |a, b| a + b) / tips.len().max(1) as Real;
     Ok(Vec3::new(c.x, c.y, 0.0))
+}
+
+/// Where a robot description's pregrasps put the object's centre (wrist frame, mm): where
+/// [`crate::objects::default_placement`] puts a solid of the object's shape (a sphere for a
+/// mesh) in the hand open at `q_init`, between its fingers and against its palm, backed
+/// off from the wrist along the way to that point by `distance` plus the amount by which
+/// `solid`'s bounding radius exceeds the placed solid's. The toolbox's rule (the object on
+/// the wrist's `-z`) suits its own hands, whose palms face `-z`; a description's palm
+/// faces wherever its file says.
+pub fn grasp_point(model: &HandModel, q_init: &[Real], solid: &Solid, distance: Real) -> Result<Vec3> {
+    let shape = if solid.shape == Shape::Mesh { Shape::Sphere } else { solid.shape };
+    let placed = crate::objects::default_placement(model, &Mat4::identity(), q_init, shape)?;
+    let away = placed.center.try_normalize(1e-9).unwrap_or_else(|| -Vec3::z());
+    let excess = (solid.radius() - placed.solid(shape).radius()).max(0.0);
+    Ok(placed.center + away * (distance + excess))
 }
 
 /// `SGevaluateOffset`: the mean of `R_j p_j` over the finger bases (wrist frame).

@@ -1,9 +1,9 @@
 //! The planner: set up once, then one pregrasp per step.
 
-use super::pregrasp::{pose_from_rotation, uniform_rotation};
+use super::pregrasp::uniform_rotation;
 use super::{
-    apply_offset, evaluate_offset, finger_centre, hand_defaults, hand_to_json, Candidate, CandidateContact, OffsetMode,
-    Orientations, Plan, PlannerClosing, PlannerOptions,
+    apply_offset, evaluate_offset, finger_centre, grasp_point, hand_defaults, hand_to_json, Candidate,
+    CandidateContact, OffsetMode, Orientations, Plan, PlannerClosing, PlannerOptions,
 };
 use crate::analysis::quality::{quality_indices, Better, QualityIndices};
 use crate::analysis::wrench_space::{epsilon_l1, WrenchContact};
@@ -32,8 +32,8 @@ pub struct Planner {
     cloud_distance: Real,
     offset: Vec3,
     offset_mode: OffsetMode,
-    /// Sideways shift of the pregrasps (wrist frame, z = 0).
-    lateral: Vec3,
+    /// Where every pregrasp puts the object's centre (wrist frame).
+    target: Vec3,
     defaults_source: String,
     synergies: Option<Mat>,
     mu: Real,
@@ -112,7 +112,13 @@ impl Planner {
                 "the exported scenes carry the Santello matrix explicitly (the offset hand is a custom hand), so their synergy reference posture is the candidate's q".into(),
             );
         }
-        let lateral = if centering { finger_centre(&model, &q_init, &active, opts.close.step)? } else { Vec3::zeros() };
+        let target = if model.kind == "robot" && opts.centering.is_none() {
+            grasp_point(&model, &q_init, &solid, distance)?
+        } else {
+            let lateral =
+                if centering { finger_centre(&model, &q_init, &active, opts.close.step)? } else { Vec3::zeros() };
+            lateral - Vec3::new(0.0, 0.0, cloud_distance)
+        };
         let mu = opts.mu.unwrap_or(scene.friction.mu);
         let torque_scale = opts.wrench.torque_scale.unwrap_or_else(|| solid.radius());
         let total = opts.poses.as_ref().map(|p| p.len()).unwrap_or(opts.pregrasps);
@@ -129,7 +135,7 @@ impl Planner {
             cloud_distance,
             offset,
             offset_mode,
-            lateral,
+            target,
             defaults_source: defaults.source,
             synergies,
             mu,
@@ -171,12 +177,7 @@ impl Planner {
             Orientations::ToolboxEuler => rot_x(2.0 * PI * u1) * rot_y(2.0 * PI * u2) * rot_z(2.0 * PI * u3),
             Orientations::Uniform => uniform_rotation(u1, u2, u3),
         };
-        let mut pose = pose_from_rotation(&self.solid.center, self.cloud_distance, &r);
-        let shift = r * self.lateral;
-        for i in 0..3 {
-            pose[(i, 3)] -= shift[i];
-        }
-        pose
+        crate::math::homogeneous(&r, &(self.solid.center - r * self.target))
     }
 
     /// Evaluates the next pregrasp; `None` when all are done.
