@@ -36,7 +36,7 @@ use crate::analysis::wrench_space::{
     contacts_of_grasp, primitive_wrenches, resolve_inputs, WrenchContact, WrenchOptions, WRENCH_DIM,
 };
 use crate::error::{Error, Result};
-use crate::geometry::hull::ConvexHull;
+use crate::geometry::hull::{hull_summary, ConvexHull};
 use crate::math::{Real, Vec3};
 
 /// Which 3-D section of the wrench space.
@@ -145,9 +145,7 @@ impl Default for SectionOptions {
 }
 
 /// The sections of the wrench space whose hull is `hull` (6-D, facets `n . w <= d`, from
-/// [`ConvexHull`]'s public facets). `force_closure_tol` is relative to `scale` (the
-/// largest wrench coordinate) as in [`WrenchOptions::force_closure_tol`]; `torque_scale`
-/// is only recorded.
+/// [`ConvexHull`]'s public facets); see [`sections_of_facets`].
 pub fn sections_of_hull(
     hull: &ConvexHull,
     scale: Real,
@@ -158,29 +156,55 @@ pub fn sections_of_hull(
     if hull.dim != WRENCH_DIM {
         return Err(Error::field("hull.dim", format!("must be {WRENCH_DIM}, got {}", hull.dim)));
     }
-    if hull.affine_dim < WRENCH_DIM || hull.facets.is_empty() {
-        return Ok(WrenchSections::NotForceClosure { affine_dim: hull.affine_dim, depth: 0.0 });
+    let facets: Vec<([Real; 6], Real)> = hull
+        .facets
+        .iter()
+        .map(|f| {
+            let mut n = [0.0; 6];
+            n.copy_from_slice(&f.normal[..WRENCH_DIM]);
+            (n, f.offset)
+        })
+        .collect();
+    sections_of_facets(hull.affine_dim, &facets, scale, force_closure_tol, torque_scale, opts)
+}
+
+/// The sections of the wrench space of affine dimension `affine_dim` whose hull has the
+/// facets `(n, d)` (`n . w <= d`, `n` a unit 6-vector): what the report's wrench space
+/// keeps of its hull ([`crate::analysis::wrench_space::WrenchQuality::facets`]), so a page
+/// that has the report draws the sections without building the hull again.
+/// `force_closure_tol` is relative to `scale` (the largest wrench coordinate) as in
+/// [`WrenchOptions::force_closure_tol`]; `torque_scale` is only recorded.
+pub fn sections_of_facets(
+    affine_dim: usize,
+    facets: &[([Real; 6], Real)],
+    scale: Real,
+    force_closure_tol: Real,
+    torque_scale: Real,
+    opts: &SectionOptions,
+) -> Result<WrenchSections> {
+    if affine_dim < WRENCH_DIM || facets.is_empty() {
+        return Ok(WrenchSections::NotForceClosure { affine_dim, depth: 0.0 });
     }
     let (mut worst, mut depth) = (0, Real::INFINITY);
-    for (i, f) in hull.facets.iter().enumerate() {
-        if f.offset < depth {
-            depth = f.offset;
+    for (i, f) in facets.iter().enumerate() {
+        if f.1 < depth {
+            depth = f.1;
             worst = i;
         }
     }
     if depth.is_nan() || depth <= force_closure_tol * scale {
-        return Ok(WrenchSections::NotForceClosure { affine_dim: hull.affine_dim, depth });
+        return Ok(WrenchSections::NotForceClosure { affine_dim, depth });
     }
-    let n = &hull.facets[worst].normal;
-    let normal = [n[0], n[1], n[2], n[3], n[4], n[5]];
+    let normal = facets[worst].0;
+    let n = &normal;
     let worst = WorstDirection {
         normal,
         force: Vec3::new(n[0], n[1], n[2]) * depth,
         torque: Vec3::new(n[3], n[4], n[5]) * depth,
     };
     Ok(WrenchSections::Closure(Box::new(ClosureSections {
-        forces: section(hull, SectionKind::Forces, opts)?,
-        torques: section(hull, SectionKind::Torques, opts)?,
+        forces: section(facets, SectionKind::Forces, opts)?,
+        torques: section(facets, SectionKind::Torques, opts)?,
         epsilon: depth,
         worst,
         torque_scale,
@@ -204,10 +228,19 @@ pub fn wrench_sections(
     if w.len() <= WRENCH_DIM {
         return Ok(WrenchSections::NotForceClosure { affine_dim: w.len().saturating_sub(1), depth: 0.0 });
     }
-    let pts: Vec<Vec<Real>> = w.iter().map(|x| x.to_vec()).collect();
-    let hull = ConvexHull::new(&pts, WRENCH_DIM, opts.hull_tol, opts.seed)?;
+    let hull = hull_summary(&w, opts.hull_tol, opts.seed, false)?;
+    let facets: Vec<([Real; 6], Real)> = hull
+        .normals
+        .iter()
+        .zip(&hull.offsets)
+        .map(|(n, &d)| {
+            let mut a = [0.0; 6];
+            a.copy_from_slice(&n[..WRENCH_DIM]);
+            (a, d)
+        })
+        .collect();
     let scale = w.iter().flat_map(|x| x.iter()).fold(0.0, |a: Real, &b| a.max(b.abs())).max(Real::MIN_POSITIVE);
-    sections_of_hull(&hull, scale, opts.force_closure_tol, rho, sopts)
+    sections_of_facets(hull.affine_dim, &facets, scale, opts.force_closure_tol, rho, sopts)
 }
 
 /// [`wrench_sections`] of a resolved grasp about its object centre (the solid's radius as
@@ -303,24 +336,25 @@ fn as_rows(v: &[Vec3]) -> Vec<Vec<Real>> {
 }
 
 /// One section of a force-closure hull (every offset positive).
-fn section(hull: &ConvexHull, kind: SectionKind, opts: &SectionOptions) -> Result<Section> {
+fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOptions) -> Result<Section> {
     let o = kind.offset();
     let what = || format!("wrench_sections.{kind:?}");
     // The polar points p_i = a_i / d_i (the origin is interior to their hull).
-    let polar = hull.facets.iter().map(|f| Vec3::new(f.normal[o], f.normal[o + 1], f.normal[o + 2]) / f.offset);
+    let polar = facets.iter().map(|(n, d)| Vec3::new(n[o], n[o + 1], n[o + 2]) / *d);
     let polar: Vec<Vec3> = polar.collect();
     let pscale = polar.iter().map(|p| p.amax()).fold(0.0, Real::max);
-    let polar = merged(polar.into_iter(), opts.merge_tol * pscale);
-    let ph = ConvexHull::new(&as_rows(&polar), 3, opts.hull_tol, opts.seed)?;
+    let polar: Vec<[Real; 3]> =
+        merged(polar.into_iter(), opts.merge_tol * pscale).into_iter().map(|p| [p.x, p.y, p.z]).collect();
+    let ph = hull_summary(&polar, opts.hull_tol, opts.seed, false)?;
     if ph.affine_dim < 3 {
         return Err(Error::numerical(what(), "the section is unbounded (the polar points are flat)"));
     }
-    let mut verts = Vec::with_capacity(ph.facets.len());
-    for f in &ph.facets {
-        if f.offset.is_nan() || f.offset <= 0.0 {
+    let mut verts = Vec::with_capacity(ph.offsets.len());
+    for (n, &d) in ph.normals.iter().zip(&ph.offsets) {
+        if d.is_nan() || d <= 0.0 {
             return Err(Error::numerical(what(), "the origin is not inside the polar hull"));
         }
-        verts.push(Vec3::new(f.normal[0], f.normal[1], f.normal[2]) / f.offset);
+        verts.push(Vec3::new(n[0], n[1], n[2]) / d);
     }
     let vscale = verts.iter().map(|p| p.amax()).fold(0.0, Real::max);
     let vertices = merged(verts.into_iter(), opts.merge_tol * vscale);
