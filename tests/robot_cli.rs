@@ -102,6 +102,22 @@ fn analyze_close_and_plan_read_paths_relative_to_the_scene_file() {
     assert_eq!(code, 0, "{err}");
     let plan: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(plan["candidates"].as_array().map(|c| c.len()), Some(2), "{out}");
+    assert_eq!(plan["distance"], 0.0, "a robot description's object starts at its grasp point");
+    // `--distance` backs every pregrasp off by that much more.
+    let (code, out, err) = run(&["plan", scene, "--pregrasps", "2", "--distance", "12.5"], &elsewhere, None);
+    assert_eq!(code, 0, "{err}");
+    let backed: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(backed["distance"], 12.5);
+    let wrist = |p: &Value, k: usize| -> Vec<f64> {
+        let pose = &p["candidates"].as_array().unwrap().iter().find(|c| c["pregrasp"] == k).unwrap()["pose"];
+        (0..3).map(|i| pose[i][3].as_f64().unwrap()).collect()
+    };
+    let (near, far) = (wrist(&plan, 0), wrist(&backed, 0));
+    let moved = near.iter().zip(&far).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+    assert!((moved - 12.5).abs() < 1e-6, "the wrist moved {moved} mm");
+    let (code, _, err) = run(&["plan", scene, "--distance", "far"], &elsewhere, None);
+    assert_eq!(code, 2);
+    assert!(err.contains("--distance"), "{err}");
 
     // Without the collision mesh the hand still loads, with a warning naming the file.
     std::fs::remove_file(dir.join("hand/meshes/collision/link_tip.obj")).unwrap();

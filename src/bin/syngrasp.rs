@@ -24,6 +24,8 @@ commands:
       --seed S                    seed of the pregrasps (default 1)
       --offset toolbox|none       pregrasp offset (default: the hand's)
       --step RAD                  closing step (default 0.1)
+      --distance MM               pregrasp distance D (default: the hand's; 0 for a robot
+                                  description, whose object starts at its grasp point)
       --pretty                    indented JSON
   close SCENE.json [options]      close the hand from the scene's pose and q on its solid
                                   object and print the scene with the contacts (format v1;
@@ -358,6 +360,7 @@ fn cli_plan(args: &[String]) -> ExitCode {
                     })
                 }
                 "--step" => opts.close.step = parse_flag(flag_value(&mut it, a)?, a, "an angle in rad")?,
+                "--distance" => opts.distance = Some(parse_flag(flag_value(&mut it, a)?, a, "a length in mm")?),
                 s => positional(&mut path, s, "plan")?,
             }
         }
