@@ -282,12 +282,16 @@ fn every_finger_pair_the_closing_moves_touches_each_default_solid() {
         all.iter().find(|h| h.0 == name).and_then(|h| h.2.iter().find(|s| s.0 == shape)).is_some_and(|s| s.3)
     };
     // Where the fingers alone all push the solid towards the palm (the LEAP URDF), the
-    // solid rests on the palm and the palm's touch is a contact; a cube is turned (about
-    // the direction to the palm, or tilted) until its faces and edges meet the opposing
-    // fingers. The LEAP MJCF's open fingers are in any solid resting on its palm at every
-    // size tried, so it keeps its placements, none in force closure.
-    for name in ["allegro_right", "barrett", "leap_right_urdf"] {
+    // solid rests on the palm and the palm's touch is a contact; a cube or cylinder is
+    // turned (about the direction to the palm, or tilted) until its faces and edges meet
+    // the opposing fingers. The LEAP MJCF's open fingers are in any solid resting on its
+    // palm at every size tried: its cube and cylinder are turned where they are, and its
+    // sphere, which no turn changes, is the one default closing not in force closure.
+    for name in ["allegro_right", "barrett", "leap_right_urdf", "leap_right_mjcf"] {
         for shape in [Shape::Sphere, Shape::Cube, Shape::Cylinder] {
+            if name == "leap_right_mjcf" && shape == Shape::Sphere {
+                continue;
+            }
             assert!(force_closure(name, shape), "{name} {shape:?}: {all:?}");
         }
     }

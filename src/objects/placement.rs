@@ -97,12 +97,15 @@ const MAX_PATH_STEPS: usize = 100;
 /// - **Against the palm**: when closing on the solid so placed does not reach force
 ///   closure and the hand has palm collision shapes (a robot description's links that no
 ///   joint moves), the solid is moved along its outward normal where it is nearest the
-///   palm until it rests on it (a cube also turned by 45, 22.5 and 67.5 degrees about
-///   the direction to the palm, then about each of its axes, [`PALM_TURNS`]: which faces
-///   and edges the fingers meet decides whether they hold it); the first of those
-///   placements whose closing (the palm touching is a contact there) reaches force
+///   palm until it rests on it (a cube or cylinder also turned by 45, 22.5 and 67.5
+///   degrees about the direction to the palm, then about each of its axes, [`PALM_TURNS`]:
+///   which faces and edges the fingers meet decides whether they hold it); the first of
+///   those placements whose closing (the palm touching is a contact there) reaches force
 ///   closure is taken. Fingers that curl towards the palm all push the solid the same
-///   way: a power grasp holds it against the palm. The built-in hands have no palm shapes.
+///   way: a power grasp holds it against the palm. Where no turn rests on the palm (the
+///   open fingers are in it at every size, as the LEAP MJCF's finger bases), the turns
+///   are tried where the solid is, each where the open hand clears it. The built-in hands
+///   have no palm shapes.
 ///
 /// Errors: `q` of the wrong length or non-finite (named `q`).
 pub fn default_placement(model: &HandModel, pose: &Mat4, q: &[Real], shape: Shape) -> Result<Placement> {
@@ -167,12 +170,12 @@ fn nearest_palm(model: &HandModel, pose: &Mat4, solid: &Solid) -> Option<PalmHit
     detector.palm_hits(pose, 2.0 * hand_size(model)).into_iter().min_by(|a, b| a.distance.total_cmp(&b.distance))
 }
 
-/// `p` and, for a cube, `p` turned by the angles of [`PALM_TURNS`] about the direction to
-/// the palm, then about each of the cube's axes: which faces and edges the fingers meet
-/// decides whether they hold it.
+/// `p` and, for a cube or a cylinder, `p` turned by the angles of [`PALM_TURNS`] about the
+/// direction to the palm, then about each of the solid's axes (a cylinder's own axis
+/// left out): which faces and edges the fingers meet decides whether they hold it.
 fn palm_turns(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Vec<Placement> {
     let mut out = vec![p.clone()];
-    if shape != Shape::Cube {
+    if shape == Shape::Sphere || shape == Shape::Mesh {
         return out;
     }
     let Some(toward_palm) = nearest_palm(model, pose, &p.solid(shape)).and_then(|h| h.normal.try_normalize(1e-9))
@@ -187,7 +190,8 @@ fn palm_turns(model: &HandModel, pose: &Mat4, shape: Shape, p: &Placement) -> Ve
         p.rotation.column(1).into_owned(),
         p.rotation.column(2).into_owned(),
     ];
-    for axis in &axes {
+    let kept = if shape == Shape::Cylinder { &axes[..3] } else { &axes[..] };
+    for axis in kept {
         for angle in PALM_TURNS {
             out.push(Placement {
                 rotation: crate::math::axis_angle(axis, angle.to_radians()) * p.rotation,
@@ -453,11 +457,21 @@ impl HalfClosed {
         // Fingers that all push the solid the same way (towards the palm) hold it only
         // with the palm behind it: rested on the palm, the candidate is taken when the
         // closing then reaches force closure.
-        for turned in palm_turns(model, pose, shape, &best) {
-            let Some(rested) = rest_on_palm(model, pose, q, shape, &turned) else { continue };
+        let turns = palm_turns(model, pose, shape, &best);
+        for turned in &turns {
+            let Some(rested) = rest_on_palm(model, pose, q, shape, turned) else { continue };
             if let Some(r) = reach(model, pose, q, &self.active, shape, &rested).filter(|r| r.force_closure) {
                 if r > best_reach {
                     return Ok(rested);
+                }
+            }
+        }
+        // Where it cannot rest on the palm (the LEAP MJCF's finger bases stand in front of
+        // it), turned where it is, when the open hand clears it there.
+        for turned in turns.iter().skip(1).filter(|t| clears_open_hand(model, pose, q, shape, t)) {
+            if let Some(r) = reach(model, pose, q, &self.active, shape, turned).filter(|r| r.force_closure) {
+                if r > best_reach {
+                    return Ok(turned.clone());
                 }
             }
         }
