@@ -447,6 +447,12 @@ fn the_planner_puts_the_object_at_a_robot_hands_grasp_point() {
         assert!((in_hand - target).norm() < 1e-9, "pregrasp {}: {in_hand:?}", c.pregrasp);
         assert!(c.force_closure && c.fingers_in_contact >= 3, "pregrasp {}: {c:?}", c.pregrasp);
     }
+    assert!((planner.result().cloud_distance - target.norm()).abs() < 1e-9);
+    // `centering` set: the other hands' rule, with their default distance.
+    let opts = PlannerOptions { pregrasps: 1, centering: Some(false), ..Default::default() };
+    let plan = Planner::new(&scene, opts).unwrap().result();
+    let d = 0.1 * syngrasp::synthesis::planner::hand_size(&model);
+    assert!((plan.distance - d).abs() < 1e-9 && (plan.cloud_distance - solid.radius() - d).abs() < 1e-9);
     // A larger object backs off from the wrist by its excess radius, and `D` adds to it.
     let bigger = Solid { size: vec![solid.size[0] + 10.0], ..solid.clone() };
     let out = grasp_point(&model, &defaults.q_init, &bigger, 5.0).unwrap();

@@ -169,9 +169,9 @@ pub fn sections_of_hull(
 }
 
 /// The sections of the wrench space of affine dimension `affine_dim` whose hull has the
-/// facets `(n, d)` (`n . w <= d`, `n` a unit 6-vector): what the report's wrench space
-/// keeps of its hull ([`crate::analysis::wrench_space::WrenchQuality::facets`]), so a page
-/// that has the report draws the sections without building the hull again.
+/// facets `(n, d)` (`n . w <= d`, `n` a unit 6-vector), e.g. a
+/// [`crate::geometry::hull::HullSummary`]'s normals and offsets (as [`wrench_sections`]
+/// builds them).
 /// `force_closure_tol` is relative to `scale` (the largest wrench coordinate) as in
 /// [`WrenchOptions::force_closure_tol`]; `torque_scale` is only recorded.
 pub fn sections_of_facets(

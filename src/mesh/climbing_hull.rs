@@ -21,7 +21,7 @@ use parry3d_f64::mass_properties::MassProperties;
 use parry3d_f64::math::{Real, Vector};
 use parry3d_f64::query::point::local_point_projection_on_support_map;
 use parry3d_f64::query::{PointProjection, PointQuery, Ray, RayCast, RayIntersection};
-use parry3d_f64::shape::{ConvexPolyhedron, FeatureId, Shape, ShapeType, SupportMap, TypedShape};
+use parry3d_f64::shape::{ConvexPolyhedron, FeatureId, Shape, ShapeType, SubShapeId, SupportMap, TypedShape};
 use std::sync::Arc;
 
 /// The convex hull of a point set with a hill-climbing support function. Cloning and
@@ -33,9 +33,8 @@ pub struct ClimbingHull {
     polyhedron: ConvexPolyhedron,
 }
 
-/// The hull's triangles and the neighbours of each vertex.
+/// The neighbours of each vertex of a hull and where climbs start.
 struct VertexGraph {
-    triangles: Vec<[u32; 3]>,
     /// Neighbours of vertex `i`: `neighbours[offsets[i]..offsets[i + 1]]`.
     offsets: Vec<u32>,
     neighbours: Vec<u32>,
@@ -56,24 +55,31 @@ impl std::fmt::Debug for ClimbingHull {
 }
 
 impl ClimbingHull {
-    /// The hull of `points` (`None` when it has no volume, relative to the cube of the
-    /// points' extent).
-    pub fn from_points(points: &[Vector]) -> Option<Self> {
-        let (points, triangles) = parry3d_f64::transformation::try_convex_hull(points).ok()?;
-        // A flat set's "hull" is two sheets: no volume.
+    /// The hull of `points`; the error says why there is none (no hull, no volume relative
+    /// to the cube of the points' extent, not a closed convex mesh).
+    pub fn from_points(points: &[Vector]) -> Result<Self, String> {
+        let (points, triangles) =
+            parry3d_f64::transformation::try_convex_hull(points).map_err(|e| format!("no convex hull: {e:?}"))?;
+        // A flat set's "hull" is two sheets: no volume. Summed about a vertex of the hull
+        // and judged against the cube of its bounding box's diagonal, so that a hull far
+        // from the origin is judged by its own size.
+        let flat = || "the points are flat: their convex hull has no volume".to_string();
+        let first = *points.first().ok_or_else(flat)?;
         let volume: Real = triangles
             .iter()
             .filter_map(|t| {
-                let [a, b, c] = t.map(|i| points.get(i as usize).copied());
+                let [a, b, c] = t.map(|i| points.get(i as usize).map(|p| *p - first));
                 Some(a?.dot(b?.cross(c?)) / 6.0)
             })
             .sum();
-        let extent = points.iter().map(|p| p.length()).fold(0.0, Real::max);
-        let solid = volume.abs() > 1e-12 * extent.powi(3);
+        let lo = points.iter().fold(first, |m, p| m.min(*p));
+        let hi = points.iter().fold(first, |m, p| m.max(*p));
+        let solid = volume.abs() > 1e-12 * (hi - lo).length().powi(3);
         if points.len() < 4 || !solid {
-            return None;
+            return Err(flat());
         }
-        let polyhedron = ConvexPolyhedron::from_convex_mesh(points.clone(), &triangles)?;
+        let polyhedron = ConvexPolyhedron::from_convex_mesh(points.clone(), &triangles)
+            .ok_or_else(|| "the convex hull is not a closed convex mesh".to_string())?;
         let n = points.len();
         let mut edges: Vec<(u32, u32)> = Vec::with_capacity(triangles.len() * 6);
         for t in &triangles {
@@ -99,10 +105,10 @@ impl ClimbingHull {
             let axis = k / 2;
             let sign = if k % 2 == 0 { -1.0 } else { 1.0 };
             let key = |p: &Vector| sign * p[axis];
-            *start = (0..n).max_by(|&i, &j| key(&points[i]).total_cmp(&key(&points[j])))? as u32;
+            *start = (0..n).max_by(|&i, &j| key(&points[i]).total_cmp(&key(&points[j]))).ok_or_else(flat)? as u32;
         }
-        let graph = Arc::new(VertexGraph { triangles, offsets, neighbours, starts });
-        Some(ClimbingHull { points, graph, polyhedron })
+        let graph = Arc::new(VertexGraph { offsets, neighbours, starts });
+        Ok(ClimbingHull { points, graph, polyhedron })
     }
 
     /// The hull's vertices (parry's vectors).
@@ -124,7 +130,7 @@ impl ClimbingHull {
             return Some(self.clone());
         }
         let points: Vec<Vector> = self.points.iter().map(|p| *p * factor).collect();
-        let polyhedron = ConvexPolyhedron::from_convex_mesh(points.clone(), &self.graph.triangles)?;
+        let polyhedron = self.polyhedron.clone().scaled(Vector::splat(factor))?;
         Some(ClimbingHull { points, graph: self.graph.clone(), polyhedron })
     }
 
@@ -200,7 +206,7 @@ impl Shape for ClimbingHull {
 
     fn scale_dyn(&self, scale: Vector, _num_subdivisions: u32) -> Option<Box<dyn Shape>> {
         let points: Vec<Vector> = self.points.iter().map(|p| *p * scale).collect();
-        Some(Box::new(ClimbingHull::from_points(&points)?))
+        Some(Box::new(ClimbingHull::from_points(&points).ok()?))
     }
 
     fn mass_properties(&self, density: Real) -> MassProperties {
@@ -229,6 +235,10 @@ impl Shape for ClimbingHull {
 
     fn as_support_map(&self) -> Option<&dyn SupportMap> {
         Some(self as &dyn SupportMap)
+    }
+
+    fn feature_normal_at_point(&self, subshape: SubShapeId, feature: FeatureId, point: Vector) -> Option<Vector> {
+        self.polyhedron.feature_normal_at_point(subshape, feature, point)
     }
 }
 
@@ -330,6 +340,6 @@ mod tests {
     #[test]
     fn a_flat_point_set_has_no_climbing_hull() {
         let flat: Vec<Vector> = (0..10).map(|i| Vector::new(i as Real, (i * i) as Real, 0.0)).collect();
-        assert!(ClimbingHull::from_points(&flat).is_none());
+        assert!(ClimbingHull::from_points(&flat).unwrap_err().contains("flat"));
     }
 }

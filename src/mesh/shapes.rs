@@ -17,6 +17,7 @@ use crate::mesh::climbing_hull::ClimbingHull;
 use crate::mesh::{from_p, to_p};
 use crate::scene::{Shape, Solid};
 use parry3d_f64::math::{Mat3 as PMat3, Pose, Rot3, Vector};
+use parry3d_f64::query::{DefaultQueryDispatcher, QueryDispatcher};
 use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, Shape as PShape};
 
 /// A collision primitive in its own frame (millimetres). Axes of revolution are the
@@ -107,14 +108,13 @@ fn parry_shape(shape: &CollisionShape, s: Real, path: &str) -> Result<(Box<dyn P
                 return Err(Error::field(format!("{path}.points"), "must be finite (and not too many)"));
             }
             let pts: Vec<_> = points.iter().map(|p| to_p(&(p / s))).collect();
-            let hull = ClimbingHull::from_points(&pts)
-                .ok_or_else(|| Error::field(format!("{path}.points"), "have no convex hull with volume"))?;
+            let hull = ClimbingHull::from_points(&pts).map_err(|e| Error::field(format!("{path}.points"), e))?;
             (Box::new(hull), Mat3::identity())
         }
         CollisionShape::Hull(hull) => {
             let hull = hull
                 .scaled(1.0 / s)
-                .ok_or_else(|| Error::field(format!("{path}.points"), "have no convex hull with volume"))?;
+                .ok_or_else(|| Error::field(format!("{path}.points"), format!("cannot be scaled by 1/{s}")))?;
             (Box::new(hull), Mat3::identity())
         }
     })
@@ -165,7 +165,8 @@ pub struct PreparedShape {
 }
 
 impl PreparedShape {
-    /// Radius (mm) of a sphere about [`Self::center`] that holds the shape.
+    /// Radius (mm) of a sphere that holds the shape, about the middle of the shape's
+    /// bounding box (in its own frame).
     pub fn radius(&self) -> Real {
         self.radius
     }
@@ -294,15 +295,18 @@ fn mesh_contact(
         if a.min(b).min(c).cmpgt(hi).any() || a.max(b).max(c).cmplt(lo).any() {
             continue;
         }
-        let Ok(Some(c)) = parry3d_f64::query::contact(&Pose::IDENTITY, &triangle, &pose12, shape, prediction) else {
+        let Ok(Some(mut c)) = DefaultQueryDispatcher.contact(&pose12, &triangle, shape, prediction) else {
             continue;
         };
         if best.is_none_or(|b| c.dist < b.dist) {
+            c.subshape1 = id;
             best = Some(c);
         }
     }
+    // In the frames parry's own query gives: the mesh's point by `mesh_pose`, the shape's
+    // by `shape_pose`.
     best.map(|mut c| {
-        c.transform1_by_mut(mesh_pose);
+        c.transform_by_mut(mesh_pose, shape_pose);
         c
     })
 }

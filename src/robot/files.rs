@@ -10,7 +10,7 @@
 //! its embedded collision meshes ([`bundled_files`]).
 
 use crate::limits;
-use crate::math::{Real, Vec3};
+use crate::math::Vec3;
 use crate::mesh::climbing_hull::ClimbingHull;
 use crate::mesh::{read_mesh, MeshFormat};
 use std::collections::HashMap;
@@ -188,18 +188,7 @@ pub fn collision_hull(files: &dyn FileSource, path: &str, scale: &Vec3) -> std::
         .iter()
         .map(|v| crate::mesh::to_p(&Vec3::new(v.x * scale.x, v.y * scale.y, v.z * scale.z)))
         .collect();
-    let flat = || "the mesh is flat: its convex hull has no volume".to_string();
-    let hull = ClimbingHull::from_points(&pts).ok_or_else(flat)?;
-    let (mut lo, mut hi) = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY));
-    for p in hull.vertices() {
-        lo = lo.inf(&p);
-        hi = hi.sup(&p);
-    }
-    let e = hi - lo;
-    if hull.points().len() < 4 || e.min() <= 1e-9 * e.max() {
-        return Err(flat());
-    }
-    Ok(hull)
+    ClimbingHull::from_points(&pts).map_err(|e| e.replace("the points are", "the mesh is").replace("their", "its"))
 }
 
 /// A collision mesh's hull, or why there is none.

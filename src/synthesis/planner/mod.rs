@@ -40,10 +40,11 @@
 //! the palm where that holds it), backed off from the wrist by `D` plus the amount by which
 //! the object is larger than that solid; each pregrasp turns the hand about the object's
 //! centre by its random rotation. Setting [`PlannerOptions::centering`] gives the rule of
-//! the other hands instead. On the bundled hands at the page's default posture (20
-//! pregrasps of the default sphere, cube and cylinder each), force closure was reached in
-//! 8 of the 12 hand and object pairs, where the wrist's `-z` rule reached it in none (most
-//! pregrasps put the object behind the palm).
+//! the other hands instead, with their default `D` (10 % of the hand size). On the
+//! bundled hands at the page's default posture (20 pregrasps of the default sphere, cube
+//! and cylinder each), force closure was reached in 8 of the 12 hand and object pairs,
+//! where the wrist's `-z` rule reached it in none (most pregrasps put the object behind
+//! the palm).
 //!
 //! The first three rows are the toolbox's placement. For `Modular` the toolbox's offset
 //! moves the fingers past the object: in our runs (50 pregrasps each of a 35 mm sphere,

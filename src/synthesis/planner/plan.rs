@@ -48,7 +48,9 @@ pub struct Plan {
     pub pregrasps: usize,
     /// `D`.
     pub distance: Real,
-    /// `gauge + D`.
+    /// The distance from the object's centre to every pregrasp's wrist: `gauge + D` (the
+    /// toolbox's rule), the grasp point's distance for a robot description
+    /// ([`super::grasp_point`]).
     pub cloud_distance: Real,
     pub offset: Vec3,
     pub offset_mode: OffsetMode,

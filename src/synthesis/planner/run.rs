@@ -69,8 +69,16 @@ impl Planner {
             Some(a) => a.clone(),
             None => defaults.active,
         };
-        let distance = opts.distance.unwrap_or(defaults.distance);
-        let cloud_distance = solid.radius() + distance;
+        // A robot description's object starts at its grasp point unless `centering` asks
+        // for the other hands' rule, which then takes their default distance.
+        let at_grasp_point = base_model.kind == "robot" && opts.centering.is_none();
+        let (default_distance, defaults_source) = if base_model.kind == "robot" && !at_grasp_point {
+            (0.1 * super::hand_size(&base_model), "default (D = 10% of the hand size)".to_string())
+        } else {
+            (defaults.distance, defaults.source)
+        };
+        let distance = opts.distance.unwrap_or(default_distance);
+        let mut cloud_distance = solid.radius() + distance;
         let mut warnings = vec![];
         let offset_mode = opts.offset.unwrap_or(defaults.offset);
         let (offset, model, hand) = match offset_mode {
@@ -112,8 +120,10 @@ impl Planner {
                 "the exported scenes carry the Santello matrix explicitly (the offset hand is a custom hand), so their synergy reference posture is the candidate's q".into(),
             );
         }
-        let target = if model.kind == "robot" && opts.centering.is_none() {
-            grasp_point(&model, &q_init, &solid, distance)?
+        let target = if at_grasp_point {
+            let target = grasp_point(&model, &q_init, &solid, distance)?;
+            cloud_distance = target.norm();
+            target
         } else {
             let lateral =
                 if centering { finger_centre(&model, &q_init, &active, opts.close.step)? } else { Vec3::zeros() };
@@ -136,7 +146,7 @@ impl Planner {
             offset,
             offset_mode,
             target,
-            defaults_source: defaults.source,
+            defaults_source,
             synergies,
             mu,
             torque_scale,
