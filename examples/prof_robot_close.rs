@@ -6,33 +6,12 @@
 //!
 //! `cargo run --release --example prof_robot_close [REPS] [analytic]`
 
-use serde_json::json;
-use syngrasp::mesh::{MeshFormat, MeshGeometry, MeshObject, MeshSource};
-use syngrasp::scene::{ObjectSpec, Scene, Shape, Solid};
 use syngrasp::synthesis::{close_scene, CloseMode, CloseOptions};
+
 fn main() {
     let reps: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(10);
     let analytic_only = std::env::args().nth(2).is_some();
-    let (_, _, path, _) = syngrasp::robot::BUNDLED[0];
-    let q = [0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 1.2, 0.3, 0.2, 0.2];
-    let analytic = Scene::from_value(&json!({
-        "version": 1, "hand": { "urdf": path }, "q": q, "object": { "shape": "sphere" },
-    }))
-    .unwrap();
-    let ObjectSpec::Solid(sphere) = analytic.object.clone() else { panic!() };
-    let raw = syngrasp::bench::uv_sphere(sphere.size[0], 100, 51);
-    let geometry = MeshGeometry::new(raw, "uv sphere").unwrap();
-    let mut mesh = analytic.clone();
-    mesh.object = ObjectSpec::Solid(Solid {
-        shape: Shape::Mesh,
-        size: vec![1.0],
-        mesh: Some(std::sync::Arc::new(MeshObject::with_geometry(
-            MeshSource::Text(String::new()),
-            MeshFormat::Obj,
-            geometry,
-        ))),
-        ..sphere
-    });
+    let (analytic, mesh) = syngrasp::bench::allegro_sphere_scenes().unwrap();
     let s = if analytic_only { &analytic } else { &mesh };
     let o = CloseOptions::default();
     let t0 = std::time::Instant::now();

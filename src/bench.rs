@@ -313,13 +313,13 @@ pub fn uv_sphere(radius: f64, n_lon: usize, n_lat: usize) -> crate::mesh::RawMes
     crate::mesh::RawMesh { vertices, triangles }
 }
 
-/// Closing the Allegro hand (bundled, collision geometry with its fingertips' hulls) on
-/// the sphere the engine places between its fingers: analytic, and as a UV sphere of
-/// 10,000 triangles (`uv_sphere(r, 100, 51)`), by collision geometry and by segments.
-pub fn robot_closing_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+/// The Allegro hand (bundled) at a slightly flexed posture with the sphere the engine
+/// places between its fingers, analytic and as a UV sphere of 10,000 triangles
+/// (`uv_sphere(r, 100, 51)`) of the same radius: the scenes of
+/// [`robot_closing_benchmarks`].
+pub fn allegro_sphere_scenes() -> Result<(Scene, Scene)> {
     use crate::mesh::{MeshFormat, MeshGeometry, MeshObject, MeshSource};
     use crate::scene::{ObjectSpec, Shape, Solid};
-    use crate::synthesis::{close_scene, CloseMode, CloseOptions};
     let (_, _, path, _) = crate::robot::BUNDLED[0];
     let q = [0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 0.0, 0.2, 0.2, 0.2, 1.2, 0.3, 0.2, 0.2];
     let analytic = Scene::from_value(&json!({
@@ -328,9 +328,7 @@ pub fn robot_closing_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<
     let ObjectSpec::Solid(sphere) = analytic.object.clone() else {
         return Err(crate::error::Error::numerical("bench", "the default object is not a solid"));
     };
-    let raw = uv_sphere(sphere.size[0], 100, 51);
-    let triangles = raw.triangles.len();
-    let geometry = MeshGeometry::new(raw, "uv sphere")?;
+    let geometry = MeshGeometry::new(uv_sphere(sphere.size[0], 100, 51), "uv sphere")?;
     let mut mesh = analytic.clone();
     mesh.object = ObjectSpec::Solid(Solid {
         shape: Shape::Mesh,
@@ -342,6 +340,19 @@ pub fn robot_closing_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<
         ))),
         ..sphere
     });
+    Ok((analytic, mesh))
+}
+
+/// Closing the Allegro hand (bundled, collision geometry with its fingertips' hulls) on
+/// the sphere the engine places between its fingers: analytic, and as a UV sphere of
+/// 10,000 triangles ([`allegro_sphere_scenes`]), by collision geometry and by segments.
+pub fn robot_closing_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
+    use crate::synthesis::{close_scene, CloseMode, CloseOptions};
+    let (analytic, mesh) = allegro_sphere_scenes()?;
+    let triangles = match &mesh.object {
+        crate::scene::ObjectSpec::Solid(s) => s.mesh_geometry().map_or(0, |g| g.triangle_count()),
+        _ => 0,
+    };
     let shapes = CloseOptions::default();
     let segments = CloseOptions { collision_geometry: false, ..CloseOptions::default() };
     let reps = (reps / 20).clamp(3, 31);
