@@ -229,16 +229,7 @@ pub fn wrench_sections(
         return Ok(WrenchSections::NotForceClosure { affine_dim: w.len().saturating_sub(1), depth: 0.0 });
     }
     let hull = hull_summary(&w, opts.hull_tol, opts.seed, false)?;
-    let facets: Vec<([Real; 6], Real)> = hull
-        .normals
-        .iter()
-        .zip(&hull.offsets)
-        .map(|(n, &d)| {
-            let mut a = [0.0; 6];
-            a.copy_from_slice(&n[..WRENCH_DIM]);
-            (a, d)
-        })
-        .collect();
+    let facets = hull.planes::<WRENCH_DIM>();
     let scale = w.iter().flat_map(|x| x.iter()).fold(0.0, |a: Real, &b| a.max(b.abs())).max(Real::MIN_POSITIVE);
     sections_of_facets(hull.affine_dim, &facets, scale, opts.force_closure_tol, rho, sopts)
 }
@@ -350,7 +341,7 @@ fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOption
         return Err(Error::numerical(what(), "the section is unbounded (the polar points are flat)"));
     }
     let mut verts = Vec::with_capacity(ph.offsets.len());
-    for (n, &d) in ph.normals.iter().zip(&ph.offsets) {
+    for (n, d) in ph.planes::<3>() {
         if d.is_nan() || d <= 0.0 {
             return Err(Error::numerical(what(), "the origin is not inside the polar hull"));
         }

@@ -61,15 +61,5 @@ pub(super) fn epsilon_of_points(
         return Ok(HullEpsilon { affine_dim: hull.affine_dim, depth: 0.0, volume: 0.0, normals: vec![] });
     }
     let depth = hull.offsets.iter().copied().fold(Real::INFINITY, Real::min);
-    let normals = hull
-        .normals
-        .iter()
-        .zip(&hull.offsets)
-        .map(|(n, &o)| {
-            let mut a = [0.0; 6];
-            a.copy_from_slice(&n[..6]);
-            (a, o)
-        })
-        .collect();
-    Ok(HullEpsilon { affine_dim: WRENCH_DIM, depth, volume: hull.volume, normals })
+    Ok(HullEpsilon { affine_dim: WRENCH_DIM, depth, volume: hull.volume, normals: hull.planes::<WRENCH_DIM>() })
 }

@@ -60,6 +60,21 @@ pub struct HullSummary {
 }
 
 impl HullSummary {
+    /// The facet planes `(normal, offset)`, `normal . x <= offset`, with the normals' `N`
+    /// leading coordinates (`N` the hull's `dim`; a larger `N` pads with zeros).
+    pub fn planes<const N: usize>(&self) -> Vec<([Real; N], Real)> {
+        self.normals
+            .iter()
+            .zip(&self.offsets)
+            .map(|(n, &d)| {
+                let mut a = [0.0; N];
+                let k = N.min(MAX_HULL_DIM);
+                a[..k].copy_from_slice(&n[..k]);
+                (a, d)
+            })
+            .collect()
+    }
+
     /// The smallest facet offset (see [`ConvexHull::origin_depth`]); `None` when flat.
     pub fn origin_depth(&self) -> Option<Real> {
         if self.affine_dim < self.dim {
