@@ -429,13 +429,14 @@ fn closing_a_robot_hand_from_the_scene_default_posture_starts_inside_its_limits(
 /// in every turn, is held in every one.
 #[test]
 fn the_planner_puts_the_object_at_a_robot_hands_grasp_point() {
-    use syngrasp::synthesis::planner::{grasp_point, hand_defaults};
+    use syngrasp::synthesis::planner::{grasp_point, hand_defaults, hand_defaults_with, PregraspTarget};
     use syngrasp::synthesis::{Planner, PlannerOptions};
     let scene = allegro_on(json!({"shape": "sphere"}));
     let ObjectSpec::Solid(solid) = &scene.object else { panic!("not a solid") };
     let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
     let defaults = hand_defaults(&model, scene.q.as_deref()).unwrap();
     assert_eq!(defaults.distance, 0.0, "{}", defaults.source);
+    assert_eq!(defaults.target, PregraspTarget::GraspPoint);
     let target = grasp_point(&model, &defaults.q_init, solid, 0.0).unwrap();
     // The scene's sphere is placed by the same rule at the identity pose.
     assert!((target - solid.center).norm() < 1e-9, "{target:?} vs {:?}", solid.center);
@@ -453,6 +454,9 @@ fn the_planner_puts_the_object_at_a_robot_hands_grasp_point() {
     let plan = Planner::new(&scene, opts).unwrap().result();
     let d = 0.1 * syngrasp::synthesis::planner::hand_size(&model);
     assert!((plan.distance - d).abs() < 1e-9 && (plan.cloud_distance - solid.radius() - d).abs() < 1e-9);
+    let asked = hand_defaults_with(&model, scene.q.as_deref(), Some(true)).unwrap();
+    assert_eq!((asked.target, asked.centering), (PregraspTarget::WristAxis, true));
+    assert!((asked.distance - d).abs() < 1e-9, "{}", asked.source);
     // A larger object backs off from the wrist by its excess radius, and `D` adds to it.
     let bigger = Solid { size: vec![solid.size[0] + 10.0], ..solid.clone() };
     let out = grasp_point(&model, &defaults.q_init, &bigger, 5.0).unwrap();

@@ -105,6 +105,7 @@ pub use candidate::{Candidate, CandidateContact};
 pub use options::{OffsetMode, Orientations, PlannerClosing, PlannerOptions};
 pub use plan::{candidate_to_json, hand_to_json, paper_example, plan, Plan};
 pub use pregrasp::{
-    apply_offset, evaluate_offset, finger_centre, grasp_point, hand_defaults, hand_size, pregrasp_pose, HandDefaults,
+    apply_offset, evaluate_offset, finger_centre, grasp_point, hand_defaults, hand_defaults_with, hand_size,
+    pregrasp_pose, HandDefaults, PregraspTarget,
 };
 pub use run::Planner;

@@ -9,12 +9,26 @@ use crate::scene::{Shape, Solid};
 use crate::synthesis::close::{closing_directions, closing_start, default_active_joints, half_closed};
 use std::f64::consts::PI;
 
+/// Where a pregrasp puts the object's centre before its random turn about it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PregraspTarget {
+    /// On the wrist's `-z` at the object's radius plus `D` (the toolbox's rule; its hands'
+    /// palms face `-z`), shifted in the wrist's x-y plane to the finger centre when
+    /// [`HandDefaults::centering`].
+    WristAxis,
+    /// At the hand's [`grasp_point`] backed off by `D`: robot descriptions, whose palms
+    /// face wherever their authors put them.
+    GraspPoint,
+}
+
 /// The toolbox's planner settings of a hand, or the defaults for other hands.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HandDefaults {
     /// Closing joints (nq).
     pub active: Vec<bool>,
-    /// `D`.
+    /// Where the pregrasps put the object.
+    pub target: PregraspTarget,
+    /// `D`, for [`HandDefaults::target`].
     pub distance: Real,
     /// Initial posture (nq).
     pub q_init: Vec<Real>,
@@ -38,6 +52,18 @@ pub fn hand_size(model: &HandModel) -> Real {
 /// The planner defaults of `model` (see the module docs); `scene_q` is the scene's
 /// posture (when `None`: zeros, clamped into the joint limits for a robot description).
 pub fn hand_defaults(model: &HandModel, scene_q: Option<&[Real]>) -> Result<HandDefaults> {
+    hand_defaults_with(model, scene_q, None)
+}
+
+/// [`hand_defaults`] when the planner's `centering` is given: on a robot description
+/// `Some(_)` asks for the other hands' rule ([`PregraspTarget::WristAxis`] with `D` = 10%
+/// of the hand size) instead of its grasp point; on the other hands it only sets
+/// [`HandDefaults::centering`].
+pub fn hand_defaults_with(
+    model: &HandModel,
+    scene_q: Option<&[Real]>,
+    centering: Option<bool>,
+) -> Result<HandDefaults> {
     let nq = model.nq();
     let mut q_init = match scene_q {
         Some(q) => {
@@ -55,6 +81,8 @@ pub fn hand_defaults(model: &HandModel, scene_q: Option<&[Real]>) -> Result<Hand
             .collect(),
         None => vec![0.0; nq],
     };
+    let mut target = PregraspTarget::WristAxis;
+    let ten_percent = || (0.1 * hand_size(model), "default (D = 10% of the hand size)".to_string());
     let (distance, source) = match model.kind.as_str() {
         "Paradigmatic" if nq == 20 => {
             q_init = vec![0.0; nq];
@@ -65,15 +93,20 @@ pub fn hand_defaults(model: &HandModel, scene_q: Option<&[Real]>) -> Result<Hand
         "3Fingered" => (25.0, "toolbox (3Fingered)".to_string()),
         "DLR" => (10.0, "toolbox (DLR)".to_string()),
         "Modular" => (20.0, "toolbox (Modular)".to_string()),
-        "robot" => (0.0, "robot description (D = 0: the object where its default placement puts it)".to_string()),
-        _ => (0.1 * hand_size(model), "default (D = 10% of the hand size)".to_string()),
+        "robot" if centering.is_some() => ten_percent(),
+        "robot" => {
+            target = PregraspTarget::GraspPoint;
+            (0.0, "robot description (D = 0: the object where its default placement puts it)".to_string())
+        }
+        _ => ten_percent(),
     };
     let active = default_active_joints(model, &Mat4::identity(), &q_init)?;
     // The toolbox's placement for its hand types; for the others (and Modular, whose
     // fingers the toolbox offset moves past the object) no offset and centring.
     let toolbox_placement = matches!(model.kind.as_str(), "Paradigmatic" | "3Fingered" | "DLR");
-    let (offset, centering) = if toolbox_placement { (OffsetMode::Toolbox, false) } else { (OffsetMode::None, true) };
-    Ok(HandDefaults { active, distance, q_init, centering, offset, source })
+    let (offset, centre) = if toolbox_placement { (OffsetMode::Toolbox, false) } else { (OffsetMode::None, true) };
+    let centering = centering.unwrap_or(centre);
+    Ok(HandDefaults { active, target, distance, q_init, centering, offset, source })
 }
 
 /// The x-y part (wrist frame) of the mean fingertip of `model` at the half-closed

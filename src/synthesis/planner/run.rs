@@ -2,8 +2,8 @@
 
 use super::pregrasp::uniform_rotation;
 use super::{
-    apply_offset, evaluate_offset, finger_centre, grasp_point, hand_defaults, hand_to_json, Candidate,
-    CandidateContact, OffsetMode, Orientations, Plan, PlannerClosing, PlannerOptions,
+    apply_offset, evaluate_offset, finger_centre, grasp_point, hand_defaults_with, hand_to_json, Candidate,
+    CandidateContact, OffsetMode, Orientations, Plan, PlannerClosing, PlannerOptions, PregraspTarget,
 };
 use crate::analysis::quality::{quality_indices, Better, QualityIndices};
 use crate::analysis::wrench_space::{epsilon_l1, WrenchContact};
@@ -62,22 +62,16 @@ impl Planner {
         let base_model = resolve_hand(&scene.hand)?;
         let nq = base_model.nq();
         opts.validate(nq, &solid)?;
-        let defaults = hand_defaults(&base_model, scene.q.as_deref())?;
+        let defaults = hand_defaults_with(&base_model, scene.q.as_deref(), opts.centering)?;
         let q_init = opts.q_init.clone().unwrap_or(defaults.q_init);
-        let centering = opts.centering.unwrap_or(defaults.centering);
+        let centering = defaults.centering;
         let active = match &opts.active {
             Some(a) => a.clone(),
             None => defaults.active,
         };
-        // A robot description's object starts at its grasp point unless `centering` asks
-        // for the other hands' rule, which then takes their default distance.
-        let at_grasp_point = base_model.kind == "robot" && opts.centering.is_none();
-        let (default_distance, defaults_source) = if base_model.kind == "robot" && !at_grasp_point {
-            (0.1 * super::hand_size(&base_model), "default (D = 10% of the hand size)".to_string())
-        } else {
-            (defaults.distance, defaults.source)
-        };
-        let distance = opts.distance.unwrap_or(default_distance);
+        let at_grasp_point = defaults.target == PregraspTarget::GraspPoint;
+        let defaults_source = defaults.source;
+        let distance = opts.distance.unwrap_or(defaults.distance);
         let mut cloud_distance = solid.radius() + distance;
         let mut warnings = vec![];
         let offset_mode = opts.offset.unwrap_or(defaults.offset);
