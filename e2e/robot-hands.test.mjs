@@ -233,6 +233,43 @@ test('Allegro from the gallery: named joint sliders, visual meshes drawn, a mesh
   await page.context().close();
 });
 
+test('clicking the Allegro in the view adds a contact on its surface, in the link’s frame', async () => {
+  const page = await openReady();
+  await page.click('#robot-gallery button[data-name="allegro_right"]');
+  await meshesDrawn(page);
+  const r0 = await report(page);
+  // Aim at the first fingertip contact: the ray meets the fingertip's collision hull in
+  // front of it, on the camera's side.
+  const target = r0.contacts[0];
+  const at = await page.evaluate((p) => window.syngrasp.project(p), target.point);
+  const box = await page.locator('#view').boundingBox();
+  assert.ok(at && at[0] > 0 && at[1] > 0 && at[0] < box.width && at[1] < box.height, `on screen: ${at}`);
+  const pick = await page.evaluate(([x, y]) => window.syngrasp.pick(x, y), at);
+  assert.ok(pick && typeof pick.link_name === 'string', `a surface is under that pixel: ${JSON.stringify(pick)}`);
+  assert.ok(
+    r0.hand.links.some((l) => (l.name ?? l) === pick.link_name),
+    `${pick.link_name} is a link of the hand`,
+  );
+  // The surface point is not the contact behind it (which sits inside the fingertip).
+  const gap = Math.hypot(...pick.world.map((x, k) => x - target.point[k]));
+  assert.ok(gap > 0.1, `the pick is on the surface, ${gap} mm from the tip point`);
+  await page.click('#pick-mode');
+  await page.mouse.click(box.x + at[0], box.y + at[1]);
+  await frames(page);
+  const r = await report(page);
+  assert.equal(r.nc, r0.nc + 1, 'a contact was added');
+  const added = r.contacts[r.nc - 1];
+  assert.equal(added.link_name, pick.link_name);
+  const off = Math.hypot(...added.point.map((x, k) => x - pick.world[k]));
+  assert.ok(off < 1e-2, `the contact is where the ray met the surface (${off} mm)`);
+  const last = (await scene(page)).contacts.at(-1);
+  assert.equal(last.link, pick.link_name, 'the scene names the link');
+  assert.equal(last.point.length, 3);
+  assert.match(await page.locator('#contacts-body').textContent(), new RegExp(pick.link_name.replace('.', '\\.')));
+  noErrors(page);
+  await page.context().close();
+});
+
 test('Load hand…: a URDF with its mesh files; a bad file keeps the scene and names the element', async () => {
   const page = await openReady();
   const files = [
@@ -241,6 +278,7 @@ test('Load hand…: a URDF with its mesh files; a bad file keeps the scene and n
       .readdirSync(path.join(ALLEGRO, 'meshes/visual'))
       .filter((f) => f.endsWith('.obj'))
       .map((f) => path.join(ALLEGRO, 'meshes/visual', f)),
+    path.join(ALLEGRO, 'meshes/collision/link_tip.obj'),
   ];
   await page.setInputFiles('#robot-hand-files', files);
   await page.waitForFunction(() => window.syngrasp.report().nq === 16);
@@ -249,10 +287,27 @@ test('Load hand…: a URDF with its mesh files; a bad file keeps the scene and n
   const s = await scene(page);
   assert.equal(s.hand.urdf, 'allegro_hand_right.urdf');
   assert.ok(s.hand.text.startsWith('<?xml') || s.hand.text.includes('<robot'), 'the scene carries the description');
-  // The shared link carries the description, not the meshes: collision shapes and a note.
+  // The collision mesh opened with it is the fingertips' hull, whenever the scene is
+  // parsed again: a ray at the first fingertip's contact meets the hull about it.
+  const tipUnder = async (p) => {
+    const tip = (await report(p)).contacts[0];
+    const at = await p.evaluate((x) => window.syngrasp.project(x), tip.point);
+    const picked = (await p.evaluate(([x, y]) => window.syngrasp.pick(x, y), at))?.link_name;
+    // The Allegro's fingertip links (link_3.0_tip, ...) carry only the hull.
+    return { picked, tip: picked === `${tip.link_name}_tip` };
+  };
+  let under = await tipUnder(page);
+  assert.ok(under.tip, `the opened fingertip hull is picked: ${JSON.stringify(under)}`);
+  await page.evaluate(() => window.syngrasp.load(window.syngrasp.scene()));
+  under = await tipUnder(page);
+  assert.ok(under.tip, `and when the scene is parsed again: ${JSON.stringify(under)}`);
+  // The shared link carries the description, not the meshes: the same numbers, and the
+  // view draws the collision primitives and segments, with a note; the fingertips have no hull.
   const url = await page.evaluate(() => window.syngrasp.shareUrl());
   const again = await openReady(new URL(url).hash);
   assert.deepEqual(await report(again), await report(page));
+  under = await tipUnder(again);
+  assert.ok(!under.tip, `the receiver has no fingertip hull: ${JSON.stringify(under)}`);
   await again.waitForFunction(() => !document.getElementById('mesh-note').hidden);
   assert.match(await again.locator('#mesh-note').textContent(), /collision shapes/);
   const fallback = await viewPixels(again);
@@ -268,6 +323,39 @@ test('Load hand…: a URDF with its mesh files; a bad file keeps the scene and n
   noErrors(page);
   noErrors(again);
   await again.context().close();
+  await page.context().close();
+});
+
+test('Load hand…: an MJCF with the file it includes, in either order; the included file is not taken for the hand', async () => {
+  const page = await openReady();
+  const main = path.join(OUT, 'two_part_hand.xml');
+  const part = path.join(OUT, 'two_part_finger.xml');
+  fs.writeFileSync(
+    main,
+    `<mujoco model="two_part"><compiler angle="radian"/>
+  <worldbody><body name="palm"><include file="two_part_finger.xml"/></body></worldbody></mujoco>\n`,
+  );
+  fs.writeFileSync(
+    part,
+    `<mujoco><body name="prox" pos="0 0 0.05"><joint name="j0" axis="0 1 0" range="0 1.5"/>
+  <geom type="capsule" size="0.008 0.02" pos="0 0 0.02"/>
+  <body name="dist" pos="0 0 0.04"><joint name="j1" axis="0 1 0" range="0 1.5"/>
+  <body name="tip" pos="0 0 0.03"/></body></body></mujoco>\n`,
+  );
+  // The included file first: the description is still the one that includes it.
+  await page.setInputFiles('#robot-hand-files', [part, main]);
+  await page.waitForFunction(() => window.syngrasp.report().nq === 2);
+  const s = await scene(page);
+  assert.equal(s.hand.mjcf, 'two_part_hand.xml');
+  const r = await report(page);
+  assert.deepEqual(r.hand.joints, ['j0', 'j1']);
+  // The fingertip where the included bodies put it: 50 mm up, then 40 and 30 mm links
+  // turned about y by the page's opening posture.
+  const [q0, q1] = r.q;
+  const want = [40 * Math.sin(q0) + 30 * Math.sin(q0 + q1), 0, 50 + 40 * Math.cos(q0) + 30 * Math.cos(q0 + q1)];
+  const tip = r.joints[0].at(-1);
+  assert.ok(Math.hypot(...tip.map((x, k) => x - want[k])) < 1e-6, `the fingertip at ${tip}, expected ${want}`);
+  noErrors(page);
   await page.context().close();
 });
 

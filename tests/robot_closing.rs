@@ -462,3 +462,71 @@ fn the_planner_puts_the_object_at_a_robot_hands_grasp_point() {
     let out = grasp_point(&model, &defaults.q_init, &bigger, 5.0).unwrap();
     assert!((out.norm() - target.norm() - 15.0).abs() < 1e-9, "{out:?} vs {target:?}");
 }
+
+/// A ray picks the first point of a robot hand's collision surface: on the collision sphere
+/// at the link's end, one radius before its centre along the ray, with the outward normal,
+/// in the link's frame as a contact `{"link", "point"}` takes it; turned by the joint, the
+/// same ray meets the turned sphere; a ray that misses every shape picks nothing.
+#[test]
+fn a_ray_picks_a_robot_hands_collision_surface_in_the_links_frame() {
+    use syngrasp::grasp::Grasp;
+    use syngrasp::viz::pick_surface;
+    let r = 10.0;
+    let scene =
+        robot_scene(&one_finger_urdf(r), vec![0.0], json!({"shape": "sphere", "center": [0, 300, 0], "size": 5}));
+    let g = Grasp::from_scene(&scene).unwrap();
+    let l1 = g.model.links.iter().position(|l| l.name == "l1").unwrap();
+    // From +x towards the sphere's centre (100 mm up z), 3 mm off its axis in y.
+    let off = 3.0;
+    let pick = pick_surface(&g, &Vec3::new(500.0, off, 100.0), &Vec3::new(-2.0, 0.0, 0.0)).expect("a hit");
+    assert_eq!(pick.link, l1);
+    let x = (r * r - off * off).sqrt();
+    assert!((pick.point - Vec3::new(x, off, 100.0)).norm() < 1e-9, "{:?}", pick.point);
+    assert!((pick.depth - (500.0 - x)).abs() < 1e-9, "depth {}", pick.depth);
+    assert!((pick.normal - Vec3::new(x, off, 0.0) / r).norm() < 1e-9, "{:?}", pick.normal);
+    // The link's frame is the joint's (at the palm's origin, q = 0: the world's).
+    assert!((pick.local - pick.point).norm() < 1e-9);
+    // Turned by 0.5 rad about y: the sphere's centre moves to (100 sin q, 0, 100 cos q);
+    // the picked point, taken back to the link's frame, is on the sphere about (0, 0, 100).
+    let q = 0.5f64;
+    let turned =
+        robot_scene(&one_finger_urdf(r), vec![q], json!({"shape": "sphere", "center": [0, 300, 0], "size": 5}));
+    let g = Grasp::from_scene(&turned).unwrap();
+    let c = Vec3::new(100.0 * q.sin(), 0.0, 100.0 * q.cos());
+    let pick = pick_surface(&g, &(c + Vec3::new(0.0, 0.0, 400.0)), &-Vec3::z()).expect("a hit from above");
+    assert!((pick.point - (c + Vec3::new(0.0, 0.0, r))).norm() < 1e-9, "{:?}", pick.point);
+    assert!(((pick.local - Vec3::new(0.0, 0.0, 100.0)).norm() - r).abs() < 1e-9, "{:?}", pick.local);
+    assert!(pick_surface(&g, &(c + Vec3::new(0.0, 2.0 * r, 400.0)), &-Vec3::z()).is_none(), "a ray beside the sphere");
+    assert!(pick_surface(&g, &c, &Vec3::zeros()).is_none(), "no direction");
+}
+
+/// A description opened with its files (the page's "Load hand…") keeps its collision
+/// meshes from parse to parse of its scene, as the bundled copy does: the same hulls, so
+/// the same closing; without the files, or for another text, the links have none.
+#[test]
+fn an_opened_description_finds_the_files_opened_with_it() {
+    use syngrasp::robot::opened;
+    let dir = std::path::Path::new(ALLEGRO).parent().unwrap();
+    let text = std::fs::read_to_string(ALLEGRO).unwrap();
+    let hulls = |scene: &Scene| {
+        let model = syngrasp::grasp::resolve_hand(&scene.hand).unwrap();
+        model.links.iter().flat_map(|l| &l.collision).filter(|g| g.hull.is_some()).count()
+    };
+    let inline = |text: &str| {
+        Scene::from_value(&json!({"version": 1, "hand": {"urdf": "allegro_hand_right.urdf", "text": text}})).unwrap()
+    };
+    opened::clear();
+    assert_eq!(hulls(&inline(&text)), 0, "no files: no hull");
+    opened::open("allegro_hand_right.urdf", &text);
+    let collision = dir.join("meshes/collision/link_tip.obj");
+    opened::add("meshes/collision/link_tip.obj", std::fs::read(&collision).unwrap());
+    let bundled = hulls(&allegro_on(json!({"shape": "sphere"})));
+    assert!(bundled >= 4, "the bundled Allegro has its fingertip hulls ({bundled})");
+    let scene = inline(&text);
+    assert_eq!(hulls(&scene), bundled, "the opened description has the same hulls");
+    // Each edit parses the scene again: it still finds them.
+    let again = Scene::from_value(&scene.to_value()).unwrap();
+    assert_eq!(hulls(&again), bundled);
+    assert_eq!(hulls(&inline(&text.replace("allegro", "allegro "))), 0, "another text does not take them");
+    opened::clear();
+}

@@ -475,6 +475,19 @@ export class SyngraspApp {
     return this.#call(() => wasm.opened_hand_scene(source, text));
   }
 
+  /**
+   * Starts the files opened with a description (its collision meshes and MJCF includes,
+   * then added by addHandFile): the scenes that carry that description find them.
+   */
+  openHandFiles(source, text) {
+    this.#call(() => wasm.open_hand_files(source, text));
+  }
+
+  /** Adds a file opened with the description openHandFiles started (path relative to it). */
+  addHandFile(path, bytes) {
+    this.#call(() => wasm.add_hand_file(path, bytes));
+  }
+
   /** The scene format's mesh object (JSON text) of an OBJ/STL file's bytes, placed by the engine. */
   meshObject(file, bytes) {
     const s = this.#need();
@@ -533,12 +546,16 @@ export class SyngraspApp {
     return this.#viewer ? JSON.parse(this.#call(() => this.#viewer.wrench_inset_json())) : { on: false, panels: [] };
   }
 
-  /** The link under a point of the view (CSS pixels relative to the canvas), or null. */
+  /**
+   * What is under a point of the view (CSS pixels relative to the canvas): a robot hand's
+   * surface {link_name, point (link frame), world, normal}, else a link {finger, link,
+   * alpha, point}, or null (see Viewer::pick).
+   */
   pick(x, y) {
-    if (!this.#viewer) return null;
+    if (!this.#viewer || !this.#session) return null;
     const sx = this.#canvas.width / Math.max(1, this.#canvas.clientWidth);
     const sy = this.#canvas.height / Math.max(1, this.#canvas.clientHeight);
-    return JSON.parse(this.#call(() => this.#viewer.pick(x * sx, y * sy)));
+    return JSON.parse(this.#call(() => this.#viewer.pick(this.#session, x * sx, y * sy)));
   }
 
   /** Where a world point is drawn (CSS pixels relative to the canvas), or null. */

@@ -120,6 +120,32 @@ fn parry_shape(shape: &CollisionShape, s: Real, path: &str) -> Result<(Box<dyn P
     })
 }
 
+/// Where the ray `origin + s dir` (world frame, mm; `dir` nonzero) first meets the
+/// surface of `shape` posed at `world_from_shape` (rigid), for `0 <= s <= max_s` in units
+/// of `|dir|`: `(s, the point, the shape's outward unit normal there)`. A ray that starts
+/// inside the shape hits it at `s = 0`. `None` when it misses; errors name `path` (a
+/// shape that cannot be built, such as a flat convex mesh).
+pub fn ray_hit(
+    shape: &CollisionShape,
+    world_from_shape: &Mat4,
+    origin: &Vec3,
+    dir: &Vec3,
+    max_s: Real,
+    path: &str,
+) -> Result<Option<(Real, Vec3, Vec3)>> {
+    check_rotation(&rotation(world_from_shape), &format!("{path}.pose"))?;
+    if !(origin.iter().chain(dir.iter()).all(|x| x.is_finite()) && dir.norm() > 0.0) {
+        return Err(Error::field(format!("{path}.ray"), "must be a finite point and a nonzero direction"));
+    }
+    let (parry, turn) = parry_shape(shape, 1.0, path)?;
+    let pose = Pose::from_parts(to_p(&translation(world_from_shape)), quat(&(rotation(world_from_shape) * turn)));
+    let ray = parry3d_f64::query::Ray::new(to_p(origin), to_p(dir));
+    Ok(parry.cast_ray_and_get_normal(&pose, &ray, max_s, true).map(|hit| {
+        let s = hit.time_of_impact;
+        (s, origin + dir * s, from_p(hit.normal))
+    }))
+}
+
 /// A sphere holding `points`: the middle of their bounding box and the largest distance
 /// from it (the origin and 0 for no point).
 fn bounding_sphere(points: impl Iterator<Item = Vec3> + Clone) -> (Vec3, Real) {

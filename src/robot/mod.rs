@@ -12,6 +12,7 @@
 pub mod export;
 pub mod files;
 pub mod mjcf;
+pub mod opened;
 pub mod report;
 pub mod tree;
 pub mod urdf;

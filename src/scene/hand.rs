@@ -137,7 +137,10 @@ fn parse_robot_spec(obj: &Map<String, Value>) -> Result<RobotHandSpec> {
         RobotHandSpec { format, path: path.clone(), text: text.clone(), root, tips, imported: None, pose_given: false };
     let file = path.clone().unwrap_or_else(|| "hand.text".into());
     if let Some(t) = &text {
-        spec.import_text(t, &file, "", None)?;
+        // The files opened with this description (the page's "Load hand…"), if any.
+        let opened = path.as_deref().and_then(|p| crate::robot::opened::files_for(p, t));
+        let files = opened.as_deref().map(|f| f as &dyn crate::robot::files::FileSource);
+        spec.import_text(t, &file, "", files)?;
     } else if let Some((_, f, full, t)) = path.as_deref().and_then(crate::robot::bundled_by_path) {
         if f != format {
             return Err(Error::field(

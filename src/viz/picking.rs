@@ -1,8 +1,11 @@
-//! Picking: the links as the view draws them, and the link a ray from the camera hits.
+//! Picking: the links as the view draws them, the link a ray from the camera hits, and
+//! the point of a robot hand's collision surface it hits.
 
 use super::{hand_geometry, LinkId};
 use crate::grasp::Grasp;
 use crate::math::{translation, Vec3};
+use crate::mesh::shapes::ray_hit;
+use crate::synthesis::collide::collision_shape;
 
 /// A link as the view draws it and as a contact runs along it.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,6 +95,53 @@ pub fn pick_link(lines: &[LinkLine], origin: &Vec3, dir: &Vec3, tolerance: f64) 
         };
         if best.as_ref().is_none_or(|b| s < b.depth) {
             best = Some(Pick { id: l.id, alpha, point, depth: s });
+        }
+    }
+    best
+}
+
+/// A point of a robot hand's surface that a ray hits: the named link
+/// (`HandModel::links[link]`), the point in the world frame and in the link's own frame (a
+/// contact `{"link": NAME, "point": local}`), the surface's outward normal (world frame)
+/// and the distance from the eye along the ray.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfacePick {
+    pub link: usize,
+    pub point: Vec3,
+    pub local: Vec3,
+    pub normal: Vec3,
+    pub depth: f64,
+}
+
+/// The first point of the hand's collision geometry (a robot description's `<collision>`
+/// boxes, cylinders, spheres, capsules, ellipsoids and convex meshes, posed at the grasp's
+/// posture) that the ray `origin + s dir` (`s >= 0`) hits, or `None`: a hand without
+/// collision geometry, a miss, or only shapes that cannot be built (a collision mesh whose
+/// file was not read has none; its link is picked by [`pick_link`]).
+pub fn pick_surface(g: &Grasp, origin: &Vec3, dir: &Vec3) -> Option<SurfacePick> {
+    let n = dir.norm();
+    if !(n.is_finite() && n > 0.0 && origin.iter().all(|x| x.is_finite())) {
+        return None;
+    }
+    let dir = dir / n;
+    let mut best: Option<SurfacePick> = None;
+    for (i, link) in g.model.links.iter().enumerate() {
+        if link.collision.is_empty() {
+            continue;
+        }
+        let Some(frame) = g.kin.named_link_frame(&g.model, i) else { continue };
+        let Some(link_from_world) = frame.try_inverse() else { continue };
+        for geom in &link.collision {
+            let Some(shape) = collision_shape(geom) else { continue };
+            let max_s = best.as_ref().map_or(f64::MAX, |b| b.depth);
+            let Ok(Some((s, point, normal))) = ray_hit(&shape, &(frame * geom.origin), origin, &dir, max_s, &link.name)
+            else {
+                continue;
+            };
+            if best.as_ref().is_none_or(|b| s < b.depth) {
+                let local = (link_from_world * point.push(1.0)).xyz();
+                best = Some(SurfacePick { link: i, point, local, normal, depth: s });
+            }
         }
     }
     best

@@ -79,6 +79,31 @@ pub fn mesh_object(file: &str, bytes: &[u8], scene_json: &str) -> Result<String,
     robot_hands::mesh_object(file, bytes, &scene).map(|v| v.to_string()).map_err(js_error)
 }
 
+/// Starts the files opened with the robot description `text` named `source` (what
+/// `opened_hand_scene` is given): its collision meshes and MJCF includes, added by
+/// [`add_hand_file`] before the scene is loaded, are found by every parse of a scene that
+/// carries that description (`robot::opened`).
+#[wasm_bindgen]
+pub fn open_hand_files(source: &str, text: &str) {
+    crate::robot::opened::open(source, text);
+}
+
+/// Adds a file opened with the description [`open_hand_files`] started, by its path
+/// relative to the description's directory (or its name). A file over the mesh size limit
+/// is refused, naming it.
+#[wasm_bindgen]
+pub fn add_hand_file(path: &str, bytes: &[u8]) -> Result<(), JsError> {
+    if bytes.len() > crate::limits::MAX_MESH_BYTES {
+        return Err(JsError::new(&format!(
+            "{path} is {} bytes, at most {} allowed",
+            bytes.len(),
+            crate::limits::MAX_MESH_BYTES
+        )));
+    }
+    crate::robot::opened::add(path, bytes);
+    Ok(())
+}
+
 /// The size limits of what the page fetches or opens for a robot hand, as JSON
 /// `{"description_bytes", "mesh_bytes"}` (`limits`; `robot-hands.md`, "Limits").
 #[wasm_bindgen]

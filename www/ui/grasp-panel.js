@@ -241,10 +241,20 @@ export function createGraspPanel(root, app, { onError, onStatus }) {
       onStatus?.('No link under the pointer: click on a link of the hand.');
       return false;
     }
+    const type = addType.value;
+    if (pick.link_name !== undefined) {
+      // A robot hand's surface: the contact where the ray met it, in the link's frame.
+      const point = pick.point.map((x) => Math.round(x * 1000) / 1000);
+      run((s) => s.add_contact(JSON.stringify({ link: pick.link_name, point, type })));
+      onStatus?.(
+        `Added a ${type.replace('_', ' ')} contact on ${pick.link_name} at [${point.map((x) => fmt(x, 3)).join(', ')}] (its frame, mm).`,
+      );
+      return true;
+    }
     const alpha = Math.round(pick.alpha * 1000) / 1000;
-    run((s) => s.add_contact(JSON.stringify({ finger: pick.finger, link: pick.link, alpha, type: addType.value })));
+    run((s) => s.add_contact(JSON.stringify({ finger: pick.finger, link: pick.link, alpha, type })));
     onStatus?.(
-      `Added a ${addType.value.replace('_', ' ')} contact on finger ${pick.finger}, link ${pick.link}, alpha ${fmt(alpha, 3)}.`,
+      `Added a ${type.replace('_', ' ')} contact on finger ${pick.finger}, link ${pick.link}, alpha ${fmt(alpha, 3)}.`,
     );
     return true;
   }

@@ -103,16 +103,43 @@ export function createRobotHands(app, { onError }) {
     ),
   );
 
-  /** Opens a description with its mesh files (from an input), keeping the scene on an error. */
+  /**
+   * The description among opened files: the URDF or MJCF that no other one includes (an
+   * MJCF's <include file>), else the first.
+   */
+  async function descriptionOf(list) {
+    const descs = list.filter((f) => DESCRIPTION_EXTENSIONS.test(f.name));
+    if (descs.length <= 1) return descs[0] ?? null;
+    const texts = await Promise.all(descs.map((f) => (f.size <= limits.description_bytes ? f.text() : '')));
+    const included = new Set();
+    for (const t of texts)
+      for (const m of t.matchAll(/<include\s[^>]*file\s*=\s*["']([^"']+)["']/g)) included.add(baseName(m[1]));
+    return descs.find((f) => !included.has(f.name)) ?? descs[0];
+  }
+
+  /**
+   * Opens a description with its files (from an input), keeping the scene on an error.
+   * The engine is given the other files first (collision meshes, MJCF includes; a file
+   * over the size limit is left out, and the import names it as missing).
+   */
   async function openFiles(files) {
     const list = [...files];
-    const desc = list.find((f) => DESCRIPTION_EXTENSIONS.test(f.name));
+    const desc = await descriptionOf(list);
     if (!desc) throw new Error(`no URDF or MJCF among ${list.map((f) => f.name).join(', ') || 'the files'}`);
     if (desc.size > limits.description_bytes)
       throw new Error(`${desc.name} is ${desc.size} bytes, at most ${limits.description_bytes} allowed`);
     const text = await desc.text();
+    const descPath = pathOf(desc);
+    const dir = dirOf(descPath);
+    app.openHandFiles(desc.name, text);
+    for (const f of list) {
+      if (f === desc || f.size > limits.mesh_bytes) continue;
+      if (!MESH_EXTENSIONS.test(f.name) && !DESCRIPTION_EXTENSIONS.test(f.name)) continue;
+      const p = pathOf(f);
+      app.addHandFile(dir && p.startsWith(dir) ? p.slice(dir.length) : p, new Uint8Array(await f.arrayBuffer()));
+    }
     const scene = app.openedHandScene(desc.name, text);
-    opened = { source: desc.name, descPath: pathOf(desc), files: list.filter((f) => MESH_EXTENSIONS.test(f.name)) };
+    opened = { source: desc.name, descPath, files: list.filter((f) => MESH_EXTENSIONS.test(f.name)) };
     app.load(scene);
   }
 

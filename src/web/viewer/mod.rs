@@ -440,11 +440,25 @@ impl Viewer {
         crate::web::boundary::to_js(&crate::interaction::layers::LayerStates(self.layers))
     }
 
-    /// The link under pixel `(x, y)` of the last frame (drawing-buffer pixels from the
-    /// top-left), as JSON `{"finger", "link", "alpha", "point"}`, or `"null"`.
-    pub fn pick(&self, x: f64, y: f64) -> String {
+    /// What is under pixel `(x, y)` of the last frame (drawing-buffer pixels from the
+    /// top-left), as JSON: on a robot hand with collision geometry, the point of its
+    /// surface the ray hits first, `{"link_name", "point", "world", "normal"}` (`point` in
+    /// the link's frame, as a contact `{"link", "point"}` takes it); otherwise the link
+    /// whose drawn cylinder the ray passes, `{"finger", "link", "alpha", "point"}`; or
+    /// `"null"`. `session` is the one shown.
+    pub fn pick(&self, session: &Session, x: f64, y: f64) -> String {
         let Some(view) = self.view else { return "null".into() };
         let (o, d) = view.ray(x, y, f64::from(self.width), f64::from(self.height));
+        let g = &session.report.grasp;
+        if let Some(p) = viz::pick_surface(g, &o, &d) {
+            let name = g.model.links.get(p.link).map_or("", |l| l.name.as_str());
+            return json_text(&PickedSurface {
+                link_name: name,
+                point: [p.local.x, p.local.y, p.local.z],
+                world: [p.point.x, p.point.y, p.point.z],
+                normal: [p.normal.x, p.normal.y, p.normal.z],
+            });
+        }
         match viz::pick_link(&self.lines, &o, &d, PICK_TOLERANCE) {
             Some(p) => json_text(&PickedLink {
                 alpha: p.alpha,
@@ -752,6 +766,15 @@ struct PickedLink {
     finger: usize,
     link: usize,
     point: [f64; 3],
+}
+
+/// [`Viewer::pick`]'s answer on a robot hand's collision surface.
+#[derive(serde::Serialize)]
+struct PickedSurface<'a> {
+    link_name: &'a str,
+    point: [f64; 3],
+    world: [f64; 3],
+    normal: [f64; 3],
 }
 
 /// One entry of [`Viewer::legend`].
