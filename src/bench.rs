@@ -234,17 +234,58 @@ pub fn analysis_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value
 }
 
 /// Robot-hand figures (`syngrasp bench --robot`): the import of the Allegro URDF (parse,
-/// tree, model), and the whole analysis (`report::analyze`) of a 16-joint robot hand
-/// (Allegro, four fingertip contacts) against the paradigmatic hand's with four fingertip
-/// contacts, median ms over `reps` samples.
-pub fn robot_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
-    use crate::robot::{import, Format, ImportOptions, BUNDLED};
+/// tree, model, its collision meshes read into their hulls from the embedded copies, its
+/// visual meshes looked for), the same with every visual mesh also read into the flat
+/// triangles the view draws (when `visual` can read them: the command-line tool's file
+/// system, from the repository's `models/hands`), and the whole analysis
+/// (`report::analyze`) of a 16-joint robot hand (Allegro, four fingertip contacts) against
+/// the paradigmatic hand's with four fingertip contacts, median ms over `reps` samples.
+pub fn robot_benchmarks(
+    clock: &dyn Fn() -> f64,
+    reps: usize,
+    visual: Option<&dyn crate::robot::files::FileSource>,
+) -> Result<Value> {
+    use crate::robot::{files::bundled_files, import, Format, ImportOptions, BUNDLED};
     let (_, _, path, text) = BUNDLED[0];
-    let opts = ImportOptions { file: path, ..Default::default() };
+    let dir = path.rsplit_once('/').map_or("", |(d, _)| d);
+    let opts = ImportOptions { file: path, base_dir: dir, files: Some(bundled_files()), ..Default::default() };
+    let hand = import(Format::Urdf, text, &opts)?;
+    let hulls = hand.model.links.iter().flat_map(|l| &l.collision).filter(|g| g.hull.is_some()).count();
+    if hulls == 0 {
+        return Err(crate::Error::numerical("bench", "the Allegro's collision meshes were not read"));
+    }
     let mut n = 0usize;
     let import_ms = median_ms(clock, 3, reps.max(1), &mut || {
         n += import(Format::Urdf, text, &opts).map(|h| h.model.nq()).unwrap_or(0);
     });
+    // The visual meshes as the page reads them to draw (its files come by fetch instead).
+    let visual_files: Vec<String> =
+        hand.model.links.iter().flat_map(|l| &l.visual).filter_map(|g| g.mesh.clone()).collect();
+    let read_visual = |files: &dyn crate::robot::files::FileSource| -> Result<usize> {
+        let mut triangles = 0;
+        for f in &visual_files {
+            let bytes =
+                files.read(f, crate::limits::MAX_MESH_BYTES).map_err(|e| crate::Error::parse(format!("{f}: {e}")))?;
+            let format = f
+                .rsplit('.')
+                .next()
+                .and_then(crate::mesh::MeshFormat::from_name)
+                .unwrap_or(crate::mesh::MeshFormat::Obj);
+            let raw = crate::mesh::read::read_mesh_to_draw(&bytes, format, f)?;
+            triangles += crate::viz::robot::flat_mesh(&raw).positions.len() / 3;
+        }
+        Ok(triangles)
+    };
+    let with_visual = match visual {
+        Some(files) if read_visual(files).is_ok() => {
+            let ms = median_ms(clock, 1, reps.clamp(1, 20), &mut || {
+                n += import(Format::Urdf, text, &opts).map(|h| h.model.nq()).unwrap_or(0);
+                n += read_visual(files).unwrap_or(0);
+            });
+            Some(ms)
+        }
+        _ => None,
+    };
     std::hint::black_box(n);
     let tips: Vec<Value> = ["link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip"]
         .iter()
@@ -273,6 +314,7 @@ pub fn robot_benchmarks(clock: &dyn Fn() -> f64, reps: usize) -> Result<Value> {
     let para_ms = time(&para)?;
     let mut out = json!({
         "robot_import_allegro_urdf_ms": import_ms,
+        "robot_import_allegro_urdf_with_visual_meshes_ms": with_visual,
         "robot_analyze_allegro_4tips_ms": allegro_ms,
         "robot_analyze_paradigmatic_4tips_ms": para_ms,
     });

@@ -104,7 +104,7 @@ fn main() -> ExitCode {
             let start = std::time::Instant::now();
             let clock = move || start.elapsed().as_secs_f64() * 1000.0;
             let result = if robot {
-                syngrasp::bench::robot_benchmarks(&clock, reps)
+                syngrasp::bench::robot_benchmarks(&clock, reps, Some(&syngrasp::robot::files::DirFiles))
             } else {
                 syngrasp::bench::analysis_benchmarks(&clock, reps).and_then(|mut v| {
                     let p = syngrasp::bench::planner_benchmarks(&clock, (reps / 200).clamp(3, 21))?;
