@@ -16,8 +16,11 @@
 //! part zero) this is `S = {x : a_i . x <= d_i}`, `a_i` the matching three coordinates of
 //! `n_i`. Under force closure every `d_i > 0`, so `S = {x : p_i . x <= 1}` with
 //! `p_i = a_i / d_i`: `S` is the polar of `P = conv{p_i}`, whose facets `b . y <= c`
-//! (`c > 0`) give the vertices `b / c` of `S`. The triangle mesh of `S` is the 3-D hull of
-//! those vertices. Both hulls are small (3-D, a few hundred points at most).
+//! (`c > 0`) give the vertices `b / c` of `S`, and whose vertices `p_i` give the faces
+//! `p_i . x = 1` of `S`: the face of `p_i` is the polygon of the vertices of the facets of
+//! `P` about `p_i`, taken in turn about `p_i`'s direction (the face's outward normal) and
+//! cut into a fan of triangles. Only one 3-D hull is built, of the polar points (one per
+//! 6-D facet, a thousand or more, of which the hull keeps tens).
 //!
 //! The 6-D epsilon ball meets a 3-D subspace through its centre in the 3-D ball of the
 //! same radius `epsilon`, so that ball lies inside each section. The worst direction is
@@ -271,15 +274,27 @@ impl Hasher for CellHasher {
 /// of side `2 tol`, so a point is compared only with those of the 8 cubes nearest it
 /// (a 6-D hull has thousands of facets: comparing each with every kept point took most of
 /// the inset's time).
-fn merged(points: impl Iterator<Item = Vec3>, tol: Real) -> Vec<Vec3> {
-    let mut out: Vec<Vec3> = Vec::new();
+fn merged(points: impl ExactSizeIterator<Item = Vec3>, tol: Real) -> Vec<Vec3> {
+    merged_indexed(points, tol).0
+}
+
+/// [`merged`], with the index (into the kept points) of each point's representative: the
+/// kept point within `tol` of it that the search met first (itself when kept).
+fn merged_indexed(points: impl ExactSizeIterator<Item = Vec3>, tol: Real) -> (Vec<Vec3>, Vec<u32>) {
+    let n = points.len();
+    let mut out: Vec<Vec3> = Vec::with_capacity(n);
+    let mut of: Vec<u32> = Vec::with_capacity(n);
     if !(tol.is_finite() && tol > 0.0) {
         for p in points {
-            if !out.iter().any(|q| (q - p).amax() <= tol) {
-                out.push(p);
+            match out.iter().position(|q| (q - p).amax() <= tol) {
+                Some(k) => of.push(k as u32),
+                None => {
+                    of.push(out.len() as u32);
+                    out.push(p);
+                }
             }
         }
-        return out;
+        return (out, of);
     }
     const NONE: u32 = u32::MAX;
     // Cubes of side 2 tol: the points within tol of p lie in the cube of p or in its
@@ -292,20 +307,21 @@ fn merged(points: impl Iterator<Item = Vec3>, tol: Real) -> Vec<Vec3> {
             ^ (c[2] as u64).wrapping_mul(0x1656_67b1_9e37_79f9)
     };
     // The kept points of each key as a linked list: its first in `head`, the rest by `next`.
-    let mut head: HashMap<u64, u32, BuildHasherDefault<CellHasher>> = HashMap::default();
-    let mut next: Vec<u32> = Vec::new();
+    let mut head: HashMap<u64, u32, BuildHasherDefault<CellHasher>> =
+        HashMap::with_capacity_and_hasher(n, Default::default());
+    let mut next: Vec<u32> = Vec::with_capacity(n);
     for p in points {
         let scaled = [0, 1, 2].map(|k| p[k] / side);
         let c = scaled.map(|x| x.floor() as i64);
         let toward = [0, 1, 2].map(|k| if scaled[k] - (c[k] as Real) < 0.5 { -1 } else { 1 });
-        let mut near = false;
+        let mut near = NONE;
         'search: for dx in [0, toward[0]] {
             for dy in [0, toward[1]] {
                 for dz in [0, toward[2]] {
                     let mut at = head.get(&key([c[0] + dx, c[1] + dy, c[2] + dz])).copied().unwrap_or(NONE);
                     while at != NONE {
                         if (out[at as usize] - p).amax() <= tol {
-                            near = true;
+                            near = at;
                             break 'search;
                         }
                         at = next[at as usize];
@@ -313,17 +329,16 @@ fn merged(points: impl Iterator<Item = Vec3>, tol: Real) -> Vec<Vec3> {
                 }
             }
         }
-        if !near {
+        if near == NONE {
             let id = out.len() as u32;
             next.push(head.insert(key(c), id).unwrap_or(NONE));
             out.push(p);
+            of.push(id);
+        } else {
+            of.push(near);
         }
     }
-    out
-}
-
-fn as_rows(v: &[Vec3]) -> Vec<Vec<Real>> {
-    v.iter().map(|p| vec![p.x, p.y, p.z]).collect()
+    (out, of)
 }
 
 /// One section of a force-closure hull (every offset positive).
@@ -340,40 +355,68 @@ fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOption
     if ph.affine_dim < 3 {
         return Err(Error::numerical(what(), "the section is unbounded (the polar points are flat)"));
     }
-    let mut verts = Vec::with_capacity(ph.offsets.len());
+    // The section's vertices: one per polar facet, the coplanar facets of one polar face
+    // (triangulated by the hull) merged into one vertex.
+    let mut corner = Vec::with_capacity(ph.offsets.len());
     for (n, d) in ph.planes::<3>() {
         if d.is_nan() || d <= 0.0 {
             return Err(Error::numerical(what(), "the origin is not inside the polar hull"));
         }
-        verts.push(Vec3::new(n[0], n[1], n[2]) / d);
+        corner.push(Vec3::new(n[0], n[1], n[2]) / d);
     }
-    let vscale = verts.iter().map(|p| p.amax()).fold(0.0, Real::max);
-    let vertices = merged(verts.into_iter(), opts.merge_tol * vscale);
-    let vh = ConvexHull::new(&as_rows(&vertices), 3, opts.hull_tol, opts.seed)?;
-    if vh.affine_dim < 3 {
-        return Err(Error::numerical(what(), "the section is flat"));
-    }
-    // Keep only the vertices on the mesh, renumbered.
-    let mut index = vec![u32::MAX; vertices.len()];
-    let mut kept = Vec::new();
-    let mut triangles = Vec::with_capacity(vh.facets.len());
-    let mut normals = Vec::with_capacity(vh.facets.len());
-    for f in &vh.facets {
-        let mut t = [0u32; 3];
-        for (k, &v) in f.vertices.iter().enumerate() {
-            if index[v] == u32::MAX {
-                index[v] = kept.len() as u32;
-                kept.push(vertices[v]);
+    let vscale = corner.iter().map(|p| p.amax()).fold(0.0, Real::max);
+    let (vertices, vertex_of) = merged_indexed(corner.into_iter(), opts.merge_tol * vscale);
+    // The faces: about each polar point, the vertices of its facets.
+    let mut around: Vec<Vec<u32>> = vec![vec![]; polar.len()];
+    for (f, vs) in ph.vertices.iter().enumerate() {
+        for &i in &vs[..3] {
+            let v = vertex_of[f];
+            let list = &mut around[i as usize];
+            if !list.contains(&v) {
+                list.push(v);
             }
-            t[k] = index[v];
         }
-        let n = Vec3::new(f.normal[0], f.normal[1], f.normal[2]);
-        let (a, b, c) = (kept[t[0] as usize], kept[t[1] as usize], kept[t[2] as usize]);
-        if (b - a).cross(&(c - a)).dot(&n) < 0.0 {
-            t.swap(1, 2);
+    }
+    let mut index = vec![u32::MAX; vertices.len()];
+    let mut kept: Vec<Vec3> = Vec::new();
+    let mut triangles = Vec::new();
+    let mut normals = Vec::new();
+    for (i, ring) in around.iter_mut().enumerate() {
+        if ring.len() < 3 {
+            continue;
         }
-        triangles.push(t);
-        normals.push(n);
+        let p = Vec3::new(polar[i][0], polar[i][1], polar[i][2]);
+        let normal = p.normalize();
+        // Angles about the face's normal, from the face's centre.
+        let centre = ring.iter().map(|&v| vertices[v as usize]).sum::<Vec3>() / ring.len() as Real;
+        let u = (vertices[ring[0] as usize] - centre).normalize();
+        let w = normal.cross(&u);
+        let mut turns: Vec<(Real, u32)> = ring
+            .iter()
+            .map(|&v| {
+                let r = vertices[v as usize] - centre;
+                (r.dot(&w).atan2(r.dot(&u)), v)
+            })
+            .collect();
+        turns.sort_by(|a, b| a.0.total_cmp(&b.0));
+        ring.clear();
+        ring.extend(turns.iter().map(|t| t.1));
+        let mut id = |v: u32| {
+            if index[v as usize] == u32::MAX {
+                index[v as usize] = kept.len() as u32;
+                kept.push(vertices[v as usize]);
+            }
+            index[v as usize]
+        };
+        let first = id(ring[0]);
+        for k in 1..ring.len() - 1 {
+            // Counter-clockwise about the outward normal, seen from outside.
+            triangles.push([first, id(ring[k]), id(ring[k + 1])]);
+            normals.push(normal);
+        }
+    }
+    if triangles.len() < 4 {
+        return Err(Error::numerical(what(), "the section is flat"));
     }
     Ok(Section { kind, vertices: kept, triangles, normals })
 }

@@ -53,6 +53,9 @@ pub struct HullSummary {
     pub affine_dim: usize,
     pub normals: Vec<[Real; MAX_HULL_DIM]>,
     pub offsets: Vec<Real>,
+    /// Each facet's `dim` vertices (indices of the input points, increasing; entries
+    /// after `dim` unused).
+    pub vertices: Vec<[u32; MAX_HULL_DIM]>,
     /// The `dim`-volume (0 when flat, or when not asked for).
     pub volume: Real,
     /// Relative size of the random perturbation applied to the input (0 = none).
@@ -113,6 +116,7 @@ pub fn hull_summary<const N: usize>(
         affine_dim: built.affine_dim,
         normals: built.normal,
         offsets: built.offset,
+        vertices: built.verts,
         volume,
         joggle,
     })
