@@ -251,3 +251,169 @@ fn mjcf_collision_geoms_follow_contype_and_conaffinity() {
     assert_eq!(a.visual.len(), 1);
     assert!(h.warnings.iter().any(|w| w.contains("sphere radius of 0 mm")), "{:?}", h.warnings);
 }
+
+#[test]
+fn mjcf_meshdir_takes_precedence_over_assetdir() {
+    let t = |compiler: &str| {
+        format!(
+            r#"<mujoco><compiler {compiler}/><asset><mesh name="m" file="cube.obj"/></asset>
+            <worldbody><body name="p"><body name="a"><joint name="j"/><geom type="mesh" mesh="m"/>
+            <body name="b" pos="0.05 0 0"/></body></body></worldbody></mujoco>"#
+        )
+    };
+    // Two cubes of one name: 20 mm under meshes/, 40 mm (scaled) under assets/.
+    let mut files = MemoryFiles::new();
+    files.insert("models/meshes/cube.obj", cube_obj());
+    files.insert("models/assets/cube.obj", cube_obj().replace("0.01", "0.02"));
+    let extent = |compiler: &str| {
+        let h = mjcf_with(&t(compiler), &files, "models").unwrap();
+        assert!(h.warnings.is_empty(), "{compiler}: {:?}", h.warnings);
+        let a = &h.model.links[h.model.link_index("a").unwrap()];
+        let hull = a.collision[0].hull.as_ref().expect("the mesh's hull");
+        (a.collision[0].mesh.clone().unwrap(), hull.vertices().fold(0.0f64, |e, p| e.max(p.x.abs())))
+    };
+    let (path, e) = extent(r#"meshdir="meshes" assetdir="assets""#);
+    assert_eq!(path, "models/meshes/cube.obj");
+    assert!((e - 10.0).abs() < 1e-5, "{e}");
+    let (path, e) = extent(r#"assetdir="assets""#);
+    assert_eq!(path, "models/assets/cube.obj");
+    assert!((e - 20.0).abs() < 1e-5, "{e}");
+}
+
+const PACKAGE_XML: &str = r#"<?xml version="1.0"?>
+<package format="3">
+  <name>my_hand</name>
+  <version>1.0.0</version>
+  <description>a hand</description>
+</package>"#;
+
+/// Imports `text` as the description at `dir/hand.urdf` through `files`.
+fn urdf_in(text: &str, dir: &str, files: &dyn syngrasp::robot::files::FileSource) -> ImportedHand {
+    let opts = ImportOptions { file: "hand.urdf", base_dir: dir, files: Some(files), ..Default::default() };
+    import(Format::Urdf, text, &opts).unwrap()
+}
+
+/// The collision mesh of link `l1`: its path and its hull's half extent along y (10 mm
+/// for [`cube_obj`], 20 mm for the decoys, twice as large).
+fn l1_mesh(h: &ImportedHand) -> (String, f64) {
+    let l1 = &h.model.links[h.model.link_index("l1").unwrap()];
+    let g = &l1.collision[0];
+    let e = g.hull.as_ref().map(|h| h.vertices().fold(0.0f64, |e, p| e.max(p.y.abs()))).unwrap_or(0.0);
+    (g.mesh.clone().unwrap(), e)
+}
+
+#[test]
+fn package_urls_are_found_in_the_ros_layout_on_disk() {
+    use syngrasp::robot::files::DirFiles;
+    let root = std::env::temp_dir().join(format!("syngrasp-ros-layout-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let write = |rel: &str, text: &str| {
+        let p = root.join(rel);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(p, text).unwrap();
+    };
+    let big = cube_obj().replace("0.01", "0.02");
+    // A package whose directory is named otherwise (a clone), found by its package.xml;
+    // a decoy of the same name beside the description is not taken.
+    write("ws/src/hand-repo-main/package.xml", PACKAGE_XML);
+    write("ws/src/hand-repo-main/urdf/hand.urdf", "");
+    write("ws/src/hand-repo-main/meshes/collision/cube.obj", &cube_obj());
+    write("ws/src/hand-repo-main/meshes/visual/look.obj", &cube_obj());
+    write("ws/src/hand-repo-main/urdf/meshes/collision/cube.obj", &big);
+    // A package named by its directory (no package.xml), and another package of the workspace.
+    write("ws/src/plain_hand/urdf/hand.urdf", "");
+    write("ws/src/plain_hand/meshes/cube.obj", &cube_obj());
+    write("ws/src/shared_meshes/meshes/look.obj", &cube_obj());
+    // No package.xml and another name: the description's parent directory.
+    write("elsewhere/urdf/hand.urdf", "");
+    write("elsewhere/meshes/cube.obj", &cube_obj());
+    let dir = |rel: &str| root.join(rel).to_string_lossy().to_string();
+
+    let d = dir("ws/src/hand-repo-main/urdf");
+    let h = urdf_in(
+        &mesh_finger_urdf("package://my_hand/meshes/collision/cube.obj", "package://my_hand/meshes/visual/look.obj"),
+        &d,
+        &DirFiles,
+    );
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    let (path, e) = l1_mesh(&h);
+    assert_eq!(path, format!("{}/meshes/collision/cube.obj", dir("ws/src/hand-repo-main")));
+    assert!((e - 10.0).abs() < 1e-5, "the package's cube, not the decoy: {e}");
+
+    let h = urdf_in(
+        &mesh_finger_urdf("package://plain_hand/meshes/cube.obj", "package://shared_meshes/meshes/look.obj"),
+        &dir("ws/src/plain_hand/urdf"),
+        &DirFiles,
+    );
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    assert_eq!(l1_mesh(&h).0, format!("{}/meshes/cube.obj", dir("ws/src/plain_hand")));
+    let l1 = &h.model.links[h.model.link_index("l1").unwrap()];
+    assert_eq!(l1.visual[0].mesh.clone().unwrap(), format!("{}/meshes/look.obj", dir("ws/src/shared_meshes")));
+
+    let h = urdf_in(
+        &mesh_finger_urdf("package://unknown/meshes/cube.obj", "../meshes/cube.obj"),
+        &dir("elsewhere/urdf"),
+        &DirFiles,
+    );
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    assert_eq!(l1_mesh(&h).0, format!("{}/meshes/cube.obj", dir("elsewhere")));
+
+    // Through a scene on disk, its path relative to the scene file.
+    let mut scene = syngrasp::Scene::from_value(&serde_json::json!({
+        "version": 1, "hand": { "urdf": "src/hand-repo-main/urdf/hand.urdf" }
+    }))
+    .unwrap();
+    write(
+        "ws/src/hand-repo-main/urdf/hand.urdf",
+        &mesh_finger_urdf("package://my_hand/meshes/collision/cube.obj", "package://my_hand/meshes/visual/look.obj"),
+    );
+    scene.load_files(&root.join("ws")).unwrap();
+    let syngrasp::scene::HandSpec::Robot(spec) = &scene.hand else { panic!("a robot hand") };
+    let h = spec.imported.as_ref().unwrap();
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    let (path, e) = l1_mesh(h);
+    assert_eq!(path, format!("{}/meshes/collision/cube.obj", dir("ws/src/hand-repo-main")));
+    assert!((e - 10.0).abs() < 1e-5, "{e}");
+
+    // Found nowhere: a warning naming the package's directory, and the hand loads.
+    let h = urdf_in(
+        &mesh_finger_urdf("package://my_hand/meshes/none.obj", "package://my_hand/meshes/none.obj"),
+        &d,
+        &DirFiles,
+    );
+    let w = h.warnings.join("\n");
+    assert!(w.contains(&format!("{}/meshes/none.obj", dir("ws/src/hand-repo-main"))) && w.contains("not found"), "{w}");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn package_urls_go_through_the_file_lookup_in_memory_too() {
+    let big = cube_obj().replace("0.01", "0.02");
+    let text =
+        mesh_finger_urdf("package://my_hand/meshes/collision/cube.obj", "package://my_hand/meshes/visual/look.obj");
+    // The ROS layout by path: the package root's file, not the same name beside the description.
+    let mut files = MemoryFiles::new();
+    files.insert("ws/src/hand-repo-main/package.xml", PACKAGE_XML);
+    files.insert("ws/src/hand-repo-main/meshes/collision/cube.obj", cube_obj());
+    files.insert("ws/src/hand-repo-main/meshes/visual/look.obj", cube_obj());
+    files.insert("ws/src/hand-repo-main/urdf/meshes/collision/cube.obj", big.clone());
+    let h = urdf_in(&text, "ws/src/hand-repo-main/urdf", &files);
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    let (path, e) = l1_mesh(&h);
+    assert_eq!(path, "ws/src/hand-repo-main/meshes/collision/cube.obj");
+    assert!((e - 10.0).abs() < 1e-5, "{e}");
+    // A package.xml naming another package does not make a root; the description's
+    // directory comes before its parent.
+    let mut other = files.clone();
+    other.insert("ws/src/hand-repo-main/package.xml", PACKAGE_XML.replace("my_hand", "not_mine"));
+    let (path, e) = l1_mesh(&urdf_in(&text, "ws/src/hand-repo-main/urdf", &other));
+    assert_eq!(path, "ws/src/hand-repo-main/urdf/meshes/collision/cube.obj");
+    assert!((e - 20.0).abs() < 1e-5, "{e}");
+    // The page: files opened by name only, found by their names.
+    let mut page = MemoryFiles::new();
+    page.insert("cube.obj", cube_obj());
+    page.insert("look.obj", cube_obj());
+    let h = urdf_in(&text, "", &page);
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    assert!((l1_mesh(&h).1 - 10.0).abs() < 1e-5);
+}

@@ -363,3 +363,59 @@ fn scene_round_trip_keeps_the_robot_hand() {
     assert_eq!(back, s);
     assert_eq!(analyze(&back).unwrap().to_value(), analyze(&s).unwrap().to_value());
 }
+
+#[test]
+fn a_urdf_mimic_is_the_default_synergy_matrix_of_the_scenes_report() {
+    // Two opposed two-joint fingers; a1 follows a0 (x2), b1 follows b0 (x0.5, offset).
+    let joint = |name: &str, parent: &str, child: &str, xyz: &str, mimic: &str| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="{xyz}"/>
+            <axis xyz="0 1 0"/><limit lower="-1" upper="1.5"/>{mimic}</joint>"#
+        )
+    };
+    let fixed = |name: &str, parent: &str, child: &str| {
+        format!(
+            r#"<joint name="{name}" type="fixed"><parent link="{parent}"/><child link="{child}"/><origin xyz="0 0 0.04"/></joint>"#
+        )
+    };
+    let urdf = [
+        r#"<robot name="mimic"><link name="palm"/><link name="a0"/><link name="a1"/><link name="a_tip"/>"#.to_string(),
+        r#"<link name="b0"/><link name="b1"/><link name="b_tip"/>"#.to_string(),
+        joint("ja0", "palm", "a0", "0.03 0 0", ""),
+        joint("ja1", "a0", "a1", "0 0 0.05", r#"<mimic joint="ja0" multiplier="2"/>"#),
+        fixed("ta", "a1", "a_tip"),
+        joint("jb0", "palm", "b0", "-0.03 0 0", ""),
+        joint("jb1", "b0", "b1", "0 0 0.05", r#"<mimic joint="jb0" multiplier="0.5" offset="0.1"/>"#),
+        fixed("tb", "b1", "b_tip"),
+        "</robot>".to_string(),
+    ]
+    .concat();
+    let scene = |synergies: Option<&str>| {
+        let mut doc = json!({
+            "version": 1,
+            "hand": { "urdf": "mimic.urdf", "text": urdf },
+            "q": [-0.2, -0.4, 0.2, 0.2],
+            "contacts": [
+                { "link": "a_tip", "point": [0, 0, 0], "type": "soft_finger" },
+                { "link": "b_tip", "point": [0, 0, 0], "type": "soft_finger" }
+            ]
+        });
+        if let Some(s) = synergies {
+            doc["synergies"] = json!(s);
+        }
+        analyze(&Scene::from_value(&doc).unwrap()).unwrap().to_value()
+    };
+    let r = scene(None);
+    assert_eq!(r["hand"]["joints"], json!(["ja0", "ja1", "jb0", "jb1"]));
+    assert_eq!((r["nq"].as_u64(), r["nz"].as_u64()), (Some(4), Some(2)));
+    // One column per independent joint (ja0, jb0), the coupled rows their multipliers;
+    // the offset is not in S (a derivative).
+    let s = common::to_mat(&r["S"]).unwrap();
+    assert_eq!(s.shape(), (4, 2));
+    let expect = [[1.0, 0.0], [2.0, 0.0], [0.0, 1.0], [0.0, 0.5]];
+    for (i, row) in expect.iter().enumerate() {
+        assert_eq!([s[(i, 0)], s[(i, 1)]], *row, "row {i} of {s}");
+    }
+    // "identity" is the same default.
+    assert_eq!(scene(Some("identity"))["S"], r["S"]);
+}

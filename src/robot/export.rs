@@ -189,9 +189,12 @@ pub fn to_mjcf(model: &HandModel) -> String {
             let q = rotation_to_quat(&rotation(&j.origin));
             let ty = if j.motion == Motion::Prismatic { "slide" } else { "hinge" };
             let u = limit_unit(j.motion);
+            // MuJoCo refuses a limited joint whose range is not lower < upper (a DH
+            // joint held at one value): such a joint is written unlimited, its range kept.
+            let limited = j.limits.0 < j.limits.1;
             let _ = writeln!(
                 out,
-                "{indent}<body name=\"{}_l{k}\" pos=\"{}\" quat=\"{} {} {} {}\">\n{indent}  <joint name=\"{}\" type=\"{ty}\" axis=\"{}\" limited=\"true\" range=\"{} {}\"/>",
+                "{indent}<body name=\"{}_l{k}\" pos=\"{}\" quat=\"{} {} {} {}\">\n{indent}  <joint name=\"{}\" type=\"{ty}\" axis=\"{}\" limited=\"{limited}\" range=\"{} {}\"/>",
                 c.name,
                 xyz(&j.origin),
                 q[0],

@@ -3,8 +3,9 @@
 //! `<include file>`s.
 //!
 //! Paths are resolved before the lookup: a name in a description is joined to the
-//! directory of the file that names it (URDF `package://pkg/rest` is `rest`, MJCF
-//! `meshdir`/`assetdir` apply to meshes); the [`FileSource`] gets the joined path. The
+//! directory of the file that names it (URDF `package://pkg/rest` is `rest` in the
+//! directory [`package_dirs`] finds for `pkg`, MJCF `meshdir`/`assetdir` apply to
+//! meshes); the [`FileSource`] gets the joined path. The
 //! command-line tool reads the file system ([`DirFiles`], paths relative to the scene
 //! file), the page and the tests an in-memory map ([`MemoryFiles`]), and a bundled model
 //! its embedded collision meshes ([`bundled_files`]).
@@ -23,6 +24,13 @@ pub trait FileSource {
 
     /// Whether the file exists (visual meshes are only looked for).
     fn exists(&self, path: &str) -> bool;
+
+    /// Whether a file is at `path` itself, not found by a looser match (as
+    /// [`MemoryFiles`]' by name): how a `package://` name chooses among the directories it
+    /// may be in.
+    fn exists_at(&self, path: &str) -> bool {
+        self.exists(path)
+    }
 }
 
 /// Removes `.` segments and folds `dir/..` (so `a/./b/../c` is `a/c`); a leading `/` and
@@ -55,6 +63,76 @@ pub fn join(dir: &str, name: &str) -> String {
     } else {
         normalize(&format!("{}/{name}", dir.trim_end_matches('/')))
     }
+}
+
+/// The directory and its ancestors, nearest first: `a/b` gives `a/b`, `a`, `""`; `/a`
+/// gives `/a`, `/`. A leading `..` is not walked past (its parent has no name here).
+fn ancestors(dir: &str) -> Vec<String> {
+    let d = normalize(dir);
+    let absolute = d.starts_with('/');
+    let segs: Vec<&str> = d.split('/').filter(|s| !s.is_empty()).collect();
+    let fixed = segs.iter().take_while(|s| **s == "..").count();
+    (fixed..=segs.len())
+        .rev()
+        .map(|k| {
+            let p = segs[..k].join("/");
+            if absolute {
+                format!("/{p}")
+            } else {
+                p
+            }
+        })
+        .collect()
+}
+
+/// Package manifests larger than this are not ROS's (a `package.xml` is a few KiB).
+const MAX_PACKAGE_XML_BYTES: usize = 256 * 1024;
+
+/// Whether `dir/package.xml` names the package `pkg` (its `<package><name>`).
+fn manifest_names(files: &dyn FileSource, dir: &str, pkg: &str) -> bool {
+    let path = join(dir, "package.xml");
+    if !files.exists_at(&path) {
+        return false;
+    }
+    let Ok(bytes) = files.read(&path, MAX_PACKAGE_XML_BYTES) else { return false };
+    let Ok(text) = std::str::from_utf8(&bytes) else { return false };
+    let Ok(doc) = super::parse_xml(text, &path) else { return false };
+    let root = doc.root_element();
+    root.has_tag_name("package")
+        && root.children().find(|n| n.has_tag_name("name")).and_then(|n| n.text()).map(str::trim) == Some(pkg)
+}
+
+/// The directories that a URDF's `package://pkg/...` names may be rooted at, in the order
+/// they are tried, for a description in `base_dir`. ROS finds a package through its
+/// environment; without ROS the description's own path has to tell:
+/// 1. each ancestor of `base_dir` (itself first, then up) whose name is `pkg` or whose
+///    `package.xml` names `pkg` (the ROS layout: `pkg/urdf/x.urdf`, `pkg/meshes/y.stl`);
+/// 2. `base_dir` itself, then its parent (a package directory named otherwise, with no
+///    `package.xml`: a clone `repo-main/urdf/x.urdf`);
+/// 3. a directory `pkg` in each ancestor of `base_dir`, nearest first (another package of
+///    the same workspace, `src/pkg`).
+///
+/// Without `files` only the names are compared (no manifest is read). Duplicates are
+/// left out.
+pub fn package_dirs(files: Option<&dyn FileSource>, base_dir: &str, pkg: &str) -> Vec<String> {
+    let up = ancestors(base_dir);
+    // A name that is a path (or walks up) names no directory of its own.
+    let plain = !pkg.is_empty() && pkg != "." && pkg != ".." && !pkg.contains(['/', '\\']);
+    let mut out: Vec<String> = vec![];
+    if plain {
+        for a in &up {
+            if a.rsplit('/').next() == Some(pkg) || files.is_some_and(|f| manifest_names(f, a, pkg)) {
+                out.push(a.clone());
+            }
+        }
+    }
+    out.extend(up.iter().take(2).cloned());
+    if plain {
+        out.extend(up.iter().map(|a| join(a, pkg)));
+    }
+    let mut seen = std::collections::HashSet::new();
+    out.retain(|d| seen.insert(d.clone()));
+    out
 }
 
 /// Files held in memory by path (the page: the files the user opened; the tests). A path
@@ -98,6 +176,10 @@ impl FileSource for MemoryFiles {
 
     fn exists(&self, path: &str) -> bool {
         self.get(path).is_some()
+    }
+
+    fn exists_at(&self, path: &str) -> bool {
+        self.files.contains_key(&normalize(path))
     }
 }
 

@@ -8,6 +8,10 @@
 //! through it), `axis` (default z), `range`, `limited`, `ref`; several joints in one body
 //! act in document order, each in the frame left by the ones before; `<frame>` elements;
 //! `<equality><joint>` couplings. Lengths are metres in the file and millimetres here.
+//!
+//! Where MuJoCo's compiler refuses a model the reader does too, with the element named:
+//! a `range` without `limited` under `autolimits="false"`, a limited joint whose range is
+//! not `lower < upper`, two orientation attributes on one element.
 
 mod defaults;
 pub mod include;
@@ -20,7 +24,7 @@ use super::{
 };
 use crate::limits;
 use crate::math::{homogeneous, Mat3, Mat4, Real, Vec3};
-use defaults::{Resolved, MAIN};
+use defaults::{Resolved, MAIN, ORIENTATIONS};
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -36,7 +40,8 @@ pub struct Compiler {
     pub eulerseq: [u8; 3],
     pub meshdir: Option<String>,
     pub assetdir: Option<String>,
-    /// A `range` makes a joint limited when `limited` is `auto` (MuJoCo's default true).
+    /// `limited="auto"` is inferred from `range` (MuJoCo's default true); when false, a
+    /// joint with a range must say `limited`.
     pub autolimits: bool,
 }
 
@@ -66,7 +71,10 @@ struct Reader<'a> {
     links: Vec<LinkDesc>,
     joints: Vec<JointDesc>,
     names: HashMap<String, usize>,
+    /// Named joints of the hand.
     joint_names: HashMap<String, ()>,
+    /// Named joints of the root body (not part of the hand) -> the root body's name.
+    root_joints: HashMap<String, String>,
     movable: usize,
     couplings: Option<Vec<Coupling>>,
     warnings: Vec<String>,
@@ -111,10 +119,14 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
             compiler.assetdir = Some(s.to_string());
         }
         if let Some(s) = c.attribute("autolimits") {
-            compiler.autolimits = s == "true";
+            compiler.autolimits = match s {
+                "true" => true,
+                "false" => false,
+                other => return Err(format!("{at}: <compiler autolimits='{other}'> (expected true or false)")),
+            };
         }
     }
-    let defaults = Defaults::read(root, file)?;
+    let defaults = Defaults::read(root, &|n| spliced.position(n.range().start))?;
     let mut r = Reader {
         spliced: &spliced,
         opts,
@@ -125,6 +137,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         joints: vec![],
         names: HashMap::new(),
         joint_names: HashMap::new(),
+        root_joints: HashMap::new(),
         movable: 0,
         couplings: None,
         warnings: vec![],
@@ -198,41 +211,40 @@ impl<'a> Reader<'a> {
     }
 
     /// A body's (geom's, frame's) placement `parent_from_self`: `pos` (mm) and its
-    /// orientation attribute.
+    /// orientation attribute. Only geoms take them from a default class (MuJoCo has no
+    /// body or frame defaults); the element's own orientation, whichever attribute it
+    /// uses, replaces the class's.
     fn frame(&self, n: Node, class_of: &str, what: &str) -> R<Mat4> {
-        let get = |k: &str| -> Option<String> {
-            n.attribute(k).map(|s| s.to_string()).or_else(|| {
-                if n.has_tag_name("geom") {
-                    self.defaults.get("geom", class_of, k).map(|s| s.to_string())
-                } else {
-                    None
-                }
-            })
+        let pos = self.position(n, class_of, what)?;
+        let r = match own_orientation(n, what)? {
+            Some((k, v)) => self.orientation(k, v, &format!("{what} {k}"))?,
+            None => match self.defaults.orientation("geom", class_of).filter(|_| n.has_tag_name("geom")) {
+                Some((c, k, v)) => self.orientation(k, v, &format!("{what} {k} (of default class '{c}')"))?,
+                None => Mat3::identity(),
+            },
         };
-        let pos = match get("pos") {
-            Some(s) => vec3(&numbers(&s, 3, &format!("{what} pos"))?) * MM_PER_M,
-            None => Vec3::zeros(),
-        };
-        Ok(homogeneous(&self.orientation(&get, what)?, &pos))
+        Ok(homogeneous(&r, &pos))
     }
 
-    /// The orientation attributes (at most one of them).
-    fn orientation(&self, get: &dyn Fn(&str) -> Option<String>, what: &str) -> R<Mat3> {
-        let given: Vec<&str> =
-            ["quat", "axisangle", "euler", "xyaxes", "zaxis"].into_iter().filter(|k| get(k).is_some()).collect();
-        if given.len() > 1 {
-            return Err(format!("{what}: orientation given twice ({})", given.join(", ")));
+    /// The `pos` of a body, frame or geom (a geom's may come from its class), in mm.
+    fn position(&self, n: Node, class_of: &str, what: &str) -> R<Vec3> {
+        let geom = n.has_tag_name("geom");
+        let pos = n.attribute("pos").or_else(|| if geom { self.defaults.get("geom", class_of, "pos") } else { None });
+        match pos {
+            Some(s) => Ok(vec3(&numbers(s, 3, &format!("{what} pos"))?) * MM_PER_M),
+            None => Ok(Vec3::zeros()),
         }
-        let Some(&k) = given.first() else { return Ok(Mat3::identity()) };
-        let s = get(k).unwrap_or_default();
-        let w = format!("{what} {k}");
+    }
+
+    /// The rotation of orientation attribute `k` with value `s`.
+    fn orientation(&self, k: &str, s: &str, w: &str) -> R<Mat3> {
         match k {
             "quat" => {
-                let v = numbers(&s, 4, &w)?;
+                let v = numbers(s, 4, w)?;
                 quat_wxyz(v[0], v[1], v[2], v[3]).ok_or_else(|| format!("{w}: a zero quaternion"))
             }
             "axisangle" => {
-                let v = numbers(&s, 4, &w)?;
+                let v = numbers(s, 4, w)?;
                 let a = vec3(&v);
                 let n = a.norm();
                 if n.is_nan() || n <= 1e-12 {
@@ -241,19 +253,19 @@ impl<'a> Reader<'a> {
                 Ok(crate::math::axis_angle(&(a / n), self.compiler.angle(v[3])))
             }
             "euler" => {
-                let v = numbers(&s, 3, &w)?;
+                let v = numbers(s, 3, w)?;
                 Ok(euler(
                     &self.compiler.eulerseq,
                     [self.compiler.angle(v[0]), self.compiler.angle(v[1]), self.compiler.angle(v[2])],
                 ))
             }
             "xyaxes" => {
-                let v = numbers(&s, 6, &w)?;
+                let v = numbers(s, 6, w)?;
                 xyaxes(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]))
                     .ok_or_else(|| format!("{w}: the axes are zero or parallel"))
             }
             _ => {
-                let v = numbers(&s, 3, &w)?;
+                let v = numbers(s, 3, w)?;
                 zaxis(vec3(&v)).ok_or_else(|| format!("{w}: the axis is zero"))
             }
         }
@@ -302,14 +314,48 @@ impl<'a> Reader<'a> {
         let mut link_parent = parent;
         let mut link_origin = origin;
         let n_joints = joint_nodes.len();
-        if parent.is_none() && n_joints > 0 {
-            self.warnings
-                .push(format!("{what}: the joints of the root body are not part of the hand (it is placed by pose)"));
-        }
         let mut this = None;
+        if parent.is_none() && n_joints > 0 {
+            // The root body is the wrist, placed by the scene's pose: its joints (a mobile
+            // base, a slide to move the hand) are read and checked but are no joints of
+            // the hand, and do not count towards the hand's joint limit.
+            let mut dropped = vec![];
+            for j in &joint_nodes {
+                let jd = self.joint(*j, &class)?;
+                if let Some(n) = j.attribute("name") {
+                    if self.root_joints.insert(n.to_string(), name.clone()).is_some() {
+                        return Err(format!("{}: joint '{n}' is defined twice", jd.at));
+                    }
+                }
+                dropped.push(match j.attribute("name") {
+                    Some(n) => format!("'{n}'"),
+                    None => format!("(unnamed, {})", jd.at),
+                });
+            }
+            self.warnings.push(format!(
+                "{what}: joint{} {} of the root body {} not part of the hand (the root is the fixed wrist, placed by pose)",
+                if dropped.len() == 1 { "" } else { "s" },
+                dropped.join(", "),
+                if dropped.len() == 1 { "is" } else { "are" }
+            ));
+        }
         for (k, j) in joint_nodes.iter().enumerate() {
+            let Some(p) = link_parent else { break };
             let jd = self.joint(*j, &class)?;
-            let Some(p) = link_parent else { continue };
+            if let Some(n) = j.attribute("name") {
+                if self.joint_names.insert(n.to_string(), ()).is_some() || self.root_joints.contains_key(n) {
+                    return Err(format!("{}: joint '{n}' is defined twice", jd.at));
+                }
+            }
+            self.movable += 1;
+            if self.movable > limits::MAX_ROBOT_JOINTS {
+                return Err(format!(
+                    "{}: joint '{}': more than {} joints, the most allowed",
+                    jd.at,
+                    jd.name,
+                    limits::MAX_ROBOT_JOINTS
+                ));
+            }
             let child = if k + 1 == n_joints {
                 self.add_link(name.clone(), false, &at)?
             } else {
@@ -379,6 +425,12 @@ impl<'a> Reader<'a> {
         let jname = j.attribute("name").map(|s| s.to_string()).unwrap_or_else(|| format!("joint{}", self.joints.len()));
         let what = format!("{at}: joint '{jname}'");
         let el = Resolved::new(j, class, &self.defaults, &what)?;
+        let limited = match el.attr("limited").unwrap_or("auto") {
+            "true" => Some(true),
+            "false" => Some(false),
+            "auto" => None,
+            other => return Err(format!("{what}: limited='{other}' (expected true, false or auto)")),
+        };
         let kind = match el.attr("type").unwrap_or("hinge") {
             "hinge" => JointKind::Revolute,
             "slide" => JointKind::Prismatic,
@@ -387,13 +439,6 @@ impl<'a> Reader<'a> {
             }
             other => return Err(format!("{what}: unknown joint type '{other}' (MJCF has hinge, slide, ball, free)")),
         };
-        if self.joint_names.insert(jname.clone(), ()).is_some() {
-            return Err(format!("{what} is defined twice"));
-        }
-        self.movable += 1;
-        if self.movable > limits::MAX_ROBOT_JOINTS {
-            return Err(format!("{what}: more than {} joints, the most allowed", limits::MAX_ROBOT_JOINTS));
-        }
         let axis = vec3(&numbers(el.attr("axis").unwrap_or("0 0 1"), 3, &format!("{what} axis"))?);
         let n = axis.norm();
         if n.is_nan() || n <= 1e-12 {
@@ -408,20 +453,43 @@ impl<'a> Reader<'a> {
         let range = match el.attr("range") {
             Some(s) => {
                 let v = numbers(s, 2, &format!("{what} range"))?;
-                Some((unit(v[0]), unit(v[1])))
+                (v[0], v[1])
             }
-            None => None,
+            None => (0.0, 0.0),
         };
-        let limited = match el.attr("limited").unwrap_or("auto") {
-            "true" => true,
-            "false" => false,
-            _ => self.compiler.autolimits && range.is_some(),
-        };
-        let limits = match (limited, range) {
-            (true, Some(r)) => r,
-            (true, None) => (0.0, 0.0),
-            (false, _) if kind == JointKind::Revolute => (-PI, PI),
-            (false, _) => (-MM_PER_M, MM_PER_M),
+        // MuJoCo's rules (user_objects.cc, mjCJoint::Compile): "0 0" is no range; `auto`
+        // is limited iff lower < upper, and with autolimits off a range must come with
+        // `limited`; a limited joint needs lower < upper.
+        let has_range = range != (0.0, 0.0);
+        let auto = limited.is_none();
+        if auto && has_range && !self.compiler.autolimits {
+            return Err(format!(
+                "{what}: a range without limited, and <compiler autolimits='false'> (MuJoCo refuses it): give limited='true' or 'false', or remove the range"
+            ));
+        }
+        let limited = limited.unwrap_or(range.0 < range.1);
+        if limited && range.0 >= range.1 {
+            return Err(if has_range {
+                format!(
+                    "{what}: limited with the range {} {} (the lower end must be below the upper)",
+                    range.0, range.1
+                )
+            } else {
+                format!("{what}: limited='true' without a range")
+            });
+        }
+        if auto && !limited && has_range {
+            self.warnings.push(format!(
+                "{what}: the range {} {} is empty (lower not below upper): the joint is unlimited, as in MuJoCo",
+                range.0, range.1
+            ));
+        }
+        let limits = if limited {
+            (unit(range.0), unit(range.1))
+        } else if kind == JointKind::Revolute {
+            (-PI, PI)
+        } else {
+            (-MM_PER_M, MM_PER_M)
         };
         Ok(JointDesc {
             name: jname,
@@ -463,23 +531,42 @@ impl<'a> Reader<'a> {
             None => vec![],
         };
         let sz = |i: usize| size.get(i).copied().unwrap_or(0.0) * MM_PER_M;
-        let mut origin = *here * self.frame(g, &cls, &what)?;
         let mut size3 = match kind {
             GeomKind::Box | GeomKind::Ellipsoid => [sz(0), sz(1), sz(2)],
             GeomKind::Sphere => [sz(0), 0.0, 0.0],
             GeomKind::Cylinder | GeomKind::Capsule => [sz(0), sz(1), 0.0],
             GeomKind::Mesh => [0.0; 3],
         };
+        let origin;
         if let Some(ft) = el.attr("fromto") {
-            let v = numbers(ft, 6, &format!("{what} fromto"))?;
+            // The placement is the segment's; MuJoCo then ignores the orientation
+            // attributes (but still refuses two on one element) and refuses a `pos`.
+            let w = format!("{what} fromto");
+            if !matches!(kind, GeomKind::Capsule | GeomKind::Cylinder | GeomKind::Box | GeomKind::Ellipsoid) {
+                return Err(format!("{w}: only a capsule, cylinder, box or ellipsoid takes fromto, not a {ty}"));
+            }
+            own_orientation(g, &what)?;
+            if self.position(g, &cls, &what)? != Vec3::zeros() {
+                return Err(format!("{w}: pos and fromto both given (MuJoCo refuses it)"));
+            }
+            let v = numbers(ft, 6, &w)?;
             let (a, b) = (Vec3::new(v[0], v[1], v[2]) * MM_PER_M, Vec3::new(v[3], v[4], v[5]) * MM_PER_M);
-            let r = zaxis(b - a).unwrap_or_else(Mat3::identity);
-            origin = *here * homogeneous(&r, &((a + b) / 2.0));
             let half = (b - a).norm() / 2.0;
+            // MuJoCo's mjEPS, in metres.
+            if half.is_nan() || half < 1e-14 * MM_PER_M {
+                return Err(format!("{w}: the two points are the same"));
+            }
+            // MuJoCo's compiler turns z along `from - to` (mjCGeom::Compile), the reverse
+            // of its reference's wording; the shape is the same either way, the frame is
+            // MuJoCo's.
+            let r = zaxis(a - b).unwrap_or_else(Mat3::identity);
+            origin = *here * homogeneous(&r, &((a + b) / 2.0));
             size3 = match kind {
                 GeomKind::Box | GeomKind::Ellipsoid => [sz(0), sz(0), half],
                 _ => [sz(0), half, 0.0],
             };
+        } else {
+            origin = *here * self.frame(g, &cls, &what)?;
         }
         let (mut mesh, mut scale) = (None, Vec3::repeat(MM_PER_M));
         if kind == GeomKind::Mesh {
@@ -543,8 +630,19 @@ impl<'a> Reader<'a> {
                 ));
             }
             for j in std::iter::once(&j1).chain(j2.iter()) {
+                if let Some(body) = self.root_joints.get(j) {
+                    return Err(format!(
+                        "{what}: joint '{j}' is on the root body '{body}', which the hand model treats as the fixed wrist (its joints are not part of the hand)"
+                    ));
+                }
                 if !self.joint_names.contains_key(j) {
-                    return Err(format!("{what}: '{j}' is not a joint of the hand"));
+                    // Sorted, so a tie gives the same hint every run.
+                    let mut names: Vec<&str> = self.joint_names.keys().map(|s| s.as_str()).collect();
+                    names.sort_unstable();
+                    let hint = super::nearest(j, names.into_iter())
+                        .map(|s| format!(" (did you mean '{s}'?)"))
+                        .unwrap_or_default();
+                    return Err(format!("{what}: '{j}' is not a joint of the hand{hint}"));
                 }
             }
             out.push(Coupling {
@@ -557,6 +655,17 @@ impl<'a> Reader<'a> {
         self.couplings = Some(out);
         Ok(())
     }
+}
+
+/// The orientation attribute an element gives itself, if any; two are an error (MuJoCo's
+/// parser refuses them whatever else the element says).
+fn own_orientation<'n>(n: Node<'n, '_>, what: &str) -> R<Option<(&'static str, &'n str)>> {
+    let own: Vec<(&str, &str)> = ORIENTATIONS.into_iter().filter_map(|k| n.attribute(k).map(|v| (k, v))).collect();
+    if own.len() > 1 {
+        let names: Vec<&str> = own.iter().map(|(k, _)| *k).collect();
+        return Err(format!("{what}: orientation given twice ({}); MuJoCo allows one", names.join(", ")));
+    }
+    Ok(own.first().copied())
 }
 
 /// Euler angles (rad) in MuJoCo's `eulerseq` convention: for each of the three axes in

@@ -304,3 +304,254 @@ fn bundled_hands_import() {
     }
     assert!(bundled_by_path("third_party/hands/allegro_hand_urdf/allegro_hand_right.urdf").is_some());
 }
+
+fn mjcf_err(text: &str) -> String {
+    import(Format::Mjcf, text, &ImportOptions { file: "hand.xml", ..Default::default() }).unwrap_err().to_string()
+}
+fn rotation_of(t: &Mat4) -> crate::math::Mat3 {
+    crate::math::rotation(t)
+}
+
+#[test]
+fn urdf_prismatic_moves_along_its_axis_in_mm_and_continuous_has_no_limits() {
+    // A slider along z (axis written unnormalised), limits in m; then a continuous joint
+    // about z 50 mm along x, and a fixed tip 20 mm further.
+    let text = r#"<robot name="t"><link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
+      <joint name="slide" type="prismatic"><parent link="base"/><child link="a"/><origin xyz="0 0 0.1"/>
+        <axis xyz="0 0 2"/><limit lower="-0.01" upper="0.02"/></joint>
+      <joint name="spin" type="continuous"><parent link="a"/><child link="b"/><origin xyz="0.05 0 0"/><axis xyz="0 0 1"/></joint>
+      <joint name="t" type="fixed"><parent link="b"/><child link="tip"/><origin xyz="0.02 0 0"/></joint></robot>"#;
+    let h = urdf(text);
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    // The prismatic limits in mm; a continuous joint takes [-pi, pi].
+    assert_eq!(h.model.limits, vec![(-10.0, 20.0), (-std::f64::consts::PI, std::f64::consts::PI)]);
+    // q = 15 (mm): the slider lifts a by 15 mm; spin = pi/2 turns the 20 mm tip to +y.
+    assert!(close(&link_pos(&h, &[15.0, 0.0], "a"), &Vec3::new(0.0, 0.0, 115.0)));
+    assert!(close(&link_pos(&h, &[15.0, 0.0], "tip"), &Vec3::new(70.0, 0.0, 115.0)));
+    assert!(close(&link_pos(&h, &[15.0, FRAC_PI_2], "tip"), &Vec3::new(50.0, 20.0, 115.0)));
+    // The slider's Jacobian column is its unit axis (mm per mm), the spin's z x (tip - pivot).
+    let kin = h.model.kinematics(&Mat4::identity(), &[15.0, FRAC_PI_2]).unwrap();
+    let cols = kin.point_jacobian_columns(&h.model, 0, 1, &Vec3::new(50.0, 20.0, 115.0));
+    let col = |q: usize| cols.iter().find(|c| c.0 == q).unwrap().1;
+    assert!(close(&col(0), &Vec3::z()));
+    assert!(close(&col(1), &Vec3::new(-20.0, 0.0, 0.0)));
+    // A prismatic joint without <limit>: [-pi, pi] m in mm, with a warning naming it.
+    let h = urdf(&text.replace(r#"<limit lower="-0.01" upper="0.02"/>"#, ""));
+    assert!((h.model.limits[0].1 - std::f64::consts::PI * 1000.0).abs() < 1e-9);
+    assert!(
+        h.warnings.iter().any(|w| w.contains("joint 'slide'") && w.contains("without <limit>")),
+        "{:?}",
+        h.warnings
+    );
+}
+
+#[test]
+fn mjcf_slide_moves_along_its_axis_in_mm_and_its_range_is_not_an_angle() {
+    // Degrees by default, which apply to hinges only: the slide's range is in metres.
+    let t = r#"<mujoco><worldbody><body name="p"><body name="a" pos="0 0 0.1">
+        <joint name="s" type="slide" axis="2 0 0" range="-0.01 0.03" REF/><body name="b" pos="0.02 0 0"/>
+        </body></body></worldbody></mujoco>"#;
+    let h = mjcf_hand(&t.replace("REF", ""));
+    assert_eq!(h.model.limits, vec![(-10.0, 30.0)]);
+    // q = 25 mm along x (the axis normalised): b at 20 + 25 mm (MuJoCo: 45, 0, 100).
+    assert!(close(&link_pos(&h, &[25.0], "b"), &Vec3::new(45.0, 0.0, 100.0)));
+    // ref = 5 mm: the file shows the hand at q = ref, so q = 25 mm slides by 20 mm.
+    let h = mjcf_hand(&t.replace("REF", "ref=\"0.005\""));
+    assert!(close(&link_pos(&h, &[25.0], "b"), &Vec3::new(40.0, 0.0, 100.0)));
+    assert!(close(&link_pos(&h, &[5.0], "b"), &Vec3::new(20.0, 0.0, 100.0)));
+}
+
+#[test]
+fn mjcf_frames_place_and_turn_what_they_hold_and_nest() {
+    // Outer frame: 100 mm up, turned 90 degrees about z; inner frame: 10 mm along x, turned
+    // 90 degrees about x. Body a at (0, 20, 0) in the inner frame: F_in (0, 20, 0) =
+    // (10, 0, 20), then F_out: Rz (10, 0, 20) + (0, 0, 100) = (0, 10, 120). MuJoCo agrees
+    // (a at 0 10 120, b at 0 20 120, and 0 10 130 at q = pi/2; the geom at 10 10 100).
+    let t = r#"<mujoco><compiler angle="radian"/><worldbody><body name="p">
+      <frame pos="0 0 0.1" euler="0 0 1.5707963267948966">
+        <frame pos="0.01 0 0" quat="0.7071067811865476 0.7071067811865476 0 0">
+          <geom type="sphere" size="0.005" pos="0 0 0.01"/>
+          <body name="a" pos="0 0.02 0"><joint name="j" axis="0 0 1"/><body name="b" pos="0.01 0 0"/></body>
+        </frame>
+      </frame></body></worldbody></mujoco>"#;
+    let h = mjcf_hand(t);
+    assert!(close(&link_pos(&h, &[0.0], "a"), &Vec3::new(0.0, 10.0, 120.0)));
+    // a's axes: Rz(90) Rx(90); b's 10 mm along a's x lie along world y.
+    assert!(close(&link_pos(&h, &[0.0], "b"), &Vec3::new(0.0, 20.0, 120.0)));
+    // The hinge turns about a's z, world x: b's offset (0, 10, 0) turns to (0, 0, 10).
+    assert!(close(&link_pos(&h, &[FRAC_PI_2], "b"), &Vec3::new(0.0, 10.0, 130.0)));
+    // A geom in the frames belongs to the body holding them, placed through both.
+    let p = &h.model.links[h.model.link_index("p").unwrap()];
+    assert_eq!(p.collision.len(), 1);
+    assert!(close(&translation(&p.collision[0].origin), &Vec3::new(10.0, 10.0, 100.0)));
+}
+
+#[test]
+fn mjcf_fromto_sets_the_position_the_axis_and_the_half_length() {
+    let t = r#"<mujoco><worldbody><body name="p"><body name="a"><joint name="j"/>
+        <geom type="capsule" fromto="0 0 0 0.1 0 0" size="0.01"/>
+        <geom type="cylinder" fromto="0 0 0 0 0 -0.2" size="0.01"/>
+        <geom type="box" fromto="0.1 0.2 0.3 0.1 0.2 0.1" size="0.01 0.5 0.7"/>
+        <body name="b" pos="0 0 0.05"/></body></body></worldbody></mujoco>"#;
+    let h0 = mjcf_hand(t);
+    let a = &h0.model.links[h0.model.link_index("a").unwrap()];
+    let g: Vec<(Vec3, Vec3, [f64; 3])> = a
+        .collision
+        .iter()
+        .map(|g| (translation(&g.origin), rotation_of(&g.origin).column(2).into_owned(), g.size))
+        .collect();
+    // Centred between the points; z along from - to, as MuJoCo's compiler puts it (its
+    // geom_quat for the capsule is (0.7071, 0, -0.7071, 0): z = -x); half the distance.
+    assert!(close(&g[0].0, &Vec3::new(50.0, 0.0, 0.0)) && close(&g[0].1, &-Vec3::x()), "{:?}", g[0]);
+    assert_eq!(g[0].2, [10.0, 50.0, 0.0]);
+    assert!(close(&g[1].0, &Vec3::new(0.0, 0.0, -100.0)) && close(&g[1].1, &Vec3::z()), "{:?}", g[1]);
+    assert_eq!(g[1].2, [10.0, 100.0, 0.0]);
+    // A box: both cross half sizes are size[0], the half length along z.
+    assert!(close(&g[2].0, &Vec3::new(100.0, 200.0, 200.0)) && close(&g[2].1, &Vec3::z()), "{:?}", g[2]);
+    assert!((Vec3::from(g[2].2) - Vec3::new(10.0, 10.0, 100.0)).norm() < 1e-9, "{:?}", g[2].2);
+    // What MuJoCo refuses: another type, pos as well, two equal points.
+    let with = |geom: &str| t.replacen(r#"<geom type="capsule" fromto="0 0 0 0.1 0 0" size="0.01"/>"#, geom, 1);
+    let e = mjcf_err(&with(r#"<geom type="sphere" fromto="0 0 0 0.1 0 0" size="0.01"/>"#));
+    assert!(e.contains("hand.xml:2:") && e.contains("fromto") && e.contains("not a sphere"), "{e}");
+    let e = mjcf_err(&with(r#"<geom type="capsule" pos="0 0 0.01" fromto="0 0 0 0.1 0 0" size="0.01"/>"#));
+    assert!(e.contains("pos and fromto"), "{e}");
+    let e = mjcf_err(&with(r#"<geom type="capsule" fromto="0.1 0 0 0.1 0 0" size="0.01"/>"#));
+    assert!(e.contains("fromto") && e.contains("the same"), "{e}");
+    // The segment's placement replaces any other (MuJoCo ignores them, a zero axis too), but
+    // two orientations on the element stay an error.
+    let h = mjcf_hand(&with(
+        r#"<geom type="capsule" fromto="0 0 0 0.1 0 0" size="0.01" pos="0 0 0" axisangle="0 0 0 1"/>"#,
+    ));
+    let a = &h.model.links[h.model.link_index("a").unwrap()];
+    assert!(
+        (a.collision[0].origin - h0.model.links[h0.model.link_index("a").unwrap()].collision[0].origin).norm() < 1e-12
+    );
+    let e =
+        mjcf_err(&with(r#"<geom type="capsule" fromto="0 0 0 0.1 0 0" size="0.01" euler="1 0 0" quat="1 0 0 0"/>"#));
+    assert!(e.contains("orientation given twice"), "{e}");
+}
+
+#[test]
+fn mjcf_axisangle_is_in_the_compilers_unit() {
+    let t = r#"<mujoco>COMPILER<worldbody><body name="p"><body name="a" axisangle="0 0 3 90"><joint name="j"/>
+        <body name="b" pos="0.01 0 0"/></body></body></worldbody></mujoco>"#;
+    // Degrees (the default): 90 degrees about z (the axis normalised), x -> y.
+    let h = mjcf_hand(&t.replace("COMPILER", ""));
+    assert!(close(&link_pos(&h, &[0.0], "b"), &Vec3::new(0.0, 10.0, 0.0)));
+    // angle="radian": the same number is 90 rad (MuJoCo: b at -4.4807, 8.9400, 0).
+    let h = mjcf_hand(&t.replace("COMPILER", r#"<compiler angle="radian"/>"#));
+    let b = link_pos(&h, &[0.0], "b");
+    assert!(close(&b, &Vec3::new(10.0 * 90f64.cos(), 10.0 * 90f64.sin(), 0.0)), "{b:?}");
+    assert!((b - Vec3::new(-4.480736, 8.939967, 0.0)).norm() < 1e-5);
+}
+
+#[test]
+fn mjcf_autolimits_and_limited_follow_mujoco() {
+    let t = |compiler: &str, joint: &str| {
+        format!(
+            r#"<mujoco>{compiler}<default><default class="r"><joint range="-1 1"/></default></default>
+            <worldbody><body name="p"><body name="a"><joint name="j" {joint}/><body name="b" pos="0.01 0 0"/></body></body></worldbody></mujoco>"#
+        )
+    };
+    let limits = |compiler: &str, joint: &str| mjcf_hand(&t(compiler, joint)).model.limits[0];
+    let free = (-std::f64::consts::PI, std::f64::consts::PI);
+    // autolimits defaults to true: a range alone limits the joint (degrees by default).
+    assert_eq!(limits("", r#"range="-45 90""#), (-std::f64::consts::FRAC_PI_4, FRAC_PI_2));
+    assert_eq!(limits("", r#"limited="auto" range="-45 90""#), (-std::f64::consts::FRAC_PI_4, FRAC_PI_2));
+    // "0 0" is no range; limited="false" ignores the range; no range, no limits.
+    assert_eq!(limits("", r#"range="0 0""#), free);
+    assert_eq!(limits("", r#"limited="false" range="-45 90""#), free);
+    assert_eq!(limits("", ""), free);
+    // A class's range counts as the joint's.
+    assert_eq!(limits(r#"<compiler angle="radian"/>"#, r#"class="r""#), (-1.0, 1.0));
+    // auto with lower >= upper: unlimited (MuJoCo's islimited), with a warning.
+    let h = mjcf_hand(&t("", r#"range="30 -30""#));
+    assert_eq!(h.model.limits[0], free);
+    assert!(h.warnings.iter().any(|w| w.contains("joint 'j'") && w.contains("unlimited")), "{:?}", h.warnings);
+    // autolimits="false": limited="true" with a range is limited, no range is unlimited...
+    let off = r#"<compiler autolimits="false"/>"#;
+    assert_eq!(limits(off, r#"limited="true" range="-45 90""#), (-std::f64::consts::FRAC_PI_4, FRAC_PI_2));
+    assert_eq!(limits(off, ""), free);
+    assert_eq!(limits(off, r#"limited="false" range="-45 90""#), free);
+    // ... and a range without limited is MuJoCo's error, the class's range too.
+    for joint in [r#"range="-45 90""#, r#"class="r""#, r#"limited="auto" range="-45 90""#] {
+        let e = mjcf_err(&t(off, joint));
+        assert!(e.contains("hand.xml:2:") && e.contains("joint 'j'") && e.contains("autolimits"), "{joint}: {e}");
+    }
+    // limited="true" needs lower < upper, whatever autolimits says.
+    for compiler in ["", off] {
+        let e = mjcf_err(&t(compiler, r#"limited="true""#));
+        assert!(e.contains("joint 'j'") && e.contains("without a range"), "{e}");
+        let e = mjcf_err(&t(compiler, r#"limited="true" range="30 -30""#));
+        assert!(e.contains("joint 'j'") && e.contains("30 -30"), "{e}");
+    }
+    let e = mjcf_err(&t("", r#"limited="yes" range="-1 1""#));
+    assert!(e.contains("joint 'j'") && e.contains("limited='yes'"), "{e}");
+    let e = mjcf_err(&t(r#"<compiler autolimits="maybe"/>"#, ""));
+    assert!(e.contains("hand.xml:1:") && e.contains("autolimits='maybe'"), "{e}");
+}
+
+#[test]
+fn mjcf_an_elements_own_orientation_replaces_its_classs() {
+    let t = |main: &str, class: &str, own: &str| {
+        format!(
+            r#"<mujoco><compiler angle="radian"/><default><geom type="sphere" size="0.01" {main}/>
+            <default class="c"><geom {class}/></default></default>
+            <worldbody><body name="p"><body name="a"><joint name="j"/><geom class="c" pos="0.01 0 0" {own}/>
+            <body name="b" pos="0.02 0 0"/></body></body></worldbody></mujoco>"#
+        )
+    };
+    let geom_rot = |main: &str, class: &str, own: &str| {
+        let h = mjcf_hand(&t(main, class, own));
+        let a = &h.model.links[h.model.link_index("a").unwrap()];
+        rotation_of(&a.collision[0].origin)
+    };
+    let quat_z = r#"quat="0.7071067811865476 0 0 0.7071067811865476""#;
+    let euler_x = r#"euler="1.5707963267948966 0 0""#;
+    // Each as MuJoCo 3 compiles it (geom_xmat): the nearest source that gives an
+    // orientation gives all of it, whichever attribute.
+    let near = |a: &crate::math::Mat3, b: &crate::math::Mat3| (a - b).norm() < 1e-12;
+    assert!(near(&geom_rot("", quat_z, euler_x), &rot_x(FRAC_PI_2)));
+    assert!(near(&geom_rot("", euler_x, quat_z), &rot_z(FRAC_PI_2)));
+    assert!(near(&geom_rot(euler_x, r#"zaxis="1 0 0""#, ""), &rot_y(FRAC_PI_2)));
+    assert!(near(&geom_rot(r#"zaxis="1 0 0""#, "", ""), &rot_y(FRAC_PI_2)));
+    assert!(near(&geom_rot(euler_x, "", quat_z), &rot_z(FRAC_PI_2)));
+    // Two on one element (or one class's element) are MuJoCo's error.
+    let e = mjcf_err(&t("", "", &format!("{quat_z} {euler_x}")));
+    assert!(e.contains("hand.xml:3:") && e.contains("orientation given twice (quat, euler)"), "{e}");
+    let e = mjcf_err(&t("", &format!("{quat_z} {euler_x}"), ""));
+    assert!(e.contains("hand.xml:2:") && e.contains("default class 'c'") && e.contains("twice"), "{e}");
+    // Bodies take no orientation from defaults, and keep refusing two of their own.
+    let e = mjcf_err(&t("", "", "").replace(r#"<body name="a">"#, &format!(r#"<body name="a" {quat_z} {euler_x}>"#)));
+    assert!(e.contains("body 'a'") && e.contains("twice"), "{e}");
+}
+
+#[test]
+fn mjcf_joints_of_the_root_body_are_dropped_with_a_warning_that_names_them() {
+    let t = |equality: &str| {
+        format!(
+            r#"<mujoco><worldbody><body name="palm"><joint name="base_yaw"/><joint type="slide"/>
+            <body name="a" pos="0.01 0 0"><joint name="j"/><body name="b" pos="0.01 0 0"/></body></body></worldbody>{equality}</mujoco>"#
+        )
+    };
+    let h = mjcf_hand(&t(""));
+    assert_eq!(h.model.joint_names, ["j"]);
+    let w = h.warnings.join("\n");
+    assert!(w.contains("body 'palm'") && w.contains("'base_yaw'") && w.contains("(unnamed, description:1:"), "{w}");
+    assert!(w.contains("fixed wrist"), "{w}");
+    // The root stays where the file puts it: a at 10 mm, b at 20 mm along x.
+    assert!(close(&link_pos(&h, &[0.0], "b"), &Vec3::new(20.0, 0.0, 0.0)));
+    // A coupling naming one says why it cannot be used.
+    let e = mjcf_err(&t(r#"<equality><joint joint1="j" joint2="base_yaw"/></equality>"#));
+    assert!(e.contains("joint 'base_yaw' is on the root body 'palm'") && e.contains("fixed wrist"), "{e}");
+    // Another unknown name gets the nearest joint of the hand.
+    let e = mjcf_err(&t(r#"<equality><joint joint1="jj"/></equality>"#));
+    assert!(e.contains("'jj' is not a joint of the hand (did you mean 'j'?)"), "{e}");
+    // A name on the root and in the hand is one name twice.
+    let e = mjcf_err(&t("").replace(r#"<joint name="j"/>"#, r#"<joint name="base_yaw"/>"#));
+    assert!(e.contains("joint 'base_yaw' is defined twice"), "{e}");
+    // The root's joints do not count towards the hand's joint limit.
+    let many: String = (0..=crate::limits::MAX_ROBOT_JOINTS).map(|i| format!(r#"<joint name="r{i}"/>"#)).collect();
+    let h = mjcf_hand(&t("").replace(r#"<joint name="base_yaw"/>"#, &many));
+    assert_eq!(h.model.nq(), 1);
+}

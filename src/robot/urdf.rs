@@ -1,7 +1,9 @@
 //! URDF reader (the ROS format, <http://wiki.ros.org/urdf/XML>): `<link>` with its
 //! `<visual>`/`<collision>` geometry, `<joint>` with `<origin xyz rpy>` (rpy = fixed-axis
 //! roll, pitch, yaw: `R = Rz(yaw) Ry(pitch) Rx(roll)`), `<axis xyz>` (joint frame,
-//! normalised, default `1 0 0`), `<limit lower upper>`, `<mimic joint multiplier offset>`.
+//! normalised, default `1 0 0`), `<limit lower upper>`, `<mimic joint multiplier offset>`;
+//! mesh `filename`s relative to the description, `file://` and `package://` (looked for
+//! as ROS would find the package, from the description's path: [`super::files::package_dirs`]).
 //! Lengths are metres in the file and millimetres here.
 
 use super::{
@@ -31,6 +33,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
     let name = robot.attribute("name").unwrap_or("robot").to_string();
     let mut warnings = vec![];
     let mut meshes = super::files::MeshFiles::new(opts.files);
+    let mut packages = Packages { files: opts.files, base_dir: opts.base_dir, dirs: HashMap::new() };
     let mut links = vec![];
     let mut index: HashMap<String, usize> = HashMap::new();
     for l in robot.children().filter(|n| n.has_tag_name("link")) {
@@ -48,7 +51,8 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
             let gat = position(&doc, g, file);
             let what = format!("{gat}: link '{lname}' <{}>", g.tag_name().name());
             let collides = g.has_tag_name("collision");
-            if let Some(geom) = read_geometry(&doc, g, &what, opts, collides, &mut meshes, &mut warnings)? {
+            let files = (&mut meshes, &mut packages);
+            if let Some(geom) = read_geometry(&doc, g, &what, opts, collides, files, &mut warnings)? {
                 if collides {
                     if let Err(e) = super::check_collision_size(&geom) {
                         warnings.push(format!("{what}: {e}; the geometry is not used for closing"));
@@ -218,7 +222,7 @@ fn read_geometry(
     what: &str,
     opts: &ImportOptions,
     collides: bool,
-    meshes: &mut super::files::MeshFiles,
+    (meshes, packages): (&mut super::files::MeshFiles, &mut Packages),
     warnings: &mut Vec<String>,
 ) -> R<Option<Geom>> {
     let origin = read_origin(child(g, "origin"), what)?;
@@ -250,7 +254,7 @@ fn read_geometry(
                 Some(s) => vec3(&numbers(s, 3, &format!("{what} <mesh scale>"))?) * mm,
                 None => Vec3::repeat(mm),
             };
-            let path = resolve_mesh(f, opts.base_dir);
+            let path = packages.resolve(f);
             let hull = if collides {
                 meshes.collision(&path, &scale, what, warnings)
             } else {
@@ -266,8 +270,36 @@ fn read_geometry(
     }))
 }
 
-/// A mesh file name against the description's directory; `package://pkg/rest` and
-/// `file://` are taken as relative to the description's directory (`rest`).
+/// The `package://` lookups of one import: each package's candidate directories
+/// ([`super::files::package_dirs`]) found once.
+struct Packages<'a> {
+    files: Option<&'a dyn super::files::FileSource>,
+    base_dir: &'a str,
+    dirs: HashMap<String, Vec<String>>,
+}
+
+impl Packages<'_> {
+    /// A URDF mesh file name as a path: `package://pkg/rest` is `rest` in the first of
+    /// `pkg`'s candidate directories where that file is (without a file lookup, or when it
+    /// is in none of them, the first candidate: the messages name it, and a lookup by
+    /// name such as the page's still finds it); `file:///abs` is `/abs`; any other name is
+    /// relative to the description's directory.
+    fn resolve(&mut self, name: &str) -> String {
+        let Some(p) = name.strip_prefix("package://") else { return resolve_mesh(name, self.base_dir) };
+        let Some((pkg, rest)) = p.split_once('/') else { return resolve_mesh(name, self.base_dir) };
+        let rest = rest.trim_start_matches('/');
+        let (files, base_dir) = (self.files, self.base_dir);
+        let dirs = self.dirs.entry(pkg.to_string()).or_insert_with(|| super::files::package_dirs(files, base_dir, pkg));
+        let paths: Vec<String> = dirs.iter().map(|d| super::files::join(d, rest)).collect();
+        match files.and_then(|f| paths.iter().find(|p| f.exists_at(p))) {
+            Some(p) => p.clone(),
+            None => paths.first().cloned().unwrap_or_else(|| super::files::join(base_dir, rest)),
+        }
+    }
+}
+
+/// A mesh file name against the description's directory (MJCF; a URDF's go through
+/// [`Packages::resolve`]); `package://pkg/rest` is `rest` there, `file://` an absolute path.
 pub(crate) fn resolve_mesh(name: &str, base_dir: &str) -> String {
     let rel = if let Some(p) = name.strip_prefix("package://") {
         p.split_once('/').map(|(_, rest)| rest).unwrap_or(p)

@@ -4,7 +4,9 @@
 //! every attribute of its parent and overrides some. An element (`joint`, `geom`, `mesh`,
 //! ...) takes its class from its own `class` attribute, else from the `childclass` of the
 //! nearest enclosing body (or frame) that has one, else `main`; an attribute the element
-//! does not set comes from that class (or the class's ancestors).
+//! does not set comes from that class (or the class's ancestors). An orientation is one
+//! attribute among [`ORIENTATIONS`], taken whole from the nearest source that gives one
+//! (see [`Defaults::orientation`]).
 
 use crate::limits;
 use roxmltree::Node;
@@ -28,31 +30,52 @@ pub struct Defaults {
 /// The class of the top-level `<default>`.
 pub const MAIN: &str = "main";
 
+/// The attributes that give an element's orientation; at most one of them on one element
+/// (MuJoCo: "multiple orientation specifiers are not allowed").
+pub const ORIENTATIONS: [&str; 5] = ["quat", "axisangle", "euler", "xyaxes", "zaxis"];
+
+/// The elements whose defaults can hold an orientation.
+const ORIENTED: [&str; 3] = ["geom", "site", "camera"];
+
+/// `file:line:column` of a node, for messages.
+pub type Position<'p> = &'p dyn Fn(Node) -> String;
+
 impl Defaults {
     /// Reads every `<default>` child of `<mujoco>` (several are merged into `main`).
-    pub fn read(mujoco: Node, file: &str) -> R<Defaults> {
+    pub fn read(mujoco: Node, at: Position) -> R<Defaults> {
         let mut d = Defaults::default();
         d.classes.insert(MAIN.into(), Class::default());
         for n in mujoco.children().filter(|n| n.has_tag_name("default")) {
             let name = n.attribute("class").unwrap_or(MAIN).to_string();
-            d.read_class(n, name, None, 0, file)?;
+            d.read_class(n, name, None, 0, at)?;
         }
         Ok(d)
     }
 
-    fn read_class(&mut self, n: Node, name: String, parent: Option<String>, depth: usize, file: &str) -> R<()> {
+    fn read_class(&mut self, n: Node, name: String, parent: Option<String>, depth: usize, at: Position) -> R<()> {
         if depth > limits::MAX_MJCF_NESTING {
-            return Err(format!("{file}: <default> classes nested more than {} deep", limits::MAX_MJCF_NESTING));
+            return Err(format!("{}: <default> classes nested more than {} deep", at(n), limits::MAX_MJCF_NESTING));
         }
         if parent.is_some() && self.classes.contains_key(&name) {
-            return Err(format!("{file}: default class '{name}' is defined twice"));
+            return Err(format!("{}: default class '{name}' is defined twice", at(n)));
         }
         let class = self.classes.entry(name.clone()).or_default();
         if parent.is_some() {
             class.parent = parent;
         }
         for e in n.children().filter(|e| e.is_element() && !e.has_tag_name("default")) {
-            let attrs = class.elements.entry(e.tag_name().name().to_string()).or_default();
+            let tag = e.tag_name().name();
+            if ORIENTED.contains(&tag) {
+                let given: Vec<&str> = ORIENTATIONS.into_iter().filter(|k| e.attribute(*k).is_some()).collect();
+                if given.len() > 1 {
+                    return Err(format!(
+                        "{}: <{tag}> of default class '{name}': orientation given twice ({}); MuJoCo allows one",
+                        at(e),
+                        given.join(", ")
+                    ));
+                }
+            }
+            let attrs = class.elements.entry(tag.to_string()).or_default();
             for a in e.attributes() {
                 attrs.insert(a.name().to_string(), a.value().to_string());
             }
@@ -60,9 +83,9 @@ impl Defaults {
         for c in n.children().filter(|e| e.has_tag_name("default")) {
             let cname = c
                 .attribute("class")
-                .ok_or_else(|| format!("{file}: a nested <default> without a class (inside '{name}')"))?
+                .ok_or_else(|| format!("{}: a nested <default> without a class (inside '{name}')", at(c)))?
                 .to_string();
-            self.read_class(c, cname, Some(name.clone()), depth + 1, file)?;
+            self.read_class(c, cname, Some(name.clone()), depth + 1, at)?;
         }
         Ok(())
     }
@@ -70,6 +93,29 @@ impl Defaults {
     /// Whether a class exists.
     pub fn has(&self, class: &str) -> bool {
         self.classes.contains_key(class)
+    }
+
+    /// The orientation that `class` (or its nearest ancestor that gives one) sets on
+    /// element `tag`: `(class, attribute, value)`. A class that gives one replaces its
+    /// ancestors' orientation whole, whichever attribute each uses (a class `quat` under a
+    /// parent's `euler` is the `quat`), as MuJoCo compiles it.
+    pub fn orientation(&self, tag: &str, class: &str) -> Option<(&str, &'static str, &str)> {
+        let mut cur = Some(class);
+        let mut steps = 0;
+        while let Some(c) = cur {
+            let (name, cl) = self.classes.get_key_value(c)?;
+            if let Some(m) = cl.elements.get(tag) {
+                if let Some((k, v)) = ORIENTATIONS.into_iter().find_map(|k| m.get(k).map(|v| (k, v))) {
+                    return Some((name, k, v));
+                }
+            }
+            cur = cl.parent.as_deref();
+            steps += 1;
+            if steps > limits::MAX_MJCF_NESTING + 1 {
+                return None;
+            }
+        }
+        None
     }
 
     /// The default of attribute `attr` of element `tag` in `class` (or its ancestors).
