@@ -55,7 +55,14 @@ pub fn packed_bits(len: usize, ids: usize) -> Option<u32> {
 /// [`packed_bits`]).
 #[inline]
 pub fn pack_ids(bits: u32, parts: &[&[u32]]) -> u64 {
-    parts.iter().flat_map(|p| p.iter()).fold(0u64, |key, &w| (key << bits) | w as u64)
+    // Plain loops: a chained iterator over the parts compiled to several times the work.
+    let mut key = 0u64;
+    for part in parts {
+        for &w in part.iter() {
+            key = (key << bits) | w as u64;
+        }
+    }
+    key
 }
 
 #[derive(Clone, Copy, Default)]
