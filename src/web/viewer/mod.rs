@@ -1,6 +1,7 @@
 //! The 3-D view: turns [`viz::Geometry`] into three-d cylinders, spheres and cones (and
 //! the object's mesh) and draws them on the page's WebGL2 canvas. The camera is a
-//! [`viz::OrbitView`]; picking a link casts its ray against [`viz::link_lines`].
+//! [`viz::OrbitView`]; picking casts its ray against a robot hand's collision surface
+//! ([`viz::pick_surface`]) or the drawn links ([`viz::link_lines`]).
 //!
 //! Each kind of shape is one mesh: the unit mesh copied and transformed on the CPU for
 //! every instance, so a frame is a handful of draw calls. (Instanced draws cost a software
@@ -11,9 +12,16 @@
 //! - `meshes`: unit meshes, instances and the per-colour meshes rewritten in place;
 //! - `offscreen`: the off-screen target of draft frames and its blit;
 //! - `inset`: the wrench-space inset (the `wrench_space` layer) in its own viewports;
-//! - here: the [`Viewer`] handle JavaScript drives.
+//! - `robot`: a robot hand's visual meshes;
+//! - the [`Viewer`] handle JavaScript drives, by concept: here its construction, what it
+//!   shows of a session and how (thickness, background); `camera`: framing, orbit, zoom,
+//!   pan, picking and projecting; `frames`: rendering and drafts; `legend`: layers, the
+//!   legend and the inset's panels for the page.
 
+mod camera;
+mod frames;
 mod inset;
+mod legend;
 mod material;
 mod meshes;
 mod offscreen;
@@ -333,13 +341,6 @@ impl Viewer {
         self.visual.status_json()
     }
 
-    /// Frames the scene (the hand, its contacts and the drawn object) from the current
-    /// direction: moves the target and the distance so that it fills the view
-    /// ([`OrbitView::fit`]).
-    pub fn frame(&mut self) {
-        self.fit(self.canvas_aspect());
-    }
-
     /// Multiplies the radii of the links, joints, fingertips and contact points by
     /// `factor` (1: as computed from the hand; the page offers thicker links for a
     /// lecture hall). Values outside 0.25..=5 are clamped, non-finite ones ignored. Takes
@@ -366,353 +367,12 @@ impl Viewer {
         self.palm.as_ref().map_or(0, |(c, _)| c.len())
     }
 
-    /// Turns a layer on or off (a name of `interaction::layers::LAYERS`: `object`,
-    /// `normals`, `forces`, `cones`, `kinematic_ellipsoid`, `force_ellipsoid`, `ghost`,
-    /// `frames`, `wrench_space`). Takes effect at the next [`Viewer::show`].
-    pub fn set_layer(&mut self, name: &str, on: bool) -> Result<(), JsError> {
-        crate::interaction::layers::set(&mut self.layers, name, on).map_err(|e| JsError::new(&e.to_string()))
-    }
-
-    /// The wrench-space inset as JSON: `{"on", "force_closure", "epsilon", "torque_scale",
-    /// "note", "panels": [{"label", "left", "bottom", "size_x", "size_y"}]}`, the panels'
-    /// regions as fractions of the frame's width and height from its lower-left corner
-    /// (`on` false and no panels while the `wrench_space` layer is off).
-    pub fn wrench_inset_json(&self) -> String {
-        #[derive(serde::Serialize)]
-        struct Panel {
-            label: &'static str,
-            left: f64,
-            bottom: f64,
-            size_x: f64,
-            size_y: f64,
-        }
-        #[derive(serde::Serialize)]
-        struct InsetView<'a> {
-            on: bool,
-            #[serde(skip_serializing_if = "Option::is_none")]
-            force_closure: Option<bool>,
-            #[serde(skip_serializing_if = "Option::is_none")]
-            epsilon: Option<f64>,
-            #[serde(skip_serializing_if = "Option::is_none")]
-            torque_scale: Option<Option<f64>>,
-            #[serde(skip_serializing_if = "Option::is_none")]
-            note: Option<&'a Option<String>>,
-            panels: Vec<Panel>,
-        }
-        let Some(inset) = &self.inset else {
-            let off = InsetView {
-                on: false,
-                force_closure: None,
-                epsilon: None,
-                torque_scale: None,
-                note: None,
-                panels: vec![],
-            };
-            return json_text(&off);
-        };
-        let i = &inset.info;
-        let (w, h) = (f64::from(self.width.max(1)), f64::from(self.height.max(1)));
-        let regions = inset::Inset::regions(Viewport::new_at_origo(self.width.max(1), self.height.max(1)));
-        let panels = i
-            .panels
-            .iter()
-            .zip(regions)
-            .map(|(p, [x, y, sx, sy])| Panel {
-                label: p.label,
-                left: f64::from(x) / w,
-                bottom: f64::from(y) / h,
-                size_x: f64::from(sx) / w,
-                size_y: f64::from(sy) / h,
-            })
-            .collect();
-        json_text(&InsetView {
-            on: true,
-            force_closure: Some(i.force_closure),
-            epsilon: Some(i.epsilon),
-            torque_scale: Some(i.torque_scale),
-            note: Some(&i.note),
-            panels,
-        })
-    }
-
-    /// Which layers are on, `{object: true, normals: true, ...}` (`layers::LayerStates`).
-    pub fn layers(&self) -> Result<JsValue, JsError> {
-        crate::web::boundary::to_js(&crate::interaction::layers::LayerStates(self.layers))
-    }
-
-    /// What is under pixel `(x, y)` of the last frame (drawing-buffer pixels from the
-    /// top-left), as JSON: on a robot hand with collision geometry, the point of its
-    /// surface the ray hits first, `{"link_name", "point", "world", "normal"}` (`point` in
-    /// the link's frame, as a contact `{"link", "point"}` takes it); otherwise the link
-    /// whose drawn cylinder the ray passes, `{"finger", "link", "alpha", "point"}`; or
-    /// `"null"`. `session` is the one shown.
-    pub fn pick(&self, session: &Session, x: f64, y: f64) -> String {
-        let Some(view) = self.view else { return "null".into() };
-        let (o, d) = view.ray(x, y, f64::from(self.width), f64::from(self.height));
-        let g = &session.report.grasp;
-        if let Some(p) = viz::pick_surface(g, &o, &d) {
-            let name = g.model.links.get(p.link).map_or("", |l| l.name.as_str());
-            return json_text(&PickedSurface {
-                link_name: name,
-                point: [p.local.x, p.local.y, p.local.z],
-                world: [p.point.x, p.point.y, p.point.z],
-                normal: [p.normal.x, p.normal.y, p.normal.z],
-            });
-        }
-        match viz::pick_link(&self.lines, &o, &d, PICK_TOLERANCE) {
-            Some(p) => json_text(&PickedLink {
-                alpha: p.alpha,
-                finger: p.id.finger,
-                link: p.id.link,
-                point: [p.point.x, p.point.y, p.point.z],
-            }),
-            None => "null".into(),
-        }
-    }
-
-    /// Where a world point `(x, y, z)` appears in the last frame, as JSON `[px, py]`
-    /// (drawing-buffer pixels from the top-left), or `"null"` behind the camera.
-    pub fn project(&self, x: f64, y: f64, z: f64) -> String {
-        let p = crate::math::Vec3::new(x, y, z);
-        match self.view.and_then(|v| v.project(&p, f64::from(self.width), f64::from(self.height))) {
-            Some((px, py)) => json_text(&[px, py]),
-            None => "null".into(),
-        }
-    }
-
-    /// Draws a frame on a `width` x `height` pixel drawing buffer (the canvas's `width`
-    /// and `height` attributes). A draft frame (see [`Viewer::set_draft`]) is drawn at the
-    /// draft scale (see [`Viewer::set_draft_scale`]), either into the lower-left corner of
-    /// the drawing buffer, which the page then shows stretched over the canvas (see
-    /// [`Viewer::set_draft_in_place`]), or into an offscreen target that is stretched over
-    /// the drawing buffer. Either way the drawing buffer keeps its size: resizing it makes
-    /// the browser wait for the GPU. With `full_size` this one frame covers the whole
-    /// drawing buffer even while drafting (with the meshes of the moment: the page uses it
-    /// to export the view). Draws nothing while the browser has lost the WebGL context (three-d
-    /// would fail to make the GPU objects a frame may need).
-    pub fn render(&mut self, width: u32, height: u32, full_size: bool) {
-        let (width, height) = (width.max(1), height.max(1));
-        // Set even when nothing is drawn, so that the page does not keep a draft's crop.
-        self.drawn = (width, height);
-        if self.webgl.is_context_lost() {
-            return;
-        }
-        self.width = width;
-        self.height = height;
-        let screen = RenderTarget::screen(&self.context, width, height);
-        let [r, g, b] = self.background;
-        let background = ClearState::color_and_depth(r, g, b, 1.0, 1.0);
-        let aspect = f64::from(width) / f64::from(height);
-        if self.fitted.is_some_and(|(v, a)| self.view == Some(v) && a != aspect) {
-            self.fit(aspect);
-        }
-        let Some(mut camera) = self.camera(width, height) else {
-            screen.clear(background);
-            return;
-        };
-        let scaled = |n: u32| ((f64::from(n) * self.draft_scale).round() as u32).clamp(1, n);
-        let draft = (scaled(width), scaled(height));
-        if full_size || !self.is_draft() || draft == (width, height) {
-            screen.clear(background);
-            self.draw(&screen, &camera);
-            return;
-        }
-        self.drawn = draft;
-        camera.set_viewport(Viewport::new_at_origo(draft.0, draft.1));
-        if self.draft_in_place {
-            screen.clear_partially(ScissorBox::new_at_origo(draft.0, draft.1), background);
-            self.draw(&screen, &camera);
-            return;
-        }
-        let offscreen = match self.offscreen.take() {
-            Some(o) if o.size() == draft => o,
-            _ => Offscreen::new(&self.context, draft.0, draft.1),
-        };
-        let framebuffer = {
-            let target = RenderTarget::new(offscreen.color.as_color_target(None), offscreen.depth.as_depth_target());
-            target.clear(background);
-            self.draw(&target, &camera);
-            target.into_framebuffer()
-        };
-        match framebuffer.filter(|_| !self.antialias) {
-            Some(framebuffer) => blit_to_screen(&self.context, framebuffer, draft, (width, height)),
-            None => {
-                // A multisampled drawing buffer cannot be blitted into: draw the draft as
-                // a textured quad instead.
-                if let Some(framebuffer) = framebuffer {
-                    delete_framebuffer(&self.context, framebuffer);
-                }
-                camera.set_viewport(Viewport::new_at_origo(width, height));
-                let copy = CopyEffect { write_mask: WriteMask::COLOR, ..Default::default() };
-                screen.apply_screen_effect(&copy, &camera, &[], Some(ColorTexture::Single(&offscreen.color)), None);
-            }
-        }
-        self.offscreen = Some(offscreen);
-    }
-
-    /// Where draft frames go. `true`: into the lower-left corner of the drawing buffer
-    /// ([`Viewer::drawn_width`] by [`Viewer::drawn_height`] pixels), nothing else drawn;
-    /// the page shows that corner stretched over the canvas (CSS `object-view-box`), which
-    /// costs the GPU nothing.
-    /// `false` (the default): drawn offscreen and stretched over the whole drawing buffer
-    /// (a blit, or a textured quad with antialiasing), so the canvas always holds the whole
-    /// picture; a software rasteriser pays several milliseconds for the stretch.
-    pub fn set_draft_in_place(&mut self, on: bool) {
-        self.draft_in_place = on;
-        if on {
-            self.offscreen = None;
-        }
-    }
-
-    /// The width the last frame was drawn at (pixels): the drawing buffer's, or the draft
-    /// scale of it for a draft frame.
-    pub fn drawn_width(&self) -> u32 {
-        self.drawn.0
-    }
-
-    /// The height the last frame was drawn at (see [`Viewer::drawn_width`]).
-    pub fn drawn_height(&self) -> u32 {
-        self.drawn.1
-    }
-
-    /// Draft frames are drawn at `scale` (0 < scale <= 1) of the drawing buffer's width
-    /// and height, and shown stretched over it (default 0.5; 1 draws them at full size).
-    /// Other values are ignored.
-    pub fn set_draft_scale(&mut self, scale: f64) {
-        if scale > 0.0 && scale <= 1.0 {
-            self.draft_scale = scale;
-        }
-    }
-
-    /// Draft frames while the user drags a slider or the camera: the spheres, cylinders,
-    /// cones and ellipsoids get fewer segments (the page also renders them into a smaller
-    /// drawing buffer). `false` goes back to the full meshes; the next
-    /// [`Viewer::render`] draws with them.
-    pub fn set_draft(&mut self, on: bool) {
-        let t = if on { DRAFT } else { FULL };
-        if t != self.tessellation {
-            for (shape, unit) in self.shapes.iter_mut().zip(units(t)) {
-                shape.set_unit(unit);
-            }
-            self.tessellation = t;
-            if let Some((_, gm)) = &mut self.object {
-                gm.material = material(&self.context, Srgba::WHITE, true, on);
-            }
-            if let Some(i) = self.inset.take() {
-                self.inset = Some(inset::Inset::new(&self.context, i.info, on));
-            }
-            self.visual.set_draft(&self.context, on);
-            if let Some((_, gm)) = &mut self.palm {
-                gm.material = material(&self.context, Srgba::WHITE, false, on);
-            }
-        }
-    }
-
-    /// How many GPU meshes of the hand's shapes the viewer has built so far. For tests
-    /// and measurements: a slider move or an orbit rewrites the vertices of the meshes it
-    /// has; only a change of the shapes' colours or counts, or of the tessellation, builds
-    /// new ones.
-    pub fn mesh_builds(&self) -> u32 {
-        self.shapes.iter().map(|s| s.builds).sum()
-    }
-
-    /// Whether frames are drafts (see [`Viewer::set_draft`]).
-    pub fn is_draft(&self) -> bool {
-        self.tessellation == DRAFT
-    }
-
-    /// Orbits the camera after a drag of `dx`, `dy` pixels (`dy` down the screen).
-    pub fn orbit(&mut self, dx: f64, dy: f64) {
-        if let Some(v) = &mut self.view {
-            v.orbit(-dx * ORBIT_PER_PIXEL, dy * ORBIT_PER_PIXEL);
-        }
-    }
-
-    /// Multiplies the camera distance by `factor` (< 1 zooms in).
-    pub fn zoom(&mut self, factor: f64) {
-        if let Some(v) = &mut self.view {
-            v.zoom(factor);
-        }
-    }
-
-    /// Pans the camera so that the scene follows a drag of `dx`, `dy` pixels.
-    pub fn pan(&mut self, dx: f64, dy: f64) {
-        let height = f64::from(self.height);
-        if let Some(v) = &mut self.view {
-            v.pan(dx, dy, height);
-        }
-    }
-
-    /// Back to the home view of the current scene (its direction, framed as
-    /// [`Viewer::frame`] frames).
-    pub fn reset_view(&mut self) {
-        self.view = self.home;
-        self.fit(self.canvas_aspect());
-    }
-
-    /// The legend of the current scene as JSON text:
-    /// `[{"role": "Fingertip", "label": "fingertip", "color": "#e87d1e", "detail": null}, ...]`
-    /// (`detail`: the true semi-axes of an ellipsoid and its drawing scale).
-    pub fn legend(&self) -> String {
-        let entries: Vec<LegendEntry> = self
-            .legend
-            .iter()
-            .map(|(role, detail)| {
-                let ([r, g, b], _, label) = style(*role);
-                LegendEntry {
-                    color: format!("#{r:02x}{g:02x}{b:02x}"),
-                    detail: detail.as_deref(),
-                    label,
-                    role: format!("{role:?}"),
-                }
-            })
-            .collect();
-        json_text(&entries)
-    }
-
     /// Releases the GPU resources now (instead of when JavaScript's garbage collector
     /// finalises the handle).
     pub fn destroy(self) {}
 }
 
 impl Viewer {
-    /// The camera of the current view for a `width` x `height` frame (`None` before a
-    /// scene); the lights turn with it.
-    fn camera(&mut self, width: u32, height: u32) -> Option<Camera> {
-        let view = self.view?;
-        let (near, far) = view.clip();
-        let camera = Camera::new_perspective(
-            Viewport::new_at_origo(width, height),
-            v3(&view.eye()),
-            v3(&view.target),
-            v3(&view.up()),
-            Rad(view.fov_y as f32),
-            near as f32,
-            far as f32,
-        );
-        // Lights follow the camera: a key light from the upper left, a fill from the right.
-        let (d, right, up) = (v3(&view.direction()), v3(&view.right()), v3(&view.up()));
-        self.key.direction = -(d + 0.6 * up - 0.5 * right);
-        self.fill.direction = -(d - 0.3 * up + 0.8 * right);
-        Some(camera)
-    }
-
-    /// The aspect (width / height) of the canvas's drawing buffer now: what framing fits
-    /// for before a frame is drawn (a frame of another size fits again, see `fitted`).
-    fn canvas_aspect(&self) -> f64 {
-        let (w, h) = (self.webgl.drawing_buffer_width().max(1), self.webgl.drawing_buffer_height().max(1));
-        f64::from(w) / f64::from(h)
-    }
-
-    /// Fits the current view to the framed points for `aspect` ([`OrbitView::fit`]).
-    fn fit(&mut self, aspect: f64) {
-        if let Some(v) = &mut self.view {
-            let (points, margin) = &self.frame_points;
-            v.fit(points, *margin, aspect, FRAME_FILL);
-            self.fitted = Some((*v, aspect));
-        }
-    }
-
     /// Keeps the palm surface ([`viz::hand_palm`]) in step with the grasp: its mesh is
     /// made again only when its corners moved.
     fn show_palm(&mut self, g: &crate::grasp::Grasp) {
@@ -735,55 +395,6 @@ impl Viewer {
         let m = material(&self.context, Srgba::WHITE, false, self.is_draft());
         self.palm = Some((palm.corners, Gm::new(Mesh::new(&self.context, &cpu), m)));
     }
-
-    /// Draws the scene onto `target` (cleared already) with `camera`.
-    fn draw(&mut self, target: &RenderTarget<'_>, camera: &Camera) {
-        let (eye, draft) = (camera.position(), self.is_draft());
-        let mut objects: Vec<&dyn Object> = Vec::with_capacity(SHAPES + 1);
-        for shape in &mut self.shapes {
-            objects.extend(shape.update(&self.context, eye, draft).iter().map(|gm| gm as &dyn Object));
-        }
-        if let Some((_, gm)) = &self.palm {
-            objects.push(gm);
-        }
-        if let Some((_, gm)) = self.object.as_ref().filter(|_| self.show_object) {
-            objects.push(gm);
-        }
-        let lights: [&dyn Light; 3] = [&self.ambient, &self.key, &self.fill];
-        // The opaque hand meshes first, so that the transparent object blends over them.
-        self.visual.render(target, camera, &lights);
-        target.render(camera, objects, &lights);
-        if let (Some(inset), Some(view)) = (&self.inset, &self.view) {
-            inset.draw(target, camera.viewport(), view, &lights);
-        }
-    }
-}
-
-/// A picked link, as [`Viewer::pick`] returns it.
-#[derive(serde::Serialize)]
-struct PickedLink {
-    alpha: f64,
-    finger: usize,
-    link: usize,
-    point: [f64; 3],
-}
-
-/// [`Viewer::pick`]'s answer on a robot hand's collision surface.
-#[derive(serde::Serialize)]
-struct PickedSurface<'a> {
-    link_name: &'a str,
-    point: [f64; 3],
-    world: [f64; 3],
-    normal: [f64; 3],
-}
-
-/// One entry of [`Viewer::legend`].
-#[derive(serde::Serialize)]
-struct LegendEntry<'a> {
-    color: String,
-    detail: Option<&'a str>,
-    label: &'a str,
-    role: String,
 }
 
 /// A typed value as JSON text (the page parses it).
