@@ -1,12 +1,16 @@
 //! The command-line tool on robot scenes: paths relative to the scene file (the
-//! description, its collision meshes, a mesh object), `hands`, and output into a pipe the
-//! reader closes early.
+//! description, its collision meshes, a mesh object), `hands`, `export-hand`, and output
+//! into a pipe the reader closes early.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
+use common::exports;
 use serde_json::{json, Value};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use syngrasp::robot::{export, Format};
 
 const BIN: &str = env!("CARGO_BIN_EXE_syngrasp");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
@@ -145,6 +149,67 @@ fn hands_lists_the_builtin_and_bundled_hands() {
         assert!(line.contains(path) && line.contains(format.key()) && !line.contains("error"), "{line}");
     }
     assert!(out.lines().any(|l| l.starts_with("paradigmatic\t")));
+}
+
+/// `export-hand NAME --urdf|--mjcf` for each built-in hand: the description it prints,
+/// written beside a reference case's scene that names it as a file, analyses (`analyze`) to
+/// the built-in hand's report, every key compared as `tests/robot_hands.rs` compares the
+/// in-process exports (`common::exports`: to 1e-9 of each matrix's scale, or ten times the
+/// report's own precision at the posture where coarser).
+#[test]
+fn export_hand_writes_descriptions_that_analyse_as_the_builtin_hands() {
+    let dir = temp_dir("export-hand");
+    let elsewhere = std::env::temp_dir();
+    let cases = common::cases();
+    for name in syngrasp::hands::BUILTIN_NAMES {
+        let (case, doc) = cases
+            .iter()
+            .find(|(_, d)| d["scene"]["hand"]["model"] == name)
+            .unwrap_or_else(|| panic!("no reference case of {name}"));
+        let model = syngrasp::hands::builtin(name).unwrap();
+        let reference = exports::Reference::of(&doc["scene"]).unwrap();
+        let theirs = reference.report().unwrap().to_value();
+        let rtol = 1e-9f64.max(10.0 * reference.noise_floor().unwrap());
+        for format in [Format::Urdf, Format::Mjcf] {
+            let flag = format!("--{}", format.key());
+            let (code, text, err) = run(&["export-hand", name, &flag], &elsewhere, None);
+            assert_eq!(code, 0, "export-hand {name} {flag}: {err}");
+            let expected = match format {
+                Format::Urdf => export::to_urdf(&model),
+                Format::Mjcf => export::to_mjcf(&model),
+            };
+            assert_eq!(text, expected, "export-hand {name} {flag} prints the exporter's document");
+            let file = format!("hands/{name}.{}", if format == Format::Urdf { "urdf" } else { "xml" });
+            std::fs::create_dir_all(dir.join("hands")).unwrap();
+            std::fs::write(dir.join(&file), &text).unwrap();
+            let scene = exports::exported_scene(&doc["scene"], &model, json!({ format.key(): file }));
+            let path = dir.join(format!("{name}_{}.json", format.key()));
+            std::fs::write(&path, scene.to_string()).unwrap();
+
+            let (code, out, err) = run(&["analyze", path.to_str().unwrap()], &elsewhere, None);
+            assert_eq!(code, 0, "analyze {}: {err}", path.display());
+            let ours: Value = serde_json::from_str(&out).unwrap();
+            let label = format!("{case} ({name}, export-hand {flag})");
+            let mut c = exports::Comparison::new(rtol);
+            c.reports(&label, &ours, &theirs);
+            assert!(c.failures.is_empty(), "{} differences:\n{}", c.failures.len(), c.failures.join("\n"));
+            assert!(c.numbers > 500, "{label}: only {} numbers compared", c.numbers);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn export_hand_refuses_an_unknown_hand_or_format() {
+    let (code, out, err) = run(&["export-hand", "robotiq", "--urdf"], Path::new(ROOT), None);
+    assert_eq!(code, 2);
+    assert!(out.is_empty() && err.contains("robotiq") && err.contains("syngrasp hands"), "{err}");
+    let (code, _, err) = run(&["export-hand", "paradigmatic"], Path::new(ROOT), None);
+    assert_eq!(code, 2);
+    assert!(err.contains("--urdf or --mjcf"), "{err}");
+    let (code, _, err) = run(&["export-hand", "paradigmatic", "--sdf"], Path::new(ROOT), None);
+    assert_eq!(code, 2);
+    assert!(err.contains("--sdf"), "{err}");
 }
 
 /// Reads a little of the tool's output, closes the pipe and waits: the tool ends with 0

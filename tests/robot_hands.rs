@@ -1,219 +1,109 @@
 //! Hands from robot descriptions: the six built-in hands written as URDF and MJCF and
-//! imported back give the built-in hand's report on the reference cases; the Jacobian of
+//! imported back give the built-in hand's report on the reference cases, every key (the
+//! exceptions and their reasons: `common::exports`, `docs/DIFFERENCES.md`); the Jacobian of
 //! every bundled third-party hand is the derivative of its forward kinematics; scenes
 //! with `{"urdf": ...}` hands and `{"link": NAME, "point": ...}` contacts analyse.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
 
+use common::exports;
 use serde_json::{json, Value};
 use syngrasp::grasp::{resolve_hand, Grasp};
-use syngrasp::kinematics::{HandModel, JacobianConvention};
-use syngrasp::math::{rotation, translation};
-use syngrasp::robot::{export, Format, BUNDLED};
+use syngrasp::robot::{Format, BUNDLED};
 use syngrasp::{analyze, Scene};
 
-/// The scene of a reference case with its hand replaced by `text` (the built-in hand
-/// exported) and its link contacts by the same points on the exported named links.
-fn exported_scene(doc: &Value, model: &HandModel, format: Format, text: &str) -> Value {
-    let mut s = doc.clone();
-    s["hand"] = json!({ format.key(): format!("exported.{}", format.key()), "text": text });
-    if s.get("synergies") == Some(&json!("santello")) {
-        let (_, m) = syngrasp::hands::santello().unwrap();
-        s["synergies"] = syngrasp::json::mat_to_json(&m);
-    }
-    if let Some(cs) = s.get_mut("contacts").and_then(|c| c.as_array_mut()) {
-        for c in cs.iter_mut() {
-            if c.get("tip") == Some(&json!(true)) || c.get("link").is_none() {
-                continue;
-            }
-            let f = c["finger"].as_u64().unwrap() as usize;
-            let k = c["link"].as_u64().unwrap() as usize;
-            let alpha = c.get("alpha").and_then(|a| a.as_f64()).unwrap_or(1.0);
-            let finger = &model.fingers[f];
-            // The point in the frame after joint k's motion; a reflected base is written as
-            // base * diag(1, 1, -1), so the exported link frames are the original ones times it.
-            let mut p = translation(&finger.links[k].fixed_transform(alpha));
-            if rotation(&finger.base).determinant() < 0.0 {
-                p.z = -p.z;
-            }
-            let kind = c.get("type").cloned().unwrap_or(json!("hard_finger"));
-            *c = json!({ "link": export::link_name(model, f, k).unwrap(), "point": [p.x, p.y, p.z], "type": kind });
-        }
-    }
-    s
-}
+/// Every key of the report (`common::exports`: all but the listed exclusions, results
+/// that are not unique as what is unique about them, two keys at the wider tolerances of
+/// `exports::WIDER`), to 1e-9 of each matrix's scale, or to ten times the report's own
+/// precision at the posture where that is coarser (`Reference::noise_floor`: only
+/// `DLR_grasp_tips3`, 7.0e-10). Measured: 2.5e-11 at most, `DLR_grasp_tips3` 7.5e-10.
+const RTOL: f64 = 1e-9;
 
-/// The keys of the report of `scene-format.md` (the iterative extensions, e.g. the
-/// best contact forces, are left out: their iteration counts may change with the last bit).
-const KEYS: [&str; 20] = [
-    "nq",
-    "nz",
-    "nc",
-    "nl",
-    "contacts",
-    "object_center",
-    "fingertips",
-    "joints",
-    "H",
-    "G",
-    "J",
-    "S",
-    "maps",
-    "internal_forces",
-    "rigid_body_motions",
-    "grasp_stiffness",
-    "quality",
-    "kinematic_manipulability",
-    "force_manipulability",
-    "quasistatic",
-];
-
-/// The report's keys that do not depend on how the hand is written.
-fn comparable(r: &Value) -> Value {
-    let mut r = r.clone();
-    let o = r.as_object_mut().unwrap();
-    o.retain(|k, _| KEYS.contains(&k.as_str()));
-    // Principal directions of the manipulability ellipsoids are defined up to sign (and
-    // within repeated values): their values are compared.
-    for k in ["kinematic_manipulability", "force_manipulability"] {
-        if let Some(Value::Object(m)) = o.get_mut(k) {
-            m.retain(|k, _| k == "values");
-        }
-    }
-    // The force manipulability goes through the inverse of a nearly singular matrix on
-    // some of these postures (values up to 2e12): its values move in the third digit with
-    // the last bit of J, so it is left out (J, G, the maps and K are compared).
-    o.remove("force_manipulability");
-    // The bases of scene-format.md (the report's particular solutions Lrb, Trb are not
-    // unique).
-    if let Some(Value::Object(m)) = o.get_mut("rigid_body_motions") {
-        m.retain(|k, _| ["Zrb", "Urb", "Qrb"].contains(&k.as_str()));
-    }
-    if let Some(cs) = o.get_mut("contacts").and_then(|c| c.as_array_mut()) {
-        for c in cs {
-            let co = c.as_object_mut().unwrap();
-            for k in ["link", "alpha", "link_name", "finger"] {
-                co.remove(k);
-            }
-        }
-    }
-    r
-}
-
-/// Keys whose values are bases (compared as the subspaces they span).
-const BASES: [&str; 2] = ["internal_forces", "rigid_body_motions"];
-
-/// Entry-wise relative to the largest entry (`rtol`); undefined (NaN, null) on both sides
-/// is equal.
-fn close_numbers(ours: &Value, theirs: &Value, rtol: f64) -> Result<(), String> {
-    let (a, b) = (common::flatten(ours), common::flatten(theirs));
-    if a.len() != b.len() {
-        return Err(format!("length {} != {}", a.len(), b.len()));
-    }
-    let scale = b.iter().filter(|x| x.is_finite()).fold(1e-12f64, |m, x| m.max(x.abs()));
-    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
-        if x.is_nan() && y.is_nan() {
-            continue;
-        }
-        let d = (x - y).abs();
-        if d.is_nan() || d > rtol * scale {
-            return Err(format!("entry {i}: exported {x}, built-in {y} (> {rtol:.0e} * {scale:.3e})"));
-        }
-    }
-    Ok(())
-}
-
-fn compare(ours: &Value, theirs: &Value, path: &str, rtol: f64, failures: &mut Vec<String>) {
-    match (ours, theirs) {
-        (Value::Object(a), Value::Object(b)) => {
-            for (k, bv) in b {
-                let p = format!("{path}.{k}");
-                match a.get(k) {
-                    None => failures.push(format!("{p}: missing")),
-                    Some(av) if BASES.contains(&k.as_str()) => compare_basis(av, bv, &p, failures),
-                    Some(av) => compare(av, bv, &p, rtol, failures),
-                }
-            }
-        }
-        (Value::Array(_), Value::Array(_)) | (Value::Number(_), Value::Number(_)) => {
-            if let Err(e) = close_numbers(ours, theirs, rtol) {
-                failures.push(format!("{path}: {e}"));
-            }
-        }
-        (a, b) if a == b => {}
-        (a, b) => failures.push(format!("{path}: {a} != {b}")),
-    }
-}
-
-fn compare_basis(ours: &Value, theirs: &Value, path: &str, failures: &mut Vec<String>) {
-    if let (Value::Object(a), Value::Object(b)) = (ours, theirs) {
-        for (k, bv) in b {
-            compare_basis(&a[k], bv, &format!("{path}.{k}"), failures);
-        }
-        return;
-    }
-    match (common::to_mat(ours), common::to_mat(theirs)) {
-        (Some(a), Some(b)) if a.ncols() > 0 && b.ncols() > 0 => {
-            if let Err(e) = common::same_subspace(&a, &b, 1e-7) {
-                failures.push(format!("{path}: {e}"));
-            }
-        }
-        _ if ours == theirs => {}
-        _ => failures.push(format!("{path}: {ours} != {theirs}")),
-    }
-}
+/// The DLR-HIT II's export against the unmodified built-in hand: its finger bases are
+/// rotations to 6.5e-7 only, which the export writes as their nearest rotations, and the
+/// reports then differ by up to 5.3e-6 of a matrix's scale (measured: the best internal
+/// forces' tangential components on `DLR_grasp_tips3`; `mev` 1.4e-6, `J` 6.5e-7, `G`
+/// 6.4e-7).
+const DLR_ROUNDED_RTOL: f64 = 2e-5;
 
 #[test]
 fn builtin_hands_exported_and_imported_back_give_the_same_report() {
+    let cases = common::cases();
     let mut checked = 0;
+    let mut hands = std::collections::BTreeSet::new();
     let mut failures = vec![];
-    for (name, doc) in common::cases() {
-        let Ok(scene) = Scene::from_value(&doc["scene"]) else { continue };
-        let Ok(model) = resolve_hand(&scene.hand) else { continue };
-        let Ok(builtin) = analyze(&scene) else { continue };
-        let reflected = model.fingers.iter().any(|f| rotation(&f.base).determinant() < 0.0);
+    let mut record: Vec<String> = vec![];
+    let mut by_key: std::collections::BTreeMap<String, (f64, String)> = Default::default();
+    let mut raw_by_key: std::collections::BTreeMap<String, (f64, String)> = Default::default();
+    for (name, doc) in &cases {
+        let scene = Scene::from_value(&doc["scene"]).unwrap();
+        let model = resolve_hand(&scene.hand).unwrap();
+        let builtin = analyze(&scene).unwrap().to_value();
+        let reference = exports::Reference::of(&doc["scene"]).unwrap();
+        let theirs = reference.report().unwrap().to_value();
+        let noise = reference.noise_floor().unwrap();
+        let rtol = RTOL.max(10.0 * noise);
         for format in [Format::Urdf, Format::Mjcf] {
-            let text = match format {
-                Format::Urdf => export::to_urdf(&model),
-                Format::Mjcf => export::to_mjcf(&model),
-            };
-            let s = Scene::from_value(&exported_scene(&doc["scene"], &model, format, &text))
-                .unwrap_or_else(|e| panic!("{name} {format:?}: {e}"));
-            let label = format!("{name} ({})", format.key());
-            if reflected {
-                // The toolbox turns a reflected finger's joints right-handedly about z (see
-                // JacobianConvention); the exported hand is a proper rotation, so its J is
-                // the derivative's: compare with the built-in hand's derivative J.
-                let ours = Grasp::from_scene(&s).unwrap();
-                let theirs = Grasp::from_scene_with(&scene, JacobianConvention::Derivative).unwrap();
-                for (a, b, what) in [(&ours.j, &theirs.j, "J"), (&ours.g, &theirs.g, "G")] {
-                    if let Err(e) = common::close(a.as_slice(), b.as_slice(), 1e-9, 1e-12) {
-                        failures.push(format!("{label} {what}: {e}"));
-                    }
+            let label = format!("{name} ({}, {})", format.key(), reference.exception.unwrap_or("the built-in hand"));
+            let s = Scene::from_value(&exports::inline_exported_scene(&doc["scene"], &model, format))
+                .unwrap_or_else(|e| panic!("{label}: {e}"));
+            let ours = analyze(&s).unwrap_or_else(|e| panic!("{label}: {e}")).to_value();
+            let mut c = exports::Comparison::new(rtol);
+            c.reports(&label, &ours, &theirs);
+            if exports::reflected(&model) {
+                // Against the toolbox's own J (the reference cases'): the same but for the sign
+                // of the reflected fingers' columns.
+                if let Err(e) = exports::reflected_columns(&ours["J"], &builtin["J"], &model, RTOL) {
+                    c.failures.push(format!("{label}: J against the toolbox's: {e}"));
                 }
-                let pts = |g: &Grasp| {
-                    g.contacts.iter().flat_map(|c| c.point.iter().copied().collect::<Vec<_>>()).collect::<Vec<_>>()
-                };
-                if let Err(e) = common::close(&pts(&ours), &pts(&theirs), 1e-9, 1e-12) {
-                    failures.push(format!("{label} contact points: {e}"));
-                }
-            } else {
-                let r = analyze(&s).unwrap_or_else(|e| panic!("{label}: {e}"));
-                let before = failures.len();
-                // URDF and MJCF describe rotations; the DLR-HIT II's finger bases are
-                // rotations to 6.5e-7 only (their entries are rounded), which the export
-                // orthonormalises: its reports agree to that precision.
-                let rtol = if model.name.to_lowercase().contains("dlr") { 1e-5 } else { 1e-9 };
-                compare(&comparable(&r.to_value()), &comparable(&builtin.to_value()), &label, rtol, &mut failures);
-                if failures.len() == before {
-                    checked += 1;
-                }
+            }
+            if exports::rounded_bases(&model) {
+                let mut raw = exports::Comparison::new(DLR_ROUNDED_RTOL);
+                raw.reports(&format!("{label} against the unmodified built-in hand"), &ours, &builtin);
+                failures.extend(raw.failures);
+                merge(&mut raw_by_key, &raw.worst_by_key);
+            }
+            if c.failures.is_empty() {
+                checked += 1;
+                hands.insert(model.name.clone());
+                assert!(c.numbers > 500, "{label}: only {} numbers compared", c.numbers);
+            }
+            record.push(format!(
+                "{label}: {} numbers, largest difference {:.2e} of its scale ({}), noise floor {noise:.2e}",
+                c.numbers, c.worst.0, c.worst.1
+            ));
+            merge(&mut by_key, &c.worst_by_key);
+            failures.extend(c.failures);
+        }
+    }
+    // `SYNGRASP_EXPORT_RECORD=1 cargo test --test robot_hands -- --nocapture` prints what was
+    // measured (for the numbers in the comments and docs/DIFFERENCES.md, "Exported hands").
+    if std::env::var_os("SYNGRASP_EXPORT_RECORD").is_some() {
+        println!("{}", record.join("\n"));
+        for (what, m) in [("", &by_key), ("DLR-HIT II against the unmodified built-in hand: ", &raw_by_key)] {
+            for (k, v) in m {
+                println!("{what}{k}: {:.2e} ({})", v.0, v.1);
             }
         }
     }
     assert!(failures.is_empty(), "{} differences:\n{}", failures.len(), failures.join("\n"));
-    assert!(checked >= 30, "only {checked} full reports compared");
+    // Every reference case (24: the six built-in hands and a custom one), in both formats.
+    assert_eq!(checked, 2 * cases.len(), "whole reports compared");
+    assert!(cases.len() >= 24 && hands.len() == 7, "the six built-in hands and a custom one: {hands:?}");
+}
+
+/// The larger of each key's differences.
+fn merge(
+    into: &mut std::collections::BTreeMap<String, (f64, String)>,
+    from: &std::collections::BTreeMap<String, (f64, String)>,
+) {
+    for (k, v) in from {
+        let w = into.entry(k.clone()).or_insert((0.0, String::new()));
+        if v.0 > w.0 {
+            *w = v.clone();
+        }
+    }
 }
 
 /// A small deterministic generator (xorshift).

@@ -18,6 +18,7 @@ pub mod wrench_sections;
 pub mod wrench_space;
 
 use crate::grasp::Grasp;
+use crate::kinematics::JacobianConvention;
 use crate::math::{exact_diagonal, Mat, Real, Spd, Vector};
 use crate::math::{gram_of_rows, PreparedFactor};
 use std::cell::OnceCell;
@@ -158,6 +159,11 @@ pub struct Options {
     /// Compute the homogeneous solution (`quasistatic_hsolution`) and the kinematic and
     /// force manipulability built on it. Off, their keys are `null` with a warning.
     pub homogeneous_solution: bool,
+    /// How the hand Jacobian turns the joints of a finger whose base is a reflection
+    /// (`three_fingered`'s fingers 1 and 2): as SynGrasp (the reference cases' `J`, the
+    /// default) or as the derivative of the forward kinematics, which is what a URDF or MJCF
+    /// of the same hand gives (see [`JacobianConvention`]). Every other hand is unaffected.
+    pub jacobian: JacobianConvention,
 }
 
 impl Default for Options {
@@ -175,6 +181,7 @@ impl Default for Options {
             subspaces: true,
             contact_forces: true,
             homogeneous_solution: true,
+            jacobian: JacobianConvention::Toolbox,
         }
     }
 }

@@ -297,7 +297,7 @@ pub fn analyze_json(text: &str) -> Result<String> {
 /// Analyses a scene. Input errors (a wrong length, a bad index) are `Err`; a singular
 /// grasp is not an error: the affected results are `None` with a warning.
 pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
-    let g = Grasp::from_scene(scene)?;
+    let g = Grasp::from_scene_with(scene, opts.jacobian)?;
     let mut w = Warnings::default();
     for msg in &g.warnings {
         w.add("contacts", msg.clone());

@@ -10,13 +10,17 @@
 //! it is written as the rotation `base * diag(1, 1, -1)` with every later transform
 //! conjugated by the reflection, which leaves every joint and contact position unchanged
 //! (the orientation of the last frame and the sign of the toolbox's Jacobian columns of
-//! those fingers differ, see `docs/ROBOT-HANDS.md`).
+//! those fingers differ, see `docs/ROBOT-HANDS.md`). Both formats hold rotations only: a
+//! finger base that is one only to the precision of its typed entries (the DLR-HIT II's,
+//! to 6.5e-7) is written as its nearest rotation, the same in both ([`as_exported`] is
+//! the model they describe).
 //!
 //! URDF joints are written in `q` order, so `q` means the same after an import. MJCF joints
 //! are in the body tree's order (finger by finger), which is `q`'s for every DH hand.
-//! Geometry is not written. Lengths in metres (the model's mm / 1000), angles in radians.
+//! Geometry is not written. Lengths in metres (the model's mm / 1000), angles in radians,
+//! every number as the shortest decimal that reads back as the same `f64`.
 
-use super::{rotation_to_quat, rotation_to_rpy, MM_PER_M};
+use super::{nearest_rotation, rotation_to_quat, rotation_to_rpy, MM_PER_M};
 use crate::kinematics::{HandModel, Link, Motion};
 use crate::math::{axis_angle, homogeneous, rotation, translation, Mat3, Mat4, Real, Vec3};
 use std::fmt::Write;
@@ -45,6 +49,47 @@ fn reflection() -> Mat4 {
     Mat4::from_diagonal(&nalgebra::Vector4::new(1.0, 1.0, -1.0, 1.0))
 }
 
+/// How far from orthonormal (`max |R'R - I|`) a rotation part is written as it is: a
+/// product of a few rotations is one to a few ulps, and its nearest rotation would only
+/// add round-off of its own.
+const ORTHONORMAL_TOL: Real = 1e-14;
+
+/// `t` with its rotation part replaced by the nearest rotation where it is not one to
+/// round-off (URDF `rpy` and MJCF `quat` hold nothing else, and each format's conversion
+/// would otherwise read different entries of it); `t` itself when it has no nearest
+/// rotation (singular, or a reflection, which [`chains`] takes apart first: the parsers
+/// give no such base).
+fn rigid(t: &Mat4) -> Mat4 {
+    let r = rotation(t);
+    if (r.transpose() * r - Mat3::identity()).amax() <= ORTHONORMAL_TOL {
+        return *t;
+    }
+    nearest_rotation(&r).map(|n| homogeneous(&n, &translation(t))).unwrap_or(*t)
+}
+
+/// A finger's base as the export writes it: its rotation part the nearest rotation (a
+/// reflection kept as `rotation * diag(1, 1, -1)`).
+fn exported_base(base: &Mat4) -> Mat4 {
+    if rotation(base).determinant() < 0.0 {
+        let s = reflection();
+        rigid(&(base * s)) * s
+    } else {
+        rigid(base)
+    }
+}
+
+/// The model that the URDF and the MJCF export of `model` describe: `model` with each
+/// finger base's rotation part replaced by its nearest rotation where it is not one to
+/// round-off (the DLR-HIT II's bases are rotations to 6.5e-7 only, their entries typed
+/// to six decimals in the toolbox). For every other built-in hand it is `model`.
+pub fn as_exported(model: &HandModel) -> HandModel {
+    let mut m = model.clone();
+    for f in &mut m.fingers {
+        f.base = exported_base(&f.base);
+    }
+    m
+}
+
 fn chains(model: &HandModel) -> Vec<Chain> {
     let offsets = model.joint_offsets();
     model
@@ -54,10 +99,11 @@ fn chains(model: &HandModel) -> Vec<Chain> {
         .map(|(f, finger)| {
             let reflected = rotation(&finger.base).determinant() < 0.0;
             let s = reflection();
+            let base = exported_base(&finger.base);
             let (mut prev, conj): (Mat4, Conjugation) = if reflected {
-                (finger.base * s, Box::new(move |m: &Mat4| s * m * s))
+                (base * s, Box::new(move |m: &Mat4| s * m * s))
             } else {
-                (finger.base, Box::new(|m: &Mat4| *m))
+                (base, Box::new(|m: &Mat4| *m))
             };
             let fname = sanitize(&format!("f{f}_{}", finger.name));
             let mut joints = vec![];
@@ -76,6 +122,7 @@ fn chains(model: &HandModel) -> Vec<Chain> {
                 if l.motion == Motion::Prismatic {
                     origin *= homogeneous(&Mat3::identity(), &(axis * -l.q_ref));
                 }
+                let origin = rigid(&origin);
                 let e = offsets[f] + k;
                 let q = model.q_index(e);
                 let name = model.joint_names.get(q).cloned().unwrap_or_else(|| format!("{fname}_j{k}"));
@@ -89,7 +136,7 @@ fn chains(model: &HandModel) -> Vec<Chain> {
                 });
                 prev = homogeneous(&Mat3::identity(), &-pivot) * conj(&fixed(l));
             }
-            Chain { name: fname, joints, tip: prev }
+            Chain { name: fname, joints, tip: rigid(&prev) }
         })
         .collect()
 }
@@ -189,9 +236,11 @@ pub fn to_mjcf(model: &HandModel) -> String {
             let q = rotation_to_quat(&rotation(&j.origin));
             let ty = if j.motion == Motion::Prismatic { "slide" } else { "hinge" };
             let u = limit_unit(j.motion);
-            // MuJoCo refuses a limited joint whose range is not lower < upper (a DH
-            // joint held at one value): such a joint is written unlimited, its range kept.
-            let limited = j.limits.0 < j.limits.1;
+            // MuJoCo refuses a limited joint whose range is not lower < upper: a range
+            // the toolbox types upper first (human24's, 0 to -30 degrees) is written in
+            // order, and a joint held at one value (range 0 0) unlimited, its range kept.
+            let (lo, hi) = (j.limits.0.min(j.limits.1), j.limits.0.max(j.limits.1));
+            let limited = lo < hi;
             let _ = writeln!(
                 out,
                 "{indent}<body name=\"{}_l{k}\" pos=\"{}\" quat=\"{} {} {} {}\">\n{indent}  <joint name=\"{}\" type=\"{ty}\" axis=\"{}\" limited=\"{limited}\" range=\"{} {}\"/>",
@@ -203,8 +252,8 @@ pub fn to_mjcf(model: &HandModel) -> String {
                 q[3],
                 j.name,
                 v3(&j.axis),
-                j.limits.0 / u,
-                j.limits.1 / u
+                lo / u,
+                hi / u
             );
             indent.push_str("  ");
         }

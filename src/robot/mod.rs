@@ -299,21 +299,60 @@ pub fn quat_wxyz(w: Real, x: Real, y: Real, z: Real) -> Option<Mat3> {
     ))
 }
 
-/// The rotation as a unit quaternion `w x y z` (for the exporters).
-pub fn rotation_to_quat(r: &Mat3) -> [Real; 4] {
-    let q = nalgebra::UnitQuaternion::from_matrix(r);
-    [q.w, q.i, q.j, q.k]
+/// The rotation nearest to `m` (the orthogonal polar factor, closest in the Frobenius
+/// norm), for the exporters: URDF `rpy` and MJCF `quat` hold rotations only, and a model's
+/// frame may be one only to the precision of its typed entries (the DLR-HIT II's finger
+/// bases, to 6.5e-7). Both formats are then written from this same rotation, so the URDF
+/// and the MJCF of a hand describe the same kinematics. A matrix that is already a
+/// rotation comes back to round-off. `None` when `m` is not finite or is singular (its
+/// polar factor is not unique) or is a reflection (`det < 0`: no rotation is near it).
+pub fn nearest_rotation(m: &Mat3) -> Option<Mat3> {
+    if !m.iter().all(|x| x.is_finite()) || m.determinant() <= 0.0 {
+        return None;
+    }
+    let svd = m.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let smin = svd.singular_values.iter().fold(Real::INFINITY, |a, &b| a.min(b));
+    let smax = svd.singular_values.iter().fold(0.0, |a: Real, &b| a.max(b));
+    if smin <= 1e-12 * smax {
+        return None;
+    }
+    let r = u * v_t;
+    // One Newton-Schulz step, `R (3I - R'R) / 2`, takes the SVD's round-off in R'R - I
+    // (1.3e-15 on the DLR-HIT II's bases) to the last bit.
+    let r = r * (Mat3::identity() * 3.0 - r.transpose() * r) * 0.5;
+    // det(U V') = sign(det m) > 0 here, up to round-off.
+    (r.determinant() > 0.0).then_some(r)
 }
 
-/// The rotation as URDF `rpy` (`R = Rz(y) Ry(p) Rx(r)`).
-pub fn rotation_to_rpy(r: &Mat3) -> [Real; 3] {
-    let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
-    if r[(2, 0)].abs() < 1.0 - 1e-12 {
-        [r[(2, 1)].atan2(r[(2, 2)]), pitch, r[(1, 0)].atan2(r[(0, 0)])]
+/// The rotation as a unit quaternion `w x y z` (for the exporters), `w >= 0`, branching on
+/// the trace or the largest diagonal entry (as Shepperd's method): the component taken
+/// from a square root is at least 1/2 and the others are off-diagonal sums over it, so
+/// none is the square root of a difference near 0 (a few ulps for every rotation, where
+/// the iterative extraction used before lost 2.2e-15). `r` is taken to be a rotation (the
+/// exporter writes [`nearest_rotation`]s).
+pub fn rotation_to_quat(r: &Mat3) -> [Real; 4] {
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*r));
+    if q.w < 0.0 {
+        [-q.w, -q.i, -q.j, -q.k]
     } else {
-        // Gimbal lock: roll and yaw turn about the same axis; put it all in yaw.
-        [0.0, pitch, (-r[(0, 1)]).atan2(r[(1, 1)])]
+        [q.w, q.i, q.j, q.k]
     }
+}
+
+/// The rotation as URDF `rpy` (`R = Rz(y) Ry(p) Rx(r)`), well-conditioned everywhere
+/// (M. Day, "Extracting Euler angles from a rotation matrix"): the pitch as an `atan2` of
+/// `-r20` and `cos(pitch) = |(r00, r10)|` rather than the `asin` of `-r20`, whose error
+/// grows as `1 / cos(pitch)` (2e-6 in the matrix near gimbal lock); the yaw from the
+/// entries with the computed roll taken out, so roll and yaw stay consistent where only
+/// their sum or difference is defined (gimbal lock: the roll comes out 0 or pi there).
+/// `r` is taken to be a rotation.
+pub fn rotation_to_rpy(r: &Mat3) -> [Real; 3] {
+    let roll = r[(2, 1)].atan2(r[(2, 2)]);
+    let pitch = (-r[(2, 0)]).atan2(r[(0, 0)].hypot(r[(1, 0)]));
+    let (s, c) = roll.sin_cos();
+    let yaw = (s * r[(0, 2)] - c * r[(0, 1)]).atan2(c * r[(1, 1)] - s * r[(1, 2)]);
+    [roll, pitch, yaw]
 }
 
 /// The bundled robot hands (`models/hands/`): `(name, format, path in the repository,

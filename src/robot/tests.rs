@@ -64,6 +64,90 @@ fn urdf_rpy_is_fixed_axis_roll_then_pitch_then_yaw() {
     assert!((rpy(v[0], v[1], v[2]) - r).norm() < 1e-12);
 }
 
+/// Rotations spread over every orientation, and bunched at gimbal lock (pitch within 1e-14
+/// to 1e-4 of +-90 degrees, where `asin(-r20)` lost 2e-6 of the matrix).
+fn test_rotations() -> Vec<Mat3> {
+    let mut seed = 0x1234_5678_9abc_def0u64;
+    let mut rnd = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut rots = vec![];
+    for _ in 0..2000 {
+        let q = [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5, rnd() - 0.5];
+        rots.extend(quat_wxyz(q[0], q[1], q[2], q[3]));
+    }
+    for e in [0.0, 1e-14, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4] {
+        for sign in [1.0, -1.0] {
+            for _ in 0..50 {
+                rots.push(rpy(6.0 * rnd() - 3.0, sign * (FRAC_PI_2 - e), 6.0 * rnd() - 3.0));
+            }
+        }
+    }
+    rots
+}
+
+#[test]
+fn exporter_rotations_read_back_to_round_off_even_at_gimbal_lock() {
+    // Through the text the exporters write (the shortest decimal of each f64).
+    let text = |x: f64| format!("{x}").parse::<f64>().unwrap();
+    for r in test_rotations() {
+        let a = rotation_to_rpy(&r).map(text);
+        assert!((rpy(a[0], a[1], a[2]) - r).amax() < 4e-15, "rpy {a:?} of {r}");
+        let q = rotation_to_quat(&r).map(text);
+        assert!(q[0] >= 0.0);
+        assert!((quat_wxyz(q[0], q[1], q[2], q[3]).unwrap() - r).amax() < 4e-15, "quat {q:?} of {r}");
+    }
+}
+
+#[test]
+fn nearest_rotation_is_the_polar_factor() {
+    // A rotation comes back to round-off.
+    for r in test_rotations().iter().step_by(37) {
+        assert!((nearest_rotation(r).unwrap() - r).amax() < 1e-15);
+    }
+    // The DLR-HIT II's thumb base, typed to six decimals: a rotation to 6.5e-7 only. Its
+    // nearest rotation is orthonormal, within that of it, and symmetric against it
+    // (R' M = M' R: the polar factor).
+    let m = Mat3::new(0.429051, -0.571047, -0.699872, -0.187173, -0.8142, 0.549586, -0.883675, -0.104803, -0.456218);
+    assert!((m.transpose() * m - Mat3::identity()).amax() > 1e-7);
+    let r = nearest_rotation(&m).unwrap();
+    assert!((r.transpose() * r - Mat3::identity()).amax() < 1e-15);
+    assert!((r.determinant() - 1.0).abs() < 1e-15);
+    assert!((r - m).amax() < 1e-6);
+    let s = r.transpose() * m;
+    assert!((s - s.transpose()).amax() < 1e-15);
+    // No rotation is nearest a reflection or a singular matrix.
+    assert!(nearest_rotation(&Mat3::from_diagonal(&Vec3::new(1.0, 1.0, -1.0))).is_none());
+    assert!(nearest_rotation(&Mat3::from_diagonal(&Vec3::new(1.0, 1.0, 0.0))).is_none());
+    assert!(nearest_rotation(&Mat3::from_element(f64::NAN)).is_none());
+}
+
+#[test]
+fn exported_dlr_bases_are_their_nearest_rotations_in_both_formats() {
+    let dlr = crate::hands::builtin("dlr_hit2").unwrap();
+    let rigid = export::as_exported(&dlr);
+    for (f, g) in dlr.fingers.iter().zip(&rigid.fingers) {
+        let (a, b) = (crate::math::rotation(&f.base), crate::math::rotation(&g.base));
+        assert!((b.transpose() * b - Mat3::identity()).amax() < 1e-15);
+        assert!((a - b).amax() < 1e-6 && translation(&f.base) == translation(&g.base));
+    }
+    // Both formats describe that hand: its finger bases read back to round-off.
+    for (format, text) in [(Format::Urdf, export::to_urdf(&dlr)), (Format::Mjcf, export::to_mjcf(&dlr))] {
+        let h = import(format, &text, &ImportOptions::default()).unwrap();
+        for (f, g) in h.model.fingers.iter().zip(&rigid.fingers) {
+            assert!((f.base - g.base).amax() < 1e-13, "{format:?}: {} against {}", f.base, g.base);
+        }
+    }
+    // Every other built-in hand's bases are rotations (or reflections) already.
+    for name in crate::hands::BUILTIN_NAMES.iter().filter(|n| **n != "dlr_hit2") {
+        let m = crate::hands::builtin(name).unwrap();
+        assert_eq!(export::as_exported(&m), m, "{name}");
+    }
+}
+
 #[test]
 fn urdf_axis_is_normalised_and_defaults_to_x() {
     let h = urdf(&two_link("0", "0", "0", "0 0 2"));

@@ -2,6 +2,8 @@
 //! `tests/reference` and comparing numbers, matrices and subspaces.
 #![allow(dead_code)]
 
+pub mod exports;
+
 use serde_json::Value;
 use std::path::PathBuf;
 use syngrasp::math::{orth_default_tol, singular_values, Mat};
