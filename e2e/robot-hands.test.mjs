@@ -326,7 +326,7 @@ test('Load hand…: a URDF with its mesh files; a bad file keeps the scene and n
   await page.context().close();
 });
 
-test('Load hand…: an MJCF with the file it includes, in either order; the included file is not taken for the hand', async () => {
+test('Load hand…: an MJCF with the file it includes, in either order; neither the included file nor a package.xml is taken for the hand', async () => {
   const page = await openReady();
   const main = path.join(OUT, 'two_part_hand.xml');
   const part = path.join(OUT, 'two_part_finger.xml');
@@ -342,8 +342,11 @@ test('Load hand…: an MJCF with the file it includes, in either order; the incl
   <body name="dist" pos="0 0 0.04"><joint name="j1" axis="0 1 0" range="0 1.5"/>
   <body name="tip" pos="0 0 0.03"/></body></body></mujoco>\n`,
   );
+  // A ROS package.xml beside them is not a description either.
+  const manifest = path.join(OUT, 'package.xml');
+  fs.writeFileSync(manifest, '<?xml version="1.0"?>\n<package format="3"><name>two_part</name></package>\n');
   // The included file first: the description is still the one that includes it.
-  await page.setInputFiles('#robot-hand-files', [part, main]);
+  await page.setInputFiles('#robot-hand-files', [manifest, part, main]);
   await page.waitForFunction(() => window.syngrasp.report().nq === 2);
   const s = await scene(page);
   assert.equal(s.hand.mjcf, 'two_part_hand.xml');

@@ -258,33 +258,36 @@ pub fn robot_benchmarks(
     let import_ms = median_ms(clock, 3, reps.max(1), &mut || {
         n += import(Format::Urdf, text, &opts).map(|h| h.model.nq()).unwrap_or(0);
     });
-    // The visual meshes as the page reads them to draw (its files come by fetch instead).
-    let visual_files: Vec<String> =
-        hand.model.links.iter().flat_map(|l| &l.visual).filter_map(|g| g.mesh.clone()).collect();
+    // The visual meshes as the page reads them to draw, each file once (its files come by
+    // fetch instead).
+    let mut visual_files: Vec<String> = vec![];
+    for f in hand.model.links.iter().flat_map(|l| &l.visual).filter_map(|g| g.mesh.clone()) {
+        if !visual_files.contains(&f) {
+            visual_files.push(f);
+        }
+    }
     let read_visual = |files: &dyn crate::robot::files::FileSource| -> Result<usize> {
         let mut triangles = 0;
         for f in &visual_files {
             let bytes =
                 files.read(f, crate::limits::MAX_MESH_BYTES).map_err(|e| crate::Error::parse(format!("{f}: {e}")))?;
-            let format = f
-                .rsplit('.')
-                .next()
-                .and_then(crate::mesh::MeshFormat::from_name)
-                .unwrap_or(crate::mesh::MeshFormat::Obj);
+            let format = crate::interaction::robot_hands::mesh_format(f)?;
             let raw = crate::mesh::read::read_mesh_to_draw(&bytes, format, f)?;
             triangles += crate::viz::robot::flat_mesh(&raw).positions.len() / 3;
         }
         Ok(triangles)
     };
     let with_visual = match visual {
-        Some(files) if read_visual(files).is_ok() => {
+        Some(files) => {
+            // Run from the repository's root, where `models/hands` is.
+            read_visual(files).map_err(|e| crate::Error::parse(format!("bench --robot reads the visual meshes from the repository's models/hands (run it from the repository's root): {e}")))?;
             let ms = median_ms(clock, 1, reps.clamp(1, 20), &mut || {
                 n += import(Format::Urdf, text, &opts).map(|h| h.model.nq()).unwrap_or(0);
                 n += read_visual(files).unwrap_or(0);
             });
             Some(ms)
         }
-        _ => None,
+        None => None,
     };
     std::hint::black_box(n);
     let tips: Vec<Value> = ["link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip"]

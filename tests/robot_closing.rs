@@ -498,6 +498,25 @@ fn a_ray_picks_a_robot_hands_collision_surface_in_the_links_frame() {
     assert!(((pick.local - Vec3::new(0.0, 0.0, 100.0)).norm() - r).abs() < 1e-9, "{:?}", pick.local);
     assert!(pick_surface(&g, &(c + Vec3::new(0.0, 2.0 * r, 400.0)), &-Vec3::z()).is_none(), "a ray beside the sphere");
     assert!(pick_surface(&g, &c, &Vec3::zeros()).is_none(), "no direction");
+    // A box turned by its geometry's origin (45 degrees about z): the ray meets the turned
+    // face, |x| + |y| = 10 sqrt 2 mm about the box's centre, with that face's normal.
+    let boxed = one_finger_urdf(r).replace(
+        r#"<collision><origin xyz="0 0 0.1"/><geometry><sphere radius="0.01"/></geometry></collision>"#,
+        r#"<collision><origin xyz="0 0 0.1" rpy="0 0 0.7853981633974483"/><geometry><box size="0.02 0.02 0.02"/></geometry></collision>"#,
+    );
+    assert!(boxed.contains("<box"), "the sphere was replaced");
+    let g = Grasp::from_scene(&robot_scene(
+        &boxed,
+        vec![0.0],
+        json!({"shape": "sphere", "center": [0, 300, 0], "size": 5}),
+    ))
+    .unwrap();
+    let pick = pick_surface(&g, &Vec3::new(500.0, 2.0, 100.0), &-Vec3::x()).expect("a hit on the box");
+    let x = 10.0 * 2f64.sqrt() - 2.0;
+    assert!((pick.point - Vec3::new(x, 2.0, 100.0)).norm() < 1e-9, "{:?}", pick.point);
+    assert!((pick.normal - Vec3::new(1.0, 1.0, 0.0).normalize()).norm() < 1e-9, "{:?}", pick.normal);
+    // From inside the box: no hit.
+    assert!(pick_surface(&g, &Vec3::new(0.0, 0.0, 100.0), &-Vec3::x()).is_none(), "the eye inside a shape");
 }
 
 /// A description opened with its files (the page's "Load hand…") keeps its collision
@@ -517,9 +536,12 @@ fn an_opened_description_finds_the_files_opened_with_it() {
     };
     opened::clear();
     assert_eq!(hulls(&inline(&text)), 0, "no files: no hull");
-    opened::open("allegro_hand_right.urdf", &text);
+    // Opened as a folder: the paths from the folder's root, the description in `allegro/`.
+    opened::open("allegro_hand_right.urdf", &text, "allegro/");
     let collision = dir.join("meshes/collision/link_tip.obj");
-    opened::add("meshes/collision/link_tip.obj", std::fs::read(&collision).unwrap());
+    opened::add("allegro/meshes/collision/link_tip.obj", std::fs::read(&collision).unwrap()).unwrap();
+    // A file of the same name elsewhere in the folder: the description's own is found by its path.
+    opened::add("other/meshes/collision/link_tip.obj", b"not a mesh".to_vec()).unwrap();
     let bundled = hulls(&allegro_on(json!({"shape": "sphere"})));
     assert!(bundled >= 4, "the bundled Allegro has its fingertip hulls ({bundled})");
     let scene = inline(&text);

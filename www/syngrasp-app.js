@@ -477,13 +477,14 @@ export class SyngraspApp {
 
   /**
    * Starts the files opened with a description (its collision meshes and MJCF includes,
-   * then added by addHandFile): the scenes that carry that description find them.
+   * then added by addHandFile), which is at baseDir among their paths (a folder's): the
+   * scenes that carry that description find them.
    */
-  openHandFiles(source, text) {
-    this.#call(() => wasm.open_hand_files(source, text));
+  openHandFiles(source, text, baseDir = '') {
+    this.#call(() => wasm.open_hand_files(source, text, baseDir));
   }
 
-  /** Adds a file opened with the description openHandFiles started (path relative to it). */
+  /** Adds a file opened with the description openHandFiles started (its path in the opened folder, or its name). */
   addHandFile(path, bytes) {
     this.#call(() => wasm.add_hand_file(path, bytes));
   }

@@ -19,8 +19,10 @@
 //! (`c > 0`) give the vertices `b / c` of `S`, and whose vertices `p_i` give the faces
 //! `p_i . x = 1` of `S`: the face of `p_i` is the polygon of the vertices of the facets of
 //! `P` about `p_i`, taken in turn about `p_i`'s direction (the face's outward normal) and
-//! cut into a fan of triangles. Only one 3-D hull is built, of the polar points (one per
-//! 6-D facet, a thousand or more, of which the hull keeps tens).
+//! cut into a fan of triangles. One 3-D hull is built, of the polar points (one per 6-D
+//! facet, a thousand or more, of which the hull keeps tens); a fan that does not close into
+//! an outward surface (nearly coplanar polar facets just beyond the merge tolerance) gives
+//! way to the 3-D hull of the section's vertices.
 //!
 //! The 6-D epsilon ball meets a 3-D subspace through its centre in the 3-D ball of the
 //! same radius `epsilon`, so that ball lies inside each section. The worst direction is
@@ -355,8 +357,8 @@ fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOption
     if ph.affine_dim < 3 {
         return Err(Error::numerical(what(), "the section is unbounded (the polar points are flat)"));
     }
-    // The section's vertices: one per polar facet, the coplanar facets of one polar face
-    // (triangulated by the hull) merged into one vertex.
+    // The section's vertices: one per polar facet, those within the merge tolerance (the
+    // coplanar facets of one polar face, as the hull triangulates it) merged into one.
     let mut corner = Vec::with_capacity(ph.offsets.len());
     for (n, d) in ph.planes::<3>() {
         if d.is_nan() || d <= 0.0 {
@@ -415,8 +417,73 @@ fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOption
             normals.push(normal);
         }
     }
-    if triangles.len() < 4 {
-        return Err(Error::numerical(what(), "the section is flat"));
+    let fan = Section { kind, vertices: kept, triangles, normals };
+    if fan.triangles.len() >= 4 && is_closed_and_outward(&fan) {
+        return Ok(fan);
+    }
+    // Nearly coplanar polar facets whose vertices lie just beyond the merge tolerance make
+    // neighbouring faces order them differently (an open or folded fan): the mesh is then
+    // the 3-D hull of the section's vertices, which is closed and outward by construction.
+    hull_mesh(kind, &vertices, opts).map_err(|e| Error::numerical(what(), e))
+}
+
+/// Whether a triangle mesh is a closed, consistently oriented surface of genus 0 whose
+/// triangles face along their normals: every directed edge once and its reverse once,
+/// `V - E + F = 2`, no triangle turned against its face's normal.
+fn is_closed_and_outward(s: &Section) -> bool {
+    let mut edges: HashMap<(u32, u32), u8> = HashMap::with_capacity(3 * s.triangles.len());
+    for t in &s.triangles {
+        if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            return false;
+        }
+        for k in 0..3 {
+            let count = edges.entry((t[k], t[(k + 1) % 3])).or_insert(0);
+            *count += 1;
+            if *count > 1 {
+                return false;
+            }
+        }
+    }
+    if edges.keys().any(|&(a, b)| !edges.contains_key(&(b, a))) {
+        return false;
+    }
+    let euler = s.vertices.len() as i64 - (edges.len() / 2) as i64 + s.triangles.len() as i64;
+    let v = |i: u32| s.vertices[i as usize];
+    euler == 2
+        && s.triangles
+            .iter()
+            .zip(&s.normals)
+            .all(|(t, n)| (v(t[1]) - v(t[0])).cross(&(v(t[2]) - v(t[0]))).dot(n) >= 0.0)
+}
+
+/// The section as the 3-D hull of its vertices (merged, as the fan's).
+fn hull_mesh(kind: SectionKind, vertices: &[Vec3], opts: &SectionOptions) -> std::result::Result<Section, String> {
+    let rows: Vec<Vec<Real>> = vertices.iter().map(|p| vec![p.x, p.y, p.z]).collect();
+    let vh = ConvexHull::new(&rows, 3, opts.hull_tol, opts.seed).map_err(|e| e.to_string())?;
+    if vh.affine_dim < 3 {
+        return Err("the section is flat".into());
+    }
+    // Keep only the vertices on the mesh, renumbered.
+    let mut index = vec![u32::MAX; vertices.len()];
+    let mut kept = Vec::new();
+    let mut triangles = Vec::with_capacity(vh.facets.len());
+    let mut normals = Vec::with_capacity(vh.facets.len());
+    for f in &vh.facets {
+        let mut t = [0u32; 3];
+        for (k, &v) in f.vertices.iter().enumerate() {
+            if index[v] == u32::MAX {
+                index[v] = kept.len() as u32;
+                kept.push(vertices[v]);
+            }
+            t[k] = index[v];
+        }
+        let n = Vec3::new(f.normal[0], f.normal[1], f.normal[2]);
+        let (a, b, c) = (kept[t[0] as usize], kept[t[1] as usize], kept[t[2] as usize]);
+        if (b - a).cross(&(c - a)).dot(&n) < 0.0 {
+            t.swap(1, 2);
+        }
+        triangles.push(t);
+        normals.push(n);
     }
     Ok(Section { kind, vertices: kept, triangles, normals })
 }
@@ -666,5 +733,198 @@ mod tests {
         assert!((q.epsilon_l1 - c.epsilon).abs() <= 1e-9 * c.epsilon);
         assert_eq!(c.torque_scale, 1.0);
         assert_eq!(SectionKind::Forces.label(), "forces (τ = 0)");
+    }
+}
+
+#[cfg(test)]
+mod mesh_properties {
+    use super::*;
+    use crate::rng::SplitMix64;
+    use std::collections::HashMap;
+
+    fn check(s: &Section, hs: &[(Vec3, Real)], tag: &str) -> Vec<String> {
+        let mut bad = vec![];
+        let r = s.radius().max(1e-300);
+        let tol = 1e-7 * r;
+        for (k, t) in s.triangles.iter().enumerate() {
+            let (a, b, c) = (s.vertices[t[0] as usize], s.vertices[t[1] as usize], s.vertices[t[2] as usize]);
+            let n = (b - a).cross(&(c - a));
+            let cen = (a + b + c) / 3.0;
+            if n.dot(&cen) <= 0.0 && n.norm() > 1e-12 * r * r {
+                bad.push(format!("{tag}: triangle {k} inward: n.c = {:e}, |n| = {:e}", n.dot(&cen), n.norm()));
+            }
+            if n.norm() > 1e-12 * r * r && n.normalize().dot(&s.normals[k]) < 0.99 {
+                bad.push(format!("{tag}: triangle {k} normal off its face's: {}", n.normalize().dot(&s.normals[k])));
+            }
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                bad.push(format!("{tag}: triangle {k} degenerate {t:?}"));
+            }
+        }
+        for v in &s.vertices {
+            for (a, d) in hs {
+                let slack = d - a.dot(v);
+                if slack < -tol * a.norm().max(1.0) {
+                    bad.push(format!("{tag}: vertex {v:?} violates a facet by {slack:e}"));
+                    break;
+                }
+            }
+        }
+        let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
+        for t in &s.triangles {
+            for k in 0..3 {
+                *edges.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
+            }
+        }
+        let mut open = 0;
+        let mut dup = 0;
+        for (&(a, b), &n) in &edges {
+            if n != 1 {
+                dup += 1;
+            }
+            if !edges.contains_key(&(b, a)) {
+                open += 1;
+            }
+        }
+        if open > 0 || dup > 0 {
+            bad.push(format!("{tag}: {open} open directed edges, {dup} repeated"));
+        }
+        let mut und = std::collections::HashSet::new();
+        for &(a, b) in edges.keys() {
+            und.insert((a.min(b), a.max(b)));
+        }
+        let chi = s.vertices.len() as i64 - und.len() as i64 + s.triangles.len() as i64;
+        if chi != 2 {
+            bad.push(format!(
+                "{tag}: V-E+F = {chi} (V {}, E {}, F {})",
+                s.vertices.len(),
+                und.len(),
+                s.triangles.len()
+            ));
+        }
+        // Volume from the mesh vs the hull of the vertices.
+        let vol: Real = s
+            .triangles
+            .iter()
+            .map(|t| {
+                let (a, b, c) = (s.vertices[t[0] as usize], s.vertices[t[1] as usize], s.vertices[t[2] as usize]);
+                a.dot(&b.cross(&c)) / 6.0
+            })
+            .sum();
+        let rows: Vec<[Real; 3]> = s.vertices.iter().map(|p| [p.x, p.y, p.z]).collect();
+        if let Ok(h) = hull_summary(&rows, 1e-12, 1, true) {
+            let hv = h.volume;
+            if (vol - hv).abs() > 1e-6 * hv.abs().max(1e-300) {
+                bad.push(format!("{tag}: mesh volume {vol:e} vs hull volume {hv:e}"));
+            }
+        }
+        bad
+    }
+
+    fn run(cs: &[WrenchContact], mu: Real, edges: usize, tag: &str, sopts: &SectionOptions) -> (bool, Vec<String>) {
+        let opts = crate::analysis::wrench_space::WrenchOptions {
+            torque_scale: Some(1.0),
+            cone_edges: edges,
+            ..Default::default()
+        };
+        let w = primitive_wrenches(cs, &Vec3::zeros(), mu, edges, 1.0, 1.0);
+        let hull = hull_summary(&w, opts.hull_tol, opts.seed, false).unwrap();
+        let facets = hull.planes::<6>();
+        match wrench_sections(cs, &Vec3::zeros(), mu, None, &opts, sopts) {
+            Ok(WrenchSections::Closure(c)) => {
+                let mut bad = vec![];
+                for s in [&c.forces, &c.torques] {
+                    let o = s.kind.offset();
+                    let hs: Vec<(Vec3, Real)> =
+                        facets.iter().map(|(n, d)| (Vec3::new(n[o], n[o + 1], n[o + 2]), *d)).collect();
+                    bad.extend(check(s, &hs, &format!("{tag} {:?}", s.kind)));
+                }
+                (true, bad)
+            }
+            Ok(_) => (false, vec![]),
+            Err(e) => (true, vec![format!("{tag}: error {e}")]),
+        }
+    }
+
+    fn unit(rng: &mut SplitMix64) -> Vec3 {
+        loop {
+            let v = Vec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()).map(|t| 2.0 * t - 1.0);
+            if v.norm() > 0.1 && v.norm() < 1.0 {
+                return v.normalize();
+            }
+        }
+    }
+
+    /// Random grasps on a sphere, on a box (parallel normals, exact or perturbed by `noise`:
+    /// nearly coplanar 6-D facets), with a duplicated contact, mirrored: every section is a
+    /// closed outward surface of genus 0 within the 6-D halfspaces, its volume the hull's.
+    fn random_grasps(noise: Real) {
+        let mut rng = SplitMix64::new(2024);
+        let (mut closed, mut all_bad) = (0, vec![]);
+        let sopts = SectionOptions::default();
+        for round in 0..120 {
+            let n = 3 + (rng.next_f64() * 5.0) as usize;
+            let mut cs: Vec<WrenchContact> = (0..n)
+                .map(|_| {
+                    let p = unit(&mut rng);
+                    WrenchContact { point: p, normal: -p }
+                })
+                .collect();
+            // Some rounds: a box (parallel normals), duplicates, symmetric.
+            match round % 5 {
+                1 => {
+                    for c in cs.iter_mut() {
+                        let k = c.point.iamax();
+                        let mut nn = Vec3::zeros();
+                        nn[k] = -c.point[k].signum();
+                        c.normal = nn;
+                        c.point[k] = c.point[k].signum();
+                        c.normal += Vec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()) * noise;
+                        c.normal = c.normal.normalize();
+                    }
+                }
+                2 => {
+                    let d = cs[0];
+                    cs.push(d);
+                }
+                3 => {
+                    let m: Vec<_> = cs.iter().map(|c| WrenchContact { point: -c.point, normal: -c.normal }).collect();
+                    cs.extend(m);
+                }
+                _ => {}
+            }
+            let mu = 0.1 + rng.next_f64() * 0.9;
+            let edges = [4, 6, 8][(rng.next_f64() * 3.0) as usize];
+            let (fc, bad) = run(&cs, mu, edges, &format!("round {round}"), &sopts);
+            closed += fc as usize;
+            all_bad.extend(bad);
+        }
+        // The page's test grasps.
+        let six: Vec<WrenchContact> = (0..6)
+            .map(|i| {
+                let mut p = Vec3::zeros();
+                p[i / 2] = if i % 2 == 0 { 1.0 } else { -1.0 };
+                WrenchContact { point: p, normal: -p }
+            })
+            .collect();
+        for mu in [0.1, 0.3, 0.5, 1.0] {
+            for e in [4, 8, 16] {
+                let (_, bad) = run(&six, mu, e, &format!("six mu {mu} edges {e}"), &sopts);
+                all_bad.extend(bad);
+            }
+        }
+        assert!(closed > 60, "{closed} force-closure rounds");
+        assert!(
+            all_bad.is_empty(),
+            "{} problems (noise {noise}):\n{}",
+            all_bad.len(),
+            all_bad[..all_bad.len().min(20)].join("\n")
+        );
+    }
+
+    #[test]
+    fn sections_of_random_grasps_are_closed_outward_and_within_the_halfspaces() {
+        for noise in [0.0, 1e-12] {
+            random_grasps(noise);
+        }
     }
 }

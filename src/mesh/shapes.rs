@@ -122,8 +122,8 @@ fn parry_shape(shape: &CollisionShape, s: Real, path: &str) -> Result<(Box<dyn P
 
 /// Where the ray `origin + s dir` (world frame, mm; `dir` nonzero) first meets the
 /// surface of `shape` posed at `world_from_shape` (rigid), for `0 <= s <= max_s` in units
-/// of `|dir|`: `(s, the point, the shape's outward unit normal there)`. A ray that starts
-/// inside the shape hits it at `s = 0`. `None` when it misses; errors name `path` (a
+/// of `|dir|`: `(s, the point, the shape's outward unit normal there)`. `None` when it
+/// misses or starts inside the shape; errors name `path` (a
 /// shape that cannot be built, such as a flat convex mesh).
 pub fn ray_hit(
     shape: &CollisionShape,
@@ -140,7 +140,8 @@ pub fn ray_hit(
     let (parry, turn) = parry_shape(shape, 1.0, path)?;
     let pose = Pose::from_parts(to_p(&translation(world_from_shape)), quat(&(rotation(world_from_shape) * turn)));
     let ray = parry3d_f64::query::Ray::new(to_p(origin), to_p(dir));
-    Ok(parry.cast_ray_and_get_normal(&pose, &ray, max_s, true).map(|hit| {
+    // Solid: a ray from inside a shape meets it at s = 0, with no normal; that is no hit.
+    Ok(parry.cast_ray_and_get_normal(&pose, &ray, max_s, true).filter(|hit| hit.time_of_impact > 0.0).map(|hit| {
         let s = hit.time_of_impact;
         (s, origin + dir * s, from_p(hit.normal))
     }))

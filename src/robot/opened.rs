@@ -19,8 +19,16 @@ use std::sync::Arc;
 struct Opened {
     source: String,
     text: String,
+    /// The description's directory among the opened files' paths (`""`: they are bare
+    /// names).
+    base_dir: String,
     files: Arc<MemoryFiles>,
+    bytes: usize,
 }
+
+/// The bytes of all the kept files together: a file beyond it is refused (the import then
+/// names it as missing), since the page's memory never shrinks.
+pub const MAX_KEPT_BYTES: usize = 256 << 20;
 
 /// How many descriptions' files are kept (the most recently opened).
 pub const KEPT: usize = 4;
@@ -31,25 +39,48 @@ thread_local! {
 }
 
 /// Starts the files opened with the description `text` named `source` (the name the
-/// scene's `hand.urdf` / `hand.mjcf` gives): [`add`] adds to them. Files opened before
-/// with the same description are replaced; of the others, the last [`KEPT`]` - 1` stay.
-pub fn open(source: &str, text: &str) {
+/// scene's `hand.urdf` / `hand.mjcf` gives), which is at `base_dir` among the files'
+/// paths: [`add`] adds to them. Files opened before with the same description are
+/// replaced; of the others, the last [`KEPT`]` - 1` stay.
+pub fn open(source: &str, text: &str, base_dir: &str) {
     OPENED.with(|o| {
         let mut kept = o.borrow_mut();
         kept.retain(|d| !(d.source == source && d.text == text));
-        kept.insert(0, Opened { source: source.into(), text: text.into(), files: Arc::default() });
+        let opened = Opened {
+            source: source.into(),
+            text: text.into(),
+            base_dir: base_dir.trim_end_matches('/').into(),
+            files: Arc::default(),
+            bytes: 0,
+        };
+        kept.insert(0, opened);
         kept.truncate(KEPT);
     });
 }
 
-/// Adds a file opened with the description [`open`] started last, by its path relative
-/// to the description's directory (or its bare name); ignored when none was started.
-pub fn add(path: &str, bytes: impl Into<Vec<u8>>) {
+/// Adds a file opened with the description [`open`] started last, by its path among the
+/// opened files (the folder's, or its bare name); ignored when none was started. Older
+/// descriptions' files make room first; beyond [`MAX_KEPT_BYTES`] the file is refused.
+pub fn add(path: &str, bytes: impl Into<Vec<u8>>) -> Result<(), String> {
+    let bytes = bytes.into();
     OPENED.with(|o| {
-        if let Some(opened) = o.borrow_mut().first_mut() {
+        let mut kept = o.borrow_mut();
+        let total = |k: &[Opened]| k.iter().map(|d| d.bytes).sum::<usize>();
+        while kept.len() > 1 && total(&kept) + bytes.len() > MAX_KEPT_BYTES {
+            kept.pop();
+        }
+        if total(&kept) + bytes.len() > MAX_KEPT_BYTES {
+            return Err(format!(
+                "{path}: the files opened with the hand would exceed {} MiB; it is left out",
+                MAX_KEPT_BYTES >> 20
+            ));
+        }
+        if let Some(opened) = kept.first_mut() {
+            opened.bytes += bytes.len();
             Arc::make_mut(&mut opened.files).insert(path, bytes);
         }
-    });
+        Ok(())
+    })
 }
 
 /// Forgets every opened file.
@@ -57,9 +88,13 @@ pub fn clear() {
     OPENED.with(|o| o.borrow_mut().clear());
 }
 
-/// The files opened with the description `text` named `source`, if they are kept.
-pub fn files_for(source: &str, text: &str) -> Option<Arc<MemoryFiles>> {
-    OPENED.with(|o| o.borrow().iter().find(|d| d.source == source && d.text == text).map(|d| d.files.clone()))
+/// The files opened with the description `text` named `source`, if they are kept, and
+/// the description's directory among their paths.
+pub fn files_for(source: &str, text: &str) -> Option<(Arc<MemoryFiles>, String)> {
+    OPENED.with(|o| {
+        let kept = o.borrow();
+        kept.iter().find(|d| d.source == source && d.text == text).map(|d| (d.files.clone(), d.base_dir.clone()))
+    })
 }
 
 #[cfg(test)]
@@ -71,24 +106,34 @@ mod tests {
     fn the_files_belong_to_one_description_by_name_and_text() {
         clear();
         assert!(files_for("a.urdf", "<robot/>").is_none());
-        add("ignored.stl", b"x".to_vec());
-        open("a.urdf", "<robot/>");
-        add("meshes/tip.stl", b"solid".to_vec());
-        let files = files_for("a.urdf", "<robot/>").expect("the files of a.urdf");
-        assert!(files.exists("meshes/tip.stl") && files.exists("tip.stl"));
+        add("ignored.stl", b"x".to_vec()).unwrap();
+        open("a.urdf", "<robot/>", "hand/urdf/");
+        add("hand/meshes/tip.stl", b"solid".to_vec()).unwrap();
+        let (files, dir) = files_for("a.urdf", "<robot/>").expect("the files of a.urdf");
+        assert_eq!(dir, "hand/urdf");
+        assert!(files.exists("hand/meshes/tip.stl") && files.exists("tip.stl"));
         assert!(!files.exists("ignored.stl"), "a file added before any description is not kept");
         assert!(files_for("a.urdf", "<robot name='other'/>").is_none(), "another text");
         assert!(files_for("b.urdf", "<robot/>").is_none(), "another name");
-        open("b.urdf", "<robot/>");
-        assert!(!files_for("b.urdf", "<robot/>").unwrap().exists("tip.stl"));
-        assert!(files_for("a.urdf", "<robot/>").unwrap().exists("tip.stl"), "kept beside the newer one");
+        open("b.urdf", "<robot/>", "");
+        assert!(!files_for("b.urdf", "<robot/>").unwrap().0.exists("tip.stl"));
+        assert!(files_for("a.urdf", "<robot/>").unwrap().0.exists("tip.stl"), "kept beside the newer one");
         for k in 0..KEPT - 1 {
-            open(&format!("c{k}.urdf"), "<robot/>");
+            open(&format!("c{k}.urdf"), "<robot/>", "");
         }
         assert!(files_for("a.urdf", "<robot/>").is_none(), "the oldest goes");
         assert!(files_for("b.urdf", "<robot/>").is_some());
-        open("b.urdf", "<robot/>");
+        open("b.urdf", "<robot/>", "");
         assert_eq!(OPENED.with(|o| o.borrow().len()), KEPT, "opened again: replaced, not added");
+        // Beyond the bytes kept, the older descriptions' files go first, then a file is refused.
+        add("big.stl", vec![0u8; MAX_KEPT_BYTES - 10]).unwrap();
+        open("d.urdf", "<robot/>", "");
+        add("more.stl", vec![0u8; 11]).unwrap();
+        assert_eq!(OPENED.with(|o| o.borrow().len()), 1, "the older descriptions made room");
+        assert!(files_for("b.urdf", "<robot/>").is_none());
+        let e = add("huge.stl", vec![0u8; MAX_KEPT_BYTES]).unwrap_err();
+        assert!(e.contains("huge.stl") && e.contains("MiB"), "{e}");
+        assert!(files_for("d.urdf", "<robot/>").unwrap().0.exists("more.stl"), "what was kept stays");
         clear();
         assert!(files_for("b.urdf", "<robot/>").is_none());
     }

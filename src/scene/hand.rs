@@ -139,8 +139,9 @@ fn parse_robot_spec(obj: &Map<String, Value>) -> Result<RobotHandSpec> {
     if let Some(t) = &text {
         // The files opened with this description (the page's "Load hand…"), if any.
         let opened = path.as_deref().and_then(|p| crate::robot::opened::files_for(p, t));
-        let files = opened.as_deref().map(|f| f as &dyn crate::robot::files::FileSource);
-        spec.import_text(t, &file, "", files)?;
+        let files = opened.as_ref().map(|(f, _)| &**f as &dyn crate::robot::files::FileSource);
+        let dir = opened.as_ref().map_or("", |(_, d)| d.as_str());
+        spec.import_text(t, &file, dir, files)?;
     } else if let Some((_, f, full, t)) = path.as_deref().and_then(crate::robot::bundled_by_path) {
         if f != format {
             return Err(Error::field(

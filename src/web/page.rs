@@ -80,17 +80,18 @@ pub fn mesh_object(file: &str, bytes: &[u8], scene_json: &str) -> Result<String,
 }
 
 /// Starts the files opened with the robot description `text` named `source` (what
-/// `opened_hand_scene` is given): its collision meshes and MJCF includes, added by
-/// [`add_hand_file`] before the scene is loaded, are found by every parse of a scene that
-/// carries that description (`robot::opened`).
+/// `opened_hand_scene` is given), which is at `base_dir` among their paths (a folder's
+/// relative paths; `""` for files opened by name): its collision meshes and MJCF includes,
+/// added by [`add_hand_file`] before the scene is loaded, are found by every parse of a
+/// scene that carries that description (`robot::opened`).
 #[wasm_bindgen]
-pub fn open_hand_files(source: &str, text: &str) {
-    crate::robot::opened::open(source, text);
+pub fn open_hand_files(source: &str, text: &str, base_dir: &str) {
+    crate::robot::opened::open(source, text, base_dir);
 }
 
-/// Adds a file opened with the description [`open_hand_files`] started, by its path
-/// relative to the description's directory (or its name). A file over the mesh size limit
-/// is refused, naming it.
+/// Adds a file opened with the description [`open_hand_files`] started, by its path among
+/// the opened files (or its name). A file over the mesh size limit, or beyond the bytes
+/// the page keeps of opened files, is refused, naming it.
 #[wasm_bindgen]
 pub fn add_hand_file(path: &str, bytes: &[u8]) -> Result<(), JsError> {
     if bytes.len() > crate::limits::MAX_MESH_BYTES {
@@ -100,8 +101,7 @@ pub fn add_hand_file(path: &str, bytes: &[u8]) -> Result<(), JsError> {
             crate::limits::MAX_MESH_BYTES
         )));
     }
-    crate::robot::opened::add(path, bytes);
-    Ok(())
+    crate::robot::opened::add(path, bytes).map_err(|e| JsError::new(&e))
 }
 
 /// The size limits of what the page fetches or opens for a robot hand, as JSON

@@ -103,44 +103,65 @@ export function createRobotHands(app, { onError }) {
     ),
   );
 
+  /** The texts of the opened files that are URDF or MJCF documents (by their root element). */
+  async function descriptionsOf(list) {
+    const out = [];
+    for (const f of list) {
+      if (!DESCRIPTION_EXTENSIONS.test(f.name) || f.size > limits.description_bytes) continue;
+      const text = await f.text();
+      const head = text.slice(0, 4096);
+      if (/<robot[\s>]/.test(head) || /<mujoco[\s>]/.test(head)) out.push({ file: f, text });
+    }
+    return out;
+  }
+
   /**
-   * The description among opened files: the URDF or MJCF that no other one includes (an
-   * MJCF's <include file>), else the first.
+   * The description among opened files: of the URDF and MJCF documents (a ROS package's
+   * package.xml and other XML files are not), the one no other includes (an MJCF's
+   * <include file>), a .urdf first.
    */
-  async function descriptionOf(list) {
-    const descs = list.filter((f) => DESCRIPTION_EXTENSIONS.test(f.name));
-    if (descs.length <= 1) return descs[0] ?? null;
-    const texts = await Promise.all(descs.map((f) => (f.size <= limits.description_bytes ? f.text() : '')));
+  function descriptionOf(docs) {
     const included = new Set();
-    for (const t of texts)
-      for (const m of t.matchAll(/<include\s[^>]*file\s*=\s*["']([^"']+)["']/g)) included.add(baseName(m[1]));
-    return descs.find((f) => !included.has(f.name)) ?? descs[0];
+    for (const { text } of docs)
+      for (const m of text.matchAll(/<include\s[^>]*file\s*=\s*["']([^"']+)["']/g)) included.add(baseName(m[1]));
+    const roots = docs.filter((d) => !included.has(d.file.name));
+    return roots.find((d) => /\.urdf$/i.test(d.file.name)) ?? roots[0] ?? docs[0] ?? null;
   }
 
   /**
    * Opens a description with its files (from an input), keeping the scene on an error.
-   * The engine is given the other files first (collision meshes, MJCF includes; a file
-   * over the size limit is left out, and the import names it as missing).
+   * The engine is given first the other files a description names (collision meshes, MJCF
+   * includes; visual meshes too, which it only looks for), by their paths in the opened
+   * folder; a file over the size limit is left out, and the import names it as missing.
    */
   async function openFiles(files) {
     const list = [...files];
-    const desc = await descriptionOf(list);
-    if (!desc) throw new Error(`no URDF or MJCF among ${list.map((f) => f.name).join(', ') || 'the files'}`);
-    if (desc.size > limits.description_bytes)
-      throw new Error(`${desc.name} is ${desc.size} bytes, at most ${limits.description_bytes} allowed`);
-    const text = await desc.text();
-    const descPath = pathOf(desc);
-    const dir = dirOf(descPath);
-    app.openHandFiles(desc.name, text);
-    for (const f of list) {
-      if (f === desc || f.size > limits.mesh_bytes) continue;
-      if (!MESH_EXTENSIONS.test(f.name) && !DESCRIPTION_EXTENSIONS.test(f.name)) continue;
-      const p = pathOf(f);
-      app.addHandFile(dir && p.startsWith(dir) ? p.slice(dir.length) : p, new Uint8Array(await f.arrayBuffer()));
+    const tooBig = list.find((f) => DESCRIPTION_EXTENSIONS.test(f.name) && f.size > limits.description_bytes);
+    const docs = await descriptionsOf(list);
+    const desc = descriptionOf(docs);
+    if (!desc) {
+      if (tooBig)
+        throw new Error(`${tooBig.name} is ${tooBig.size} bytes, at most ${limits.description_bytes} allowed`);
+      throw new Error(`no URDF or MJCF among ${list.map((f) => f.name).join(', ') || 'the files'}`);
     }
-    const scene = app.openedHandScene(desc.name, text);
-    opened = { source: desc.name, descPath, files: list.filter((f) => MESH_EXTENSIONS.test(f.name)) };
+    const { file, text } = desc;
+    const descPath = pathOf(file);
+    const named = (f) => docs.some((d) => d.text.includes(f.name));
+    app.openHandFiles(file.name, text, dirOf(descPath));
+    const skipped = [];
+    for (const f of list) {
+      if (f === file || f.size > limits.mesh_bytes || !named(f)) continue;
+      if (!MESH_EXTENSIONS.test(f.name) && !DESCRIPTION_EXTENSIONS.test(f.name)) continue;
+      try {
+        app.addHandFile(pathOf(f), new Uint8Array(await f.arrayBuffer()));
+      } catch (e) {
+        skipped.push(e.message);
+      }
+    }
+    const scene = app.openedHandScene(file.name, text);
+    opened = { source: file.name, descPath, files: list.filter((f) => MESH_EXTENSIONS.test(f.name)) };
     app.load(scene);
+    if (skipped.length) onError(new Error(`Some files were left out: ${skipped.join('; ')}`));
   }
 
   function handInput(id, extra) {

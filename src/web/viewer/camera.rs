@@ -13,32 +13,34 @@ impl Viewer {
     }
 
     /// What is under pixel `(x, y)` of the last frame (drawing-buffer pixels from the
-    /// top-left), as JSON: on a robot hand with collision geometry, the point of its
-    /// surface the ray hits first, `{"link_name", "point", "world", "normal"}` (`point` in
-    /// the link's frame, as a contact `{"link", "point"}` takes it); otherwise the link
-    /// whose drawn cylinder the ray passes, `{"finger", "link", "alpha", "point"}`; or
-    /// `"null"`. `session` is the one shown.
+    /// top-left), as JSON: the nearer along the ray of the point of a robot hand's
+    /// collision surface it hits, `{"link_name", "point", "world", "normal"}` (`point` in
+    /// the link's frame, as a contact `{"link", "point"}` takes it), and the link whose
+    /// drawn cylinder it passes, `{"finger", "link", "alpha", "point"}` (a link without
+    /// collision geometry); or `"null"`. `session` is the one shown.
     pub fn pick(&self, session: &Session, x: f64, y: f64) -> String {
         let Some(view) = self.view else { return "null".into() };
         let (o, d) = view.ray(x, y, f64::from(self.width), f64::from(self.height));
         let g = &session.report.grasp;
-        if let Some(p) = viz::pick_surface(g, &o, &d) {
-            let name = g.model.links.get(p.link).map_or("", |l| l.name.as_str());
-            return json_text(&PickedSurface {
-                link_name: name,
-                point: [p.local.x, p.local.y, p.local.z],
-                world: [p.point.x, p.point.y, p.point.z],
-                normal: [p.normal.x, p.normal.y, p.normal.z],
-            });
-        }
-        match viz::pick_link(&self.lines, &o, &d, PICK_TOLERANCE) {
-            Some(p) => json_text(&PickedLink {
+        let line = viz::pick_link(&self.lines, &o, &d, PICK_TOLERANCE);
+        let surface = viz::pick_surface(g, &o, &d).filter(|p| line.as_ref().is_none_or(|l| p.depth <= l.depth));
+        match (surface, line) {
+            (Some(p), _) => {
+                let name = g.model.links.get(p.link).map_or("", |l| l.name.as_str());
+                json_text(&PickedSurface {
+                    link_name: name,
+                    point: [p.local.x, p.local.y, p.local.z],
+                    world: [p.point.x, p.point.y, p.point.z],
+                    normal: [p.normal.x, p.normal.y, p.normal.z],
+                })
+            }
+            (_, Some(p)) => json_text(&PickedLink {
                 alpha: p.alpha,
                 finger: p.id.finger,
                 link: p.id.link,
                 point: [p.point.x, p.point.y, p.point.z],
             }),
-            None => "null".into(),
+            (None, None) => "null".into(),
         }
     }
 
