@@ -517,6 +517,17 @@ fn a_ray_picks_a_robot_hands_collision_surface_in_the_links_frame() {
     assert!((pick.normal - Vec3::new(1.0, 1.0, 0.0).normalize()).norm() < 1e-9, "{:?}", pick.normal);
     // From inside the box: no hit.
     assert!(pick_surface(&g, &Vec3::new(0.0, 0.0, 100.0), &-Vec3::x()).is_none(), "the eye inside a shape");
+    // A click picks the box; the drawn object in front of it hides it, one behind does not.
+    use syngrasp::viz::{link_lines, pick as pick_at, Picked};
+    let (eye, ray) = (Vec3::new(500.0, 2.0, 100.0), -Vec3::x());
+    let lines = link_lines(&g);
+    let at = |x: f64| sphere(Vec3::new(x, 2.0, 100.0), 20.0);
+    assert!(matches!(pick_at(&g, &lines, &eye, &ray, 2.5, None), Some(Picked::Surface(_))));
+    assert_eq!(pick_at(&g, &lines, &eye, &ray, 2.5, Some(&at(300.0))), None, "the object in front");
+    match pick_at(&g, &lines, &eye, &ray, 2.5, Some(&at(-300.0))) {
+        Some(Picked::Surface(p)) => assert!((p.point - Vec3::new(x, 2.0, 100.0)).norm() < 1e-9),
+        other => panic!("the object behind the hand hides nothing: {other:?}"),
+    }
 }
 
 /// A description opened with its files (the page's "Load hand…") keeps its collision

@@ -24,7 +24,7 @@ use super::{
 };
 use crate::limits;
 use crate::math::{homogeneous, Mat3, Mat4, Real, Vec3};
-use defaults::{Resolved, MAIN, ORIENTATIONS};
+use defaults::{own_orientation, Resolved, MAIN};
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -655,17 +655,6 @@ impl<'a> Reader<'a> {
         self.couplings = Some(out);
         Ok(())
     }
-}
-
-/// The orientation attribute an element gives itself, if any; two are an error (MuJoCo's
-/// parser refuses them whatever else the element says).
-fn own_orientation<'n>(n: Node<'n, '_>, what: &str) -> R<Option<(&'static str, &'n str)>> {
-    let own: Vec<(&str, &str)> = ORIENTATIONS.into_iter().filter_map(|k| n.attribute(k).map(|v| (k, v))).collect();
-    if own.len() > 1 {
-        let names: Vec<&str> = own.iter().map(|(k, _)| *k).collect();
-        return Err(format!("{what}: orientation given twice ({}); MuJoCo allows one", names.join(", ")));
-    }
-    Ok(own.first().copied())
 }
 
 /// Euler angles (rad) in MuJoCo's `eulerseq` convention: for each of the three axes in

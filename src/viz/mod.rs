@@ -34,7 +34,7 @@ pub use drawables::{
     Arrow, Ball, Cone, Ellipsoid, EllipsoidAxes, Geometry, Layers, LinkId, Role, Segment,
 };
 pub use palm::{framing_points, hand_palm, palm_mesh, palm_polygon, Palm, PalmOptions};
-pub use picking::{link_lines, pick_link, pick_surface, ray_segment, LinkLine, Pick, SurfacePick};
+pub use picking::{link_lines, pick, pick_link, pick_surface, ray_segment, LinkLine, Pick, Picked, SurfacePick};
 
 use crate::grasp::Grasp;
 use crate::kinematics::HandModel;

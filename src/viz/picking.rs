@@ -147,6 +147,38 @@ pub fn pick_surface(g: &Grasp, origin: &Vec3, dir: &Vec3) -> Option<SurfacePick>
     best
 }
 
+/// What a click picks: a point of a robot hand's collision surface or a drawn link.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Picked {
+    Surface(SurfacePick),
+    Link(Pick),
+}
+
+/// What the ray `origin + s dir` picks: the nearer of the hand's collision surface
+/// ([`pick_surface`]) and the drawn links ([`pick_link`] within `tolerance` radii), or
+/// `None`, also where `object` (the drawn object, if any) is in front of both.
+pub fn pick(
+    g: &Grasp,
+    lines: &[LinkLine],
+    origin: &Vec3,
+    dir: &Vec3,
+    tolerance: f64,
+    object: Option<&crate::scene::Solid>,
+) -> Option<Picked> {
+    let unit = dir.try_normalize(0.0)?;
+    // Depths are along the unit ray for all three.
+    let front = object.and_then(|s| crate::objects::ray_hit(s, origin, &unit)).map(|(s, _)| s);
+    let visible = |depth: f64| front.is_none_or(|s| depth <= s);
+    let line = pick_link(lines, origin, &unit, tolerance).filter(|l| visible(l.depth));
+    let surface = pick_surface(g, origin, &unit).filter(|p| visible(p.depth));
+    match (surface, line) {
+        (Some(p), Some(l)) if l.depth < p.depth => Some(Picked::Link(l)),
+        (Some(p), _) => Some(Picked::Surface(p)),
+        (None, Some(l)) => Some(Picked::Link(l)),
+        (None, None) => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -34,6 +34,17 @@ pub const MAIN: &str = "main";
 /// (MuJoCo: "multiple orientation specifiers are not allowed").
 pub const ORIENTATIONS: [&str; 5] = ["quat", "axisangle", "euler", "xyaxes", "zaxis"];
 
+/// The orientation attribute an element gives itself, if any; two are an error (MuJoCo's
+/// parser refuses them whatever else the element says).
+pub fn own_orientation<'n>(n: Node<'n, '_>, what: &str) -> Result<Option<(&'static str, &'n str)>, String> {
+    let own: Vec<(&str, &str)> = ORIENTATIONS.into_iter().filter_map(|k| n.attribute(k).map(|v| (k, v))).collect();
+    if own.len() > 1 {
+        let names: Vec<&str> = own.iter().map(|(k, _)| *k).collect();
+        return Err(format!("{what}: orientation given twice ({}); MuJoCo allows one", names.join(", ")));
+    }
+    Ok(own.first().copied())
+}
+
 /// The elements whose defaults can hold an orientation.
 const ORIENTED: [&str; 3] = ["geom", "site", "camera"];
 
@@ -66,14 +77,7 @@ impl Defaults {
         for e in n.children().filter(|e| e.is_element() && !e.has_tag_name("default")) {
             let tag = e.tag_name().name();
             if ORIENTED.contains(&tag) {
-                let given: Vec<&str> = ORIENTATIONS.into_iter().filter(|k| e.attribute(*k).is_some()).collect();
-                if given.len() > 1 {
-                    return Err(format!(
-                        "{}: <{tag}> of default class '{name}': orientation given twice ({}); MuJoCo allows one",
-                        at(e),
-                        given.join(", ")
-                    ));
-                }
+                own_orientation(e, &format!("{}: <{tag}> of default class '{name}'", at(e)))?;
             }
             let attrs = class.elements.entry(tag.to_string()).or_default();
             for a in e.attributes() {

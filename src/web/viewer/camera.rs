@@ -17,15 +17,15 @@ impl Viewer {
     /// collision surface it hits, `{"link_name", "point", "world", "normal"}` (`point` in
     /// the link's frame, as a contact `{"link", "point"}` takes it), and the link whose
     /// drawn cylinder it passes, `{"finger", "link", "alpha", "point"}` (a link without
-    /// collision geometry); or `"null"`. `session` is the one shown.
+    /// collision geometry); or `"null"`, also where the drawn object is in front. `session`
+    /// is the one shown.
     pub fn pick(&self, session: &Session, x: f64, y: f64) -> String {
         let Some(view) = self.view else { return "null".into() };
         let (o, d) = view.ray(x, y, f64::from(self.width), f64::from(self.height));
         let g = &session.report.grasp;
-        let line = viz::pick_link(&self.lines, &o, &d, PICK_TOLERANCE);
-        let surface = viz::pick_surface(g, &o, &d).filter(|p| line.as_ref().is_none_or(|l| p.depth <= l.depth));
-        match (surface, line) {
-            (Some(p), _) => {
+        let object = g.solid.as_ref().filter(|_| self.show_object);
+        match viz::pick(g, &self.lines, &o, &d, PICK_TOLERANCE, object) {
+            Some(viz::Picked::Surface(p)) => {
                 let name = g.model.links.get(p.link).map_or("", |l| l.name.as_str());
                 json_text(&PickedSurface {
                     link_name: name,
@@ -34,13 +34,13 @@ impl Viewer {
                     normal: [p.normal.x, p.normal.y, p.normal.z],
                 })
             }
-            (_, Some(p)) => json_text(&PickedLink {
+            Some(viz::Picked::Link(p)) => json_text(&PickedLink {
                 alpha: p.alpha,
                 finger: p.id.finger,
                 link: p.id.link,
                 point: [p.point.x, p.point.y, p.point.z],
             }),
-            (None, None) => "null".into(),
+            None => "null".into(),
         }
     }
 
