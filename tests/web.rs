@@ -428,12 +428,12 @@ fn picking_a_link_finds_the_link_under_the_pixel() {
     let px = json(&viewer.project(mid[0], mid[1], mid[2]));
     let (x, y) = (px[0].as_f64().unwrap(), px[1].as_f64().unwrap());
     assert!((0.0..W as f64).contains(&x) && (0.0..H as f64).contains(&y), "on screen: {px}");
-    let pick = json(&viewer.pick(x, y));
+    let pick = json(&viewer.pick(&s, x, y));
     assert_eq!((pick["finger"].as_u64(), pick["link"].as_u64()), (Some(1), Some(3)), "pick {pick}");
     let alpha = pick["alpha"].as_f64().unwrap();
     assert!((alpha - 0.5).abs() < 0.1, "alpha {alpha}");
     // Far from the hand: nothing.
-    assert_eq!(viewer.pick(1.0, 1.0), "null");
+    assert_eq!(viewer.pick(&s, 1.0, 1.0), "null");
     // The picked place becomes a contact.
     s.add_contact(&format!(r#"{{"finger": 1, "link": 3, "alpha": {alpha}}}"#)).map_err(message).unwrap();
     assert_eq!(json(&s.report_json())["nc"], 6);
