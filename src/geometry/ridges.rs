@@ -65,6 +65,19 @@ pub fn pack_ids(bits: u32, parts: &[&[u32]]) -> u64 {
     key
 }
 
+/// [`pack_ids`] of `ids` without the one at `skip`: the key of the ridge of a facet
+/// opposite one of its vertices (the hull's linking, done for every new facet's ridges).
+#[inline]
+pub fn pack_ids_but(bits: u32, ids: &[u32], skip: usize) -> u64 {
+    let mut key = 0u64;
+    for (j, &w) in ids.iter().enumerate() {
+        if j != skip {
+            key = (key << bits) | w as u64;
+        }
+    }
+    key
+}
+
 #[derive(Clone, Copy, Default)]
 struct Entry<Key> {
     stamp: u32,
@@ -160,6 +173,16 @@ impl<Key: RidgeKey> RidgeTable<Key> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_ridge_key_without_one_id_is_the_key_of_the_others() {
+        let ids = [3u32, 17, 40, 41, 1000];
+        for skip in 0..ids.len() {
+            let rest: Vec<u32> = ids.iter().enumerate().filter(|&(j, _)| j != skip).map(|(_, &w)| w).collect();
+            assert_eq!(pack_ids_but(16, &ids, skip), pack_ids(16, &[&rest]), "skip {skip}");
+        }
+        assert_ne!(pack_ids_but(16, &ids, 0), pack_ids_but(16, &ids, 1));
+    }
 
     #[test]
     fn each_key_meets_its_first_offer_once_and_a_third_offer_is_refused() {

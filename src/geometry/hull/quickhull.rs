@@ -10,7 +10,7 @@
 use super::facet::{hyperplane, Pt, NONE};
 use super::{dot, HullError, MAX_HULL_DIM};
 use crate::geometry::kept::{with_kept, KeptSlot};
-use crate::geometry::ridges::{packed_bits, RidgeKey, RidgeTable, NO_VERTEX};
+use crate::geometry::ridges::{pack_ids_but, packed_bits, RidgeKey, RidgeTable, NO_VERTEX};
 use crate::math::Real;
 
 const M: usize = MAX_HULL_DIM;
@@ -352,15 +352,7 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         }
         // Link the new facets among themselves through their ridges containing p.
         match bits {
-            Some(bits) => link_cone::<D, u64>(fs, new_ids, p as u32, packed, |rest, k| {
-                let mut key = 0u64;
-                for (j, &w) in rest.iter().enumerate() {
-                    if j != k {
-                        key = (key << bits) | w as u64;
-                    }
-                }
-                key
-            })?,
+            Some(bits) => link_cone::<D, u64>(fs, new_ids, p as u32, packed, |rest, k| pack_ids_but(bits, rest, k))?,
             None => link_cone::<D, [u32; M - 2]>(fs, new_ids, p as u32, ridges, |rest, k| {
                 let mut key = [NO_VERTEX; M - 2];
                 key[..k].copy_from_slice(&rest[..k]);
