@@ -36,3 +36,12 @@ pub(super) fn has_avx512() -> bool {
     static AVX512: OnceLock<bool> = OnceLock::new();
     *AVX512.get_or_init(|| std::arch::is_x86_feature_detected!("avx512f"))
 }
+
+/// Whether the CPU has AVX2 (checked once), for loops that gain from four lanes without
+/// changing how any product is rounded.
+#[cfg(target_arch = "x86_64")]
+pub(crate) fn has_avx2() -> bool {
+    use std::sync::OnceLock;
+    static AVX2: OnceLock<bool> = OnceLock::new();
+    *AVX2.get_or_init(|| std::arch::is_x86_feature_detected!("avx2"))
+}

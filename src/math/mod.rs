@@ -36,6 +36,8 @@ mod subspace;
 mod testing;
 
 pub use cholesky::{Cholesky, Spd};
+#[cfg(target_arch = "x86_64")]
+pub(crate) use isa::has_avx2;
 pub use products::{blocked_matmul_rows, gram, gram_of_rows, matmul};
 pub use rotation::{euler_deg_from_rotation, rot_x, rot_y, rot_z, rotation_from_euler_deg};
 pub use singular_values::{singular_values_from_gram, singular_values_jacobi, GRAM_SVD_MAX_CONDITION};

@@ -2,7 +2,7 @@
 //! enough, else by the expanding polytope on the sum's support function, or bracketed by
 //! the L1 epsilon and a sampled support function (the hull method).
 
-use super::support::{dot6, min_support, nearest_normals};
+use super::support::{min_support, nearest_normals, LinfSupport};
 use super::{search_options, EpsilonMethod, LinfEpsilon, LinfMethod, WrenchOptions};
 use crate::analysis::epsilon_search;
 use crate::error::Result;
@@ -79,9 +79,8 @@ pub(super) fn linf_epsilon(
             method: LinfMethod::SupportSearch,
         });
     }
-    let h = |u: &[Real; 6]| -> Real {
-        (0..nc).map(|i| w[i * k..(i + 1) * k].iter().map(|x| dot6(u, x)).fold(0.0, Real::max)).sum()
-    };
+    let support = LinfSupport::new(&w[..nc * k], k);
+    let h = |u: &[Real; 6]| support.at(u);
     let seeds = nearest_normals(l1_normals, opts.support_seeds);
     let upper = min_support(&h, &seeds, opts.support_samples, opts.support_refine, opts.seed).min(nc as Real * eps1);
     warnings.push(format!(

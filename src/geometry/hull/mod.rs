@@ -158,6 +158,24 @@ fn construct(
 /// The volume of a built hull in dimension `D`: the sum over facets of the simplices
 /// spanned by the facet and the interior point.
 fn volume_of<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
+    #[cfg(target_arch = "x86_64")]
+    if crate::math::has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked above).
+        return unsafe { volume_avx2::<D>(pts, b) };
+    }
+    volume_portable::<D>(pts, b)
+}
+
+/// [`volume_of`] compiled for AVX2 (a row of the elimination in one or two registers; no
+/// FMA, so the volume is rounded as in the portable loop).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn volume_avx2<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
+    volume_portable::<D>(pts, b)
+}
+
+#[inline(always)]
+fn volume_portable<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
     if b.affine_dim < D {
         return 0.0;
     }
@@ -172,9 +190,47 @@ fn volume_of<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
                 row[k] = p[k] - c[k];
             }
         }
-        total += lu_det(&mut m).abs();
+        total += abs_det(&mut m);
     }
     total / fact
+}
+
+/// `|det m|` (`m` destroyed) by [`lu_det`]'s elimination, with the same pivots and the
+/// same products, but the rows left where they are (a row taken as pivot is marked, not
+/// moved): the swaps only decide the sign, which a volume does not need.
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn abs_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
+    let mut used = [false; D];
+    let mut prod = 1.0;
+    for col in 0..D {
+        let mut piv = D;
+        let mut largest = -1.0;
+        for (r, row) in m.iter().enumerate() {
+            if !used[r] && row[col].abs() > largest {
+                largest = row[col].abs();
+                piv = r;
+            }
+        }
+        let p = m[piv][col];
+        if p == 0.0 {
+            return 0.0;
+        }
+        used[piv] = true;
+        prod *= p;
+        let pr = m[piv];
+        for (r, row) in m.iter_mut().enumerate() {
+            if !used[r] {
+                // The whole row, in one fixed-length loop that vectorises: the columns up
+                // to `col` are never read again.
+                let f = row[col] / p;
+                for c in 0..D {
+                    row[c] -= f * pr[c];
+                }
+            }
+        }
+    }
+    prod.abs()
 }
 
 /// [`det`] of the leading `D x D` block, on a copy.
