@@ -251,8 +251,8 @@ pub fn wrench_sections_of_grasp(
     wrench_sections(&cs, &g.center, mu, g.solid.as_ref().map(|s| s.radius()), opts, sopts)
 }
 
-/// The hash of a cell key that is already a mixed `u64` (SipHash, the default, cost more
-/// than the comparisons it saves).
+/// The hash of a `u64` key (a mixed cell key, or a mesh edge's two vertex ids): one
+/// multiply and shift (SipHash, the default, cost more than the comparisons it saves).
 #[derive(Default)]
 struct CellHasher(u64);
 
@@ -431,20 +431,24 @@ fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOption
 /// triangles face along their normals: every directed edge once and its reverse once,
 /// `V - E + F = 2`, no triangle turned against its face's normal.
 fn is_closed_and_outward(s: &Section) -> bool {
-    let mut edges: HashMap<(u32, u32), u8> = HashMap::with_capacity(3 * s.triangles.len());
+    // A directed edge `a -> b` as one `u64`, `a` in the high half.
+    let edge = |a: u32, b: u32| (a as u64) << 32 | b as u64;
+    let reverse = |e: u64| e.rotate_left(32);
+    let mut edges: HashMap<u64, u8, BuildHasherDefault<CellHasher>> =
+        HashMap::with_capacity_and_hasher(3 * s.triangles.len(), Default::default());
     for t in &s.triangles {
         if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
             return false;
         }
         for k in 0..3 {
-            let count = edges.entry((t[k], t[(k + 1) % 3])).or_insert(0);
+            let count = edges.entry(edge(t[k], t[(k + 1) % 3])).or_insert(0);
             *count += 1;
             if *count > 1 {
                 return false;
             }
         }
     }
-    if edges.keys().any(|&(a, b)| !edges.contains_key(&(b, a))) {
+    if edges.keys().any(|&e| !edges.contains_key(&reverse(e))) {
         return false;
     }
     let euler = s.vertices.len() as i64 - (edges.len() / 2) as i64 + s.triangles.len() as i64;
