@@ -24,63 +24,58 @@ pub(super) struct Built {
     pub(super) interior: Pt,
 }
 
+/// A facet under construction: its plane, vertices and neighbours (`nbr[k]` across the
+/// ridge opposite `verts[k]`), and its outside set (first and last point of the list, and
+/// the farthest point, the first of equal heights in list order, with its height). One
+/// record a facet, so that what a visibility test reads lies together.
+#[derive(Clone, Copy)]
+struct FacetRec {
+    normal: Pt,
+    offset: Real,
+    far: (Real, u32),
+    verts: [u32; M],
+    nbr: [u32; M],
+    head: u32,
+    tail: u32,
+    alive: bool,
+}
+
 /// Facets under construction.
 #[derive(Default)]
 struct Arena {
-    verts: Vec<[u32; M]>,
-    nbr: Vec<[u32; M]>,
-    normal: Vec<Pt>,
-    offset: Vec<Real>,
-    alive: Vec<bool>,
-    /// Outside set: first and last point of the list, and the farthest point (the first
-    /// of equal heights in list order) with its height.
-    head: Vec<u32>,
-    tail: Vec<u32>,
-    far: Vec<(Real, u32)>,
+    f: Vec<FacetRec>,
 }
 
 impl Arena {
     /// The height of `p` above facet `f`'s plane (`D` leading coordinates).
     #[inline]
     fn height<const D: usize>(&self, f: usize, p: &Pt) -> Real {
-        dot(&self.normal[f][..D], &p[..D]) - self.offset[f]
+        let r = &self.f[f];
+        dot(&r.normal[..D], &p[..D]) - r.offset
     }
 
     /// Appends point `i` (at height `h`) to facet `f`'s outside set.
     #[inline]
     fn push_outside(&mut self, f: usize, i: u32, h: Real, next: &mut [u32]) {
         next[i as usize] = NONE;
-        if self.head[f] == NONE {
-            self.head[f] = i;
+        let r = &mut self.f[f];
+        if r.head == NONE {
+            r.head = i;
         } else {
-            next[self.tail[f] as usize] = i;
+            next[r.tail as usize] = i;
         }
-        self.tail[f] = i;
-        if h > self.far[f].0 {
-            self.far[f] = (h, i);
+        r.tail = i;
+        if h > r.far.0 {
+            r.far = (h, i);
         }
     }
 
     fn clear(&mut self) {
-        self.verts.clear();
-        self.nbr.clear();
-        self.normal.clear();
-        self.offset.clear();
-        self.alive.clear();
-        self.head.clear();
-        self.tail.clear();
-        self.far.clear();
+        self.f.clear();
     }
 
     fn reserve(&mut self, facets: usize) {
-        self.verts.reserve(facets);
-        self.nbr.reserve(facets);
-        self.normal.reserve(facets);
-        self.offset.reserve(facets);
-        self.alive.reserve(facets);
-        self.head.reserve(facets);
-        self.tail.reserve(facets);
-        self.far.reserve(facets);
+        self.f.reserve(facets);
     }
 }
 
@@ -148,7 +143,7 @@ fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
             scratch.reset();
             build_with::<D>(pts, tol, scratch)
         },
-        |scratch| scratch.fs.offset.capacity() <= KEPT_FACETS,
+        |scratch| scratch.fs.f.capacity() <= KEPT_FACETS,
     )
 }
 
@@ -246,15 +241,17 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
             nrm[..D].iter_mut().for_each(|x| *x = -*x);
             off = -off;
         }
-        fs.verts.push(*verts);
-        fs.nbr.push([NONE; M]);
-        fs.normal.push(nrm);
-        fs.offset.push(off);
-        fs.alive.push(true);
-        fs.head.push(NONE);
-        fs.tail.push(NONE);
-        fs.far.push((Real::NEG_INFINITY, NONE));
-        Ok(fs.offset.len() - 1)
+        fs.f.push(FacetRec {
+            normal: nrm,
+            offset: off,
+            far: (Real::NEG_INFINITY, NONE),
+            verts: *verts,
+            nbr: [NONE; M],
+            head: NONE,
+            tail: NONE,
+            alive: true,
+        });
+        Ok(fs.f.len() - 1)
     };
     // Facet i of the simplex omits simplex[i].
     for i in 0..=d {
@@ -270,9 +267,9 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
     }
     for i in 0..=d {
         for k in 0..d {
-            let v = fs.verts[i][k] as usize;
+            let v = fs.f[i].verts[k] as usize;
             let j = simplex.iter().position(|&s| s == v).ok_or(HullError::Degenerate { why: "simplex" })?;
-            fs.nbr[i][k] = j as u32;
+            fs.f[i].nbr[k] = j as u32;
         }
     }
     next.clear();
@@ -296,14 +293,14 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
     let mut stamp: u32 = 0;
     let max_facets = 2_000_000usize;
     while let Some(f0) = queue.pop() {
-        if !fs.alive[f0] || fs.head[f0] == NONE {
+        if !fs.f[f0].alive || fs.f[f0].head == NONE {
             continue;
         }
         // Farthest outside point of f0.
-        let p = fs.far[f0].1 as usize;
+        let p = fs.f[f0].far.1 as usize;
         let pp = pts[p];
         stamp = stamp.wrapping_add(1);
-        visit_mark.resize(fs.offset.len(), 0);
+        visit_mark.resize(fs.f.len(), 0);
         visible.clear();
         horizon.clear();
         visible.push(f0);
@@ -313,7 +310,7 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
             let f = visible[s];
             s += 1;
             for k in 0..d {
-                let g = fs.nbr[f][k];
+                let g = fs.f[f].nbr[k];
                 if g == NONE {
                     return Err(HullError::Degenerate { why: "open facet graph" });
                 }
@@ -332,22 +329,22 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         // One new facet per horizon ridge, linked to the facet beyond the ridge.
         new_ids.clear();
         for &(f, k) in horizon.iter() {
-            let g = fs.nbr[f][k] as usize;
-            let mut verts = fs.verts[f];
+            let g = fs.f[f].nbr[k] as usize;
+            let mut verts = fs.f[f].verts;
             verts[k] = p as u32;
             // The new plane contains the ridge and p: hf n_g - hg n_f (outward).
             let (hf, hg) = (fs.height::<D>(f, &pp), fs.height::<D>(g, &pp));
             let mut hint = [0.0; M];
-            (0..D).for_each(|i| hint[i] = hf * fs.normal[g][i] - hg * fs.normal[f][i]);
+            (0..D).for_each(|i| hint[i] = hf * fs.f[g].normal[i] - hg * fs.f[f].normal[i]);
             let id = add(fs, &mut verts, Some(&hint))?;
             let pos_p =
-                fs.verts[id][..D].iter().position(|&v| v == p as u32).ok_or(HullError::Degenerate { why: "apex" })?;
-            fs.nbr[id][pos_p] = g as u32;
-            let slot = fs.nbr[g][..D]
+                fs.f[id].verts[..D].iter().position(|&v| v == p as u32).ok_or(HullError::Degenerate { why: "apex" })?;
+            fs.f[id].nbr[pos_p] = g as u32;
+            let slot = fs.f[g].nbr[..D]
                 .iter()
                 .position(|&x| x == f as u32)
                 .ok_or(HullError::Degenerate { why: "neighbour link" })?;
-            fs.nbr[g][slot] = id as u32;
+            fs.f[g].nbr[slot] = id as u32;
             new_ids.push(id);
         }
         // Link the new facets among themselves through their ridges containing p.
@@ -360,19 +357,19 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
                 key
             })?,
         }
-        if new_ids.iter().any(|&a| fs.nbr[a][..D].contains(&NONE)) {
+        if new_ids.iter().any(|&a| fs.f[a].nbr[..D].contains(&NONE)) {
             return Err(HullError::Degenerate { why: "unmatched ridge" });
         }
         // Reassign the outside points of the visible facets.
         orphans.clear();
         for &f in visible.iter() {
-            fs.alive[f] = false;
-            let mut i = fs.head[f];
+            fs.f[f].alive = false;
+            let mut i = fs.f[f].head;
             while i != NONE {
                 orphans.push(i);
                 i = next[i as usize];
             }
-            fs.head[f] = NONE;
+            fs.f[f].head = NONE;
         }
         for &i in orphans.iter() {
             if i as usize == p {
@@ -388,21 +385,21 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
             }
         }
         queue.extend(new_ids.iter().copied());
-        if fs.offset.len() > max_facets {
+        if fs.f.len() > max_facets {
             return Err(HullError::Degenerate { why: "too many facets" });
         }
     }
     let mut out = Built {
         affine_dim: d,
-        verts: Vec::with_capacity(fs.offset.len() / 2),
-        normal: Vec::with_capacity(fs.offset.len() / 2),
-        offset: Vec::with_capacity(fs.offset.len() / 2),
+        verts: Vec::with_capacity(fs.f.len() / 2),
+        normal: Vec::with_capacity(fs.f.len() / 2),
+        offset: Vec::with_capacity(fs.f.len() / 2),
         interior,
     };
-    for f in (0..fs.offset.len()).filter(|&f| fs.alive[f]) {
-        out.verts.push(fs.verts[f]);
-        out.normal.push(fs.normal[f]);
-        out.offset.push(fs.offset[f]);
+    for f in (0..fs.f.len()).filter(|&f| fs.f[f].alive) {
+        out.verts.push(fs.f[f].verts);
+        out.normal.push(fs.f[f].normal);
+        out.offset.push(fs.f[f].offset);
     }
     Ok(out)
 }
@@ -420,7 +417,7 @@ fn link_cone<const D: usize, Key: RidgeKey>(
 ) -> Result<(), HullError> {
     ridges.begin(new_ids.len() * (D - 1));
     for &a in new_ids {
-        let verts = fs.verts[a];
+        let verts = fs.f[a].verts;
         let at_p = verts[..D].iter().position(|&w| w == p).ok_or(HullError::Degenerate { why: "apex" })?;
         let mut rest = [0u32; M];
         rest[..at_p].copy_from_slice(&verts[..at_p]);
@@ -431,8 +428,8 @@ fn link_cone<const D: usize, Key: RidgeKey>(
             let met =
                 ridges.meet(key, a as u32, j as u8).map_err(|_| HullError::Degenerate { why: "unmatched ridge" })?;
             if let Some((b, sb)) = met {
-                fs.nbr[a][j] = b;
-                fs.nbr[b as usize][sb as usize] = a as u32;
+                fs.f[a].nbr[j] = b;
+                fs.f[b as usize].nbr[sb as usize] = a as u32;
             }
         }
     }
