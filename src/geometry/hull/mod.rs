@@ -212,6 +212,11 @@ fn abs_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
                 piv = r;
             }
         }
+        if piv == D {
+            // Only NaN entries are left (an overflow in the elimination): no volume, and
+            // no out-of-range pivot.
+            return Real::NAN;
+        }
         let p = m[piv][col];
         if p == 0.0 {
             return 0.0;
@@ -411,6 +416,22 @@ mod tests {
             assert_eq!(h.affine_dim, d);
             assert!((h.volume() - 1.0).abs() < 1e-9, "d = {d}: volume {}", h.volume());
         }
+    }
+
+    #[test]
+    fn the_volumes_determinant_is_lu_dets_in_absolute_value() {
+        let mut rng = SplitMix64::new(11);
+        for _ in 0..200 {
+            let m: [[Real; 6]; 6] = std::array::from_fn(|_| std::array::from_fn(|_| rng.next_f64() - 0.5));
+            assert_eq!(abs_det(&mut m.clone()), lu_det(&mut m.clone()).abs());
+        }
+        let mut singular = [[1.0; 6]; 6];
+        assert_eq!(abs_det(&mut singular), 0.0);
+        // A column of NaN only (what an overflow in the elimination leaves): NaN, no pivot
+        // out of range.
+        let mut nan = [[1.0; 6]; 6];
+        nan.iter_mut().for_each(|row| row[0] = Real::NAN);
+        assert!(abs_det(&mut nan).is_nan());
     }
 
     #[test]
