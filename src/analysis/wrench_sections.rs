@@ -251,8 +251,9 @@ pub fn wrench_sections_of_grasp(
     wrench_sections(&cs, &g.center, mu, g.solid.as_ref().map(|s| s.radius()), opts, sopts)
 }
 
-/// The hash of a `u64` key (a mixed cell key, or a mesh edge's two vertex ids): one
-/// multiply and shift (SipHash, the default, cost more than the comparisons it saves).
+/// The hash of a `u64` key (a mixed cell key, or a mesh edge's two vertex ids): an xor, a
+/// multiply and an xor-shift (SipHash, the default, cost more than the comparisons it
+/// saves).
 #[derive(Default)]
 struct CellHasher(u64);
 
@@ -494,6 +495,36 @@ fn hull_mesh(kind: SectionKind, vertices: &[Vec3], opts: &SectionOptions) -> std
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_closed_outward_tetrahedron_passes_and_a_flipped_or_missing_face_does_not() {
+        use super::{is_closed_and_outward, Section, SectionKind};
+        use crate::math::Vec3;
+        let vertices = vec![Vec3::zeros(), Vec3::x(), Vec3::y(), Vec3::z()];
+        let triangles = vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+        let v = |i: u32| vertices[i as usize];
+        let normals = |ts: &[[u32; 3]]| -> Vec<Vec3> {
+            ts.iter().map(|t| (v(t[1]) - v(t[0])).cross(&(v(t[2]) - v(t[0]))).normalize()).collect()
+        };
+        let mesh = |ts: Vec<[u32; 3]>, ns: Vec<Vec3>| Section {
+            kind: SectionKind::Forces,
+            vertices: vertices.clone(),
+            triangles: ts,
+            normals: ns,
+        };
+        assert!(is_closed_and_outward(&mesh(triangles.clone(), normals(&triangles))));
+        // One face turned: its edges run the same way as its neighbours'.
+        let mut flipped = triangles.clone();
+        flipped[3] = [1, 3, 2];
+        assert!(!is_closed_and_outward(&mesh(flipped.clone(), normals(&flipped))));
+        // A face missing: edges without their reverse.
+        let open = triangles[..3].to_vec();
+        assert!(!is_closed_and_outward(&mesh(open.clone(), normals(&open))));
+        // Closed, but a triangle's normal against its winding.
+        let mut against = normals(&triangles);
+        against[0] = -against[0];
+        assert!(!is_closed_and_outward(&mesh(triangles.clone(), against)));
+    }
+
     use super::*;
     use crate::rng::SplitMix64;
 

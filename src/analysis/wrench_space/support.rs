@@ -27,7 +27,7 @@ pub(super) fn nearest_normals(normals: &[([Real; 6], Real)], m: Option<usize>) -
 
 /// The support function of the L-infinity grasp wrench space, `h(u) = sum_i max(0, max_j
 /// u . w_ij)`, over primitive wrenches stored in blocks of four edges by coordinate, so
-/// that four products are computed side by side. A contact's last block is filled up with
+/// that the loop over a block's four products can vectorise. A contact's last block is filled up with
 /// its first edge (a repeated edge leaves the maximum unchanged). Each product is summed
 /// coordinate after coordinate, as a dot product of a row is, so the values are those of
 /// the wrenches row by row.
@@ -39,9 +39,11 @@ pub(super) struct LinfSupport {
 const LANES: usize = 4;
 
 impl LinfSupport {
-    /// `w`: the `nc k` primitive wrenches, `k` per contact (`k >= 1`).
+    /// `w`: the `nc k` primitive wrenches, `k` per contact (no edges, `k = 0`: `h = 0`).
     pub(super) fn new(w: &[[Real; 6]], k: usize) -> LinfSupport {
-        let k = k.max(1);
+        if k == 0 {
+            return LinfSupport { blocks: vec![], per_contact: 1 };
+        }
         let per_contact = k.div_ceil(LANES);
         let mut blocks = Vec::with_capacity(w.len().div_ceil(k) * per_contact);
         for edges in w.chunks(k) {
@@ -62,7 +64,7 @@ impl LinfSupport {
         self.at_portable(u)
     }
 
-    /// [`Self::at`] compiled for AVX2 (four products in one register; no FMA, so every
+    /// [`Self::at`] compiled for AVX2 (a block's products can share a register; no FMA, so every
     /// product and sum is rounded as in the portable loop).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
@@ -179,7 +181,7 @@ mod tests {
     #[test]
     fn the_blocked_support_function_is_the_rows_exactly() {
         let mut rng = Rng::new(7);
-        for (nc, k) in [(1, 3), (2, 8), (5, 8), (3, 17), (4, 40)] {
+        for (nc, k) in [(0, 8), (1, 1), (1, 3), (2, 4), (2, 8), (5, 8), (3, 17), (4, 40)] {
             let w: Vec<[Real; 6]> = (0..nc * k).map(|_| std::array::from_fn(|_| rng.next_f64() - 0.5)).collect();
             let support = LinfSupport::new(&w, k);
             for _ in 0..50 {
@@ -196,5 +198,9 @@ mod tests {
                 assert_eq!(support.at_portable(&u), rows, "nc {nc}, k {k}");
             }
         }
+        // No edges at all; a NaN edge, whose product `Real::max` passes over.
+        assert_eq!(LinfSupport::new(&[], 0).at(&[1.0; 6]), 0.0);
+        let w = [[Real::NAN, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 2.0, 0.0, 0.0, 0.0, 0.0]];
+        assert_eq!(LinfSupport::new(&w, 2).at(&[1.0, 1.0, 0.0, 0.0, 0.0, 0.0]), 2.0);
     }
 }

@@ -195,9 +195,14 @@ fn volume_portable<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
     total / fact
 }
 
-/// `|det m|` (`m` destroyed) by [`lu_det`]'s elimination, with the same pivots and the
-/// same products, but the rows left where they are (a row taken as pivot is marked, not
-/// moved): the swaps only decide the sign, which a volume does not need.
+/// `|det m|` (`m` destroyed) by [`lu_det`]'s elimination with the rows left where they
+/// are (a row taken as pivot is marked, not moved; the swaps only decide the sign, which a
+/// volume does not need), each row updated whole in one fixed-length loop that vectorises
+/// (the columns up to the pivot's are never read again). Without ties between candidate
+/// pivots it takes `lu_det`'s pivots and products, so the same value bit for bit; among
+/// equal candidates it takes the first row of the matrix, where `lu_det` takes the first
+/// of its swapped order, so the value may differ in the last bits. A column left with only
+/// NaN gives NaN (`lu_det` gives NaN or 0 there).
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn abs_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
@@ -213,8 +218,6 @@ fn abs_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
             }
         }
         if piv == D {
-            // Only NaN entries are left (an overflow in the elimination): no volume, and
-            // no out-of-range pivot.
             return Real::NAN;
         }
         let p = m[piv][col];
@@ -226,8 +229,6 @@ fn abs_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
         let pr = m[piv];
         for (r, row) in m.iter_mut().enumerate() {
             if !used[r] {
-                // The whole row, in one fixed-length loop that vectorises: the columns up
-                // to `col` are never read again.
                 let f = row[col] / p;
                 for c in 0..D {
                     row[c] -= f * pr[c];
@@ -421,14 +422,22 @@ mod tests {
     #[test]
     fn the_volumes_determinant_is_lu_dets_in_absolute_value() {
         let mut rng = SplitMix64::new(11);
+        let lu = |m: &[[Real; 6]; 6]| lu_det(&mut m.clone()).abs();
         for _ in 0..200 {
             let m: [[Real; 6]; 6] = std::array::from_fn(|_| std::array::from_fn(|_| rng.next_f64() - 0.5));
-            assert_eq!(abs_det(&mut m.clone()), lu_det(&mut m.clone()).abs());
+            assert_eq!(abs_det(&mut m.clone()).to_bits(), lu(&m).to_bits(), "no ties: the same bits");
         }
-        let mut singular = [[1.0; 6]; 6];
-        assert_eq!(abs_det(&mut singular), 0.0);
-        // A column of NaN only (what an overflow in the elimination leaves): NaN, no pivot
-        // out of range.
+        // Entries from a few values: candidate pivots tie often (as in a cube's hull) and
+        // the two eliminations may pivot on different rows of equal size.
+        for _ in 0..2000 {
+            let m: [[Real; 6]; 6] =
+                std::array::from_fn(|_| std::array::from_fn(|_| ((rng.next_f64() * 7.0).floor() - 3.0) / 3.0));
+            let (a, b) = (abs_det(&mut m.clone()), lu(&m));
+            assert!((a - b).abs() <= 1e-13 * b.max(1.0), "{a} {b} {m:?}");
+        }
+        assert_eq!(abs_det(&mut [[1.0; 6]; 6]), 0.0);
+        // A column of NaN only (what an overflow in the elimination leaves): NaN, and no
+        // pivot out of range.
         let mut nan = [[1.0; 6]; 6];
         nan.iter_mut().for_each(|row| row[0] = Real::NAN);
         assert!(abs_det(&mut nan).is_nan());

@@ -74,9 +74,7 @@ impl Compiler {
             a
         }
     }
-}
 
-impl Compiler {
     /// The rotation of orientation attribute `k` with value `s`.
     pub(super) fn orientation(&self, k: &str, s: &str, w: &str) -> R<Mat3> {
         match k {
