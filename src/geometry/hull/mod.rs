@@ -195,14 +195,15 @@ fn volume_portable<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
     total / fact
 }
 
-/// `|det m|` (`m` destroyed) by [`lu_det`]'s elimination with the rows left where they
-/// are (a row taken as pivot is marked, not moved; the swaps only decide the sign, which a
-/// volume does not need), each row updated whole in one fixed-length loop that vectorises
-/// (the columns up to the pivot's are never read again). Without ties between candidate
-/// pivots it takes `lu_det`'s pivots and products, so the same value bit for bit; among
-/// equal candidates it takes the first row of the matrix, where `lu_det` takes the first
-/// of its swapped order, so the value may differ in the last bits. A column left with only
-/// NaN gives NaN (`lu_det` gives NaN or 0 there).
+/// `|det m|` (`m` destroyed) by Gaussian elimination with partial pivoting, the rows
+/// left where they are (a row taken as pivot is marked, not moved: swaps only decide the
+/// sign, which a volume does not need), each row updated whole in one fixed-length loop
+/// that vectorises (the columns up to the pivot's are never read again). Without ties
+/// between candidate pivots its pivots and products are those of the elimination with row
+/// swaps, so the value is the same bit for bit; among equal candidates it takes the first
+/// row of the matrix where the swaps would take the first of their order, so the value may
+/// differ in the last bits. A column left with only NaN gives NaN (with swaps, NaN or 0).
+/// Every hull volume here goes through it.
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn abs_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
@@ -239,21 +240,9 @@ fn abs_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
     prod.abs()
 }
 
-/// [`det`] of the leading `D x D` block, on a copy.
-fn det_in<const D: usize>(src: &[[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real {
-    let mut m = [[0.0; D]; D];
-    for (row, s) in m.iter_mut().zip(src) {
-        row.copy_from_slice(&s[..D]);
-    }
-    lu_det(&mut m)
-}
-
-/// The determinant of `m` (destroyed) by Gaussian elimination with partial pivoting, `D` a
-/// constant so that every loop unrolls: [`det`]'s operations, without its loops' bounds
-/// and its zero-factor test (subtracting a zero multiple changes no finite entry; an
-/// entry overflowed to infinity would become NaN, which finite hull input of ordinary
-/// magnitude never reaches), and
-/// the columns left of the pivot's, never read again, not updated.
+/// The determinant of `m` (destroyed) by Gaussian elimination with partial pivoting and
+/// row swaps: the reference [`abs_det`] is tested against.
+#[cfg(test)]
 fn lu_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
     let mut sign = 1.0;
     let mut prod = 1.0;
@@ -343,7 +332,7 @@ impl ConvexHull {
                     *x = p - o;
                 }
             }
-            total += det(&mut m, d).abs();
+            total += abs_det_of(&m, d);
         }
         total / fact
     }
@@ -358,44 +347,22 @@ impl ConvexHull {
     }
 }
 
-/// Determinant by Gaussian elimination with partial pivoting of the leading `d x d` block
-/// of `m` (rows first; destroyed, except for `d` = 3, 6 and 7, which work on a copy).
-fn det(m: &mut [[Real; MAX_HULL_DIM]; MAX_HULL_DIM], d: usize) -> Real {
+/// [`abs_det`] of the leading `d x d` block of `m` (`2 <= d <=` [`MAX_HULL_DIM`]), on a
+/// copy of the block.
+fn abs_det_of(m: &[[Real; MAX_HULL_DIM]; MAX_HULL_DIM], d: usize) -> Real {
+    fn leading<const D: usize>(m: &[[Real; MAX_HULL_DIM]; MAX_HULL_DIM]) -> Real {
+        let mut block: [[Real; D]; D] = std::array::from_fn(|r| std::array::from_fn(|c| m[r][c]));
+        abs_det(&mut block)
+    }
     match d {
-        3 => return det_in::<3>(m),
-        6 => return det_in::<6>(m),
-        7 => return det_in::<7>(m),
-        _ => {}
+        2 => leading::<2>(m),
+        3 => leading::<3>(m),
+        4 => leading::<4>(m),
+        5 => leading::<5>(m),
+        6 => leading::<6>(m),
+        7 => leading::<7>(m),
+        _ => leading::<MAX_HULL_DIM>(m),
     }
-    let mut sign = 1.0;
-    let mut prod = 1.0;
-    for col in 0..d {
-        let mut piv = col;
-        for r in col + 1..d {
-            if m[r][col].abs() > m[piv][col].abs() {
-                piv = r;
-            }
-        }
-        let p = m[piv][col];
-        if p == 0.0 {
-            return 0.0;
-        }
-        if piv != col {
-            m.swap(col, piv);
-            sign = -sign;
-        }
-        prod *= p;
-        let pr = m[col];
-        for row in m.iter_mut().take(d).skip(col + 1) {
-            let f = row[col] / p;
-            if f != 0.0 {
-                for c in col..d {
-                    row[c] -= f * pr[c];
-                }
-            }
-        }
-    }
-    sign * prod
 }
 
 fn dot(a: &[Real], b: &[Real]) -> Real {
