@@ -21,9 +21,11 @@ pub(super) type Pt = [Real; MAX_HULL_DIM];
 pub(super) const NONE: u32 = u32::MAX;
 
 /// Unit normal of the hyperplane through the `d` points `verts` (Householder QR of the
-/// `d x (d-1)` edge matrix, on the stack); `false` when they are (numerically) affinely
-/// dependent. The normal is written to `out[..d]`.
-pub(super) fn hyperplane(pts: &[Pt], verts: &[u32], d: usize, tiny: Real, out: &mut [Real]) -> bool {
+/// `d x (d-1)` edge matrix, on the stack), written to `out[..d]`, and the facet's size
+/// `|det R|`: the `(d-1)`-volume of the parallelotope on its edges from `verts[0]`, which
+/// is `(d-1)!` times the simplex's. `None` when the points are (numerically) affinely
+/// dependent.
+pub(super) fn hyperplane(pts: &[Pt], verts: &[u32], d: usize, tiny: Real, out: &mut [Real]) -> Option<Real> {
     const M: usize = MAX_HULL_DIM;
     let p0 = &pts[verts[0] as usize];
     let m = d - 1;
@@ -36,11 +38,14 @@ pub(super) fn hyperplane(pts: &[Pt], verts: &[u32], d: usize, tiny: Real, out: &
         }
     }
     let mut vs = [[0.0; M]; M];
+    let mut size = 1.0;
     for j in 0..m {
         let nx = (j..d).map(|i| a[j][i] * a[j][i]).sum::<Real>().sqrt();
         if nx <= tiny {
-            return false;
+            return None;
         }
+        // |R_jj|, the column's norm below the rows already reflected.
+        size *= nx;
         let alpha = if a[j][j] >= 0.0 { -nx } else { nx };
         let v = &mut vs[j];
         v[j..d].copy_from_slice(&a[j][j..d]);
@@ -65,8 +70,8 @@ pub(super) fn hyperplane(pts: &[Pt], verts: &[u32], d: usize, tiny: Real, out: &
     }
     let n = dot(y, y).sqrt();
     if !(n.is_finite() && n > 0.0) {
-        return false;
+        return None;
     }
     y.iter_mut().for_each(|t| *t /= n);
-    true
+    Some(size)
 }

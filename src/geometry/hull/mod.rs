@@ -109,8 +109,8 @@ pub fn hull_summary<const N: usize>(
             a
         })
         .collect();
-    let (built, pts, joggle) = construct(&rows, N, tol_rel, seed)?;
-    let volume = if with_volume { volume_of::<N>(&pts, &built) } else { 0.0 };
+    let (built, _, joggle) = construct(&rows, N, tol_rel, seed)?;
+    let volume = if with_volume { volume_of::<N>(&built) } else { 0.0 };
     Ok(HullSummary {
         dim: N,
         affine_dim: built.affine_dim,
@@ -156,42 +156,16 @@ fn construct(
 }
 
 /// The volume of a built hull in dimension `D`: the sum over facets of the simplices
-/// spanned by the facet and the interior point.
-fn volume_of<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
-    #[cfg(target_arch = "x86_64")]
-    if crate::math::has_avx2() {
-        // SAFETY: the CPU has AVX2 (checked above).
-        return unsafe { volume_avx2::<D>(pts, b) };
-    }
-    volume_portable::<D>(pts, b)
-}
-
-/// [`volume_of`] compiled for AVX2 (a row of the elimination in one or two registers; no
-/// FMA, so the volume is rounded as in the portable loop).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn volume_avx2<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
-    volume_portable::<D>(pts, b)
-}
-
-#[inline(always)]
-fn volume_portable<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
+/// spanned by the facet and the interior point, each its facet's size times the point's
+/// depth below it over `D!`.
+fn volume_of<const D: usize>(b: &quickhull::Built) -> Real {
     if b.affine_dim < D {
         return 0.0;
     }
     let fact: Real = (1..=D).map(|i| i as Real).product();
-    let c = &b.interior;
-    let mut total = 0.0;
-    for vs in &b.verts {
-        let mut m = [[0.0; D]; D];
-        for (row, &vi) in m.iter_mut().zip(&vs[..D]) {
-            let p = &pts[vi as usize];
-            for k in 0..D {
-                row[k] = p[k] - c[k];
-            }
-        }
-        total += abs_det(&mut m);
-    }
+    let c = &b.interior[..D];
+    let total: Real =
+        b.size.iter().zip(&b.normal).zip(&b.offset).map(|((s, n), off)| s * (off - dot(&n[..D], c))).sum();
     total / fact
 }
 
@@ -203,7 +177,8 @@ fn volume_portable<const D: usize>(pts: &[Pt], b: &quickhull::Built) -> Real {
 /// swaps, so the value is the same bit for bit; among equal candidates it takes the first
 /// row of the matrix where the swaps would take the first of their order, so the value may
 /// differ in the last bits. A column left with only NaN gives NaN (with swaps, NaN or 0).
-/// Every hull volume here goes through it.
+/// [`ConvexHull::volume`] goes through it (the reference the summary's volume, which adds
+/// up facet sizes instead, is tested against).
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn abs_det<const D: usize>(m: &mut [[Real; D]; D]) -> Real {
@@ -408,6 +383,57 @@ mod tests {
         let mut nan = [[1.0; 6]; 6];
         nan.iter_mut().for_each(|row| row[0] = Real::NAN);
         assert!(abs_det(&mut nan).is_nan());
+    }
+
+    /// The summary's volume (each facet's size carried from its neighbours as the hull
+    /// grows) against the determinants over the same facets, in every dimension, on random
+    /// clouds, on clouds of many coplanar points (a wrench space's contacts each put `k`
+    /// edges on one plane), on a cube's lattice and on points near a sphere.
+    #[test]
+    fn the_summarys_volume_is_the_determinants_volume() {
+        let mut rng = SplitMix64::new(5);
+        let mut checked = 0;
+        fn compare<const N: usize>(pts: &[[Real; N]], tag: &str) -> bool {
+            let s = hull_summary(pts, 1e-10, 1, true).unwrap();
+            let rows: Vec<Vec<Real>> = pts.iter().map(|p| p.to_vec()).collect();
+            let h = ConvexHull::new(&rows, N, 1e-10, 1).unwrap();
+            assert_eq!(s.normals.len(), h.facets.len(), "{tag}");
+            let (a, b) = (s.volume, h.volume());
+            assert!((a - b).abs() <= 1e-12 * b.abs(), "{tag}: {a:e} vs {b:e} ({:e})", (a - b) / b);
+            b > 0.0
+        }
+        for trial in 0..40 {
+            let gauss = |rng: &mut SplitMix64| -> [Real; 6] { std::array::from_fn(|_| rng.gaussian()) };
+            let cloud: Vec<[Real; 6]> = (0..30 + trial).map(|_| gauss(&mut rng)).collect();
+            checked += compare(&cloud, &format!("cloud {trial}")) as usize;
+            // Planar octagons in 6-D, as a wrench space's linearised cones.
+            let mut octagons: Vec<[Real; 6]> = vec![];
+            for _ in 0..5 {
+                let (c, u, v) = (gauss(&mut rng), gauss(&mut rng), gauss(&mut rng));
+                for j in 0..8 {
+                    let t = std::f64::consts::TAU * j as Real / 8.0;
+                    octagons.push(std::array::from_fn(|i| c[i] + 0.4 * (t.cos() * u[i] + t.sin() * v[i])));
+                }
+            }
+            checked += compare(&octagons, &format!("octagons {trial}")) as usize;
+            let sphere: Vec<[Real; 4]> = (0..60)
+                .map(|_| {
+                    let p: [Real; 4] = std::array::from_fn(|_| rng.gaussian());
+                    let n = dot(&p, &p).sqrt();
+                    p.map(|x| x / n * (1.0 + 1e-6 * rng.next_f64()))
+                })
+                .collect();
+            checked += compare(&sphere, &format!("sphere {trial}")) as usize;
+            let plane: Vec<[Real; 3]> =
+                (0..40).map(|i| [rng.next_f64(), rng.next_f64(), if i % 2 == 0 { 0.0 } else { 1.0 }]).collect();
+            checked += compare(&plane, &format!("slab {trial}")) as usize;
+        }
+        let lattice: Vec<[Real; 5]> =
+            (0..243).map(|m| std::array::from_fn(|b| ((m / 3usize.pow(b as u32)) % 3) as Real)).collect();
+        checked += compare(&lattice, "lattice") as usize;
+        let square: Vec<[Real; 2]> = (0..16).map(|m| [(m % 4) as Real, (m / 4) as Real]).collect();
+        checked += compare(&square, "square") as usize;
+        assert_eq!(checked, 162);
     }
 
     #[test]

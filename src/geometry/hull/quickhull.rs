@@ -21,6 +21,8 @@ pub(super) struct Built {
     pub(super) verts: Vec<[u32; M]>,
     pub(super) normal: Vec<Pt>,
     pub(super) offset: Vec<Real>,
+    /// Each facet's size: `(d-1)!` times its `(d-1)`-volume (see [`FacetRec::size`]).
+    pub(super) size: Vec<Real>,
     pub(super) interior: Pt,
 }
 
@@ -32,6 +34,10 @@ pub(super) struct Built {
 struct FacetRec {
     normal: Pt,
     offset: Real,
+    /// `(d-1)!` times the facet's `(d-1)`-volume, so that the `d`-simplex on the facet and
+    /// a point at height `h` has `d!` times volume `size * h`: the hull's volume without a
+    /// determinant per facet.
+    size: Real,
     far: (Real, u32),
     verts: [u32; M],
     nbr: [u32; M],
@@ -155,8 +161,14 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         (0..D).for_each(|c| centroid[c] += p[c]);
     }
     centroid[..D].iter_mut().for_each(|x| *x /= n.max(1) as Real);
-    let flat =
-        |affine_dim: usize, interior: Pt| Built { affine_dim, verts: vec![], normal: vec![], offset: vec![], interior };
+    let flat = |affine_dim: usize, interior: Pt| Built {
+        affine_dim,
+        verts: vec![],
+        normal: vec![],
+        offset: vec![],
+        size: vec![],
+        interior,
+    };
     if n == 0 {
         return Ok(flat(0, centroid));
     }
@@ -200,6 +212,10 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
     }
     interior[..D].iter_mut().for_each(|x| *x /= (d + 1) as Real);
     let tiny = tol * 1e-3;
+    // Heights below this (relative to the largest coordinate) make a facet's size from a
+    // neighbour's ill-conditioned: it is then measured from the vertices.
+    let reach = pts.iter().flat_map(|p| p[..D].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
+    let wedge_min = 1e-3 * reach;
 
     let Scratch { fs, next, in_simplex, queue, visit_mark, visible, horizon, new_ids, orphans, packed, ridges } =
         scratch;
@@ -208,8 +224,9 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
     fs.reserve((64 * n).min(KEPT_FACETS));
     // Adds a facet (vertices sorted in place); returns its id.
     // `hint`: a candidate normal (from the two facets of the horizon ridge), used when it
-    // fits the vertices to `tiny`; otherwise the normal is computed from the vertices.
-    let add = |fs: &mut Arena, verts: &mut [u32; M], hint: Option<&Pt>| -> Result<usize, HullError> {
+    // fits the vertices to `tiny`; otherwise the normal is computed from the vertices. With
+    // it, the two wedges that give the facet's size (see `Wedge`).
+    let add = |fs: &mut Arena, verts: &mut [u32; M], hint: Option<(&Pt, &[Wedge; 2])>| -> Result<usize, HullError> {
         let vs = &mut verts[..D];
         // Insertion sort (d is small).
         for i in 1..d {
@@ -221,7 +238,7 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         }
         let mut nrm = [0.0; M];
         let mut ok = false;
-        if let Some(h) = hint {
+        if let Some((h, _)) = hint {
             let nh = dot(&h[..D], &h[..D]).sqrt();
             if nh.is_finite() && nh > 0.0 {
                 (0..D).for_each(|c| nrm[c] = h[c] / nh);
@@ -229,8 +246,9 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
                 ok = vs[1..].iter().all(|&v| (dot(&nrm[..D], &pts[v as usize][..D]) - r0).abs() <= tiny);
             }
         }
-        if !ok && !hyperplane(pts, vs, d, tiny, &mut nrm) {
-            return Err(HullError::Degenerate { why: "degenerate facet" });
+        let mut size = Real::NAN;
+        if !ok {
+            size = hyperplane(pts, vs, d, tiny, &mut nrm).ok_or(HullError::Degenerate { why: "degenerate facet" })?;
         }
         let mut off = dot(&nrm[..D], &pts[vs[0] as usize][..D]);
         let side = dot(&nrm[..D], &interior[..D]) - off;
@@ -241,9 +259,22 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
             nrm[..D].iter_mut().for_each(|x| *x = -*x);
             off = -off;
         }
+        if let (true, Some((_, wedges))) = (ok, hint) {
+            // The first well-conditioned wedge, else the vertices (a facet that thin has a
+            // size near 0; a failed fit gives 0).
+            let by_wedge = wedges.iter().find_map(|w| {
+                let apex_depth = off - dot(&nrm[..D], &pts[w.apex as usize][..D]);
+                (w.height.min(apex_depth) >= wedge_min).then(|| w.size * w.height / apex_depth)
+            });
+            size = match by_wedge {
+                Some(s) => s,
+                None => hyperplane(pts, vs, d, tiny, &mut [0.0; M]).unwrap_or(0.0),
+            };
+        }
         fs.f.push(FacetRec {
             normal: nrm,
             offset: off,
+            size,
             far: (Real::NEG_INFINITY, NONE),
             verts: *verts,
             nbr: [NONE; M],
@@ -330,20 +361,24 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         new_ids.clear();
         for &(f, k) in horizon.iter() {
             let g = fs.f[f].nbr[k] as usize;
+            let slot = fs.f[g].nbr[..D]
+                .iter()
+                .position(|&x| x == f as u32)
+                .ok_or(HullError::Degenerate { why: "neighbour link" })?;
             let mut verts = fs.f[f].verts;
             verts[k] = p as u32;
             // The new plane contains the ridge and p: hf n_g - hg n_f (outward).
             let (hf, hg) = (fs.height::<D>(f, &pp), fs.height::<D>(g, &pp));
             let mut hint = [0.0; M];
             (0..D).for_each(|i| hint[i] = hf * fs.f[g].normal[i] - hg * fs.f[f].normal[i]);
-            let id = add(fs, &mut verts, Some(&hint))?;
+            let wedges = [
+                Wedge { size: fs.f[f].size, height: hf, apex: fs.f[f].verts[k] },
+                Wedge { size: fs.f[g].size, height: hg.abs(), apex: fs.f[g].verts[slot] },
+            ];
+            let id = add(fs, &mut verts, Some((&hint, &wedges)))?;
             let pos_p =
                 fs.f[id].verts[..D].iter().position(|&v| v == p as u32).ok_or(HullError::Degenerate { why: "apex" })?;
             fs.f[id].nbr[pos_p] = g as u32;
-            let slot = fs.f[g].nbr[..D]
-                .iter()
-                .position(|&x| x == f as u32)
-                .ok_or(HullError::Degenerate { why: "neighbour link" })?;
             fs.f[g].nbr[slot] = id as u32;
             new_ids.push(id);
         }
@@ -394,14 +429,27 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         verts: Vec::with_capacity(fs.f.len() / 2),
         normal: Vec::with_capacity(fs.f.len() / 2),
         offset: Vec::with_capacity(fs.f.len() / 2),
+        size: Vec::with_capacity(fs.f.len() / 2),
         interior,
     };
     for f in (0..fs.f.len()).filter(|&f| fs.f[f].alive) {
         out.verts.push(fs.f[f].verts);
         out.normal.push(fs.f[f].normal);
         out.offset.push(fs.f[f].offset);
+        out.size.push(fs.f[f].size);
     }
     Ok(out)
+}
+
+/// One of the two `d`-simplices on a horizon ridge and the new apex `p`: the ridge with
+/// `apex` (the other vertex of a facet on the ridge, of size `size`) and `p` (at distance
+/// `height` from that facet's plane). Its volume is both `size * height / d!` and the new
+/// facet's size times `apex`'s depth below the new facet over `d!`, which gives the new
+/// facet's size from one dot product.
+struct Wedge {
+    size: Real,
+    height: Real,
+    apex: u32,
 }
 
 /// Links the new facets `new_ids` (the cone from apex `p`) among themselves: the key of a
