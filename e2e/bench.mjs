@@ -17,11 +17,12 @@
 //             rasterisation of the frame is included), total  the frame's own work
 //             (analysis to drawn), input_to_frame  from the first input event of the frame
 //             to the end of its rendering (including the waits).
-// Series: `mouse_drag` (real mouse on the z1 slider: analyses skip the wrench-space hull
-// while dragging, as the page does, and the frames are drafts: drawn at half resolution
-// with coarser meshes, as the user sees them during the drag; `release_*`: the full-size
-// frame after the release), `keyboard` (arrow keys on the slider: light frames like a
-// drag's until the keys settle), each with and without the GPU synced;
+// Series: `mouse_drag` (real mouse on the z1 slider: every frame's edit is the full
+// analysis, the wrench space included, as the page does, and the frames are drafts: drawn
+// at half resolution with coarser meshes, as the user sees them during the drag;
+// `release_*`: the full-size frame after the release), `keyboard` (arrow keys on the
+// slider: draft frames like a drag's until the keys settle), each with and without the GPU
+// synced;
 // `mouse_drag_full_size_gpu`, the same drag on a page opened with ?draft=1 (every frame
 // full size), for comparison; and `releases`, BENCH_RELEASES short drags, for the frame
 // after each release (`release_*`, with the GPU not synced: the main thread's time, as
@@ -148,7 +149,8 @@ async function series(drive, gpu) {
     total: pick('total'),
     input_to_frame: pick('inputToFrame'),
     frames_per_second: (1000 * moves.length) / wall,
-    release_full_analysis: stats(releases.map((x) => x.analysis)),
+    // The release frame only redraws at full size (its last edit, if any, analyses here).
+    release_analysis: stats(releases.map((x) => x.analysis)),
     release_render: stats(releases.map((x) => x.render)),
     release_frame: stats(releases.map((x) => x.total)),
     release_input_to_frame: stats(releases.map((x) => x.inputToFrame)),

@@ -502,7 +502,7 @@ test('dragging a synergy slider with the mouse changes the indices shown and in 
   after.S.forEach((row, i) => {
     assert.ok(Math.abs(qDiff[i] - row[0] * z) < 1e-9, `q[${i}] = q_ref + S z`);
   });
-  // One analysis per frame that had an edit, plus one in full when the drag ended.
+  // One full analysis per frame that had an edit; the release only redraws at full size.
   const timings = await page.evaluate(() => window.syngrasp.timings());
   const count = (await page.evaluate(() => window.syngrasp.analysisCount())) - count0;
   assert.ok(timings.length >= 3, `${timings.length} frames`);
@@ -512,18 +512,16 @@ test('dragging a synergy slider with the mouse changes the indices shown and in 
     'every analysis happened in a frame',
   );
   assert.ok(
-    timings.every((t) => t.analyses <= 1 + (t.keys.includes('~end') ? 1 : 0)),
+    timings.every((t) => t.analyses <= 1),
     'at most one analysis per slider frame',
   );
+  const release = timings.find((t) => t.keys.includes('~end'));
+  assert.ok(release, 'the release had its frame');
+  assert.equal(release.analyses, release.keys.length - 1, 'the release analysed nothing of its own');
   assert.ok(
-    timings.some((t) => t.keys.includes('~end')),
-    'the release re-analysed in full',
-  );
-  assert.ok(
-    after.wrench_space && typeof after.wrench_space.epsilon_l1 === 'number',
+    after.wrench_space && typeof after.wrench_space.volume_l1 === 'number',
     'after the release the report has the wrench space',
   );
-  assert.equal(await page.locator('#wrench-pending').count(), 0, 'no drag note after the release');
   // The ghost of the reference posture is drawn and listed.
   assert.ok((await page.locator('#legend li').allTextContents()).some((t) => t.includes('reference posture')));
   noErrors(page);
@@ -589,7 +587,7 @@ function dragFrameTimes(timings) {
   return { frames: drag.length, total: stat(drag.map((t) => t.total)), viewer: stat(drag.map((t) => t.viewer)) };
 }
 
-test('the wrench-space view: two labelled sections drawn beside the hand that follow a drag, whose force closure and epsilon are live', async () => {
+test('the wrench-space view: two labelled sections drawn beside the hand that follow a drag, every frame of which is the full analysis', async () => {
   const page = await openReady();
   assert.equal((await report(page)).wrench_space.force_closure, true, 'the default grasp is force closure');
   // Baseline drag frame times with the layer off.
@@ -622,25 +620,27 @@ test('the wrench-space view: two labelled sections drawn beside the hand that fo
   await page.evaluate(() => window.syngrasp.clearTimings());
   const during = await dragHolding(page, '#synergy-0', 0.15, () =>
     page.evaluate(() => ({
+      report: window.syngrasp.report(),
       scene: window.syngrasp.scene(),
       wrench: window.syngrasp.summary().wrench,
       inset: window.syngrasp.wrenchInset(),
       draft: window.syngrasp.draft(),
-      note: document.getElementById('wrench-pending')?.textContent ?? null,
     })),
   );
   const on = dragFrameTimes(await page.evaluate(() => window.syngrasp.timings()));
   console.log(`    drag frame times (ms), wrench view off: ${JSON.stringify(off)}; on: ${JSON.stringify(on)}`);
   assert.equal(during.draft, true, 'the numbers were read during the drag');
-  assert.ok(during.note?.includes('volume: updated when the drag ends'), `the panel says what waits: ${during.note}`);
-  assert.equal(during.wrench.volume, null);
   const after = await report(page);
-  assert.deepEqual(await scene(page), during.scene, 'the release analysed the scene of the drag');
+  assert.deepEqual(await scene(page), during.scene, 'the release kept the scene of the drag');
+  assert.deepEqual(after, during.report, 'the drag’s last frame analysed in full: the release changes nothing');
   assert.equal(during.wrench.force_closure, after.wrench_space.force_closure, 'force closure during the drag');
   const eps = after.wrench_space.epsilon_l1;
-  assert.ok(
-    Math.abs(during.wrench.epsilon - eps) <= 1e-9 * eps,
-    `epsilon during the drag ${during.wrench.epsilon} vs ${eps}`,
+  assert.equal(during.wrench.epsilon, eps, 'epsilon during the drag');
+  assert.equal(during.wrench.volume, after.wrench_space.volume_l1, 'the volume during the drag');
+  assert.deepEqual(
+    during.wrench.epsilon_linf,
+    after.wrench_space.epsilon_linf,
+    'the L-infinity epsilon during the drag',
   );
   assert.ok(Math.abs(during.inset.epsilon - eps) <= 1e-9 * eps, 'the drawn epsilon ball is the same epsilon');
   assert.notEqual(eps, inset.epsilon, 'the drag changed epsilon');
@@ -650,7 +650,6 @@ test('the wrench-space view: two labelled sections drawn beside the hand that fo
     moved.every((p, i) => p.hash !== before[i].hash),
     `both sections changed on screen: ${JSON.stringify([before, moved])}`,
   );
-  assert.equal(await page.locator('#wrench-pending').count(), 0, 'the note is gone after the release');
 
   // Without force closure only a note is drawn.
   await page.evaluate(async () => {
@@ -672,7 +671,7 @@ test('the wrench-space view: two labelled sections drawn beside the hand that fo
   await page.context().close();
 });
 
-test('arrow keys step the sliders with light frames until they settle; report() finishes them; the tabs work from the keyboard', async () => {
+test('arrow keys step the sliders with draft frames, each analysed in full, until they settle; report() finishes them; the tabs work from the keyboard', async () => {
   // Steps settle after a minute here, so that report() is what finishes them.
   const page = await openReady('?keysettle=60000');
   const q0 = (await report(page)).q[5];
@@ -681,8 +680,8 @@ test('arrow keys step the sliders with light frames until they settle; report() 
   await page.keyboard.press('ArrowRight');
   await page.keyboard.press('ArrowRight');
   await frames(page);
-  // Key steps are light frames like a drag's (no hull, drafts); report() then finishes
-  // them, so it is the complete analysis.
+  // Key steps are draft frames like a drag's, each analysed in full; report() then
+  // finishes them.
   const steps = (await page.evaluate(() => window.syngrasp.timings()))
     .slice(seen)
     .filter((t) => t.keys.some((k) => !k.startsWith('~')));
@@ -692,11 +691,8 @@ test('arrow keys step the sliders with light frames until they settle; report() 
     `key-step frames are drafts with one analysis: ${JSON.stringify(steps)}`,
   );
   assert.equal(await page.evaluate(() => window.syngrasp.draft()), true, 'still stepping: draft frames');
-  assert.equal(
-    await page.locator('#wrench-pending').count(),
-    1,
-    'still stepping: the volume and L-infinity wait for the steps to end',
-  );
+  const shownVolume = await page.locator('[data-key="wrench.volume"]').getAttribute('data-value');
+  assert.ok(Number(shownVolume) > 0, `still stepping: the volume is shown (${shownVolume})`);
   const r = await report(page);
   assert.ok(r.q[5] > q0, `joint 5 moved: ${q0} -> ${r.q[5]}`);
   assert.ok(
@@ -708,7 +704,6 @@ test('arrow keys step the sliders with light frames until they settle; report() 
     false,
     'full-size frames once the steps are finished',
   );
-  assert.equal(await page.locator('#wrench-pending').count(), 0, 'no drag note once the steps are finished');
   // A rejected scene in the middle of key steps leaves a complete analysis behind.
   await page.focus('#joint-5');
   await page.keyboard.press('ArrowRight');

@@ -274,25 +274,20 @@ fn synergy_sliders_move_the_hand_along_q_ref_plus_s_z() {
 }
 
 #[wasm_bindgen_test]
-fn a_drag_skips_the_wrench_hull_until_it_ends() {
+fn every_slider_edit_is_the_full_analysis() {
     let mut s = session();
-    assert!(json(&s.report_json())["wrench_space"].is_object());
-    s.begin_interaction();
-    s.set_synergy(0, 0.3).map_err(message).unwrap();
-    s.set_synergy(0, 0.5).map_err(message).unwrap();
-    let r = json(&s.report_json());
-    assert!(r["wrench_space"].is_null(), "skipped while dragging");
-    let w = &json(&s.summary_json())["wrench"];
-    assert!(w["pending"].is_string() && w["volume"].is_null(), "the volume waits for the release: {w}");
-    assert!(w["force_closure"].is_boolean() && w["epsilon"].is_number(), "force closure and epsilon are live: {w}");
+    for z in [0.3, 0.5] {
+        s.set_synergy(0, z).map_err(message).unwrap();
+        let r = json(&s.report_json());
+        assert!(r["wrench_space"]["volume_l1"].is_number(), "the wrench space in full: {}", r["wrench_space"]);
+        let w = &json(&s.summary_json())["wrench"];
+        assert_eq!(w["volume"], r["wrench_space"]["volume_l1"], "the panel shows the report's volume");
+        assert_eq!(w["epsilon_linf"]["upper"], r["wrench_space"]["epsilon_linf"]["upper"]);
+        assert!(w.get("pending").is_none(), "nothing waits: {w}");
+        // ... each exactly the CLI's for the same scene.
+        assert_eq!(s.report_json(), web::analyze(&s.scene_json()).map_err(message).unwrap());
+    }
     assert_eq!(s.analysis_count(), 3);
-    assert!(s.end_interaction().map_err(message).unwrap(), "the release analyses in full");
-    assert_eq!(s.analysis_count(), 4);
-    let full = json(&s.report_json());
-    assert!(full["wrench_space"].is_object());
-    // ... and then the report is exactly the CLI's for the same scene.
-    assert_eq!(s.report_json(), web::analyze(&s.scene_json()).map_err(message).unwrap());
-    assert!(!s.end_interaction().map_err(message).unwrap(), "nothing left to do");
 }
 
 #[wasm_bindgen_test]

@@ -11,8 +11,8 @@ export const CLICK_SLOP = 4;
 
 export class InteractionState {
   /**
-   * A slider is being dragged or stepped by keys: until it ends, analyses skip the
-   * wrench-space hull (see SyngraspApp.beginInteraction).
+   * A slider is being dragged or stepped by keys: until it ends, frames are drafts (see
+   * SyngraspApp.beginInteraction).
    */
   slider = false;
   /** The timer that ends arrow-key steps on a slider: non-zero while stepping by keys. */

@@ -158,13 +158,9 @@ export class SyngraspApp {
     if (typeof scene === 'string') text = scene;
     else if (scene !== null && typeof scene === 'object') text = JSON.stringify(scene);
     else throw new TypeError('a scene is an object or JSON text');
-    // Whatever is pending (key steps, a drag's last edit and its full analysis) finishes
-    // first, so that a rejected scene leaves the session complete, not in drag mode.
+    // Whatever is pending (key steps, a drag's last edit) finishes first, so that a
+    // rejected scene leaves the session with the drag's last posture.
     this.settle();
-    if (this.#ix.slider && this.#session) {
-      this.#ix.slider = false;
-      this.#call(() => this.#session.end_interaction());
-    }
     if (this.#session) this.#call(() => this.#session.load(text));
     else this.#session = this.#call(() => new wasm.Session(text));
     this.#pending.clear();
@@ -205,25 +201,23 @@ export class SyngraspApp {
   }
 
   /**
-   * A slider drag starts: until endInteraction(), analyses skip the wrench-space hull
-   * (force closure and epsilon come from the exact search on every frame; the volume and
-   * the L-infinity epsilon wait for the release), so that every frame stays short.
+   * A slider drag starts: until endInteraction(), frames are drafts (url-flags.js). Every
+   * frame's edit is analysed in full, the wrench space included, as `syngrasp analyze`
+   * prints it.
    */
   beginInteraction() {
     if (!this.#session || this.#ix.slider || this.#panic) return;
-    // A previous drag's full analysis still queued would end this one: this drag's
-    // release analyses in full instead.
+    // A previous drag's full-size redraw still queued: this drag's release redraws.
     this.#pending.delete('~end');
     this.#ix.slider = true;
-    this.#session.begin_interaction();
     this.#updateDraft();
   }
 
   /**
-   * An arrow-key step on a slider (called on its keydown): like a drag, analyses skip the
-   * hull and frames are drafts, until the key-settle time (url-flags.js) after the last step, when the posture
-   * is analysed in full once and drawn at full size (a slider's own `change` events, which
-   * every key step fires, do not end it).
+   * An arrow-key step on a slider (called on its keydown): like a drag, frames are drafts
+   * until the key-settle time (url-flags.js) after the last step, when the posture is
+   * drawn at full size (a slider's own `change` events, which every key step fires, do not
+   * end it).
    */
   keyStep() {
     if (!this.#session || this.#panic) return;
@@ -235,7 +229,7 @@ export class SyngraspApp {
   }
 
   /**
-   * Finishes pending key steps now: their queued edits and the full analysis run at once
+   * Finishes pending key steps now: their queued edits run at once
    * (window.syngrasp.report() and every direct edit call this, so they always see the
    * complete analysis, as `syngrasp analyze` prints it).
    */
@@ -247,12 +241,15 @@ export class SyngraspApp {
     if (this.#pending.size > 0) this.#handle(() => this.#runFrame());
   }
 
-  /** The drag ended: the next frame analyses the final posture in full (once), at full size. */
+  /**
+   * The drag ended: the next frame (its timings keyed `~end`) draws the last posture at
+   * full size; its analysis is already complete.
+   */
   endInteraction() {
     if (!this.#ix.slider || this.#ix.keyStepping) return;
     this.#ix.slider = false;
     this.#updateDraft();
-    this.schedule('~end', (s) => s.end_interaction());
+    this.schedule('~end', () => {});
   }
 
   /**

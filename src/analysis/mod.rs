@@ -131,9 +131,9 @@ pub struct Options {
     /// Relative rank tolerance of computed bases (internal forces): a singular value
     /// counts when above `subspace_rtol * sigma_max`.
     pub subspace_rtol: Real,
-    /// Compute the wrench-space quality (force closure, Ferrari-Canny epsilon) in the
-    /// report. Its 6-D convex hull costs a few milliseconds, so the page turns it off while
-    /// a slider is being dragged and on again when it is released.
+    /// Compute the wrench-space quality (force closure, Ferrari-Canny epsilon, the volume)
+    /// in the report; most of the report's time (its 6-D convex hull). Batches that only
+    /// want the rest turn it off.
     pub wrench_space: bool,
     /// Within the wrench space, find the L-infinity epsilon (its bound costs about half of
     /// the wrench space). Off, it is only bracketed by `[eps1, nc eps1]` (method

@@ -38,7 +38,7 @@ use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
 use crate::analysis::wrench_space::{
-    contacts_of_grasp, primitive_wrenches, resolve_inputs, WrenchContact, WrenchOptions, WRENCH_DIM,
+    contacts_of_grasp, primitive_wrenches, resolve_inputs, WrenchContact, WrenchFacets, WrenchOptions, WRENCH_DIM,
 };
 use crate::error::{Error, Result};
 use crate::geometry::hull::{hull_summary, ConvexHull};
@@ -237,6 +237,20 @@ pub fn wrench_sections(
     let facets = hull.planes::<WRENCH_DIM>();
     let scale = w.iter().flat_map(|x| x.iter()).fold(0.0, |a: Real, &b| a.max(b.abs())).max(Real::MIN_POSITIVE);
     sections_of_facets(hull.affine_dim, &facets, scale, opts.force_closure_tol, rho, sopts)
+}
+
+/// The sections of the wrench space whose facets a [`WrenchQuality`] kept (the same
+/// sections as [`wrench_sections`] of its contacts with the same options, without building
+/// the hull again).
+///
+/// [`WrenchQuality`]: crate::analysis::wrench_space::WrenchQuality
+pub fn sections_of_wrench_facets(
+    facets: &WrenchFacets,
+    force_closure_tol: Real,
+    torque_scale: Real,
+    sopts: &SectionOptions,
+) -> Result<WrenchSections> {
+    sections_of_facets(facets.affine_dim, &facets.planes, facets.scale, force_closure_tol, torque_scale, sopts)
 }
 
 /// [`wrench_sections`] of a resolved grasp about its object centre (the solid's radius as

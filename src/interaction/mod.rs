@@ -1,8 +1,8 @@
 //! The interaction core: what the page decides, in plain Rust (no wasm). A [`Session`]
 //! holds a scene and its one analysis and applies edits (a joint, the posture, a synergy
 //! slider, the synergies, the wrist pose, the object, the contacts, friction, stiffness,
-//! closing and opening the hand), one analysis each; a slider drag skips the wrench space
-//! until it ends. [`summary`] gives the panels' views as typed, serialisable structs.
+//! closing and opening the hand), one full analysis each (a slider drag's every frame
+//! too). [`summary`] gives the panels' views as typed, serialisable structs.
 //! `web::Session` converts and forwards to it.
 //!
 //! The page's lists and defaults, which it calls through `web::page` instead of

@@ -23,11 +23,6 @@ pub struct Session {
     pub synergies: SynergyState,
     pub derived: Derived,
     analyses: u32,
-    /// While a slider is dragged: analyses find force closure and the L1 epsilon by the
-    /// exact search and skip the wrench-space hull (volume, L-infinity; a few ms).
-    interactive: bool,
-    /// The last analysis left the volume and the L-infinity epsilon for the drag's end.
-    partial: bool,
 }
 
 /// How to close the hand ([`Session::close_hand`]).
@@ -130,16 +125,7 @@ impl Session {
         let report = crate::analyze(&scene)?;
         let derived = Derived::of(&scene, &report);
         let synergies = SynergyState::of(&scene, &report);
-        Ok(Session {
-            scene,
-            report,
-            report_json: None,
-            synergies,
-            derived,
-            analyses: 1,
-            interactive: false,
-            partial: false,
-        })
+        Ok(Session { scene, report, report_json: None, synergies, derived, analyses: 1 })
     }
 
     /// Opens a scene given as JSON text (errors name the field).
@@ -147,18 +133,12 @@ impl Session {
         Session::open(Scene::from_json(scene_json)?)
     }
 
-    /// Analyses `scene`; on success it becomes the session's scene.
+    /// Analyses `scene` in full (a slider drag's every frame too: the report is the CLI's);
+    /// on success it becomes the session's scene.
     fn apply(&mut self, scene: Scene) -> Result<()> {
-        let opts = Options { wrench_space: !self.interactive, ..Options::default() };
-        let report = crate::report::analyze_with(&scene, &opts)?;
+        let report = crate::report::analyze_with(&scene, &Options::default())?;
         self.analyses += 1;
-        let mut derived = Derived::of(&scene, &report);
-        if self.interactive {
-            // Force closure and epsilon of this posture; the rest when the drag ends.
-            derived.wrench = summary::WrenchPanel::live(&scene, &report);
-        }
-        self.derived = derived;
-        self.partial = self.interactive;
+        self.derived = Derived::of(&scene, &report);
         self.scene = scene;
         self.report = report;
         self.report_json = None;
@@ -192,9 +172,8 @@ impl Session {
         self.report.grasp.kin.q.clone()
     }
 
-    /// Replaces the scene (the synergy sliders start again). Ends a drag.
+    /// Replaces the scene (the synergy sliders start again).
     pub fn load(&mut self, scene: Scene) -> Result<()> {
-        self.interactive = false;
         self.apply_structure(scene)
     }
 
@@ -212,33 +191,6 @@ impl Session {
     /// How many analyses this session has run (one per successful edit).
     pub fn analysis_count(&self) -> u32 {
         self.analyses
-    }
-
-    /// Starts a slider drag: until [`Session::end_interaction`], analyses skip the
-    /// report's wrench-space quality (`Options::wrench_space`) and the panel's force
-    /// closure and L1 epsilon come from the exact search instead
-    /// ([`summary::WrenchPanel::live`]; the volume and the L-infinity epsilon wait for the
-    /// drag's end), so that a frame stays short.
-    pub fn begin_interaction(&mut self) {
-        self.interactive = true;
-    }
-
-    /// Ends a slider drag: when an analysis skipped the wrench-space hull, the current scene
-    /// is analysed once more in full (then the report equals the CLI's). Returns whether
-    /// it analysed.
-    pub fn end_interaction(&mut self) -> Result<bool> {
-        self.interactive = false;
-        if !self.partial {
-            return Ok(false);
-        }
-        let scene = self.scene.clone();
-        self.apply(scene)?;
-        Ok(true)
-    }
-
-    /// Whether analyses currently skip the wrench-space hull (a drag).
-    pub fn is_interactive(&self) -> bool {
-        self.interactive
     }
 
     /// The drawing inputs, with the ghost hand of the synergies' reference posture when
@@ -550,35 +502,29 @@ mod tests {
         assert!(s.set_z(vec![0.0; 3]).is_err());
     }
 
+    /// A slider drag's edits are analysed in full, each as `syngrasp analyze` would, the
+    /// wrench space included (force closure, both epsilons, the volume): nothing waits for
+    /// the release.
     #[test]
-    fn a_drag_keeps_force_closure_and_epsilon_live_and_its_end_completes_the_analysis() {
+    fn every_slider_edit_analyses_the_wrench_space_in_full() {
         let mut s = session();
-        s.begin_interaction();
-        assert!(s.is_interactive());
         let mut seen = vec![];
         for z in [0.2, -0.6, 1.1] {
             s.set_synergy(0, z).unwrap();
-            assert!(s.report.wrench_space.is_none(), "the report skips the hull");
-            let full = crate::analyze(&s.scene).unwrap();
-            let ws = full.wrench_space.as_ref().expect("the full analysis has the wrench space");
+            let cli = crate::analyze(&s.scene).unwrap().to_json();
+            assert_eq!(s.report_json(), cli, "z = {z}");
+            let ws = s.report.wrench_space.as_ref().expect("the wrench space");
             match &s.summary().wrench {
                 WrenchPanel::Available(w) => {
                     assert_eq!(w.force_closure, ws.force_closure, "z = {z}");
-                    assert!((w.epsilon - ws.epsilon_l1).abs() <= 1e-9 * ws.epsilon_l1.max(1e-12), "z = {z}");
-                    assert!((w.torque_scale - ws.torque_scale).abs() <= 1e-12 * ws.torque_scale);
-                    assert_eq!((w.pending, &w.epsilon_linf, w.volume), (Some(summary::DRAG_PENDING), &None, None));
+                    assert_eq!((w.epsilon, w.volume), (ws.epsilon_l1, ws.volume_l1), "z = {z}");
+                    assert_eq!(w.epsilon_linf.upper, ws.epsilon_linf.upper, "z = {z}");
                 }
                 other => panic!("{other:?}"),
             }
-            seen.push(ws.epsilon_l1);
+            seen.push((ws.epsilon_l1, ws.volume_l1));
         }
-        assert!(seen.windows(2).any(|p| p[0] != p[1]), "the drag changes epsilon: {seen:?}");
-        assert!(s.end_interaction().unwrap());
-        assert!(!s.is_interactive());
-        assert!(s.report.wrench_space.is_some());
-        assert!(matches!(&s.derived.wrench, WrenchPanel::Available(w) if w.pending.is_none() && w.volume.is_some()));
-        assert_eq!(s.report.to_json(), crate::analyze(&s.scene).unwrap().to_json());
-        assert!(!s.end_interaction().unwrap(), "nothing left to analyse");
+        assert!(seen.windows(2).all(|p| p[0].0 != p[1].0 && p[0].1 != p[1].1), "the edits change both: {seen:?}");
     }
 
     #[test]

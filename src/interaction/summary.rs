@@ -27,21 +27,14 @@ pub struct WrenchNumbers {
     pub cone_edges: usize,
     /// The L1 epsilon.
     pub epsilon: Real,
-    /// `None` during a drag (see `pending`).
-    pub epsilon_linf: Option<EpsilonLinfReport>,
+    pub epsilon_linf: EpsilonLinfReport,
     pub force_closure: bool,
     pub mu: Real,
-    /// During a drag: force closure and the L1 epsilon are those of the current posture
-    /// (the exact search), and this says what waits for the drag's end ([`DRAG_PENDING`]);
-    /// `None` otherwise.
-    pub pending: Option<&'static str>,
     pub torque_scale: Real,
-    /// The 6-D volume of the L1 grasp wrench space; `None` during a drag.
-    pub volume: Option<Real>,
+    /// The 6-D volume of the L1 grasp wrench space.
+    #[serde(serialize_with = "ser::number")]
+    pub volume: Real,
 }
-
-/// What a drag's analyses leave for its end ([`WrenchNumbers::pending`]).
-pub const DRAG_PENDING: &str = "ε (L∞) and volume: updated when the drag ends";
 
 /// Why there are no wrench-space numbers.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -59,12 +52,11 @@ impl WrenchPanel {
                 available: true,
                 cone_edges: ws.cone_edges,
                 epsilon: ws.epsilon_l1,
-                epsilon_linf: Some(ws.epsilon_linf.clone()),
+                epsilon_linf: ws.epsilon_linf.clone(),
                 force_closure: ws.force_closure,
                 mu: ws.mu,
-                pending: None,
                 torque_scale: ws.torque_scale,
-                volume: Some(ws.volume_l1),
+                volume: ws.volume_l1,
             }),
             None => WrenchPanel::Unavailable(WrenchUnavailable {
                 available: false,
@@ -75,38 +67,6 @@ impl WrenchPanel {
                     .cloned()
                     .unwrap_or_else(|| "not in the report".into()),
             }),
-        }
-    }
-
-    /// The numbers of a drag's analysis (a report without the wrench space): force
-    /// closure and the L1 epsilon of the report's grasp by the exact search
-    /// ([`crate::analysis::wrench_space::epsilon_l1`] with
-    /// [`crate::analysis::wrench_space::EpsilonMethod::Search`]), with
-    /// the report's cone edges, tolerances and torque scale; the L-infinity epsilon and the
-    /// volume wait for the drag's end ([`DRAG_PENDING`]).
-    pub fn live(scene: &Scene, report: &Report) -> WrenchPanel {
-        use crate::analysis::wrench_space::{contacts_of_grasp, epsilon_l1, EpsilonMethod, WrenchOptions};
-        let g = &report.grasp;
-        let unavailable = |reason: String| WrenchPanel::Unavailable(WrenchUnavailable { available: false, reason });
-        if g.contacts.is_empty() {
-            return unavailable("no contacts".into());
-        }
-        let opts = WrenchOptions { exact_cones: false, method: EpsilonMethod::Search, ..Default::default() };
-        let mu = scene.friction.mu;
-        let radius = g.solid.as_ref().map(|s| s.radius());
-        match contacts_of_grasp(g).and_then(|cs| epsilon_l1(&cs, &g.center, mu, radius, &opts)) {
-            Ok((force_closure, epsilon, torque_scale)) => WrenchPanel::Available(WrenchNumbers {
-                available: true,
-                cone_edges: opts.cone_edges,
-                epsilon,
-                epsilon_linf: None,
-                force_closure,
-                mu,
-                pending: Some(DRAG_PENDING),
-                torque_scale,
-                volume: None,
-            }),
-            Err(e) => unavailable(e.to_string()),
         }
     }
 }

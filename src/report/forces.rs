@@ -82,6 +82,10 @@ pub struct WrenchSpaceReport {
     pub torque_scale_source: &'static str,
     #[serde(serialize_with = "ser::number")]
     pub volume_l1: Real,
+    /// The 6-D hull's facets the volume was computed on (not serialised): the page draws
+    /// the wrench space's sections from them.
+    #[serde(skip)]
+    pub facets: Option<std::sync::Arc<crate::analysis::wrench_space::WrenchFacets>>,
 }
 
 /// The L1 epsilon of exact circular cones: `value` within `rtol` (relative) when the search
@@ -130,6 +134,7 @@ impl WrenchSpaceReport {
             torque_scale: q.torque_scale,
             torque_scale_source: q.torque_scale_source.name(),
             volume_l1: q.volume_l1,
+            facets: q.facets.clone(),
         }
     }
 }

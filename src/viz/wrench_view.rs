@@ -8,7 +8,7 @@
 
 use super::{Arrow, Ball, Role};
 use crate::analysis::wrench_sections::{
-    wrench_sections_of_grasp, ClosureSections, Section, SectionOptions, WrenchSections,
+    sections_of_wrench_facets, wrench_sections_of_grasp, ClosureSections, Section, SectionOptions, WrenchSections,
 };
 use crate::analysis::wrench_space::WrenchOptions;
 use crate::grasp::Grasp;
@@ -112,6 +112,23 @@ pub fn wrench_inset(g: &Grasp, mu: Real) -> WrenchInset {
     }
 }
 
+/// [`wrench_inset`] of a report's grasp: from the 6-D hull its wrench space kept when it
+/// has one (the same hull: the report's cone edges, tolerances and torque scale are the
+/// inset's), else computed.
+pub fn wrench_inset_of_report(report: &crate::Report, mu: Real) -> WrenchInset {
+    let kept = report.wrench_space.as_ref().and_then(|ws| ws.facets.as_ref().map(|f| (f, ws.torque_scale)));
+    match kept {
+        Some((facets, rho)) if !report.grasp.contacts.is_empty() => {
+            let tol = WrenchOptions::default().force_closure_tol;
+            match sections_of_wrench_facets(facets, tol, rho, &SectionOptions::default()) {
+                Ok(s) => inset_of(&s),
+                Err(e) => note(e.to_string()),
+            }
+        }
+        _ => wrench_inset(&report.grasp, mu),
+    }
+}
+
 fn note(reason: String) -> WrenchInset {
     WrenchInset { panels: vec![], force_closure: false, epsilon: 0.0, torque_scale: None, note: Some(reason) }
 }
@@ -168,6 +185,40 @@ mod tests {
             inset.panels.iter().map(|p| p.arrow.as_ref().map_or(Vec3::zeros(), |a| a.head)).collect();
         let len = (parts[0].norm_squared() + parts[1].norm_squared()).sqrt();
         assert!((len - c.epsilon).abs() < 1e-3 * c.epsilon);
+    }
+
+    /// The inset a report's kept hull gives is the one computed afresh (the same
+    /// sections to the bit), for the reference scene, a report without the wrench space
+    /// and a grasp that is not force closure.
+    #[test]
+    fn the_inset_from_a_reports_hull_is_the_computed_one() {
+        let scene = crate::bench::reference_scene().unwrap();
+        let mu = scene.friction.mu;
+        let same = |a: &WrenchInset, b: &WrenchInset| {
+            assert_eq!(
+                (a.force_closure, a.epsilon.to_bits(), &a.note),
+                (b.force_closure, b.epsilon.to_bits(), &b.note)
+            );
+            assert_eq!(a.panels.len(), b.panels.len());
+            for (p, q) in a.panels.iter().zip(&b.panels) {
+                assert_eq!(p.mesh.positions, q.mesh.positions);
+                assert_eq!(p.mesh.triangles, q.mesh.triangles);
+            }
+        };
+        let report = crate::analyze(&scene).unwrap();
+        assert!(report.wrench_space.as_ref().unwrap().facets.is_some(), "the report keeps its hull");
+        let kept = wrench_inset_of_report(&report, mu);
+        assert_eq!(kept.panels.len(), 2);
+        same(&kept, &wrench_inset(&report.grasp, mu));
+        let opts = crate::analysis::Options { wrench_space: false, ..Default::default() };
+        let without = crate::report::analyze_with(&scene, &opts).unwrap();
+        same(&wrench_inset_of_report(&without, mu), &kept);
+        let mut two = scene.clone();
+        two.contacts.truncate(2);
+        let report = crate::analyze(&two).unwrap();
+        let inset = wrench_inset_of_report(&report, mu);
+        assert!(!inset.force_closure);
+        same(&inset, &wrench_inset(&report.grasp, mu));
     }
 
     #[test]

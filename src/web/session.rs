@@ -65,21 +65,6 @@ impl Session {
         self.core.analysis_count()
     }
 
-    /// Starts a slider drag (`interaction::Session::begin_interaction`).
-    pub fn begin_interaction(&mut self) {
-        self.core.begin_interaction();
-    }
-
-    /// Ends a slider drag; returns whether it analysed the scene once more in full.
-    pub fn end_interaction(&mut self) -> Result<bool, JsError> {
-        self.core.end_interaction().map_err(js_error)
-    }
-
-    /// Whether analyses currently skip the wrench space.
-    pub fn is_interactive(&self) -> bool {
-        self.core.is_interactive()
-    }
-
     /// The controls' state as JSON (`interaction::SessionState`).
     pub fn state_json(&self) -> String {
         json_text(&self.core.state())

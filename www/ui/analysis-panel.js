@@ -198,9 +198,8 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
     );
 
     const w = summary.wrench ?? {};
-    // `pending` is only set (during a drag) when the wrench space is available, `reason` only
-    // when it is not.
-    cards.push(slots.shape(`wrench:${w.pending ?? ''}:${w.reason ?? ''}`));
+    // `reason` is only set when the wrench space is not available.
+    cards.push(slots.shape(`wrench:${w.reason ?? ''}`));
     cards.push(
       card(
         'Wrench space (Ferrari–Canny)',
@@ -218,27 +217,19 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
                 h(
                   'dd',
                   {},
-                  w.epsilon_linf?.value !== null && w.epsilon_linf?.value !== undefined
+                  w.epsilon_linf.value !== null
                     ? keyed('wrench.epsilon_linf', w.epsilon_linf.value)
                     : h(
                         'span',
                         explainProps('epsilon_linf'),
                         text(
                           'wrench.epsilon_linf_range',
-                          w.epsilon_linf
-                            ? `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}`
-                            : 'updated when the drag ends',
+                          `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}`,
                         ),
                       ),
                 ),
                 h('dt', explainProps('wrench_volume'), 'volume'),
-                h(
-                  'dd',
-                  explainProps('wrench_volume'),
-                  w.volume !== null && w.volume !== undefined
-                    ? keyed('wrench.volume', w.volume)
-                    : h('span', { class: 'note' }, text('wrench.volume_pending', 'updated when the drag ends')),
-                ),
+                h('dd', explainProps('wrench_volume'), keyed('wrench.volume', w.volume)),
                 h('dt', explainProps('wrench_cones'), 'cones'),
                 h(
                   'dd',
@@ -249,13 +240,6 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
                   ),
                 ),
               ),
-              w.pending
-                ? h(
-                    'p',
-                    { class: 'note', id: 'wrench-pending' },
-                    `Force closure and ε (L1) follow the drag; ${w.pending}.`,
-                  )
-                : null,
             ]
           : h('p', { class: 'note' }, `Not available: ${w.reason ?? 'no contacts'}.`),
       ),

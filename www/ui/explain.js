@@ -33,7 +33,7 @@ export const EXPLAIN = {
   epsilon_linf:
     'ε (L∞), the Ferrari–Canny quality with each normal force bounded by 1 (Minkowski sum of the contact wrench sets), in N; shown as a range when only bounds are known. Larger is better; 0 without force closure.',
   wrench_volume:
-    'The volume of the L1 grasp wrench space: the 6-D volume of the convex hull of the contact wrenches, in N⁶ (torques divided by the torque scale count as N). Larger is better. During a slider drag it is updated when the drag ends.',
+    'The volume of the L1 grasp wrench space: the 6-D volume of the convex hull of the contact wrenches, in N⁶ (torques divided by the torque scale count as N). Larger is better.',
   wrench_cones:
     'The friction cones used for the wrench space: friction coefficient μ (no unit), the number of edges of each linearised cone, and the torque scale (mm) that makes torques comparable with forces.',
 
@@ -139,7 +139,6 @@ export function explainKeyOf(dataKey) {
     'wrench.epsilon_linf_range': 'epsilon_linf',
     'wrench.cones': 'wrench_cones',
     'wrench.volume': 'wrench_volume',
-    'wrench.volume_pending': 'wrench_volume',
     internal_forces: 'dim_E',
     controllable_internal_forces: 'dim_Es',
     rigid_body_motions: 'rigid_body_motions',

@@ -31,7 +31,7 @@ function slider({ label, min, max, step, value, onInput, unit = '', id, app }) {
   // A drag analyses without the wrench-space hull until it ends (see SyngraspApp).
   input.addEventListener('pointerdown', () => app.beginInteraction());
   input.addEventListener('change', () => app.endInteraction());
-  // Arrow, page and home/end keys step the slider: the same light frames until they stop.
+  // Arrow, page and home/end keys step the slider: the same draft frames until they stop.
   input.addEventListener('keydown', (e) => {
     if (STEP_KEYS.has(e.key)) app.keyStep();
   });

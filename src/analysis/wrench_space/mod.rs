@@ -56,7 +56,7 @@ pub use l1::epsilon_l1;
 pub use options::{EpsilonMethod, WrenchOptions};
 pub(crate) use primitives::resolve_inputs;
 pub use primitives::{cone_edges, contacts_of_grasp, primitive_wrenches, tangent_basis, WrenchContact};
-pub use results::{ExactConeEpsilon, LinfEpsilon, LinfMethod, TorqueScaleSource, WrenchQuality};
+pub use results::{ExactConeEpsilon, LinfEpsilon, LinfMethod, TorqueScaleSource, WrenchFacets, WrenchQuality};
 
 use crate::analysis::epsilon_search;
 use crate::error::Result;
@@ -90,9 +90,9 @@ pub fn wrench_quality(
     let k = opts.cone_edges;
     let mut warnings = vec![];
     let w = primitive_wrenches(&cs, center, mu, k, rho, 1.0);
-    // Force closure and the L1 epsilon by the expanding polytope (as the planner and the
-    // page's drags find them); the full hull only where its volume or its facet normals
-    // (the seeds of the sampled bounds) are wanted.
+    // Force closure and the L1 epsilon by the expanding polytope (as the planner finds
+    // them); the full hull only where its volume or its facet normals (the seeds of the
+    // sampled bounds) are wanted.
     // Where the polytope fails numerically (a degenerate input the hull survives by
     // joggling), the hull decides.
     let searched = epsilon_search::epsilon_l1(&w, &search_options(opts)).ok();
@@ -131,19 +131,24 @@ pub fn wrench_quality(
         (true, EpsilonMethod::Search) => Some(exact_cone_search(&cs, center, mu, rho, opts, &mut warnings)?),
     };
 
+    let volume_l1 = match (&hull, opts.volume) {
+        (Some(h), true) => h.volume,
+        _ => Real::NAN,
+    };
+    let facets = hull.filter(|h| h.affine_dim == WRENCH_DIM && !h.normals.is_empty()).map(|h| {
+        std::sync::Arc::new(WrenchFacets { affine_dim: h.affine_dim, planes: h.normals, scale: wrench_scale(&w) })
+    });
     Ok(WrenchQuality {
         force_closure: fc,
         epsilon_l1: eps1,
         epsilon_linf,
-        volume_l1: match (&hull, opts.volume) {
-            (Some(h), true) => h.volume,
-            _ => Real::NAN,
-        },
+        volume_l1,
         exact_cones: exact,
         torque_scale: rho,
         torque_scale_source: src,
         cone_edges: k,
         affine_dim,
         warnings,
+        facets,
     })
 }

@@ -2,6 +2,8 @@
 //! L-infinity and exact-cone epsilons, exact or bracketed) and where the torque scale came
 //! from.
 
+use std::sync::Arc;
+
 use crate::math::Real;
 
 /// Where the torque scale came from.
@@ -95,4 +97,31 @@ pub struct WrenchQuality {
     pub affine_dim: usize,
     /// Notes (degenerate hull, joggled input, bounds instead of exact values).
     pub warnings: Vec<String>,
+    /// The L1 wrench space's facets when its hull was built (for the volume or the
+    /// sampled bounds) and is full-dimensional; `None` otherwise.
+    pub facets: Option<Arc<WrenchFacets>>,
+}
+
+/// The facets of the L1 wrench space's 6-D hull as [`WrenchQuality`] built them, kept so
+/// that drawing its sections ([`crate::analysis::wrench_sections::sections_of_wrench_facets`])
+/// does not build the same hull again.
+#[derive(Clone, PartialEq)]
+pub struct WrenchFacets {
+    /// Affine dimension of the primitive wrenches (6: the hull is full-dimensional).
+    pub affine_dim: usize,
+    /// The facets `n . w <= d` (`n` a unit 6-vector, force then torque over `rho`).
+    pub planes: Vec<([Real; 6], Real)>,
+    /// The largest absolute wrench coordinate, the scale of the relative tolerances.
+    pub scale: Real,
+}
+
+impl std::fmt::Debug for WrenchFacets {
+    /// The counts, not the thousands of planes.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WrenchFacets")
+            .field("affine_dim", &self.affine_dim)
+            .field("planes", &self.planes.len())
+            .field("scale", &self.scale)
+            .finish()
+    }
 }

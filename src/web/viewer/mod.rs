@@ -296,7 +296,7 @@ impl Viewer {
             .collect();
         self.lines = viz::link_lines(g);
         self.inset = self.layers.wrench_space.then(|| {
-            let info = viz::wrench_view::wrench_inset(g, session.scene.friction.mu);
+            let info = viz::wrench_view::wrench_inset_of_report(&session.report, session.scene.friction.mu);
             inset::Inset::new(&self.context, info, self.is_draft())
         });
         self.show_palm(g);
