@@ -20,9 +20,15 @@
 //! `p_i . x = 1` of `S`: the face of `p_i` is the polygon of the vertices of the facets of
 //! `P` about `p_i`, taken in turn about `p_i`'s direction (the face's outward normal) and
 //! cut into a fan of triangles. One 3-D hull is built, of the polar points (one per 6-D
-//! facet, a thousand or more, of which the hull keeps tens); a fan that does not close into
-//! an outward surface (nearly coplanar polar facets just beyond the merge tolerance) gives
-//! way to the 3-D hull of the section's vertices.
+//! facet, a thousand or more, of which the hull keeps tens).
+//!
+//! That section is checked: a closed outward surface whose faces lie on the halfspaces'
+//! planes and whose vertices are within every halfspace is the section (it is convex, lies
+//! in `S`, and is the intersection of its faces' halfspaces, which hold `S`). Where it is
+//! not (nearly coplanar 6-D facets, e.g. a box's parallel normals perturbed by 1e-9, which
+//! the polar hull's tolerance, relative to its largest point, takes for one), the section
+//! is cut out of the box `[-scale, scale]^3` by each halfspace in turn instead (`clip`):
+//! slower, and exact to a tolerance in the section's own coordinates.
 //!
 //! The 6-D epsilon ball meets a 3-D subspace through its centre in the 3-D ball of the
 //! same radius `epsilon`, so that ball lies inside each section. The worst direction is
@@ -33,6 +39,8 @@
 //! Without force closure (the origin is not interior to `W1`) a section is not bounded
 //! by the polar construction (and may be empty or a single point):
 //! [`WrenchSections::NotForceClosure`] says so and gives no geometry.
+
+mod clip;
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -208,8 +216,8 @@ pub fn sections_of_facets(
         torque: Vec3::new(n[3], n[4], n[5]) * depth,
     };
     Ok(WrenchSections::Closure(Box::new(ClosureSections {
-        forces: section(facets, SectionKind::Forces, opts)?,
-        torques: section(facets, SectionKind::Torques, opts)?,
+        forces: section(facets, SectionKind::Forces, scale, opts)?,
+        torques: section(facets, SectionKind::Torques, scale, opts)?,
         epsilon: depth,
         worst,
         torque_scale,
@@ -358,26 +366,66 @@ fn merged_indexed(points: impl ExactSizeIterator<Item = Vec3>, tol: Real) -> (Ve
     (out, of)
 }
 
-/// One section of a force-closure hull (every offset positive).
-fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOptions) -> Result<Section> {
+/// One section of a force-closure hull (every offset positive). From its polar
+/// ([`polar_section`], the fast way) when that checks out: a closed outward surface whose
+/// faces lie on planes of the halfspaces and whose vertices are within every halfspace is
+/// the section itself (it is convex, within the section, and the intersection of its
+/// faces' halfspaces, which hold the section). Otherwise (nearly coplanar 6-D facets
+/// that the polar hull's tolerance takes for one) by cutting a box down to it
+/// ([`clipped_section`]).
+fn section(facets: &[([Real; 6], Real)], kind: SectionKind, scale: Real, opts: &SectionOptions) -> Result<Section> {
+    if let Some(s) = polar_section(facets, kind, opts).filter(|s| within_halfspaces(s, facets, opts)) {
+        return Ok(s);
+    }
+    clipped_section(facets, kind, scale, opts)
+}
+
+/// Whether every vertex of `s` lies within every halfspace of `facets` restricted to its
+/// coordinates, to the merge tolerance times its size.
+fn within_halfspaces(s: &Section, facets: &[([Real; 6], Real)], opts: &SectionOptions) -> bool {
+    let o = s.kind.offset();
+    let r = s.radius();
+    let tol = opts.merge_tol * r;
+    // The halfspaces a vertex could leave (nothing within the radius reaches a plane
+    // farther away), coordinate by coordinate for a loop that vectorises.
+    let mut planes: [Vec<Real>; 4] = Default::default();
+    for (n, d) in facets {
+        let a = Vec3::new(n[o], n[o + 1], n[o + 2]);
+        if a.norm() * r > d + tol {
+            for (c, x) in planes.iter_mut().zip([a.x, a.y, a.z, d + tol]) {
+                c.push(x);
+            }
+        }
+    }
+    let [x, y, z, d] = &planes;
+    s.vertices.iter().all(|v| {
+        let beyond =
+            x.iter().zip(y).zip(z).zip(d).fold(false, |out, (((a, b), c), d)| out | (a * v.x + b * v.y + c * v.z > *d));
+        !beyond
+    })
+}
+
+/// One section of a force-closure hull (every offset positive) from its polar: `None`
+/// where the polar hull's tolerance gives a section that does not check out (see
+/// [`section`]).
+fn polar_section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOptions) -> Option<Section> {
     let o = kind.offset();
-    let what = || format!("wrench_sections.{kind:?}");
     // The polar points p_i = a_i / d_i (the origin is interior to their hull).
     let polar = facets.iter().map(|(n, d)| Vec3::new(n[o], n[o + 1], n[o + 2]) / *d);
     let polar: Vec<Vec3> = polar.collect();
     let pscale = polar.iter().map(|p| p.amax()).fold(0.0, Real::max);
     let polar: Vec<[Real; 3]> =
         merged(polar.into_iter(), opts.merge_tol * pscale).into_iter().map(|p| [p.x, p.y, p.z]).collect();
-    let ph = hull_summary(&polar, opts.hull_tol, opts.seed, false)?;
+    let ph = hull_summary(&polar, opts.hull_tol, opts.seed, false).ok()?;
     if ph.affine_dim < 3 {
-        return Err(Error::numerical(what(), "the section is unbounded (the polar points are flat)"));
+        return None;
     }
     // The section's vertices: one per polar facet, those within the merge tolerance (the
     // coplanar facets of one polar face, as the hull triangulates it) merged into one.
     let mut corner = Vec::with_capacity(ph.offsets.len());
     for (n, d) in ph.planes::<3>() {
         if d.is_nan() || d <= 0.0 {
-            return Err(Error::numerical(what(), "the origin is not inside the polar hull"));
+            return None;
         }
         corner.push(Vec3::new(n[0], n[1], n[2]) / d);
     }
@@ -404,6 +452,11 @@ fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOption
         }
         let p = Vec3::new(polar[i][0], polar[i][1], polar[i][2]);
         let normal = p.normalize();
+        // The face lies on its halfspace's plane p . x = 1.
+        if ring.iter().any(|&v| (p.dot(&vertices[v as usize]) - 1.0).abs() > 10.0 * opts.merge_tol * p.norm() * vscale)
+        {
+            return None;
+        }
         // Angles about the face's normal, from the face's centre.
         let centre = ring.iter().map(|&v| vertices[v as usize]).sum::<Vec3>() / ring.len() as Real;
         let u = (vertices[ring[0] as usize] - centre).normalize();
@@ -433,18 +486,93 @@ fn section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &SectionOption
         }
     }
     let fan = Section { kind, vertices: kept, triangles, normals };
+    (fan.triangles.len() >= 4 && is_closed_and_outward(&fan)).then_some(fan)
+}
+
+/// One section of a force-closure hull (every offset positive): the cube
+/// `[-scale, scale]^3`, which holds every point of the wrench space (`scale` its largest
+/// wrench coordinate), cut by each facet's halfspace restricted to the section's three
+/// coordinates, tightest first ([`clip::Polyhedron::cut`]; a halfspace farther than every
+/// vertex is skipped). Vertices within the merge tolerance of each other are then one,
+/// and each face is cut into a fan of triangles.
+fn clipped_section(
+    facets: &[([Real; 6], Real)],
+    kind: SectionKind,
+    scale: Real,
+    opts: &SectionOptions,
+) -> Result<Section> {
+    let o = kind.offset();
+    let what = || format!("wrench_sections.{kind:?}");
+    // The halfspaces with a unit normal in the section's coordinates (a facet whose normal
+    // has no part there bounds nothing in it).
+    let mut cuts: Vec<(Vec3, Real)> = facets
+        .iter()
+        .filter_map(|(n, d)| {
+            let a = Vec3::new(n[o], n[o + 1], n[o + 2]);
+            let len = a.norm();
+            (len > 0.0).then(|| (a / len, d / len))
+        })
+        .collect();
+    // Tightest first; of halfspaces whose normals agree to the merge tolerance (the
+    // triangulated facets of one face of the 6-D hull) only the tightest, which keeps the
+    // others to within that tolerance times the section's size and cuts no slivers.
+    cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let (_, first_of) = merged_indexed(cuts.iter().map(|c| c.0), opts.merge_tol);
+    let mut seen = vec![false; cuts.len()];
+    let tol = 1e-3 * opts.hull_tol * scale;
+    let mut poly = clip::Polyhedron::cube(scale);
+    let mut radius = poly.radius();
+    for ((n, d), &rep) in cuts.iter().zip(&first_of) {
+        if std::mem::replace(&mut seen[rep as usize], true) || radius <= *d {
+            continue;
+        }
+        if poly.cut(n, *d, tol).map_err(|e| Error::numerical(what(), e))? {
+            radius = poly.radius();
+        }
+    }
+    poly.compact();
+    // Vertices within the cut's tolerance are one.
+    let (vertices, vertex_of) = merged_indexed(poly.vertices.iter().copied(), tol);
+    let mut index = vec![u32::MAX; vertices.len()];
+    let mut kept: Vec<Vec3> = Vec::new();
+    let mut triangles = Vec::new();
+    let mut normals = Vec::new();
+    for face in &poly.faces {
+        let mut ring: Vec<u32> = face.ring.iter().map(|&v| vertex_of[v as usize]).collect();
+        ring.dedup();
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() < 3 {
+            continue;
+        }
+        let mut id = |v: u32| {
+            if index[v as usize] == u32::MAX {
+                index[v as usize] = kept.len() as u32;
+                kept.push(vertices[v as usize]);
+            }
+            index[v as usize]
+        };
+        let first = id(ring[0]);
+        for k in 1..ring.len() - 1 {
+            // Counter-clockwise about the outward normal, seen from outside.
+            triangles.push([first, id(ring[k]), id(ring[k + 1])]);
+            normals.push(face.normal);
+        }
+    }
+    let fan = Section { kind, vertices: kept, triangles, normals };
     if fan.triangles.len() >= 4 && is_closed_and_outward(&fan) {
         return Ok(fan);
     }
-    // Nearly coplanar polar facets whose vertices lie just beyond the merge tolerance make
-    // neighbouring faces order them differently (an open or folded fan): the mesh is then
-    // the 3-D hull of the section's vertices, which is closed and outward by construction.
+    // A face pinched where vertices within the tolerance became one: the mesh is then the
+    // 3-D hull of the section's vertices, closed and outward by construction.
     hull_mesh(kind, &vertices, opts).map_err(|e| Error::numerical(what(), e))
 }
 
 /// Whether a triangle mesh is a closed, consistently oriented surface of genus 0 whose
 /// triangles face along their normals: every directed edge once and its reverse once,
-/// `V - E + F = 2`, no triangle turned against its face's normal.
+/// `V - E + F = 2`, no triangle turned against its face's normal (beyond round-off on
+/// slivers).
 fn is_closed_and_outward(s: &Section) -> bool {
     // A directed edge `a -> b` as one `u64`, `a` in the high half.
     let edge = |a: u32, b: u32| (a as u64) << 32 | b as u64;
@@ -468,11 +596,13 @@ fn is_closed_and_outward(s: &Section) -> bool {
     }
     let euler = s.vertices.len() as i64 - (edges.len() / 2) as i64 + s.triangles.len() as i64;
     let v = |i: u32| s.vertices[i as usize];
+    // A sliver (twice its area below 1e-12 r^2) may turn either way by round-off.
+    let sliver = 1e-12 * s.radius().powi(2);
     euler == 2
         && s.triangles
             .iter()
             .zip(&s.normals)
-            .all(|(t, n)| (v(t[1]) - v(t[0])).cross(&(v(t[2]) - v(t[0]))).dot(n) >= 0.0)
+            .all(|(t, n)| (v(t[1]) - v(t[0])).cross(&(v(t[2]) - v(t[0]))).dot(n) >= -sliver)
 }
 
 /// The section as the 3-D hull of its vertices (merged, as the fan's).
@@ -496,15 +626,71 @@ fn hull_mesh(kind: SectionKind, vertices: &[Vec3], opts: &SectionOptions) -> std
             }
             t[k] = index[v];
         }
-        let n = Vec3::new(f.normal[0], f.normal[1], f.normal[2]);
-        let (a, b, c) = (kept[t[0] as usize], kept[t[1] as usize], kept[t[2] as usize]);
-        if (b - a).cross(&(c - a)).dot(&n) < 0.0 {
-            t.swap(1, 2);
-        }
         triangles.push(t);
-        normals.push(n);
+        normals.push(Vec3::new(f.normal[0], f.normal[1], f.normal[2]));
     }
+    orient_along_neighbours(&kept, &mut triangles, &normals);
     Ok(Section { kind, vertices: kept, triangles, normals })
+}
+
+/// Turns the triangles of a closed mesh counter-clockwise about their outward normals:
+/// by their own winding where it is sure (twice the area above `1e-9 r^2`), and a sliver,
+/// whose cross product could point either way, to run each edge it shares with a triangle
+/// already turned the other way from it.
+fn orient_along_neighbours(vertices: &[Vec3], triangles: &mut [[u32; 3]], normals: &[Vec3]) {
+    let v = |i: u32| vertices[i as usize];
+    let winding = |t: &[u32; 3], n: &Vec3| (v(t[1]) - v(t[0])).cross(&(v(t[2]) - v(t[0]))).dot(n);
+    let r = vertices.iter().map(|p| p.norm()).fold(0.0, Real::max);
+    let sure = 1e-9 * r * r;
+    let undirected = |a: u32, b: u32| (a.min(b) as u64) << 32 | a.max(b) as u64;
+    let mut by_edge: HashMap<u64, Vec<usize>, BuildHasherDefault<CellHasher>> =
+        HashMap::with_capacity_and_hasher(3 * triangles.len(), Default::default());
+    for (i, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            by_edge.entry(undirected(t[k], t[(k + 1) % 3])).or_default().push(i);
+        }
+    }
+    let mut done = vec![false; triangles.len()];
+    let mut queue = vec![];
+    for i in 0..triangles.len() {
+        let w = winding(&triangles[i], &normals[i]);
+        if w.abs() > sure {
+            if w < 0.0 {
+                triangles[i].swap(1, 2);
+            }
+            done[i] = true;
+            queue.push(i);
+        }
+    }
+    loop {
+        while let Some(a) = queue.pop() {
+            let t = triangles[a];
+            for k in 0..3 {
+                let (x, y) = (t[k], t[(k + 1) % 3]);
+                for &b in by_edge.get(&undirected(x, y)).map_or(&[][..], |l| l.as_slice()) {
+                    if done[b] {
+                        continue;
+                    }
+                    // `b` runs y -> x.
+                    let tb = triangles[b];
+                    if (0..3).any(|j| tb[j] == x && tb[(j + 1) % 3] == y) {
+                        triangles[b].swap(1, 2);
+                    }
+                    done[b] = true;
+                    queue.push(b);
+                }
+            }
+        }
+        // Slivers out of reach of every sure triangle: by their own winding.
+        let Some(i) = (0..triangles.len()).find(|&i| !done[i]) else {
+            return;
+        };
+        if winding(&triangles[i], &normals[i]) < 0.0 {
+            triangles[i].swap(1, 2);
+        }
+        done[i] = true;
+        queue.push(i);
+    }
 }
 
 #[cfg(test)]
@@ -850,20 +1036,22 @@ mod mesh_properties {
                 s.triangles.len()
             ));
         }
-        // Volume from the mesh vs the hull of the vertices.
-        let vol: Real = s
-            .triangles
-            .iter()
-            .map(|t| {
-                let (a, b, c) = (s.vertices[t[0] as usize], s.vertices[t[1] as usize], s.vertices[t[2] as usize]);
-                a.dot(&b.cross(&c)) / 6.0
-            })
-            .sum();
-        let rows: Vec<[Real; 3]> = s.vertices.iter().map(|p| [p.x, p.y, p.z]).collect();
-        if let Ok(h) = hull_summary(&rows, 1e-12, 1, true) {
-            let hv = h.volume;
-            if (vol - hv).abs() > 1e-6 * hv.abs().max(1e-300) {
-                bad.push(format!("{tag}: mesh volume {vol:e} vs hull volume {hv:e}"));
+        // Convex: no vertex above the plane of a triangle (one whose plane its corners fix
+        // well: twice its area above 1e-6 r^2). Closed, outward and convex, the mesh is the
+        // boundary of the hull of its vertices. (The hull's volume is no reference here:
+        // quickhull's coplanarity tolerance passes over points beyond the ridges of the
+        // nearly coplanar facets of a section's slivers, one way or the other.)
+        for (k, t) in s.triangles.iter().enumerate() {
+            let (a, b, c) = (s.vertices[t[0] as usize], s.vertices[t[1] as usize], s.vertices[t[2] as usize]);
+            let n = (b - a).cross(&(c - a));
+            if n.norm() <= 1e-6 * r * r {
+                continue;
+            }
+            let n = n.normalize();
+            let above = s.vertices.iter().map(|v| n.dot(&(v - a))).fold(Real::NEG_INFINITY, Real::max);
+            if above > tol {
+                bad.push(format!("{tag}: a vertex {above:e} above triangle {k}: not convex"));
+                break;
             }
         }
         bad
@@ -970,9 +1158,55 @@ mod mesh_properties {
         );
     }
 
+    /// Where the polar construction checks out, cutting the box gives the same section:
+    /// the same volume and the same vertices (each within 1e-9 of its size of one of the
+    /// other's), on random grasps of 3 to 7 contacts in force closure.
+    #[test]
+    fn the_clipped_section_is_the_polar_one_where_both_hold() {
+        let mut rng = SplitMix64::new(77);
+        let sopts = SectionOptions::default();
+        let volume = |s: &Section| -> Real {
+            let v = |i: u32| s.vertices[i as usize];
+            s.triangles.iter().map(|t| v(t[0]).dot(&v(t[1]).cross(&v(t[2]))) / 6.0).sum()
+        };
+        let near = |a: &Section, b: &Section, tol: Real| {
+            a.vertices.iter().all(|p| b.vertices.iter().any(|q| (p - q).norm() <= tol))
+        };
+        let mut compared = 0;
+        for round in 0..40 {
+            let cs: Vec<WrenchContact> = (0..3 + round % 5)
+                .map(|_| {
+                    let p = unit(&mut rng);
+                    WrenchContact { point: p, normal: -p }
+                })
+                .collect();
+            let w = primitive_wrenches(&cs, &Vec3::zeros(), 0.6, 8, 1.0, 1.0);
+            let hull = hull_summary(&w, 1e-10, 1, false).unwrap();
+            if hull.affine_dim < 6 || hull.offsets.iter().any(|&d| d <= 1e-6) {
+                continue;
+            }
+            let facets = hull.planes::<6>();
+            let scale = w.iter().flat_map(|x| x.iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
+            for kind in [SectionKind::Forces, SectionKind::Torques] {
+                let Some(polar) =
+                    polar_section(&facets, kind, &sopts).filter(|s| within_halfspaces(s, &facets, &sopts))
+                else {
+                    continue;
+                };
+                let clipped = clipped_section(&facets, kind, scale, &sopts).unwrap();
+                let (a, b) = (volume(&polar), volume(&clipped));
+                assert!((a - b).abs() <= 1e-9 * a, "round {round} {kind:?}: volume {a} vs {b}");
+                let tol = 1e-9 * polar.radius();
+                assert!(near(&polar, &clipped, tol) && near(&clipped, &polar, tol), "round {round} {kind:?}");
+                compared += 1;
+            }
+        }
+        assert!(compared >= 30, "{compared} sections compared");
+    }
+
     #[test]
     fn sections_of_random_grasps_are_closed_outward_and_within_the_halfspaces() {
-        for noise in [0.0, 1e-12] {
+        for noise in [0.0, 1e-12, 1e-9, 1e-7, 1e-5] {
             random_grasps(noise);
         }
     }
