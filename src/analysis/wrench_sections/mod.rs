@@ -442,10 +442,7 @@ fn polar_section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &Section
             }
         }
     }
-    let mut index = vec![u32::MAX; vertices.len()];
-    let mut kept: Vec<Vec3> = Vec::new();
-    let mut triangles = Vec::new();
-    let mut normals = Vec::new();
+    let mut fan = FanMesh::new(vertices.len());
     for (i, ring) in around.iter_mut().enumerate() {
         if ring.len() < 3 {
             continue;
@@ -457,36 +454,49 @@ fn polar_section(facets: &[([Real; 6], Real)], kind: SectionKind, opts: &Section
         {
             return None;
         }
-        // Angles about the face's normal, from the face's centre.
-        let centre = ring.iter().map(|&v| vertices[v as usize]).sum::<Vec3>() / ring.len() as Real;
-        let u = (vertices[ring[0] as usize] - centre).normalize();
-        let w = normal.cross(&u);
-        let mut turns: Vec<(Real, u32)> = ring
-            .iter()
-            .map(|&v| {
-                let r = vertices[v as usize] - centre;
-                (r.dot(&w).atan2(r.dot(&u)), v)
-            })
-            .collect();
-        turns.sort_by(|a, b| a.0.total_cmp(&b.0));
-        ring.clear();
-        ring.extend(turns.iter().map(|t| t.1));
+        clip::in_turn(&vertices, ring, &normal);
+        fan.add(&vertices, ring, normal);
+    }
+    let fan = fan.section(kind);
+    (fan.triangles.len() >= 4 && is_closed_and_outward(&fan)).then_some(fan)
+}
+
+/// A section's mesh as it is built face by face: the vertices the faces use (renumbered in
+/// the order they are met) and each face's fan of triangles.
+struct FanMesh {
+    index: Vec<u32>,
+    kept: Vec<Vec3>,
+    triangles: Vec<[u32; 3]>,
+    normals: Vec<Vec3>,
+}
+
+impl FanMesh {
+    /// For faces on `vertex_count` vertices.
+    fn new(vertex_count: usize) -> FanMesh {
+        FanMesh { index: vec![u32::MAX; vertex_count], kept: vec![], triangles: vec![], normals: vec![] }
+    }
+
+    /// The face `ring` (counter-clockwise about its outward `normal`, seen from outside,
+    /// at least three vertices) as a fan of triangles.
+    fn add(&mut self, vertices: &[Vec3], ring: &[u32], normal: Vec3) {
         let mut id = |v: u32| {
-            if index[v as usize] == u32::MAX {
-                index[v as usize] = kept.len() as u32;
-                kept.push(vertices[v as usize]);
+            if self.index[v as usize] == u32::MAX {
+                self.index[v as usize] = self.kept.len() as u32;
+                self.kept.push(vertices[v as usize]);
             }
-            index[v as usize]
+            self.index[v as usize]
         };
         let first = id(ring[0]);
         for k in 1..ring.len() - 1 {
-            // Counter-clockwise about the outward normal, seen from outside.
-            triangles.push([first, id(ring[k]), id(ring[k + 1])]);
-            normals.push(normal);
+            let t = [first, id(ring[k]), id(ring[k + 1])];
+            self.triangles.push(t);
+            self.normals.push(normal);
         }
     }
-    let fan = Section { kind, vertices: kept, triangles, normals };
-    (fan.triangles.len() >= 4 && is_closed_and_outward(&fan)).then_some(fan)
+
+    fn section(self, kind: SectionKind) -> Section {
+        Section { kind, vertices: self.kept, triangles: self.triangles, normals: self.normals }
+    }
 }
 
 /// One section of a force-closure hull (every offset positive): the cube
@@ -533,34 +543,18 @@ fn clipped_section(
     poly.compact();
     // Vertices within the cut's tolerance are one.
     let (vertices, vertex_of) = merged_indexed(poly.vertices.iter().copied(), tol);
-    let mut index = vec![u32::MAX; vertices.len()];
-    let mut kept: Vec<Vec3> = Vec::new();
-    let mut triangles = Vec::new();
-    let mut normals = Vec::new();
+    let mut fan = FanMesh::new(vertices.len());
     for face in &poly.faces {
         let mut ring: Vec<u32> = face.ring.iter().map(|&v| vertex_of[v as usize]).collect();
         ring.dedup();
         while ring.len() > 1 && ring.first() == ring.last() {
             ring.pop();
         }
-        if ring.len() < 3 {
-            continue;
-        }
-        let mut id = |v: u32| {
-            if index[v as usize] == u32::MAX {
-                index[v as usize] = kept.len() as u32;
-                kept.push(vertices[v as usize]);
-            }
-            index[v as usize]
-        };
-        let first = id(ring[0]);
-        for k in 1..ring.len() - 1 {
-            // Counter-clockwise about the outward normal, seen from outside.
-            triangles.push([first, id(ring[k]), id(ring[k + 1])]);
-            normals.push(face.normal);
+        if ring.len() >= 3 {
+            fan.add(&vertices, &ring, face.normal);
         }
     }
-    let fan = Section { kind, vertices: kept, triangles, normals };
+    let fan = fan.section(kind);
     if fan.triangles.len() >= 4 && is_closed_and_outward(&fan) {
         return Ok(fan);
     }
