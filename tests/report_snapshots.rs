@@ -104,9 +104,9 @@ fn builtin_scenes() -> Vec<(String, Scene)> {
     let tip = syngrasp::grasp::Grasp::from_scene(&at_center).unwrap().contacts[0].point;
     at_center.object = ObjectSpec::Through { center: Some(tip), normals: None };
     out.push(("singular_paradigmatic_normal_undefined".into(), at_center));
-    let mut drag = paradigmatic_at(tips(5, ContactType::HardFinger));
-    drag.synergies = SynergySpec::Santello;
-    out.push((format!("{NO_WRENCH_SPACE}paradigmatic_santello_tips5"), drag));
+    let mut without = paradigmatic_at(tips(5, ContactType::HardFinger));
+    without.synergies = SynergySpec::Santello;
+    out.push((format!("{NO_WRENCH_SPACE}paradigmatic_santello_tips5"), without));
     out
 }
 
@@ -277,7 +277,7 @@ fn reports_match_their_snapshots() {
     }
     let (mut diff, mut failures, mut identical) = (Diff::default(), vec![], 0usize);
     for (name, scene) in &scenes {
-        // The page's drag analyses skip the wrench space.
+        // A batch whose kept keys show no wrench space skips it.
         let opts = Options { wrench_space: !name.starts_with(NO_WRENCH_SPACE), ..Options::default() };
         let text = syngrasp::report::analyze_with(scene, &opts).unwrap_or_else(|e| panic!("{name}: {e}")).to_json();
         let path = dir.join(format!("{name}.json"));

@@ -159,8 +159,10 @@ export class SyngraspApp {
     else if (scene !== null && typeof scene === 'object') text = JSON.stringify(scene);
     else throw new TypeError('a scene is an object or JSON text');
     // Whatever is pending (key steps, a drag's last edit) finishes first, so that a
-    // rejected scene leaves the session with the drag's last posture.
+    // rejected scene leaves the session with the drag's last posture; the drag ends here
+    // either way (its drafts too).
     this.settle();
+    this.#ix.slider = false;
     if (this.#session) this.#call(() => this.#session.load(text));
     else this.#session = this.#call(() => new wasm.Session(text));
     this.#pending.clear();

@@ -112,11 +112,15 @@ pub fn wrench_inset(g: &Grasp, mu: Real) -> WrenchInset {
     }
 }
 
-/// [`wrench_inset`] of a report's grasp: from the 6-D hull its wrench space kept when it
-/// has one (the same hull: the report's cone edges, tolerances and torque scale are the
-/// inset's), else computed.
+/// [`wrench_inset`] of a report's grasp with friction `mu`: from the 6-D hull its wrench
+/// space kept when it has one for that `mu` (the same hull: the report's cone edges,
+/// tolerances and torque scale are the inset's), else computed.
 pub fn wrench_inset_of_report(report: &crate::Report, mu: Real) -> WrenchInset {
-    let kept = report.wrench_space.as_ref().and_then(|ws| ws.facets.as_ref().map(|f| (f, ws.torque_scale)));
+    let kept = report
+        .wrench_space
+        .as_ref()
+        .filter(|ws| ws.mu == mu)
+        .and_then(|ws| ws.facets.as_ref().map(|f| (f, ws.torque_scale)));
     match kept {
         Some((facets, rho)) if !report.grasp.contacts.is_empty() => {
             let tol = WrenchOptions::default().force_closure_tol;
@@ -210,6 +214,9 @@ mod tests {
         let kept = wrench_inset_of_report(&report, mu);
         assert_eq!(kept.panels.len(), 2);
         same(&kept, &wrench_inset(&report.grasp, mu));
+        // Another friction: not the kept hull.
+        same(&wrench_inset_of_report(&report, 0.3), &wrench_inset(&report.grasp, 0.3));
+        assert_ne!(wrench_inset_of_report(&report, 0.3).epsilon, kept.epsilon);
         let opts = crate::analysis::Options { wrench_space: false, ..Default::default() };
         let without = crate::report::analyze_with(&scene, &opts).unwrap();
         same(&wrench_inset_of_report(&without, mu), &kept);

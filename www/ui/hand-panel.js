@@ -28,7 +28,7 @@ function slider({ label, min, max, step, value, onInput, unit = '', id, app }) {
     input.setAttribute('aria-valuetext', `${fmt(v, 3)} ${unit}`.trim());
     onInput(v);
   });
-  // A drag analyses without the wrench-space hull until it ends (see SyngraspApp).
+  // A drag draws draft frames until it ends (see SyngraspApp); every edit is analysed in full.
   input.addEventListener('pointerdown', () => app.beginInteraction());
   input.addEventListener('change', () => app.endInteraction());
   // Arrow, page and home/end keys step the slider: the same draft frames until they stop.

@@ -161,6 +161,19 @@ impl Polyhedron {
             face.ring.extend_from_slice(ring);
         }
         self.faces.retain(|f| f.ring.len() >= 3);
+        // A face whose only kept vertices are two on the plane collapses to the edge between
+        // them, which it gave both ways: the two cancel.
+        let mut k = 0;
+        while k < cap_edges.len() {
+            let (a, b) = cap_edges[k];
+            match cap_edges.iter().position(|&e| e == (b, a)) {
+                Some(j) => {
+                    cap_edges.swap_remove(k.max(j));
+                    cap_edges.swap_remove(k.min(j));
+                }
+                None => k += 1,
+            }
+        }
         // The cut's faces: its edges chained into rings (one, unless round-off splits what
         // lies beyond the plane).
         for ring in cycles(&cap_edges).ok_or("the cut's edges do not close")? {
@@ -270,5 +283,61 @@ mod tests {
             assert!(f.ring.iter().all(|&v| (f.normal.dot(&(p.vertices[v as usize] - v0))).abs() < 1e-12));
         }
         assert!(p.cut(&-Vec3::x(), -2.0, 1e-12).is_err(), "nothing is left beyond x = 2");
+    }
+
+    /// Every directed edge of the faces once, and its reverse once.
+    fn closed(p: &Polyhedron) -> bool {
+        let mut edges = std::collections::HashMap::new();
+        for f in &p.faces {
+            for k in 0..f.ring.len() {
+                *edges.entry((f.ring[k], f.ring[(k + 1) % f.ring.len()])).or_insert(0) += 1;
+            }
+        }
+        edges.iter().all(|(&(a, b), &n)| n == 1 && edges.get(&(b, a)) == Some(&1))
+    }
+
+    /// A face kept within the tolerance of its plane (as cuts leave them) whose two opposite
+    /// corners lie on the cutting plane and whose other two lie beyond it: the face
+    /// collapses to the diagonal between the two, which it gives the cut face both ways;
+    /// the two cancel, and the cut face is the square through the corners and the cut edges.
+    #[test]
+    fn a_face_collapsing_to_an_edge_on_the_plane_leaves_a_closed_polyhedron() {
+        let tol = 1e-6;
+        let mut cube = Polyhedron::cube(1.0);
+        // The top face's corners (1, -1) and (-1, 1) raised beyond z = 1 by 3 tol.
+        for v in cube.vertices.iter_mut() {
+            if v.z > 0.0 && v.x * v.y < 0.0 {
+                v.z += 3.0 * tol;
+            }
+        }
+        // In every order of the faces (the cut face's edges are chained in the order the
+        // faces give them).
+        for turn in 0..cube.faces.len() {
+            for reversed in [false, true] {
+                let mut p = cube.clone();
+                p.faces.rotate_left(turn);
+                if reversed {
+                    p.faces.reverse();
+                }
+                assert!(p.cut(&Vec3::z(), 1.0, tol).unwrap());
+                p.compact();
+                assert!(closed(&p), "turn {turn} reversed {reversed}: {:?}", p.faces);
+                let top: Vec<&Face> = p.faces.iter().filter(|f| f.normal == Vec3::z()).collect();
+                assert_eq!(top.len(), 1, "one cut face");
+                assert_eq!(top[0].ring.len(), 4, "the square through the two corners and the two cut edges");
+                assert!((volume(&p) - 8.0).abs() < 1e-5, "{}", volume(&p));
+            }
+        }
+        // The same on a cube cut many times near its corners: closed after every cut.
+        let mut rng = crate::rng::SplitMix64::new(3);
+        for _ in 0..200 {
+            let mut q = Polyhedron::cube(1.0);
+            for _ in 0..12 {
+                let n = Vec3::new(rng.gaussian(), rng.gaussian(), rng.gaussian()).normalize();
+                let far = q.vertices.iter().map(|v| n.dot(v)).fold(Real::NEG_INFINITY, Real::max);
+                let _ = q.cut(&n, far - 1e-6 * rng.next_f64() * 4.0, tol);
+                assert!(closed(&q));
+            }
+        }
     }
 }

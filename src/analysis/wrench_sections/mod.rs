@@ -590,13 +590,13 @@ fn is_closed_and_outward(s: &Section) -> bool {
     }
     let euler = s.vertices.len() as i64 - (edges.len() / 2) as i64 + s.triangles.len() as i64;
     let v = |i: u32| s.vertices[i as usize];
-    // A sliver (twice its area below 1e-12 r^2) may turn either way by round-off.
+    // A sliver (twice its area at most 1e-12 r^2) may turn either way by round-off.
     let sliver = 1e-12 * s.radius().powi(2);
     euler == 2
-        && s.triangles
-            .iter()
-            .zip(&s.normals)
-            .all(|(t, n)| (v(t[1]) - v(t[0])).cross(&(v(t[2]) - v(t[0]))).dot(n) >= -sliver)
+        && s.triangles.iter().zip(&s.normals).all(|(t, n)| {
+            let c = (v(t[1]) - v(t[0])).cross(&(v(t[2]) - v(t[0])));
+            c.dot(n) >= 0.0 || c.norm() <= sliver
+        })
 }
 
 /// The section as the 3-D hull of its vertices (merged, as the fan's).

@@ -264,7 +264,8 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
             // size near 0; a failed fit gives 0).
             let by_wedge = wedges.iter().find_map(|w| {
                 let apex_depth = off - dot(&nrm[..D], &pts[w.apex as usize][..D]);
-                (w.height.min(apex_depth) >= wedge_min).then(|| w.size * w.height / apex_depth)
+                // Two comparisons, so that a NaN height is never taken.
+                (w.height >= wedge_min && apex_depth >= wedge_min).then(|| w.size * w.height / apex_depth)
             });
             size = match by_wedge {
                 Some(s) => s,
