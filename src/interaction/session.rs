@@ -4,7 +4,6 @@
 
 use super::summary::{self, CloseSummary, Derived, SessionState, Summary};
 use super::synergy_sliders::SynergyState;
-use crate::analysis::Options;
 use crate::error::{Error, Result};
 use crate::math::{homogeneous, Real, Vec3};
 use crate::scene::{ObjectSpec, Scene};
@@ -136,7 +135,7 @@ impl Session {
     /// Analyses `scene` in full (a slider drag's every frame too: the report is the CLI's);
     /// on success it becomes the session's scene.
     fn apply(&mut self, scene: Scene) -> Result<()> {
-        let report = crate::report::analyze_with(&scene, &Options::default())?;
+        let report = crate::analyze(&scene)?;
         self.analyses += 1;
         self.derived = Derived::of(&scene, &report);
         self.scene = scene;
