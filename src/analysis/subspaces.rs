@@ -9,7 +9,7 @@
 use super::maps::QuasistaticMaps;
 use super::Options;
 use crate::grasp::Grasp;
-use crate::math::{full_svd, null_space_default_tol, Mat, EPS};
+use crate::math::{full_svd, null_space_default_tol, null_spaces_default_tol, Mat, EPS};
 
 /// Range basis with a relative tolerance.
 pub fn orth_rel(a: &Mat, rtol: f64) -> Mat {
@@ -57,11 +57,8 @@ pub fn internal_forces(g: &Grasp, opts: &Options) -> InternalForces {
         let keep = null_space_default_tol(&c).unwrap_or_else(|| Mat::zeros(a.ncols(), 0));
         orth_rel(&(&a * keep), opts.subspace_rtol)
     };
-    InternalForces {
-        e,
-        v: null_space_default_tol(&g.j).unwrap_or_else(|| Mat::zeros(nq, 0)),
-        n: null_space_default_tol(&g.j.transpose()).unwrap_or_else(|| Mat::zeros(nl, 0)),
-    }
+    let (v, n) = null_spaces_default_tol(&g.j).unwrap_or_else(|| (Mat::zeros(nq, 0), Mat::zeros(nl, 0)));
+    InternalForces { e, v, n }
 }
 
 /// The SVD of `P` (the force map) and its rank: the singular values above the

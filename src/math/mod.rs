@@ -44,8 +44,8 @@ pub use singular_values::{singular_values_from_gram, singular_values_jacobi, GRA
 pub use solve::{generalized_symmetric_eigen, inverse, inverse_condition, solve, symmetric_eigen};
 pub use sparse::{PreparedFactor, SparseColumns};
 pub use subspace::{
-    default_tol, full_svd, null_space, null_space_default_tol, orth, orth_default_tol, pinv, pinv_default_tol, rank,
-    rank_default_tol, singular_values, subspace_cosines, FullSvd,
+    default_tol, full_svd, null_space, null_space_default_tol, null_spaces_default_tol, orth, orth_default_tol, pinv,
+    pinv_default_tol, rank, rank_default_tol, singular_values, subspace_cosines, FullSvd,
 };
 
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};

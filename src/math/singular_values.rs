@@ -12,72 +12,147 @@ use super::{Mat, Real};
 /// not finite or Jacobi has not converged in 60 sweeps (the caller then falls back to
 /// the SVD).
 pub fn singular_values_jacobi(a: &Mat) -> Option<Vec<Real>> {
-    if !super::all_finite(a) {
-        return None;
+    let (qr, _) = PivotedQr::of_taller(a)?;
+    qr.singular_values()
+}
+
+/// The Householder QR with column pivoting of the taller orientation `t` of a matrix
+/// (`t` is `m x n`, `m >= n`): `t P = Q R`, `Q` (m x m) orthogonal, `R` (n x n) upper
+/// triangular with rows ordered by size, `P` the column permutation. `t` is first scaled
+/// by a power of two into a safe range (the squared norms underflow for entries below
+/// ~1e-154), which leaves `Q` as it is and scales `R`.
+pub(crate) struct PivotedQr {
+    m: usize,
+    n: usize,
+    /// Column-major `m x n`: `R` on and above the diagonal, each reflector's tail
+    /// (entries below the diagonal) below it.
+    work: Vec<Real>,
+    /// Each reflector's first entry and `v' v` (0: no reflection at that step).
+    heads: Vec<(Real, Real)>,
+    /// `t = t_scaled 2^scale`.
+    scale: i32,
+}
+
+impl PivotedQr {
+    /// The QR of `a` if it has at least as many rows as columns, else of `a'`; the flag
+    /// says whether `a` was transposed. `None` when an entry is not finite.
+    pub(crate) fn of_taller(a: &Mat) -> Option<(PivotedQr, bool)> {
+        if !super::all_finite(a) {
+            return None;
+        }
+        let transposed = a.nrows() < a.ncols();
+        let mut work = if transposed { a.transpose().as_slice().to_vec() } else { a.as_slice().to_vec() };
+        let (m, n) = if transposed { (a.ncols(), a.nrows()) } else { a.shape() };
+        let scale = normalize_pow2(&mut work);
+        let mut heads = vec![(0.0, 0.0); n];
+        for j in 0..n {
+            // Pivot: the column of largest remaining norm, which orders R's rows by size
+            // and makes Jacobi on R' converge in two or three sweeps instead of six or
+            // seven (Drmac and Veselic's preconditioning).
+            let tail_norm = |c: &[Real]| c[j..m].iter().map(|x| x * x).sum::<Real>();
+            let (mut best, mut best_norm) = (j, -1.0);
+            for (p, c) in work.chunks_exact(m).enumerate().skip(j) {
+                let v = tail_norm(c);
+                if v > best_norm {
+                    (best, best_norm) = (p, v);
+                }
+            }
+            if best != j {
+                let (lo, hi) = work.split_at_mut(best * m);
+                lo[j * m..j * m + m].swap_with_slice(&mut hi[..m]);
+            }
+            let (left, right) = work.split_at_mut((j + 1) * m);
+            let col = &mut left[j * m + j..j * m + m];
+            let norm = col.iter().map(|x| x * x).sum::<Real>().sqrt();
+            if norm == 0.0 {
+                continue;
+            }
+            let alpha = if col[0] > 0.0 { -norm } else { norm };
+            // v = col - alpha e1, stored in col; H = I - 2 v v' / (v' v).
+            col[0] -= alpha;
+            let vtv = col.iter().map(|x| x * x).sum::<Real>();
+            if vtv > 0.0 {
+                for c in right.chunks_exact_mut(m) {
+                    let cc = &mut c[j..m];
+                    let f = 2.0 * col.iter().zip(cc.iter()).map(|(v, x)| v * x).sum::<Real>() / vtv;
+                    for (x, v) in cc.iter_mut().zip(col.iter()) {
+                        *x -= f * v;
+                    }
+                }
+            }
+            heads[j] = (col[0], vtv);
+            col[0] = alpha;
+        }
+        Some((PivotedQr { m, n, work, heads, scale }, transposed))
     }
-    // Work on the orientation with at least as many rows as columns.
-    let t;
-    let tall = if a.nrows() >= a.ncols() {
-        a
-    } else {
-        t = a.transpose();
-        &t
-    };
-    let (m, n) = tall.shape();
-    if n == 0 {
-        return Some(vec![]);
-    }
-    // Householder QR with column pivoting: R (n x n, upper) has the singular values of
-    // `tall`, and its rows come out ordered by size, which makes Jacobi on R' converge in
-    // two or three sweeps instead of six or seven (Drmac and Veselic's preconditioning).
-    let mut q = tall.as_slice().to_vec();
-    // Brought to a safe range first: the squared norms below underflow for entries
-    // below ~1e-154 (a skipped reflection, a wrong R).
-    let e = normalize_pow2(&mut q);
-    for j in 0..n {
-        let tail_norm = |c: &[Real]| c[j..m].iter().map(|x| x * x).sum::<Real>();
-        let (mut best, mut best_norm) = (j, -1.0);
-        for (p, c) in q.chunks_exact(m).enumerate().skip(j) {
-            let v = tail_norm(c);
-            if v > best_norm {
-                (best, best_norm) = (p, v);
+
+    /// The singular values of `t` (descending), by one-sided Jacobi on `R'`; `None`
+    /// when Jacobi has not converged.
+    pub(crate) fn singular_values(&self) -> Option<Vec<Real>> {
+        let (m, n) = (self.m, self.n);
+        if n == 0 {
+            return Some(vec![]);
+        }
+        // Columns of R' (lower triangular): column j is row j of R.
+        let mut r = vec![0.0; n * n];
+        for j in 0..n {
+            for i in j..n {
+                r[j * n + i] = self.work[i * m + j];
             }
         }
-        if best != j {
-            let (lo, hi) = q.split_at_mut(best * m);
-            lo[j * m..j * m + m].swap_with_slice(&mut hi[..m]);
+        let mut s = jacobi_singular_values(&mut r, n)?;
+        unscale_pow2(&mut s, self.scale);
+        Some(s)
+    }
+
+    /// Whether `t`'s smallest singular value certainly exceeds `rtol` times its largest,
+    /// from `R`'s diagonal alone: column pivoting makes `|r_kk|^2 >= sum_{i=k..j} r_ij^2`,
+    /// so `sigma_min >= 3 |r_nn| / sqrt(4^n + 6n - 1)` (Faddeev, Kublanovskaya and
+    /// Faddeeva; Higham, *Accuracy and Stability*, section 20.2), while
+    /// `sigma_max <= ||R||_F <= sqrt(n) |r_11|`. `false` says nothing (the bound is
+    /// pessimistic by up to `2^n`): the caller then computes the singular values. A
+    /// factor of 2 covers the round-off between the computed `R` and the bound.
+    pub(crate) fn full_rank_certified(&self, rtol: Real) -> bool {
+        let (m, n) = (self.m, self.n);
+        if n == 0 {
+            return true;
         }
-        let (left, right) = q.split_at_mut((j + 1) * m);
-        let col = &mut left[j * m + j..j * m + m];
-        let norm = col.iter().map(|x| x * x).sum::<Real>().sqrt();
-        if norm == 0.0 {
-            continue;
+        let (r11, rnn) = (self.work[0].abs(), self.work[(n - 1) * m + n - 1].abs());
+        let nf = n as Real;
+        let lower = 3.0 * rnn / (4.0_f64.powi(n as i32) + 6.0 * nf - 1.0).sqrt();
+        let upper = nf.sqrt() * r11;
+        lower.is_finite() && upper.is_finite() && lower > 2.0 * rtol * upper
+    }
+
+    /// The last `m - n` columns of `Q` (m x (m - n)): an orthonormal basis of the
+    /// complement of the first `n` columns, i.e. of `N(t')` when `t` has full column rank.
+    pub(crate) fn trailing_q(&self) -> Mat {
+        let (m, n) = (self.m, self.n);
+        if m == n {
+            return Mat::zeros(m, 0);
         }
-        let alpha = if col[0] > 0.0 { -norm } else { norm };
-        // v = col - alpha e1, stored in col; H = I - 2 v v' / (v' v).
-        col[0] -= alpha;
-        let vtv = col.iter().map(|x| x * x).sum::<Real>();
-        if vtv > 0.0 {
-            for c in right.chunks_exact_mut(m) {
-                let cc = &mut c[j..m];
-                let f = 2.0 * col.iter().zip(cc.iter()).map(|(v, x)| v * x).sum::<Real>() / vtv;
-                for (x, v) in cc.iter_mut().zip(col.iter()) {
-                    *x -= f * v;
+        // Q e_k for k >= n, applying the reflectors last to first: reflector j touches
+        // rows j.., and every column starts as a unit vector below row n.
+        let mut out = vec![0.0; m * (m - n)];
+        for (c, col) in out.chunks_exact_mut(m).enumerate() {
+            col[n + c] = 1.0;
+            for j in (0..n).rev() {
+                let (v0, vtv) = self.heads[j];
+                if vtv == 0.0 {
+                    continue;
+                }
+                let tail = &self.work[j * m + j + 1..j * m + m];
+                let x = &mut col[j..m];
+                let dot = v0 * x[0] + tail.iter().zip(&x[1..]).map(|(v, y)| v * y).sum::<Real>();
+                let f = 2.0 * dot / vtv;
+                x[0] -= f * v0;
+                for (y, v) in x[1..].iter_mut().zip(tail) {
+                    *y -= f * v;
                 }
             }
         }
-        col[0] = alpha;
+        Mat::from_vec(m, m - n, out)
     }
-    // Columns of R' (lower triangular): column j is row j of R.
-    let mut r = vec![0.0; n * n];
-    for j in 0..n {
-        for i in j..n {
-            r[j * n + i] = q[i * m + j];
-        }
-    }
-    let mut s = jacobi_singular_values(&mut r, n)?;
-    unscale_pow2(&mut s, e);
-    Some(s)
 }
 
 /// Magnitudes inside which [`normalize_pow2`] leaves a matrix alone: far enough from
@@ -296,6 +371,39 @@ mod tests {
     use super::*;
     use crate::math::gram;
     use crate::math::testing::sample;
+
+    /// The diagonal certificate of full rank never contradicts the singular values: on
+    /// matrices graded from well-conditioned to numerically singular, whenever it
+    /// certifies, `sigma_min > rtol sigma_max` (and it does certify the well-conditioned
+    /// ones); a rank-deficient or zero matrix is never certified.
+    #[test]
+    fn the_full_rank_certificate_agrees_with_the_singular_values() {
+        let rtol = 16.0 * Real::EPSILON;
+        let mut certified = 0;
+        for (k, (m, n)) in [(16, 15), (15, 16), (6, 15), (22, 15), (7, 7), (3, 1)].into_iter().enumerate() {
+            for (e, decay) in [1.0_f64, 1e-2, 1e-6, 1e-10, 1e-14, 1e-17].into_iter().enumerate() {
+                // Columns scaled down geometrically to `decay` at the last.
+                let mut a = sample(m, n, (100 * k + e) as u64);
+                let cols = a.ncols();
+                for (j, mut c) in a.column_iter_mut().enumerate() {
+                    c *= decay.powf(j as Real / (cols.max(2) - 1) as Real);
+                }
+                let (qr, _) = PivotedQr::of_taller(&a).unwrap();
+                let s = qr.singular_values().unwrap();
+                if qr.full_rank_certified(rtol) {
+                    certified += 1;
+                    assert!(s.iter().all(|&x| x > rtol * s[0]), "{m}x{n} decay {decay:e}: {s:?}");
+                } else if decay == 1.0 {
+                    panic!("{m}x{n}: a well-conditioned matrix not certified");
+                }
+            }
+        }
+        assert!(certified >= 12, "{certified}");
+        let low = sample(6, 3, 1) * sample(3, 9, 2);
+        for a in [low.clone(), low.transpose(), Mat::zeros(4, 3)] {
+            assert!(!PivotedQr::of_taller(&a).unwrap().0.full_rank_certified(rtol));
+        }
+    }
 
     #[test]
     fn gram_singular_values_match_the_svd_or_decline() {

@@ -102,8 +102,64 @@ pub fn null_space(a: &Mat, tol: Real) -> Option<Mat> {
     Some(svd.v.columns(r, n - r).into_owned())
 }
 
-/// Null space with Octave's default tolerance.
+/// Null space with Octave's default tolerance (`cols x k`, orthonormal). The same
+/// subspace as Octave's `null`, not necessarily the same basis: see
+/// [`null_spaces_default_tol`].
 pub fn null_space_default_tol(a: &Mat) -> Option<Mat> {
+    match null_spaces_of_full_rank(a, Side::Right) {
+        Some((right, _)) => Some(right),
+        None => null_space_of_svd(a),
+    }
+}
+
+/// `N(a)` (`cols x k`) and `N(a')` (`rows x k'`), orthonormal, with Octave's default
+/// tolerance `max(rows, cols) sigma_max eps` (the same for both: `a` and `a'` share their
+/// singular values). Where `a` has full rank by that tolerance (the usual case: a grasp
+/// matrix, a hand Jacobian away from singular postures), both come from one column-
+/// pivoted Householder QR of the taller orientation `t` of `a` and the singular values of
+/// its `R` (one-sided Jacobi): `N(t)` is empty and `N(t')` is spanned by the last columns
+/// of `Q`. Otherwise each is the trailing right singular vectors of the full SVD, as
+/// Octave's `null`. The subspaces are Octave's; a basis of a null space of dimension
+/// above one is any rotation of another, and these are not the SVD's.
+pub fn null_spaces_default_tol(a: &Mat) -> Option<(Mat, Mat)> {
+    match null_spaces_of_full_rank(a, Side::Both) {
+        Some(both) => Some(both),
+        None => Some((null_space_of_svd(a)?, null_space_of_svd(&a.transpose())?)),
+    }
+}
+
+/// Which null spaces [`null_spaces_of_full_rank`] builds (the other is left 0 x 0).
+#[derive(Clone, Copy, PartialEq)]
+enum Side {
+    Right,
+    Both,
+}
+
+/// `(N(a), N(a'))` from the QR of the taller orientation when `a` has full rank by
+/// Octave's default tolerance; `None` otherwise (rank-deficient, non-finite, or Jacobi
+/// not converged), when the caller takes the SVD.
+fn null_spaces_of_full_rank(a: &Mat, side: Side) -> Option<(Mat, Mat)> {
+    let (m, n) = a.shape();
+    let (qr, transposed) = super::singular_values::PivotedQr::of_taller(a)?;
+    // Octave's tolerance relative to sigma_max; R's diagonal usually settles it.
+    let rtol = m.max(n) as Real * EPS;
+    if !qr.full_rank_certified(rtol) {
+        let s = qr.singular_values()?;
+        if !s.iter().all(|&x| x > rtol * s[0]) {
+            return None;
+        }
+    }
+    // Full rank: the null space on the shorter side is empty, the other is Q's tail.
+    Some(if transposed {
+        (qr.trailing_q(), Mat::zeros(m, 0))
+    } else {
+        let left = if side == Side::Both { qr.trailing_q() } else { Mat::zeros(0, 0) };
+        (Mat::zeros(n, 0), left)
+    })
+}
+
+/// The trailing right singular vectors of the full SVD (Octave's `null`).
+fn null_space_of_svd(a: &Mat) -> Option<Mat> {
     let svd = full_svd(a)?;
     let tol = default_tol(a, svd.sigma.first().copied().unwrap_or(0.0));
     let r = svd.sigma.iter().filter(|&&s| s > tol).count();
@@ -134,19 +190,33 @@ pub fn pinv(a: &Mat, tol: Real) -> Option<Mat> {
         return Some(Mat::zeros(n, m));
     }
     let svd = full_svd(a)?;
-    let mut out = Mat::zeros(n, m);
-    for (i, &s) in svd.sigma.iter().enumerate() {
-        if s > tol {
-            out += (svd.v.column(i) / s) * svd.u.column(i).transpose();
-        }
-    }
-    Some(out)
+    Some(pinv_of_svd(&svd, tol, m, n))
 }
 
 /// Pseudo-inverse with Octave's default tolerance.
 pub fn pinv_default_tol(a: &Mat) -> Option<Mat> {
-    let s = singular_values(a)?;
-    pinv(a, default_tol(a, s.first().copied().unwrap_or(0.0)))
+    let (m, n) = a.shape();
+    if m == 0 || n == 0 {
+        return Some(Mat::zeros(n, m));
+    }
+    let svd = full_svd(a)?;
+    let tol = default_tol(a, svd.sigma.first().copied().unwrap_or(0.0));
+    Some(pinv_of_svd(&svd, tol, m, n))
+}
+
+/// `V diag(1/sigma) U'` over the singular values above `tol` (`n x m` for an `m x n`
+/// matrix).
+fn pinv_of_svd(svd: &FullSvd, tol: Real, m: usize, n: usize) -> Mat {
+    let mut out = Mat::zeros(n, m);
+    for (i, &s) in svd.sigma.iter().enumerate() {
+        if s > tol {
+            let (v, u) = (svd.v.column(i), svd.u.column(i));
+            for (c, &uc) in u.iter().enumerate() {
+                out.column_mut(c).axpy(uc / s, &v, 1.0);
+            }
+        }
+    }
+    out
 }
 
 /// Principal angles' cosines between the column spaces of two matrices with
@@ -166,6 +236,45 @@ mod tests {
         assert_eq!(n.shape(), (4, 2));
         assert!((&a * &n).amax() < 1e-14);
         assert!((n.transpose() * &n - Mat::identity(2, 2)).amax() < 1e-14);
+    }
+
+    /// Both null spaces by the QR agree with the SVD's as subspaces (same dimension,
+    /// orthonormal, annihilated), for tall, wide and square matrices of full rank, and
+    /// fall back to the SVD for rank-deficient, zero and empty ones.
+    #[test]
+    fn null_spaces_by_qr_are_the_svds() {
+        let mut rng = crate::rng::Rng::new(7);
+        let mut random = |m: usize, n: usize| Mat::from_fn(m, n, |_, _| 2.0 * rng.next_f64() - 1.0);
+        let mut cases = vec![];
+        for (m, n) in [(6, 15), (15, 6), (15, 16), (16, 15), (7, 7), (1, 4), (4, 1), (22, 15)] {
+            cases.push(random(m, n));
+        }
+        // Rank 3 in 6 x 9 and 9 x 6; a zero matrix; empty ones.
+        let low = random(6, 3) * random(3, 9);
+        cases.push(low.transpose());
+        cases.push(low);
+        cases.push(Mat::zeros(3, 5));
+        cases.push(Mat::zeros(0, 4));
+        cases.push(Mat::zeros(4, 0));
+        for a in &cases {
+            let (right, left) = null_spaces_default_tol(a).unwrap();
+            for (x, b) in [(&right, a.clone()), (&left, a.transpose())] {
+                let svd = null_space_of_svd(&b).unwrap();
+                assert_eq!(x.shape(), svd.shape(), "{}x{}", a.nrows(), a.ncols());
+                if x.ncols() == 0 {
+                    continue;
+                }
+                assert!((x.transpose() * x - Mat::identity(x.ncols(), x.ncols())).amax() < 1e-13);
+                assert!((&b * x).amax() < 1e-13 * b.amax().max(1.0));
+                let cos = subspace_cosines(x, &svd).unwrap();
+                assert!(cos.iter().all(|c| (c - 1.0).abs() < 1e-12), "{cos:?}");
+            }
+            assert_eq!(null_space_default_tol(a).unwrap().shape(), right.shape());
+        }
+        let mut nan = random(3, 5);
+        nan[(1, 2)] = f64::NAN;
+        assert!(null_spaces_default_tol(&nan).is_none());
+        assert!(null_space_default_tol(&nan).is_none());
     }
 
     #[test]
