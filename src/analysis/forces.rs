@@ -91,8 +91,12 @@ impl<'a> Cost<'a> {
     fn eval(&mut self, y: &[Real], grad: &mut [Real]) -> Real {
         let (e, o) = (self.e, self.o);
         self.lambda.copy_from_slice(self.lambda0.as_slice());
-        for (col, &yj) in e.column_iter().zip(y) {
-            self.lambda.iter_mut().zip(col.iter()).for_each(|(l, c)| *l += c * yj);
+        // E's columns as slices (column-major storage): nalgebra's strided column
+        // iterators cost more than the arithmetic at these sizes.
+        let nl = self.lambda.len();
+        let columns = || e.as_slice().chunks_exact(nl.max(1));
+        for (col, &yj) in columns().zip(y) {
+            self.lambda.iter_mut().zip(col).for_each(|(l, c)| *l += c * yj);
         }
         self.dl.iter_mut().for_each(|x| *x = 0.0);
         let mut total = 0.0;
@@ -111,8 +115,8 @@ impl<'a> Cost<'a> {
                 }
             }
         }
-        for (g, col) in grad.iter_mut().zip(e.column_iter()) {
-            *g = col.iter().zip(&self.dl).map(|(c, d)| c * d).sum();
+        for (g, col) in grad.iter_mut().zip(columns()) {
+            *g = dot(col, &self.dl);
         }
         total
     }
