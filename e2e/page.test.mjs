@@ -719,6 +719,15 @@ test('arrow keys step the sliders with draft frames, each analysed in full, unti
     after.wrench_space && typeof after.wrench_space.epsilon_l1 === 'number',
     'edits after the rejected scene analyse in full',
   );
+  // A scene rejected while a slider is held by the mouse ends the drag, and its drafts.
+  const heldDraft = await dragHolding(page, '#joint-5', 0.3, () =>
+    page.evaluate(async () => {
+      const drafting = window.syngrasp.draft();
+      await window.syngrasp.load('{"version":1,"hand":{"model":"nope"}}').catch(() => {});
+      return { drafting, after: window.syngrasp.draft() };
+    }),
+  );
+  assert.deepEqual(heldDraft, { drafting: true, after: false }, 'a rejected scene ends the drag’s drafts');
   await page.focus('#tab-hand');
   await page.keyboard.press('ArrowRight');
   assert.equal(await isVisible(page, '#panel-grasp'), true, 'arrow keys move between tabs');

@@ -163,11 +163,14 @@ export class SyngraspApp {
     // either way (its drafts too).
     this.settle();
     this.#ix.slider = false;
-    if (this.#session) this.#call(() => this.#session.load(text));
-    else this.#session = this.#call(() => new wasm.Session(text));
+    try {
+      if (this.#session) this.#call(() => this.#session.load(text));
+      else this.#session = this.#call(() => new wasm.Session(text));
+    } finally {
+      // Rejected or not, the drag is over: its drafts end with it.
+      this.#updateDraft();
+    }
     this.#pending.clear();
-    this.#ix.slider = false;
-    this.#updateDraft();
     this.#show(keepView);
     this.renderNow();
     this.#onChange('structure');
