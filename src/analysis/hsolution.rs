@@ -18,7 +18,7 @@
 
 use super::{Options, Singular};
 use crate::grasp::Grasp;
-use crate::math::{full_svd, Mat, EPS};
+use crate::math::{full_svd, matmul, Mat, EPS};
 
 /// The unknowns of the homogeneous system, in column order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -139,23 +139,25 @@ fn kernel_by_parametrisation(g: &Grasp, rows: &[(usize, usize); 8], opts: &Optio
     let (gm, j, kc, kq, kz, s) = (&g.g, &g.j, &g.kc, &g.kq, &g.kz, &g.s);
     let (nl, nq, nz) = (g.nl(), g.nq(), g.nz());
     let m = 6 + nz;
-    let kcj = kc * j; // nl x nq
-    let kcgt = kc * gm.transpose(); // nl x 6
-    let a = crate::math::Spd::new(&(j.transpose() * &kcj + kq), opts.rcond_min)?;
+    // (`matmul`: nalgebra's products, bit for bit, without its packing.)
+    let jt = j.transpose();
+    let kcj = matmul(kc, j); // nl x nq
+    let kcgt = matmul(kc, &gm.transpose()); // nl x 6
+    let a = crate::math::Spd::new(&(matmul(&jt, &kcj) + kq), opts.rcond_min)?;
     let kzf = crate::math::Spd::new(kz, opts.rcond_min)?;
     // Right-hand sides [J' Kc G', Kq S] (nq x m), then dq.
     let mut rhs = Mat::zeros(nq, m);
-    rhs.view_mut((0, 0), (nq, 6)).copy_from(&(j.transpose() * &kcgt));
-    rhs.view_mut((0, 6), (nq, nz)).copy_from(&(kq * s));
+    rhs.view_mut((0, 0), (nq, 6)).copy_from(&matmul(&jt, &kcgt));
+    rhs.view_mut((0, 6), (nq, nz)).copy_from(&matmul(kq, s));
     let q = a.solve(&rhs)?;
-    let mut lambda = &kcj * &q;
+    let mut lambda = matmul(&kcj, &q);
     {
         let mut v = lambda.view_mut((0, 0), (nl, 6));
         v -= &kcgt;
     }
-    let tau = j.transpose() * &lambda;
-    let sigma = s.transpose() * &tau;
-    let w = -(gm * &lambda);
+    let tau = matmul(&jt, &lambda);
+    let sigma = matmul(&s.transpose(), &tau);
+    let w = -matmul(gm, &lambda);
     let mut zr = kzf.solve(&sigma)?;
     {
         let mut v = zr.view_mut((0, 6), (nz, nz));
