@@ -119,12 +119,21 @@ pub fn null_space_default_tol(a: &Mat) -> Option<Mat> {
 /// pivoted Householder QR of the taller orientation `t` of `a` and the singular values of
 /// its `R` (one-sided Jacobi): `N(t)` is empty and `N(t')` is spanned by the last columns
 /// of `Q`. Otherwise each is the trailing right singular vectors of the full SVD, as
-/// Octave's `null`. The subspaces are Octave's; a basis of a null space of dimension
+/// Octave's `null` (with `a`'s rank for both, so that `dim N(a') = rows - rank`). The
+/// subspaces are Octave's; a basis of a null space of dimension
 /// above one is any rotation of another, and these are not the SVD's.
 pub fn null_spaces_default_tol(a: &Mat) -> Option<(Mat, Mat)> {
     match null_spaces_of_full_rank(a, Side::Both) {
         Some(both) => Some(both),
-        None => Some((null_space_of_svd(a)?, null_space_of_svd(&a.transpose())?)),
+        None => {
+            // One rank for both (two SVDs could decide differently at the threshold).
+            let (m, n) = a.shape();
+            let svd = full_svd(a)?;
+            let tol = default_tol(a, svd.sigma.first().copied().unwrap_or(0.0));
+            let r = svd.sigma.iter().filter(|&&s| s > tol).count();
+            let left = full_svd(&a.transpose())?.v.columns(r, m - r).into_owned();
+            Some((svd.v.columns(r, n - r).into_owned(), left))
+        }
     }
 }
 
