@@ -267,6 +267,8 @@ mod tests {
         cases.push(Mat::zeros(4, 0));
         for a in &cases {
             let (right, left) = null_spaces_default_tol(a).unwrap();
+            // One rank for both: dim N(a') = rows - (cols - dim N(a)).
+            assert_eq!(left.ncols() + a.ncols(), a.nrows() + right.ncols());
             for (x, b) in [(&right, a.clone()), (&left, a.transpose())] {
                 let svd = null_space_of_svd(&b).unwrap();
                 assert_eq!(x.shape(), svd.shape(), "{}x{}", a.nrows(), a.ncols());
