@@ -29,6 +29,8 @@ pub(crate) struct PivotedQr {
     work: Vec<Real>,
     /// Each reflector's first entry and `v' v` (0: no reflection at that step).
     heads: Vec<(Real, Real)>,
+    /// `perm[j]`: the column of `t` at position `j` of `t P`.
+    perm: Vec<usize>,
     /// `t = t_scaled 2^scale`.
     scale: i32,
 }
@@ -45,6 +47,7 @@ impl PivotedQr {
         let (m, n) = if transposed { (a.ncols(), a.nrows()) } else { a.shape() };
         let scale = normalize_pow2(&mut work);
         let mut heads = vec![(0.0, 0.0); n];
+        let mut perm: Vec<usize> = (0..n).collect();
         for j in 0..n {
             // Pivot: the column of largest remaining norm, which orders R's rows by size
             // and makes Jacobi on R' converge in two or three sweeps instead of six or
@@ -60,6 +63,7 @@ impl PivotedQr {
             if best != j {
                 let (lo, hi) = work.split_at_mut(best * m);
                 lo[j * m..j * m + m].swap_with_slice(&mut hi[..m]);
+                perm.swap(j, best);
             }
             let (left, right) = work.split_at_mut((j + 1) * m);
             let col = &mut left[j * m + j..j * m + m];
@@ -83,7 +87,7 @@ impl PivotedQr {
             heads[j] = (col[0], vtv);
             col[0] = alpha;
         }
-        Some((PivotedQr { m, n, work, heads, scale }, transposed))
+        Some((PivotedQr { m, n, work, heads, perm, scale }, transposed))
     }
 
     /// The singular values of `t` (descending), by one-sided Jacobi on `R'`; `None`
@@ -128,30 +132,57 @@ impl PivotedQr {
     /// complement of the first `n` columns, i.e. of `N(t')` when `t` has full column rank.
     pub(crate) fn trailing_q(&self) -> Mat {
         let (m, n) = (self.m, self.n);
-        if m == n {
-            return Mat::zeros(m, 0);
+        let mut e = Mat::zeros(m, m - n);
+        for c in 0..m - n {
+            e[(n + c, c)] = 1.0;
         }
-        // Q e_k for k >= n, applying the reflectors last to first: reflector j touches
-        // rows j.., and every column starts as a unit vector below row n.
-        let mut out = vec![0.0; m * (m - n)];
-        for (c, col) in out.chunks_exact_mut(m).enumerate() {
-            col[n + c] = 1.0;
+        self.times_q(e)
+    }
+
+    /// `Q x` for the columns of `x` (m x k).
+    pub(crate) fn times_q(&self, mut x: Mat) -> Mat {
+        let (m, n) = (self.m, self.n);
+        if m == 0 {
+            return x;
+        }
+        // The reflectors applied last to first (reflector j touches rows j..).
+        for col in x.as_mut_slice().chunks_exact_mut(m) {
             for j in (0..n).rev() {
                 let (v0, vtv) = self.heads[j];
                 if vtv == 0.0 {
                     continue;
                 }
                 let tail = &self.work[j * m + j + 1..j * m + m];
-                let x = &mut col[j..m];
-                let dot = v0 * x[0] + tail.iter().zip(&x[1..]).map(|(v, y)| v * y).sum::<Real>();
+                let y = &mut col[j..m];
+                let dot = v0 * y[0] + tail.iter().zip(&y[1..]).map(|(v, w)| v * w).sum::<Real>();
                 let f = 2.0 * dot / vtv;
-                x[0] -= f * v0;
-                for (y, v) in x[1..].iter_mut().zip(tail) {
-                    *y -= f * v;
+                y[0] -= f * v0;
+                for (w, v) in y[1..].iter_mut().zip(tail) {
+                    *w -= f * v;
                 }
             }
         }
-        Mat::from_vec(m, m - n, out)
+        x
+    }
+
+    /// `R` (n x n, upper triangular; scaled as `t` was).
+    pub(crate) fn r(&self) -> Mat {
+        let (m, n) = (self.m, self.n);
+        Mat::from_fn(n, n, |i, j| if i <= j { self.work[j * m + i] } else { 0.0 })
+    }
+
+    /// `P x` for the rows of `x` (n x k): row `j` of `x` goes to row `perm[j]`.
+    pub(crate) fn times_p(&self, x: &Mat) -> Mat {
+        let mut out = Mat::zeros(x.nrows(), x.ncols());
+        for (j, &p) in self.perm.iter().enumerate() {
+            out.row_mut(p).copy_from(&x.row(j));
+        }
+        out
+    }
+
+    /// Rows of `t`.
+    pub(crate) fn rows(&self) -> usize {
+        self.m
     }
 }
 

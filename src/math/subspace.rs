@@ -106,27 +106,28 @@ pub fn null_space(a: &Mat, tol: Real) -> Option<Mat> {
 /// subspace as Octave's `null`, not necessarily the same basis: see
 /// [`null_spaces_default_tol`].
 pub fn null_space_default_tol(a: &Mat) -> Option<Mat> {
-    match null_spaces_of_full_rank(a, Side::Right) {
+    match null_spaces_by_qr(a, Side::Right) {
         Some((right, _)) => Some(right),
         None => null_space_of_svd(a),
     }
 }
 
 /// `N(a)` (`cols x k`) and `N(a')` (`rows x k'`), orthonormal, with Octave's default
-/// tolerance `max(rows, cols) sigma_max eps` (the same for both: `a` and `a'` share their
-/// singular values). Where `a` has full rank by that tolerance (the usual case: a grasp
-/// matrix, a hand Jacobian away from singular postures), both come from one column-
-/// pivoted Householder QR of the taller orientation `t` of `a` and the singular values of
-/// its `R` (one-sided Jacobi): `N(t)` is empty and `N(t')` is spanned by the last columns
-/// of `Q`. Otherwise each is the trailing right singular vectors of the full SVD, as
-/// Octave's `null` (with `a`'s rank for both, so that `dim N(a') = rows - rank`). The
-/// subspaces are Octave's; a basis of a null space of dimension
-/// above one is any rotation of another, and these are not the SVD's.
+/// tolerance `max(rows, cols) sigma_max eps` and one rank for both (`a` and `a'` share
+/// their singular values), so `k' = rows - cols + k`. Both come from one column-pivoted
+/// Householder QR of the taller orientation `t = Q R P'` of `a`: the rank from `R`'s
+/// diagonal where that settles it (the usual case: a grasp matrix, a hand Jacobian away
+/// from singular postures) or else from `R`'s singular values (one-sided Jacobi); then
+/// `N(t) = P N(R)` and `N(t') = Q [N(R'); 0] + span(Q's last columns)`, with `N(R)`, `N(R')`
+/// from the SVD of the small square `R` where it is singular. The subspaces are
+/// Octave's; a basis of a null space of dimension above one is any rotation of another,
+/// and these are not its SVD's. Where the QR cannot be used (a non-finite entry, Jacobi
+/// not converged) both are the trailing right singular vectors of the full SVDs, as
+/// Octave's `null`.
 pub fn null_spaces_default_tol(a: &Mat) -> Option<(Mat, Mat)> {
-    match null_spaces_of_full_rank(a, Side::Both) {
+    match null_spaces_by_qr(a, Side::Both) {
         Some(both) => Some(both),
         None => {
-            // One rank for both (two SVDs could decide differently at the threshold).
             let (m, n) = a.shape();
             let svd = full_svd(a)?;
             let tol = default_tol(a, svd.sigma.first().copied().unwrap_or(0.0));
@@ -137,34 +138,50 @@ pub fn null_spaces_default_tol(a: &Mat) -> Option<(Mat, Mat)> {
     }
 }
 
-/// Which null spaces [`null_spaces_of_full_rank`] builds (the other is left 0 x 0).
+/// Which null spaces [`null_spaces_by_qr`] builds (the other is left 0 x 0).
 #[derive(Clone, Copy, PartialEq)]
 enum Side {
     Right,
     Both,
 }
 
-/// `(N(a), N(a'))` from the QR of the taller orientation when `a` has full rank by
-/// Octave's default tolerance; `None` otherwise (rank-deficient, non-finite, or Jacobi
-/// not converged), when the caller takes the SVD.
-fn null_spaces_of_full_rank(a: &Mat, side: Side) -> Option<(Mat, Mat)> {
+/// `(N(a), N(a'))` by the QR of the taller orientation (see [`null_spaces_default_tol`]);
+/// `None` when the QR or Jacobi fails (the caller takes the SVD).
+fn null_spaces_by_qr(a: &Mat, side: Side) -> Option<(Mat, Mat)> {
     let (m, n) = a.shape();
     let (qr, transposed) = super::singular_values::PivotedQr::of_taller(a)?;
-    // Octave's tolerance relative to sigma_max; R's diagonal usually settles it.
+    let (tm, tn) = (qr.rows(), m.min(n));
+    // Octave's tolerance relative to sigma_max; R's diagonal usually settles the rank.
     let rtol = m.max(n) as Real * EPS;
-    if !qr.full_rank_certified(rtol) {
-        let s = qr.singular_values()?;
-        if !s.iter().all(|&x| x > rtol * s[0]) {
-            return None;
-        }
-    }
-    // Full rank: the null space on the shorter side is empty, the other is Q's tail.
-    Some(if transposed {
-        (qr.trailing_q(), Mat::zeros(m, 0))
+    let rank = if qr.full_rank_certified(rtol) {
+        tn
     } else {
-        let left = if side == Side::Both { qr.trailing_q() } else { Mat::zeros(0, 0) };
-        (Mat::zeros(n, 0), left)
-    })
+        let s = qr.singular_values()?;
+        let smax = s.first().copied().unwrap_or(0.0);
+        s.iter().filter(|&&x| x > rtol * smax).count()
+    };
+    // N(t) (tn x .) and N(t') (tm x .), each only where wanted.
+    let want_short = side == Side::Both || !transposed;
+    let want_long = side == Side::Both || transposed;
+    let (short, long) = if rank == tn {
+        (Mat::zeros(tn, 0), if want_long { qr.trailing_q() } else { Mat::zeros(0, 0) })
+    } else {
+        let svd = full_svd(&qr.r())?;
+        let short =
+            if want_short { qr.times_p(&svd.v.columns(rank, tn - rank).into_owned()) } else { Mat::zeros(0, 0) };
+        let long = if want_long {
+            let mut x = Mat::zeros(tm, tm - rank);
+            x.view_mut((0, 0), (tn, tn - rank)).copy_from(&svd.u.columns(rank, tn - rank));
+            for c in 0..tm - tn {
+                x[(tn + c, tn - rank + c)] = 1.0;
+            }
+            qr.times_q(x)
+        } else {
+            Mat::zeros(0, 0)
+        };
+        (short, long)
+    };
+    Some(if transposed { (long, short) } else { (short, long) })
 }
 
 /// The trailing right singular vectors of the full SVD (Octave's `null`).
