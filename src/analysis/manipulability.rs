@@ -84,6 +84,23 @@ fn principal(task: &Mat, input: &Mat, w_task: &Mat, w_input: &Mat, what: &str) -
     for (c, (_, v)) in pairs.iter().enumerate() {
         vs.set_column(c, v);
     }
+    // An eigenvector's sign is arbitrary (the eigensolver's, or a last bit's): each is
+    // taken with its task direction's largest entry positive (the input direction's when
+    // the task direction is zero), so that the directions do not depend on the basis of
+    // the columns or on round-off. Equal eigenvalues still leave a rotation free.
+    let (t, u) = (task * &vs, input * &vs);
+    for c in 0..k {
+        let lead = |m: &Mat| {
+            m.column(c).iter().copied().fold(0.0, |best: f64, x| if x.abs() > best.abs() { x } else { best })
+        };
+        let l = match lead(&t) {
+            0.0 => lead(&u),
+            l => l,
+        };
+        if l < 0.0 {
+            vs.column_mut(c).neg_mut();
+        }
+    }
     Ok(Manipulability { values: pairs.iter().map(|p| p.0).collect(), task: task * &vs, input: input * &vs, v: vs })
 }
 
