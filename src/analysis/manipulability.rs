@@ -90,9 +90,8 @@ fn principal(task: &Mat, input: &Mat, w_task: &Mat, w_input: &Mat, what: &str) -
     // the columns or on round-off. Equal eigenvalues still leave a rotation free.
     let (t, u) = (task * &vs, input * &vs);
     for c in 0..k {
-        let lead = |m: &Mat| {
-            m.column(c).iter().copied().fold(0.0, |best: f64, x| if x.abs() > best.abs() { x } else { best })
-        };
+        let lead =
+            |m: &Mat| m.column(c).iter().copied().fold(0.0, |best: f64, x| if x.abs() > best.abs() { x } else { best });
         let l = match lead(&t) {
             0.0 => lead(&u),
             l => l,
@@ -117,4 +116,36 @@ pub fn kinematic(gamma: &HomogeneousSolution, wu: &Mat, wz: &Mat) -> Result<Mani
 /// (`wco`, `sco`), with weights `Ww` (6 x 6) and `Ws` (nz x nz).
 pub fn force(gamma: &HomogeneousSolution, ww: &Mat, ws: &Mat) -> Result<Manipulability, Singular> {
     principal(&gamma.block(Unknown::W, Part::Co), &gamma.block(Unknown::Sigma, Part::Co), ww, ws, "sco' Ws sco")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::hsolution::homogeneous_solution;
+    use crate::analysis::Options;
+
+    /// Every eigenvector comes with its task direction's largest entry positive, whatever
+    /// the sign the eigensolver gave: the same directions from `Gamma` and from `Gamma`
+    /// with its columns negated.
+    #[test]
+    fn eigenvectors_have_the_canonical_sign() {
+        let s = crate::bench::reference_scene().unwrap();
+        let g = crate::grasp::Grasp::from_scene(&s).unwrap();
+        let h = homogeneous_solution(&g, &Options::default()).unwrap();
+        let mut flipped = h.clone();
+        flipped.gamma.neg_mut();
+        let (wu, wz) = (Mat::identity(6, 6), Mat::identity(g.nz(), g.nz()));
+        for (a, b) in [
+            (kinematic(&h, &wu, &wz).unwrap(), kinematic(&flipped, &wu, &wz).unwrap()),
+            (force(&h, &wu, &wz).unwrap(), force(&flipped, &wu, &wz).unwrap()),
+        ] {
+            for c in 0..a.task.ncols() {
+                let col = a.task.column(c);
+                let lead = col.iter().copied().fold(0.0, |m: f64, x| if x.abs() > m.abs() { x } else { m });
+                assert!(lead > 0.0, "column {c}: {col}");
+            }
+            assert!((&a.task - &b.task).amax() <= 1e-9 * a.task.amax());
+            assert!((&a.input - &b.input).amax() <= 1e-9 * a.input.amax());
+        }
+    }
 }
