@@ -117,13 +117,12 @@ pub fn null_space_default_tol(a: &Mat) -> Option<Mat> {
 /// their singular values), so `k' = rows - cols + k`. Both come from one column-pivoted
 /// Householder QR of the taller orientation `t = Q R P'` of `a`: the rank from `R`'s
 /// diagonal where that settles it (the usual case: a grasp matrix, a hand Jacobian away
-/// from singular postures) or else from `R`'s singular values (one-sided Jacobi); then
-/// `N(t) = P N(R)` and `N(t') = Q [N(R'); 0] + span(Q's last columns)`, with `N(R)`, `N(R')`
-/// from the SVD of the small square `R` where it is singular. The subspaces are
-/// Octave's; a basis of a null space of dimension above one is any rotation of another,
-/// and these are not its SVD's. Where the QR cannot be used (a non-finite entry, Jacobi
-/// not converged) both are the trailing right singular vectors of the full SVDs, as
-/// Octave's `null`.
+/// from singular postures) or else from the SVD of the small square `R` (the same
+/// singular values); then `N(t) = P N(R)` and `N(t') = Q [N(R'); 0] + span(Q's last
+/// columns)`, `N(R)` and `N(R')` from that SVD. The subspaces are Octave's; a basis of a
+/// null space of dimension above one is any rotation of another, and these are not its
+/// SVD's. Where the QR cannot be used (a non-finite entry, an SVD not converged) both are
+/// the trailing right singular vectors of the full SVDs, as Octave's `null`.
 pub fn null_spaces_default_tol(a: &Mat) -> Option<(Mat, Mat)> {
     match null_spaces_by_qr(a, Side::Both) {
         Some(both) => Some(both),
@@ -146,40 +145,42 @@ enum Side {
 }
 
 /// `(N(a), N(a'))` by the QR of the taller orientation (see [`null_spaces_default_tol`]);
-/// `None` when the QR or Jacobi fails (the caller takes the SVD).
+/// `None` when the QR or the SVD of `R` fails (the caller takes the SVD of `a`).
 fn null_spaces_by_qr(a: &Mat, side: Side) -> Option<(Mat, Mat)> {
     let (m, n) = a.shape();
     let (qr, transposed) = super::singular_values::PivotedQr::of_taller(a)?;
     let (tm, tn) = (qr.rows(), m.min(n));
-    // Octave's tolerance relative to sigma_max; R's diagonal usually settles the rank.
+    // Octave's tolerance relative to sigma_max; R's diagonal usually settles the rank,
+    // else the SVD of the small R (which a rank-deficient t needs for its null vectors).
     let rtol = m.max(n) as Real * EPS;
-    let rank = if qr.full_rank_certified(rtol) {
-        tn
-    } else {
-        let s = qr.singular_values()?;
-        let smax = s.first().copied().unwrap_or(0.0);
-        s.iter().filter(|&&x| x > rtol * smax).count()
+    let svd_of_r = if qr.full_rank_certified(rtol) { None } else { Some(full_svd(&qr.r())?) };
+    let rank = match &svd_of_r {
+        None => tn,
+        Some(svd) => {
+            let smax = svd.sigma.first().copied().unwrap_or(0.0);
+            svd.sigma.iter().filter(|&&x| x > rtol * smax).count()
+        }
     };
     // N(t) (tn x .) and N(t') (tm x .), each only where wanted.
     let want_short = side == Side::Both || !transposed;
     let want_long = side == Side::Both || transposed;
-    let (short, long) = if rank == tn {
-        (Mat::zeros(tn, 0), if want_long { qr.trailing_q() } else { Mat::zeros(0, 0) })
-    } else {
-        let svd = full_svd(&qr.r())?;
-        let short =
-            if want_short { qr.times_p(&svd.v.columns(rank, tn - rank).into_owned()) } else { Mat::zeros(0, 0) };
-        let long = if want_long {
-            let mut x = Mat::zeros(tm, tm - rank);
-            x.view_mut((0, 0), (tn, tn - rank)).copy_from(&svd.u.columns(rank, tn - rank));
-            for c in 0..tm - tn {
-                x[(tn + c, tn - rank + c)] = 1.0;
-            }
-            qr.times_q(x)
-        } else {
-            Mat::zeros(0, 0)
-        };
-        (short, long)
+    let (short, long) = match svd_of_r.filter(|_| rank < tn) {
+        None => (Mat::zeros(tn, 0), if want_long { qr.trailing_q() } else { Mat::zeros(0, 0) }),
+        Some(svd) => {
+            let short =
+                if want_short { qr.times_p(&svd.v.columns(rank, tn - rank).into_owned()) } else { Mat::zeros(0, 0) };
+            let long = if want_long {
+                let mut x = Mat::zeros(tm, tm - rank);
+                x.view_mut((0, 0), (tn, tn - rank)).copy_from(&svd.u.columns(rank, tn - rank));
+                for c in 0..tm - tn {
+                    x[(tn + c, tn - rank + c)] = 1.0;
+                }
+                qr.times_q(x)
+            } else {
+                Mat::zeros(0, 0)
+            };
+            (short, long)
+        }
     };
     Some(if transposed { (long, short) } else { (short, long) })
 }
