@@ -266,8 +266,9 @@ mod tests {
     }
 
     /// Both null spaces by the QR agree with the SVD's as subspaces (same dimension,
-    /// orthonormal, annihilated), for tall, wide and square matrices of full rank, and
-    /// fall back to the SVD for rank-deficient, zero and empty ones.
+    /// orthonormal, annihilated), for tall, wide and square matrices of full rank (`R`'s
+    /// diagonal) and for rank-deficient, zero and empty ones (the SVD of `R`); a NaN is
+    /// refused.
     #[test]
     fn null_spaces_by_qr_are_the_svds() {
         let mut rng = crate::rng::Rng::new(7);
