@@ -87,11 +87,16 @@ fn principal(task: &Mat, input: &Mat, w_task: &Mat, w_input: &Mat, what: &str) -
     // An eigenvector's sign is arbitrary (the eigensolver's, or a last bit's): each is
     // taken with its task direction's largest entry positive (the input direction's when
     // the task direction is zero), so that the directions do not depend on the basis of
-    // the columns or on round-off. Equal eigenvalues still leave a rotation free.
+    // the columns or on round-off. Entries within 1e-9 of the largest (a symmetric grasp's
+    // equal and opposite ones) count as equal, the first of them deciding. Equal
+    // eigenvalues still leave a rotation free.
     let (t, u) = (task * &vs, input * &vs);
     for c in 0..k {
-        let lead =
-            |m: &Mat| m.column(c).iter().copied().fold(0.0, |best: f64, x| if x.abs() > best.abs() { x } else { best });
+        let lead = |m: &Mat| {
+            let col = m.column(c);
+            let big = col.amax();
+            col.iter().copied().find(|x| x.abs() >= (1.0 - 1e-9) * big).unwrap_or(0.0)
+        };
         let l = match lead(&t) {
             0.0 => lead(&u),
             l => l,

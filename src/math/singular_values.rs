@@ -67,6 +67,20 @@ impl PivotedQr {
             }
             let (left, right) = work.split_at_mut((j + 1) * m);
             let col = &mut left[j * m + j..j * m + m];
+            // A remainder far below the matrix's largest entry (which the whole-matrix
+            // scaling brought near 1) is scaled up by a power of two first: its squares
+            // would be subnormal or zero, and the reflector then not orthogonal. The
+            // reflector does not change with the scale of `v`; only R's entry is scaled
+            // back.
+            let cmax = col.iter().fold(0.0, |m: Real, v| m.max(v.abs()));
+            if cmax == 0.0 {
+                continue;
+            }
+            let tiny_exponent = cmax.log2().floor() as i32;
+            let rescaled = tiny_exponent < -400;
+            if rescaled {
+                unscale_pow2(col, -tiny_exponent);
+            }
             let norm = col.iter().map(|x| x * x).sum::<Real>().sqrt();
             if norm == 0.0 {
                 continue;
@@ -86,6 +100,9 @@ impl PivotedQr {
             }
             heads[j] = (col[0], vtv);
             col[0] = alpha;
+            if rescaled {
+                unscale_pow2(&mut col[..1], tiny_exponent);
+            }
         }
         Some((PivotedQr { m, n, work, heads, perm, scale }, transposed))
     }

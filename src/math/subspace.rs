@@ -77,7 +77,8 @@ pub fn singular_values(a: &Mat) -> Option<Vec<Real>> {
 
 /// Octave's default rank tolerance `max(rows, cols) * sigma_max * eps`.
 pub fn default_tol(a: &Mat, sigma_max: Real) -> Real {
-    a.nrows().max(a.ncols()) as Real * sigma_max * EPS
+    // sigma_max * eps first: near the top of the range, max(rows, cols) * sigma_max overflows.
+    sigma_max * EPS * a.nrows().max(a.ncols()) as Real
 }
 
 /// Number of singular values above `tol`.
@@ -117,12 +118,13 @@ pub fn null_space_default_tol(a: &Mat) -> Option<Mat> {
 /// their singular values), so `k' = rows - cols + k`. Both come from one column-pivoted
 /// Householder QR of the taller orientation `t = Q R P'` of `a`: the rank from `R`'s
 /// diagonal where that settles it (the usual case: a grasp matrix, a hand Jacobian away
-/// from singular postures) or else from the SVD of the small square `R` (the same
-/// singular values); then `N(t) = P N(R)` and `N(t') = Q [N(R'); 0] + span(Q's last
-/// columns)`, `N(R)` and `N(R')` from that SVD. The subspaces are Octave's; a basis of a
-/// null space of dimension above one is any rotation of another, and these are not its
-/// SVD's. Where the QR cannot be used (a non-finite entry, an SVD not converged) both are
-/// the trailing right singular vectors of the full SVDs, as Octave's `null`.
+/// from singular postures) or else from `R`'s singular values (one-sided Jacobi); then
+/// `N(t) = P N(R)` and `N(t') = Q [N(R'); 0] + span(Q's last columns)`, `N(R)` and `N(R')`
+/// the trailing right singular vectors of `R` and `R'`, checked against `a`. The subspaces
+/// are Octave's; a basis of a null space of dimension above one is any rotation of
+/// another, and these are not its SVD's. Where the QR cannot be used (a non-finite entry,
+/// Jacobi or an SVD not converged, the check failed) both are the trailing right singular
+/// vectors of the full SVDs, as Octave's `null`.
 pub fn null_spaces_default_tol(a: &Mat) -> Option<(Mat, Mat)> {
     match null_spaces_by_qr(a, Side::Both) {
         Some(both) => Some(both),
@@ -145,7 +147,8 @@ enum Side {
 }
 
 /// `(N(a), N(a'))` by the QR of the taller orientation (see [`null_spaces_default_tol`]);
-/// `None` when the QR or the SVD of `R` fails (the caller takes the SVD of `a`).
+/// `None` when the QR, Jacobi or an SVD fails, or the null vectors found do not
+/// annihilate `a` (the caller takes the SVD of `a`).
 fn null_spaces_by_qr(a: &Mat, side: Side) -> Option<(Mat, Mat)> {
     let (m, n) = a.shape();
     let (qr, transposed) = super::singular_values::PivotedQr::of_taller(a)?;
@@ -153,36 +156,54 @@ fn null_spaces_by_qr(a: &Mat, side: Side) -> Option<(Mat, Mat)> {
     // Octave's tolerance relative to sigma_max; R's diagonal usually settles the rank,
     // else the SVD of the small R (which a rank-deficient t needs for its null vectors).
     let rtol = m.max(n) as Real * EPS;
-    let svd_of_r = if qr.full_rank_certified(rtol) { None } else { Some(full_svd(&qr.r())?) };
-    let rank = match &svd_of_r {
-        None => tn,
-        Some(svd) => {
-            let smax = svd.sigma.first().copied().unwrap_or(0.0);
-            svd.sigma.iter().filter(|&&x| x > rtol * smax).count()
-        }
+    let (rank, smax) = if qr.full_rank_certified(rtol) {
+        (tn, None)
+    } else {
+        // R's singular values by one-sided Jacobi (accurate where nalgebra's SVD with
+        // vectors is not: a triangular R with zero trailing rows, e.g. `ones(6, 3)`).
+        let s = qr.singular_values()?;
+        let smax = s.first().copied().unwrap_or(0.0);
+        (s.iter().filter(|&&x| x > rtol * smax).count(), Some(smax))
     };
     // N(t) (tn x .) and N(t') (tm x .), each only where wanted.
     let want_short = side == Side::Both || !transposed;
     let want_long = side == Side::Both || transposed;
-    let (short, long) = match svd_of_r.filter(|_| rank < tn) {
-        None => (Mat::zeros(tn, 0), if want_long { qr.trailing_q() } else { Mat::zeros(0, 0) }),
-        Some(svd) => {
-            let short =
-                if want_short { qr.times_p(&svd.v.columns(rank, tn - rank).into_owned()) } else { Mat::zeros(0, 0) };
-            let long = if want_long {
-                let mut x = Mat::zeros(tm, tm - rank);
-                x.view_mut((0, 0), (tn, tn - rank)).copy_from(&svd.u.columns(rank, tn - rank));
-                for c in 0..tm - tn {
-                    x[(tn + c, tn - rank + c)] = 1.0;
-                }
-                qr.times_q(x)
-            } else {
-                Mat::zeros(0, 0)
-            };
-            (short, long)
+    if rank == tn {
+        return Some(orient(
+            (Mat::zeros(tn, 0), if want_long { qr.trailing_q() } else { Mat::zeros(0, 0) }),
+            transposed,
+        ));
+    }
+    // Rank-deficient: the null vectors of R and R', each as the trailing right singular
+    // vectors of its own SVD (the right ones only: nalgebra's left singular vectors of such
+    // an R can be wrong), then checked against the matrix.
+    let r = qr.r();
+    let short =
+        if want_short { qr.times_p(&full_svd(&r)?.v.columns(rank, tn - rank).into_owned()) } else { Mat::zeros(0, 0) };
+    let long = if want_long {
+        let mut x = Mat::zeros(tm, tm - rank);
+        x.view_mut((0, 0), (tn, tn - rank)).copy_from(&full_svd(&r.transpose())?.v.columns(rank, tn - rank));
+        for c in 0..tm - tn {
+            x[(tn + c, tn - rank + c)] = 1.0;
         }
+        qr.times_q(x)
+    } else {
+        Mat::zeros(0, 0)
     };
-    Some(if transposed { (long, short) } else { (short, long) })
+    let (right, left) = orient((short, long), transposed);
+    // Each null vector x must leave |a x| at the level of the rank's tolerance.
+    let bound = 8.0 * rtol * smax.unwrap_or(0.0) + 64.0 * EPS * a.norm();
+    let annihilates = |b: &Mat, x: &Mat| x.ncols() == 0 || (b * x).column_iter().all(|c| c.norm() <= bound);
+    (annihilates(a, &right) && annihilates(&a.transpose(), &left)).then_some((right, left))
+}
+
+/// `(N(a), N(a'))` from `(N(t), N(t'))`, `t` being `a` or, when `transposed`, `a'`.
+fn orient((short, long): (Mat, Mat), transposed: bool) -> (Mat, Mat) {
+    if transposed {
+        (long, short)
+    } else {
+        (short, long)
+    }
 }
 
 /// The trailing right singular vectors of the full SVD (Octave's `null`).
@@ -300,6 +321,23 @@ mod tests {
                 assert!(cos.iter().all(|c| (c - 1.0).abs() < 1e-12), "{cos:?}");
             }
             assert_eq!(null_space_default_tol(a).unwrap().shape(), right.shape());
+        }
+        // Cases nalgebra's SVD with vectors gets wrong on the triangular R (its left
+        // singular vectors), and a column whose remainder is below 1e-154 of the largest
+        // entry (its squares subnormal): both null spaces exact and orthonormal.
+        let s = 1e-160;
+        for a in [
+            Mat::from_element(6, 3, 1.0),
+            Mat::from_element(3, 6, 1.0),
+            Mat::from_row_slice(3, 2, &[1.0, 0.3 * s, 0.5, -0.7 * s, 0.25, 0.9 * s]),
+        ] {
+            let (right, left) = null_spaces_default_tol(&a).unwrap();
+            for (x, b) in [(&right, a.clone()), (&left, a.transpose())] {
+                let svd = null_space_of_svd(&b).unwrap();
+                assert_eq!(x.ncols(), svd.ncols(), "{a}");
+                assert!((x.transpose() * x - Mat::identity(x.ncols(), x.ncols())).amax() < 1e-13, "{a}");
+                assert!((&b * x).amax() < 1e-13 * b.amax(), "{a}: {}", (&b * x).amax());
+            }
         }
         let mut nan = random(3, 5);
         nan[(1, 2)] = f64::NAN;
