@@ -153,4 +153,17 @@ mod tests {
             assert!((&a.input - &b.input).amax() <= 1e-9 * a.input.amax());
         }
     }
+
+    /// Equal and opposite entries (to round-off) do not let a last bit pick the sign: the
+    /// first of them decides.
+    #[test]
+    fn a_near_tie_keeps_the_first_entrys_sign() {
+        let (i2, input) = (Mat::identity(2, 2), Mat::identity(2, 2));
+        for d in [0.0, 1e-12, -1e-12] {
+            // The first eigenvector is e1 (up to sign), its task direction (1, -1 - d).
+            let task = Mat::from_row_slice(2, 2, &[1.0, 0.0, -1.0 - d, 0.0]);
+            let m = principal(&task, &input, &i2, &i2, "test").unwrap();
+            assert!(m.task[(0, 0)] > 0.0 && m.task[(1, 0)] < 0.0, "d = {d:e}: {}", m.task);
+        }
+    }
 }

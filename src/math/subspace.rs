@@ -339,6 +339,11 @@ mod tests {
                 assert!((&b * x).amax() < 1e-13 * b.amax(), "{a}: {}", (&b * x).amax());
             }
         }
+        // Octave's tolerance near the top of the range (it overflowed to infinity, every
+        // singular value below it).
+        let huge = random(22, 15) * 1e307;
+        assert_eq!(rank_default_tol(&huge), Some(15));
+        assert_eq!(null_space_default_tol(&huge).unwrap().ncols(), 0);
         let mut nan = random(3, 5);
         nan[(1, 2)] = f64::NAN;
         assert!(null_spaces_default_tol(&nan).is_none());
