@@ -129,12 +129,11 @@ pub fn null_spaces_default_tol(a: &Mat) -> Option<(Mat, Mat)> {
     match null_spaces_by_qr(a, Side::Both) {
         Some(both) => Some(both),
         None => {
-            let (m, n) = a.shape();
-            let svd = full_svd(a)?;
-            let tol = default_tol(a, svd.sigma.first().copied().unwrap_or(0.0));
-            let r = svd.sigma.iter().filter(|&&s| s > tol).count();
-            let left = full_svd(&a.transpose())?.v.columns(r, m - r).into_owned();
-            Some((svd.v.columns(r, n - r).into_owned(), left))
+            // One rank for both: the right null space's.
+            let right = null_space_of_svd(a)?;
+            let rank = a.ncols() - right.ncols();
+            let left = full_svd(&a.transpose())?.v.columns(rank, a.nrows() - rank).into_owned();
+            Some((right, left))
         }
     }
 }
