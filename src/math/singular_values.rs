@@ -126,6 +126,17 @@ impl PivotedQr {
         Some(s)
     }
 
+    /// The SVD of `R` by one-sided Jacobi on `R'` ([`jacobi_svd`]): `t`'s singular values
+    /// (descending, unscaled), `R`'s left and right singular vectors (`n x n` each, in that
+    /// order), `R = U diag(sigma) V'` up to `t`'s power-of-two scale. `None` when Jacobi
+    /// has not converged.
+    pub(crate) fn svd_of_r(&self) -> Option<(Vec<Real>, Mat, Mat)> {
+        // R' = U' diag(sigma) V'', so R = V' diag(sigma) U''.
+        let (right, mut sigma, left) = jacobi_svd(&self.r().transpose())?;
+        unscale_pow2(&mut sigma, self.scale);
+        Some((sigma, left, right))
+    }
+
     /// Whether `t`'s smallest singular value certainly exceeds `rtol` times its largest,
     /// from `R`'s diagonal alone: column pivoting makes `|r_kk|^2 >= sum_{i=k..j} r_ij^2`,
     /// so `sigma_min >= 3 |r_nn| / sqrt(4^n + 6n - 1)` (Faddeev, Kublanovskaya and
@@ -329,16 +340,28 @@ fn round_robin_pairs(n: usize) -> Vec<(usize, usize)> {
 /// Singular values (descending) of the n x n matrix `r` (column-major), whose columns
 /// are rotated in place; `None` when Jacobi has not converged in 60 sweeps.
 fn jacobi_singular_values(r: &mut [Real], n: usize) -> Option<Vec<Real>> {
-    // One-sided Jacobi: rotate pairs of columns until all are mutually orthogonal. The
-    // squared column norms are refreshed each sweep and updated through each rotation
+    let e = normalize_pow2(r);
+    if !hestenes(r, n, n, None) {
+        return None;
+    }
+    let mut s: Vec<Real> = r.chunks_exact(n).map(|c| c.iter().map(|x| x * x).sum::<Real>().sqrt()).collect();
+    s.sort_by(|a, b| b.total_cmp(a));
+    unscale_pow2(&mut s, e);
+    Some(s)
+}
+
+/// One-sided (Hestenes) Jacobi on the `n` columns (each of length `m`, column-major) of
+/// `r`, already scaled by [`normalize_pow2`]: pairs of columns are rotated until all are
+/// mutually orthogonal, each rotation also applied to the columns of `v` (`n x n`) when
+/// given. Returns whether it converged in 60 sweeps.
+fn hestenes(r: &mut [Real], m: usize, n: usize, mut v: Option<&mut [Real]>) -> bool {
+    // The squared column norms are refreshed each sweep and updated through each rotation
     // (`a' = a - t g`, `b' = b + t g`), so a pair costs one dot product, not three.
     // The comparisons below square the squared norms, so the matrix is first brought
     // to a range where that neither underflows (singular values below ~1e-77: every
     // rotation skipped, the column norms returned) nor overflows (beyond ~1e77).
-    let e = normalize_pow2(r);
     const MAX_SWEEPS: usize = 60;
     let tol = (n as Real).sqrt() * Real::EPSILON;
-    let mut converged = false;
     // (Small orders, the quality indices' 6 x 6, allocate nothing here: the schedule is
     // built once, the norms live on the stack.)
     const SMALL: usize = 8;
@@ -358,60 +381,138 @@ fn jacobi_singular_values(r: &mut [Real], n: usize) -> Option<Vec<Real>> {
         &mut large_norms
     };
     for _ in 0..MAX_SWEEPS {
-        for (v, c) in norms.iter_mut().zip(r.chunks_exact(n)) {
+        for (v, c) in norms.iter_mut().zip(r.chunks_exact(m)) {
             *v = c.iter().map(|x| x * x).sum::<Real>();
         }
         let mut rotated = false;
         for &(p, qi) in pairs {
-            {
-                let (head, tail) = r.split_at_mut(qi * n);
-                let cp = &mut head[p * n..p * n + n];
-                let cq = &mut tail[..n];
-                let gamma: Real = cp.iter().zip(cq.iter()).map(|(x, y)| x * y).sum();
-                let (alpha, beta) = (norms[p], norms[qi]);
-                // Orthogonal to working accuracy: the threshold of LAPACK's dgesvj,
-                // sqrt(n) eps (plain eps is below the dot product's own round-off, and
-                // then a sweep can go on rotating noise).
-                // (Compared squared: a square root less per pair; the scaling above
-                // keeps the products in range.)
-                if gamma == 0.0 || gamma * gamma <= tol * tol * (alpha * beta) {
-                    continue;
-                }
-                rotated = true;
-                // tan = sign(zeta) / (|zeta| + sqrt(1 + zeta^2)), zeta = (beta - alpha) /
-                // (2 gamma), multiplied through by |2 gamma|: one division fewer. The
-                // divider is what bounds a 6 x 6 Jacobi.
-                let (w, h) = (beta - alpha, 2.0 * gamma);
-                let r2 = w * w + h * h;
-                let tan = if r2.is_finite() {
-                    (if w.is_sign_negative() { -h } else { h }) / (w.abs() + r2.sqrt())
-                } else {
-                    let zeta = w / h;
-                    zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
-                };
-                let cos = 1.0 / (1.0 + tan * tan).sqrt();
-                let sin = cos * tan;
-                for (x, y) in cp.iter_mut().zip(cq.iter_mut()) {
+            let (head, tail) = r.split_at_mut(qi * m);
+            let cp = &mut head[p * m..p * m + m];
+            let cq = &mut tail[..m];
+            let gamma: Real = cp.iter().zip(cq.iter()).map(|(x, y)| x * y).sum();
+            let (alpha, beta) = (norms[p], norms[qi]);
+            // Orthogonal to working accuracy: the threshold of LAPACK's dgesvj,
+            // sqrt(n) eps (plain eps is below the dot product's own round-off, and
+            // then a sweep can go on rotating noise).
+            // (Compared squared: a square root less per pair; the scaling above
+            // keeps the products in range.)
+            if gamma == 0.0 || gamma * gamma <= tol * tol * (alpha * beta) {
+                continue;
+            }
+            rotated = true;
+            // tan = sign(zeta) / (|zeta| + sqrt(1 + zeta^2)), zeta = (beta - alpha) /
+            // (2 gamma), multiplied through by |2 gamma|: one division fewer. The
+            // divider is what bounds a 6 x 6 Jacobi.
+            let (w, h) = (beta - alpha, 2.0 * gamma);
+            let r2 = w * w + h * h;
+            let tan = if r2.is_finite() {
+                (if w.is_sign_negative() { -h } else { h }) / (w.abs() + r2.sqrt())
+            } else {
+                let zeta = w / h;
+                zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
+            };
+            let cos = 1.0 / (1.0 + tan * tan).sqrt();
+            let sin = cos * tan;
+            for (x, y) in cp.iter_mut().zip(cq.iter_mut()) {
+                let (xp, yq) = (*x, *y);
+                *x = cos * xp - sin * yq;
+                *y = sin * xp + cos * yq;
+            }
+            if let Some(v) = v.as_deref_mut() {
+                let (vh, vt) = v.split_at_mut(qi * n);
+                for (x, y) in vh[p * n..p * n + n].iter_mut().zip(vt[..n].iter_mut()) {
                     let (xp, yq) = (*x, *y);
                     *x = cos * xp - sin * yq;
                     *y = sin * xp + cos * yq;
                 }
-                norms[p] = alpha - tan * gamma;
-                norms[qi] = beta + tan * gamma;
             }
+            norms[p] = alpha - tan * gamma;
+            norms[qi] = beta + tan * gamma;
         }
         if !rotated {
-            converged = true;
-            break;
+            return true;
         }
     }
-    if !converged {
+    false
+}
+
+/// The SVD `t = U diag(sigma) V'` of a tall `t` (`m x n`, `m >= n`) by one-sided
+/// (Hestenes) Jacobi with the rotations accumulated: `U` (`m x n`, orthonormal columns),
+/// `sigma` (descending) and `V` (`n x n`, orthogonal). Reliable on the rank-deficient
+/// matrices where the bidiagonal SVD's vectors can be wrong: each rotation is exactly
+/// orthogonal, so `t V` stays `t`'s image and its columns, once mutually orthogonal to
+/// `sqrt(n) eps`, are `U diag(sigma)`. A column left at zero (or below `2^-200` of the
+/// largest) gets an orthonormal completion instead. `None` when `t` is not finite,
+/// `m < n`, or Jacobi has not converged in 60 sweeps.
+pub(crate) fn jacobi_svd(t: &Mat) -> Option<(Mat, Vec<Real>, Mat)> {
+    let (m, n) = t.shape();
+    if m < n || !super::all_finite(t) {
         return None;
     }
-    let mut s: Vec<Real> = r.chunks_exact(n).map(|c| c.iter().map(|x| x * x).sum::<Real>().sqrt()).collect();
-    s.sort_by(|a, b| b.total_cmp(a));
-    unscale_pow2(&mut s, e);
-    Some(s)
+    let mut w = t.as_slice().to_vec();
+    let e = normalize_pow2(&mut w);
+    let mut v = Mat::identity(n, n);
+    if !hestenes(&mut w, m, n, Some(v.as_mut_slice())) {
+        return None;
+    }
+    let w = Mat::from_vec(m, n, w);
+    let mut order: Vec<(usize, Real)> = w.as_slice().chunks_exact(m.max(1)).map(scaled_norm).enumerate().collect();
+    order.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let (mut u, mut vs) = (Mat::zeros(m, n), Mat::zeros(n, n));
+    let mut sigma = Vec::with_capacity(n);
+    let mut nonzero = 0;
+    // A column this far below the largest may have been left unrotated (its products with
+    // the others underflow in Jacobi's test): its direction is not trusted, and the
+    // completion gives that left singular vector instead.
+    let trusted = order.first().map_or(0.0, |&(_, s)| s) * pow2(-200);
+    for (c, &(j, s)) in order.iter().enumerate() {
+        vs.set_column(c, &v.column(j));
+        if s > trusted && nonzero == c {
+            u.set_column(c, &(w.column(j) / s));
+            nonzero += 1;
+        }
+        sigma.push(s);
+    }
+    unscale_pow2(&mut sigma, e);
+    let u = orthonormal_completion(&u.columns(0, nonzero).into_owned(), n);
+    Some((u, sigma, vs))
+}
+
+/// The Euclidean norm of `c`, its squares summed at a scale where they neither underflow
+/// nor overflow when they would (a column far below the matrix's largest entry).
+fn scaled_norm(c: &[Real]) -> Real {
+    let sum = c.iter().map(|x| x * x).sum::<Real>();
+    if sum.is_finite() && (sum == 0.0 || sum >= 1e-280) && sum <= 1e280 {
+        return sum.sqrt();
+    }
+    let big = c.iter().fold(0.0, |m: Real, v| m.max(v.abs()));
+    if !(big.is_finite() && big > 0.0) {
+        return big;
+    }
+    c.iter().map(|x| (x / big) * (x / big)).sum::<Real>().sqrt() * big
+}
+
+/// `q` (`m x r`, orthonormal columns) followed by `cols - r` unit columns orthogonal to
+/// it and to each other (`m x cols`, `cols <= m`): each the coordinate vector least in
+/// `q`'s span so far, Gram-Schmidt'd twice against the columns before it.
+pub(crate) fn orthonormal_completion(q: &Mat, cols: usize) -> Mat {
+    let (m, r) = q.shape();
+    let mut out = Mat::zeros(m, cols.max(r));
+    out.columns_mut(0, r).copy_from(q);
+    for c in r..cols {
+        let basis = out.columns(0, c);
+        let leverage = |i: usize| basis.row(i).norm_squared();
+        let i = (0..m).min_by(|&a, &b| leverage(a).total_cmp(&leverage(b))).unwrap_or(0);
+        let mut x = crate::math::Vector::zeros(m);
+        x[i] = 1.0;
+        for _ in 0..2 {
+            let coef = basis.transpose() * &x;
+            x -= basis * coef;
+        }
+        let norm = x.norm();
+        out.set_column(c, &(x / norm));
+    }
+    out
 }
 
 #[cfg(test)]

@@ -41,7 +41,9 @@ pub fn full_svd(a: &Mat) -> Option<FullSvd> {
     } else {
         a
     };
-    let svd = src.clone().try_svd(true, true, EPS, 10_000)?;
+    let Some(svd) = src.clone().try_svd(true, true, EPS, 10_000) else {
+        return full_svd_by_jacobi(a);
+    };
     let u_all = svd.u?;
     let vt = svd.v_t?;
     let s = svd.singular_values;
@@ -59,7 +61,60 @@ pub fn full_svd(a: &Mat) -> Option<FullSvd> {
         let col = u_all.column(i);
         u.set_column(c, &col.rows(0, m));
     }
-    Some(FullSvd { u, sigma, v })
+    let svd = FullSvd { u, sigma, v };
+    if decomposes(a, &svd) {
+        Some(svd)
+    } else {
+        full_svd_by_jacobi(a)
+    }
+}
+
+/// `sqrt(rows cols) max |a_ij|`, an upper bound of `|a|_F` within `sqrt(rows cols)` of it
+/// that neither underflows nor overflows where the sum of squares would (entries below
+/// ~1e-154 or above ~1e154).
+fn frobenius_bound(a: &Mat) -> Real {
+    a.amax() * ((a.nrows() * a.ncols()) as Real).sqrt()
+}
+
+/// Whether `svd` is an SVD of `a` to working accuracy: `U` and `V` orthonormal and
+/// `a v_i = sigma_i u_i` (`0` past `min(rows, cols)`), each to `32 max(rows, cols) eps`
+/// relative to [`frobenius_bound`], which a backward-stable SVD meets with room. Together they make it
+/// the exact SVD of a matrix near `a`. nalgebra's bidiagonal SVD with vectors fails
+/// this on some rank-deficient matrices while reporting success (a rank-one `ones(5, 2)`
+/// scaled: `sigma_max` 9% high, `U`'s columns mixed; `ones(11, 10)`: 13.2 for 11).
+fn decomposes(a: &Mat, svd: &FullSvd) -> bool {
+    let (m, n) = a.shape();
+    let k = svd.sigma.len();
+    let tol = 32.0 * m.max(n) as Real * EPS;
+    let orthonormal = |q: &Mat| {
+        let c = q.ncols();
+        (q.transpose() * q - Mat::identity(c, c)).iter().all(|x| x.abs() <= tol)
+    };
+    if !orthonormal(&svd.u) || !orthonormal(&svd.v) {
+        return false;
+    }
+    let bound = tol * frobenius_bound(a);
+    let image = a * &svd.v;
+    image.column_iter().enumerate().all(|(i, av)| {
+        // (Largest entries, not norms: the sums of squares of a matrix far below 1 underflow.)
+        let residual = if i < k { (av - svd.u.column(i) * svd.sigma[i]).amax() } else { av.amax() };
+        residual <= bound
+    })
+}
+
+/// [`full_svd`] by one-sided Jacobi on the taller orientation (see
+/// [`super::singular_values::jacobi_svd`]), the wide case's right basis completed to
+/// `cols x cols`.
+fn full_svd_by_jacobi(a: &Mat) -> Option<FullSvd> {
+    let (m, n) = a.shape();
+    if m >= n {
+        let (u, sigma, v) = super::singular_values::jacobi_svd(a)?;
+        Some(FullSvd { u, sigma, v })
+    } else {
+        // a' = U_t diag(sigma) V_t', so a = V_t diag(sigma) U_t'.
+        let (ut, sigma, vt) = super::singular_values::jacobi_svd(&a.transpose())?;
+        Some(FullSvd { u: vt, sigma, v: super::singular_values::orthonormal_completion(&ut, n) })
+    }
 }
 
 /// Singular values of `a`, decreasing.
@@ -120,9 +175,9 @@ pub fn null_space_default_tol(a: &Mat) -> Option<Mat> {
 /// diagonal where that settles it (the usual case: a grasp matrix, a hand Jacobian away
 /// from singular postures) or else from `R`'s singular values (one-sided Jacobi); then
 /// `N(t) = P N(R)` and `N(t') = Q [N(R'); 0] + span(Q's last columns)`, `N(R)` and `N(R')`
-/// the trailing right singular vectors of `R` and `R'`, checked against `a`. The subspaces
-/// are Octave's; a basis of a null space of dimension above one is any rotation of
-/// another, and these are not its SVD's. Where the QR cannot be used (a non-finite entry,
+/// the trailing right and left singular vectors of that same Jacobi SVD of `R`, checked
+/// against `a`. The subspaces are Octave's; a basis of a null space of dimension above one
+/// is any rotation of another, and these are not its SVD's. Where the QR cannot be used (a non-finite entry,
 /// Jacobi or an SVD not converged, the check failed) both are the trailing right singular
 /// vectors of the full SVDs, as Octave's `null`.
 pub fn null_spaces_default_tol(a: &Mat) -> Option<(Mat, Mat)> {
@@ -155,33 +210,32 @@ fn null_spaces_by_qr(a: &Mat, side: Side) -> Option<(Mat, Mat)> {
     // Octave's tolerance relative to sigma_max; R's diagonal usually settles the rank,
     // else the SVD of the small R (which a rank-deficient t needs for its null vectors).
     let rtol = m.max(n) as Real * EPS;
-    let (rank, smax) = if qr.full_rank_certified(rtol) {
-        (tn, None)
-    } else {
-        // R's singular values by one-sided Jacobi (accurate where nalgebra's SVD with
-        // vectors is not: a triangular R with zero trailing rows, e.g. `ones(6, 3)`).
-        let s = qr.singular_values()?;
-        let smax = s.first().copied().unwrap_or(0.0);
-        (s.iter().filter(|&&x| x > rtol * smax).count(), Some(smax))
-    };
     // N(t) (tn x .) and N(t') (tm x .), each only where wanted.
     let want_short = side == Side::Both || !transposed;
     let want_long = side == Side::Both || transposed;
-    if rank == tn {
+    // Where R's diagonal does not settle full rank, the SVD of the small R by one-sided
+    // Jacobi (whose singular values are accurate where a bidiagonal SVD's can be wrong: a
+    // triangular R with zero trailing rows, e.g. `ones(6, 3)`) gives the rank and, for a
+    // rank-deficient t, both null spaces at once: `N(R)` and `N(R')` are its trailing right
+    // and left singular vectors.
+    let svd_of_r = if qr.full_rank_certified(rtol) { None } else { Some(qr.svd_of_r()?) };
+    let (rank, smax) = match &svd_of_r {
+        None => (tn, 0.0),
+        Some((s, _, _)) => {
+            let smax = s.first().copied().unwrap_or(0.0);
+            (s.iter().filter(|&&x| x > rtol * smax).count(), smax)
+        }
+    };
+    let Some((_, left_r, right_r)) = svd_of_r.filter(|_| rank < tn) else {
         return Some(orient(
             (Mat::zeros(tn, 0), if want_long { qr.trailing_q() } else { Mat::zeros(0, 0) }),
             transposed,
         ));
-    }
-    // Rank-deficient: the null vectors of R and R', each as the trailing right singular
-    // vectors of its own SVD (the right ones only: nalgebra's left singular vectors of such
-    // an R can be wrong), then checked against the matrix.
-    let r = qr.r();
-    let short =
-        if want_short { qr.times_p(&full_svd(&r)?.v.columns(rank, tn - rank).into_owned()) } else { Mat::zeros(0, 0) };
+    };
+    let short = if want_short { qr.times_p(&right_r.columns(rank, tn - rank).into_owned()) } else { Mat::zeros(0, 0) };
     let long = if want_long {
         let mut x = Mat::zeros(tm, tm - rank);
-        x.view_mut((0, 0), (tn, tn - rank)).copy_from(&full_svd(&r.transpose())?.v.columns(rank, tn - rank));
+        x.view_mut((0, 0), (tn, tn - rank)).copy_from(&left_r.columns(rank, tn - rank));
         for c in 0..tm - tn {
             x[(tn + c, tn - rank + c)] = 1.0;
         }
@@ -191,8 +245,9 @@ fn null_spaces_by_qr(a: &Mat, side: Side) -> Option<(Mat, Mat)> {
     };
     let (right, left) = orient((short, long), transposed);
     // Each null vector x must leave |a x| at the level of the rank's tolerance.
-    let bound = 8.0 * rtol * smax.unwrap_or(0.0) + 64.0 * EPS * a.norm();
-    let annihilates = |b: &Mat, x: &Mat| x.ncols() == 0 || (b * x).column_iter().all(|c| c.norm() <= bound);
+    let bound = 8.0 * rtol * smax + 64.0 * EPS * frobenius_bound(a);
+    // (Largest entries, not norms: the sums of squares of a matrix far below 1 underflow.)
+    let annihilates = |b: &Mat, x: &Mat| x.ncols() == 0 || (b * x).amax() <= bound;
     (annihilates(a, &right) && annihilates(&a.transpose(), &left)).then_some((right, left))
 }
 
@@ -354,5 +409,139 @@ mod tests {
         let a = Mat::from_row_slice(3, 2, &[1.0, 2.0, 3.0, 4.0, 5.0, 7.0]);
         let p = pinv_default_tol(&a).unwrap();
         assert!((&p * &a - Mat::identity(2, 2)).amax() < 1e-12);
+    }
+
+    /// Rank-deficient matrices on which nalgebra's SVD with vectors reports success with
+    /// wrong singular values and left vectors (the rank-one ones here, and one in
+    /// fourteen of a random sweep of such shapes): `full_svd` is an SVD of each (`U`, `V`
+    /// orthonormal, `a V = U diag(sigma)`), its singular values Jacobi's, and `orth` and
+    /// `pinv` built on it are the range and the Moore-Penrose inverse.
+    #[test]
+    fn full_svd_decomposes_rank_deficient_matrices() {
+        let rank_one = Mat::from_row_slice(
+            5,
+            2,
+            &[
+                0.062065694895538565,
+                0.09683459166699811,
+                0.1340671566709069,
+                0.2091709179125929,
+                0.022055252089055555,
+                0.034410495745692875,
+                0.2496525236181787,
+                0.38950663847219236,
+                0.20475327396019802,
+                0.3194550501655948,
+            ],
+        );
+        let mut rng = crate::rng::Rng::new(11);
+        let mut cases = vec![rank_one, Mat::from_element(11, 10, 1.0), Mat::from_element(5, 9, 1.0), Mat::zeros(4, 3)];
+        for trial in 0..300 {
+            let (m, n) = (1 + trial % 12, 1 + (trial / 12) % 12);
+            let r = 1 + trial % m.min(n);
+            let b = Mat::from_fn(m, r, |_, _| (rng.next_f64() * 2.0).floor());
+            let c = Mat::from_fn(r, n, |_, _| rng.next_f64());
+            cases.push(b * c);
+        }
+        // Far from 1 (where the sums of squares of `|a|_F` underflow or overflow).
+        for f in [1e-200, 1e200] {
+            let scaled: Vec<Mat> = cases[..40].iter().map(|a| a * f).collect();
+            cases.extend(scaled);
+        }
+        for a in &cases {
+            let (m, n) = a.shape();
+            let svd = full_svd(a).unwrap();
+            let scale = frobenius_bound(a).max(1e-300);
+            let k = m.min(n);
+            assert_eq!((svd.u.shape(), svd.v.shape(), svd.sigma.len()), ((m, k), (n, n), k));
+            assert!((svd.u.transpose() * &svd.u - Mat::identity(k, k)).amax() < 1e-13, "{a}");
+            assert!((svd.v.transpose() * &svd.v - Mat::identity(n, n)).amax() < 1e-13, "{a}");
+            for i in 0..n {
+                let want = if i < k { svd.u.column(i) * svd.sigma[i] } else { crate::math::Vector::zeros(m) };
+                assert!((a * svd.v.column(i) - want).amax() <= 1e-13 * scale, "column {i} of\n{a}");
+            }
+            let jacobi = crate::math::singular_values_jacobi(a).unwrap();
+            for (s, j) in svd.sigma.iter().zip(&jacobi) {
+                assert!((s - j).abs() <= 1e-13 * scale, "{:?} against {jacobi:?}", svd.sigma);
+            }
+            // The range: orth's columns span a's (a = Q Q' a) and no more (as many as its rank).
+            let q = orth_default_tol(a).unwrap();
+            assert!((&q * (q.transpose() * a) - a).amax() <= 1e-13 * scale, "{a}");
+            assert_eq!(q.ncols(), rank_default_tol(a).unwrap());
+            // The four Penrose conditions.
+            let x = pinv_default_tol(a).unwrap();
+            let (ax, xa) = (a * &x, &x * a);
+            assert!((&ax * a - a).amax() <= 1e-12 * scale, "{a}");
+            assert!((&xa * &x - &x).amax() <= 1e-12 * frobenius_bound(&x).max(1e-300));
+            assert!((&ax - ax.transpose()).amax() <= 1e-12 && (&xa - xa.transpose()).amax() <= 1e-12);
+        }
+    }
+
+    /// The Jacobi SVD itself: an SVD of tall matrices of full and deficient rank, at
+    /// ordinary scale and near both ends of the range, a zero singular value completed to
+    /// an orthonormal `U`; wide and non-finite input refused.
+    #[test]
+    fn the_jacobi_svd_decomposes() {
+        let mut rng = crate::rng::Rng::new(5);
+        let mut random = |m: usize, n: usize| Mat::from_fn(m, n, |_, _| 2.0 * rng.next_f64() - 1.0);
+        let low = random(9, 2) * random(2, 6);
+        let mut cases = vec![random(7, 7), random(12, 5), low.clone(), &low * 1e-300, &low * 1e300, Mat::zeros(3, 2)];
+        cases.push(Mat::from_element(6, 3, 1.0));
+        for t in &cases {
+            let (m, n) = t.shape();
+            let (u, sigma, v) = super::super::singular_values::jacobi_svd(t).unwrap();
+            assert_eq!((u.shape(), v.shape(), sigma.len()), ((m, n), (n, n), n));
+            assert!(sigma.windows(2).all(|w| w[0] >= w[1]), "{sigma:?}");
+            assert!((u.transpose() * &u - Mat::identity(n, n)).amax() < 1e-14);
+            assert!((v.transpose() * &v - Mat::identity(n, n)).amax() < 1e-14);
+            let recomposed = &u * Mat::from_diagonal(&crate::math::Vector::from_vec(sigma.clone())) * v.transpose();
+            assert!((recomposed - t).amax() <= 1e-14 * t.amax().max(1e-300) * 8.0, "{t}");
+        }
+        assert!(super::super::singular_values::jacobi_svd(&random(2, 3)).is_none());
+        assert!(super::super::singular_values::jacobi_svd(&Mat::from_element(3, 2, f64::NAN)).is_none());
+    }
+
+    /// Columns far below the others (their squares subnormal), entries spanning 1e-300 to
+    /// 1e235, entries whose squares overflow: an SVD still comes back, `U` and `V` orthonormal,
+    /// `a V = U diag(sigma)` to round-off of the largest entry.
+    #[test]
+    fn full_svd_holds_at_the_ends_of_the_range() {
+        let mut tiny_last = Mat::from_element(11, 10, 1.0);
+        for i in 0..11 {
+            tiny_last[(i, 9)] = 1e-160 * (i + 1) as Real;
+        }
+        let mut tiny_three = Mat::from_element(11, 10, 1.0);
+        for i in 0..11 {
+            for j in 7..10 {
+                tiny_three[(i, j)] = 1e-160 * ((i * (j + 2)) % 7) as Real - 1e-160;
+            }
+        }
+        let mut rng = crate::rng::Rng::new(3);
+        let spread = Mat::from_fn(6, 5, |_, j| (rng.next_f64() - 0.5) * [1e235, 1.0, 1e-235, 1e120, 1e-300][j]);
+        let cases = [
+            Mat::from_column_slice(2, 2, &[-2e-151, -1e-151, -1e-312, 0.0]),
+            tiny_last,
+            tiny_three,
+            spread.clone(),
+            spread.transpose(),
+            Mat::from_element(11, 10, 1e160),
+        ];
+        for a in &cases {
+            let (m, n) = a.shape();
+            let k = m.min(n);
+            let svd = full_svd(a).unwrap_or_else(|| panic!("no SVD of\n{a}"));
+            assert!((svd.u.transpose() * &svd.u - Mat::identity(k, k)).amax() < 1e-13, "{a}");
+            assert!((svd.v.transpose() * &svd.v - Mat::identity(n, n)).amax() < 1e-13, "{a}");
+            for i in 0..k {
+                let residual = (a * svd.v.column(i) - svd.u.column(i) * svd.sigma[i]).amax();
+                assert!(residual <= 1e-13 * frobenius_bound(a), "column {i}: {residual:e} in\n{a}");
+            }
+            assert!(singular_values(a).is_some());
+        }
+        let jacobi = super::super::singular_values::jacobi_svd(&cases[0]).unwrap();
+        assert!((jacobi.0.transpose() * &jacobi.0 - Mat::identity(2, 2)).amax() < 1e-15);
+        // sqrt(110) 1e160, which the bidiagonal SVD gave as 12.6 1e160.
+        let ones = full_svd(&cases[5]).unwrap();
+        assert!((ones.sigma[0] / 1e160 - 110f64.sqrt()).abs() < 1e-13);
     }
 }
