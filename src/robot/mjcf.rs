@@ -89,12 +89,16 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         mesh_files: super::files::MeshFiles::new(opts.files),
     };
     r.read_assets(root)?;
-    let world = root.children().filter(|n| n.has_tag_name("worldbody")).collect::<Vec<_>>();
-    let bodies: Vec<Node> = world.iter().flat_map(|w| w.children().filter(|n| n.has_tag_name("body"))).collect();
-    let Some(&first) = bodies.first() else {
+    // The bodies under <worldbody>, directly or inside its <frame>s (whose placements
+    // they compose), in document order, each with its placement and class.
+    let mut bodies: Vec<(Node, Mat4, String)> = vec![];
+    for w in root.children().filter(|n| n.has_tag_name("worldbody")) {
+        r.world_bodies(w, Mat4::identity(), MAIN, &mut bodies)?;
+    }
+    let Some((first, frames, class)) = bodies.first().cloned() else {
         return Err(format!("{file}: no <body> under <worldbody>"));
     };
-    for extra in &bodies[1..] {
+    for (extra, _, _) in &bodies[1..] {
         r.warnings.push(format!(
             "{}: body '{}' under <worldbody> is not part of the hand (the hand is the first body, '{}')",
             position(&doc, *extra, file),
@@ -103,8 +107,8 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         ));
     }
     let what = format!("{}: body '{}'", position(&doc, first, file), first.attribute("name").unwrap_or("?"));
-    let placement = r.frame(first, MAIN, &what)?;
-    let childclass = first.attribute("childclass").unwrap_or(MAIN).to_string();
+    let placement = frames * r.frame(first, &class, &what)?;
+    let childclass = first.attribute("childclass").unwrap_or(&class).to_string();
     let root_link = r.body(first, None, Mat4::identity(), &childclass, 0)?;
     r.read_equality(root)?;
     let couplings = r.couplings.take().unwrap_or_default();
@@ -274,6 +278,31 @@ impl<'a> Reader<'a> {
         Ok(this)
     }
 
+    /// The bodies among `n`'s children (`n` being <worldbody> or a <frame> in it), with
+    /// their frames' placement `world_from_here` composed and the class in force, in
+    /// document order.
+    fn world_bodies<'n>(
+        &self,
+        n: Node<'n, 'n>,
+        here: Mat4,
+        class: &str,
+        out: &mut Vec<(Node<'n, 'n>, Mat4, String)>,
+    ) -> R<()> {
+        for c in n.children().filter(|c| c.is_element()) {
+            match c.tag_name().name() {
+                "body" => out.push((c, here, class.to_string())),
+                "frame" => {
+                    let what = format!("{}: frame", self.at(c));
+                    let o = here * self.frame(c, class, &what)?;
+                    self.world_bodies(c, o, c.attribute("childclass").unwrap_or(class), out)?;
+                }
+                "replicate" => return Err(replicate_refused(&self.at(c))),
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
     /// Geoms, frames and child bodies of a body (or frame) at `body_from_here`.
     fn contents(&mut self, n: Node, this: usize, here: Mat4, class: &str, depth: usize) -> R<()> {
         for c in n.children().filter(|c| c.is_element()) {
@@ -293,9 +322,16 @@ impl<'a> Reader<'a> {
                     }
                     self.contents(c, this, o, &cc, depth + 1)?;
                 }
+                "replicate" => return Err(replicate_refused(&self.at(c))),
                 _ => {}
             }
         }
         Ok(())
     }
+}
+
+/// The error for MuJoCo's `<replicate>` (copies of a subtree at rotated or shifted
+/// placements, with suffixed names), which this reader does not expand.
+fn replicate_refused(at: &str) -> String {
+    format!("{at}: <replicate> is not supported: write its copies out (MuJoCo's compiler expands them; saving the compiled model from MuJoCo gives the expanded file)")
 }

@@ -156,7 +156,8 @@ pub struct JointDesc {
 }
 
 /// A linear coupling `q[joint] = multiplier * q[other] + offset` (URDF `mimic`, MJCF
-/// `<equality><joint>`), by joint name; `other = None` locks the joint at `offset`.
+/// `<equality><joint>`), by joint name, as the file writes it (radians and metres);
+/// `other = None` locks the joint at `offset`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Coupling {
     pub joint: String,

@@ -304,6 +304,14 @@ fn mjcf_axisangle_xyaxes_zaxis() {
     assert!(close(&r("xyaxes=\"0 1 0 1 1 0\""), &Vec3::new(0.0, 10.0, 0.0)));
     // zaxis (1 0 0): the minimal rotation takes z to x, about y by +90: x goes to -z.
     assert!(close(&r("zaxis=\"1 0 0\""), &Vec3::new(0.0, 0.0, -10.0)));
+    // Within a sine of 1e-7 of -z, MuJoCo's half turn about x (x stays); beyond it the
+    // minimal rotation, here about y (x goes to -x).
+    assert!(close(&r("zaxis=\"1e-9 0 -1\""), &Vec3::new(10.0, 0.0, 0.0)));
+    assert!(close(&r("zaxis=\"1e-7 0 -5\""), &Vec3::new(10.0, 0.0, 0.0)));
+    let beyond = r("zaxis=\"1.2e-7 0 -1\"");
+    assert!((beyond - Vec3::new(-10.0, 0.0, 0.0)).norm() < 1e-5, "{beyond}");
+    // Near +z: the identity, not a turn by the small angle.
+    assert!(r("zaxis=\"1e-8 0 1\"") == Vec3::new(10.0, 0.0, 0.0));
 }
 
 #[test]
@@ -347,6 +355,48 @@ fn mjcf_equality_joint_couples() {
     assert_eq!([s[(0, 0)], s[(1, 0)]], [1.0, 0.7]);
 }
 
+/// A coupling between a prismatic and a revolute joint relates the file's units (metres
+/// per radian, radians per metre); `q` holds millimetres, so its synergy entry is 1000
+/// times (or a thousandth of) the file's multiplier: 0.01 m/rad is 10 mm/rad.
+#[test]
+fn a_coupling_across_units_is_in_millimetres() {
+    let urdf_text = |leader: &str, follower: &str, m: f64| {
+        format!(
+            r#"<robot name="t"><link name="base"/><link name="a"/><link name="b"/>
+          <joint name="j0" type="{leader}"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/><limit lower="-1" upper="1"/></joint>
+          <joint name="j1" type="{follower}"><parent link="a"/><child link="b"/><origin xyz="0.05 0 0"/><axis xyz="1 0 0"/>
+            <limit lower="-1" upper="1"/><mimic joint="j0" multiplier="{m}"/></joint></robot>"#
+        )
+    };
+    let follower_of = |text: &str| {
+        let s = urdf(text).model.coupling.unwrap();
+        assert_eq!(s.shape(), (2, 1));
+        s[(1, 0)] / s[(0, 0)]
+    };
+    assert!((follower_of(&urdf_text("revolute", "prismatic", 0.01)) - 10.0).abs() < 1e-12);
+    assert!((follower_of(&urdf_text("prismatic", "revolute", 20.0)) - 0.02).abs() < 1e-15);
+    assert!((follower_of(&urdf_text("prismatic", "prismatic", 0.5)) - 0.5).abs() < 1e-15);
+    let t = r#"<mujoco><worldbody><body name="p"><body name="a"><joint name="h" axis="0 0 1"/>
+        <body name="b" pos="0.05 0 0"><joint name="s" type="slide" axis="1 0 0"/><body name="c" pos="0.01 0 0"/></body></body></body></worldbody>
+        <equality><joint joint1="s" joint2="h" polycoef="0 0.01 0 0 0"/></equality></mujoco>"#;
+    let s = mjcf_hand(t).model.coupling.unwrap();
+    assert!((s[(1, 0)] - 10.0).abs() < 1e-12 && s[(0, 0)] == 1.0, "{s}");
+}
+
+/// The hand's root body may sit in a <frame> under <worldbody> (frames nested too): its
+/// placement is the frames' composed with its own, as MuJoCo places it.
+#[test]
+fn mjcf_root_body_inside_worldbody_frames() {
+    let t = r#"<mujoco><worldbody><frame pos="0.2 0 0" euler="0 0 90"><frame pos="0 0.1 0">
+        <body name="palm"><body name="a" pos="0.02 0 0"><joint name="h" axis="0 1 0"/>
+        <body name="b" pos="0.01 0 0"/></body></body></frame></frame></worldbody></mujoco>"#;
+    let h = mjcf_hand(t);
+    // palm at (200, 0, 0) + Rz(90) (0, 100, 0) = (100, 0, 0), axes turned by Rz(90); a 20 mm
+    // along the palm's x, which is the world's y.
+    assert!(close(&link_pos(&h, &[0.0], "a"), &Vec3::new(100.0, 20.0, 0.0)), "{}", link_pos(&h, &[0.0], "a"));
+    assert!(close(&link_pos(&h, &[0.0], "b"), &Vec3::new(100.0, 30.0, 0.0)));
+}
+
 #[test]
 fn mjcf_errors() {
     let bad = |t: &str, needle: &str| {
@@ -358,6 +408,11 @@ fn mjcf_errors() {
         "<mujoco><worldbody><body name='p'><body><joint type='ball'/></body></body></worldbody></mujoco>",
         "ball joint",
     );
+    bad(
+        "<mujoco><worldbody><body name='p'><replicate count='2' euler='0 0 120'><body><joint/></body></replicate></body></worldbody></mujoco>",
+        "<replicate> is not supported",
+    );
+    bad("<mujoco><worldbody><replicate count='2'><body name='p'/></replicate></worldbody></mujoco>", "<replicate>");
     bad(
         "<mujoco><worldbody><body name='p'><body><joint class='nope'/></body></body></worldbody></mujoco>",
         "unknown default class 'nope'",

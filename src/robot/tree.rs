@@ -239,7 +239,9 @@ pub fn build(desc: Description, opts: &ImportOptions) -> R<ImportedHand> {
 
 /// The default synergy matrix of the couplings: one column per independent joint (in `q`
 /// order); a coupled joint's row is its multiplier times its leader's row (a chain of
-/// couplings composes). `None` without couplings.
+/// couplings composes). A file's multiplier relates its units (radians, metres), `q` holds
+/// radians and millimetres: a prismatic joint's factor is 1000 times its file's. `None`
+/// without couplings.
 fn coupling_matrix(desc: &Description, movable: &[usize], qpos: &[usize], file: &str) -> R<Option<Mat>> {
     if desc.couplings.is_empty() {
         return Ok(None);
@@ -264,7 +266,9 @@ fn coupling_matrix(desc: &Description, movable: &[usize], qpos: &[usize], file: 
             Some(n) => Some(find(n)?),
             None => None,
         };
-        leader[i] = Some((o, c.multiplier));
+        // q_i [mm or rad] = unit(i) q_i [file] = unit(i) m q_o [file] = unit(i) / unit(o) m q_o.
+        let unit = |k: usize| if desc.joints[movable[k]].kind == JointKind::Prismatic { 1000.0 } else { 1.0 };
+        leader[i] = Some((o, c.multiplier * unit(i) / o.map_or(1.0, unit)));
     }
     let independent: Vec<usize> = (0..nq).filter(|&i| leader[i].is_none()).collect();
     let mut s = Mat::zeros(nq, independent.len());

@@ -148,7 +148,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
                 None => 1.0,
             };
             let off = match m.attribute("offset") {
-                Some(s) => numbers(s, 1, &format!("{what} <mimic offset>"))?[0] * unit,
+                Some(s) => numbers(s, 1, &format!("{what} <mimic offset>"))?[0],
                 None => 0.0,
             };
             couplings.push(Coupling {

@@ -151,7 +151,9 @@ pub fn zaxis(z: Vec3) -> Option<Mat3> {
     let c = e.cross(&z);
     let s = c.norm();
     let d = e.dot(&z);
-    if s < 1e-12 {
+    // Parallel below a sine of 1e-7, as MuJoCo's compiler decides (measured against MuJoCo
+    // 4.1: `zaxis="1e-7 0 -1"` is the half turn about x, `"1.2e-7 0 -1"` a turn about y).
+    if s < 1e-7 {
         // Parallel: identity, or a half turn about x for -z (as MuJoCo).
         return Some(if d > 0.0 { Mat3::identity() } else { rot_x(PI) });
     }
