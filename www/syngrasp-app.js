@@ -6,10 +6,11 @@
 // (planner-loop.js; in a worker, job-worker.js, when the page can start one).
 // Every edit goes through the Session, which analyses once; the Viewer draws from the
 // Session, so nothing is analysed twice. Slider edits are queued and applied once per
-// animation frame (the latest value wins), followed in the same frame by the panels'
+// animation frame (edit-queue.js; the latest value wins), followed in the same frame by the panels'
 // update and the redraw. It never writes scene text into the page: callers show what it
 // returns with textContent.
 
+import { EditQueue } from './edit-queue.js';
 import { EngineJobs } from './engine-jobs.js';
 import { messageOf, PanicError, StartupError } from './errors.js';
 import { FrameTimings } from './frame-timings.js';
@@ -25,9 +26,11 @@ export class SyngraspApp {
   #canvas;
   #viewer;
   #session = null;
-  #frame = 0;
-  #pending = new Map();
-  #pendingSince = 0;
+  /** Slider edits for the next animation frame, and that frame's request. */
+  #edits = new EditQueue({
+    onFrame: () => this.#handle(() => this.#runFrame()),
+    blocked: () => Boolean(this.#panic),
+  });
   #events = new AbortController();
   /** The view's input (attachCameraInput), with the canvas's CSS size; null without a viewer. */
   #input = null;
@@ -170,7 +173,7 @@ export class SyngraspApp {
       // Rejected or not, the drag is over: its drafts end with it.
       this.#updateDraft();
     }
-    this.#pending.clear();
+    this.#edits.clear();
     this.#show(keepView);
     this.renderNow();
     this.#onChange('structure');
@@ -200,9 +203,7 @@ export class SyngraspApp {
    */
   schedule(key, f) {
     if (!this.#session) return;
-    if (this.#pending.size === 0) this.#pendingSince = performance.now();
-    this.#pending.set(key, f);
-    this.#requestFrame();
+    this.#edits.add(key, f);
   }
 
   /**
@@ -213,7 +214,7 @@ export class SyngraspApp {
   beginInteraction() {
     if (!this.#session || this.#ix.slider || this.#panic) return;
     // A previous drag's full-size redraw still queued: this drag's release redraws.
-    this.#pending.delete('~end');
+    this.#edits.delete('~end');
     this.#ix.slider = true;
     this.#updateDraft();
   }
@@ -243,7 +244,7 @@ export class SyngraspApp {
       this.#ix.stopKeyTimer();
       this.endInteraction();
     }
-    if (this.#pending.size > 0) this.#handle(() => this.#runFrame());
+    if (this.#edits.size > 0) this.#handle(() => this.#runFrame());
   }
 
   /**
@@ -276,27 +277,16 @@ export class SyngraspApp {
     return this.#ix.draft;
   }
 
-  #requestFrame() {
-    if (this.#frame || this.#panic) return;
-    this.#frame = requestAnimationFrame(() => {
-      this.#frame = 0;
-      this.#handle(() => this.#runFrame());
-    });
-  }
-
   #runFrame() {
     const start = performance.now();
     // Measuring with the GPU: first wait for what it still has queued (the compositing of
     // the previous frame), so that `render` is this frame's own drawing.
-    if (this.syncFrames && this.#pending.size > 0) this.#sync();
+    if (this.syncFrames && this.#edits.size > 0) this.#sync();
     const t0 = performance.now();
     let edits = 0;
     let analysed = t0;
-    if (this.#pending.size > 0 && this.#session) {
-      const keys = [...this.#pending.keys()];
-      const queued = [...this.#pending.values()];
-      const since = this.#pendingSince;
-      this.#pending.clear();
+    if (this.#edits.size > 0 && this.#session) {
+      const { keys, edits: queued, since } = this.#edits.take();
       const before = this.#session.analysis_count();
       try {
         for (const f of queued) this.#call(() => f(this.#session));
@@ -355,7 +345,7 @@ export class SyngraspApp {
 
   /** Whether edits are waiting for the next frame. */
   get busy() {
-    return this.#pending.size > 0;
+    return this.#edits.size > 0;
   }
 
   #show(keepView) {
@@ -694,7 +684,7 @@ export class SyngraspApp {
   /** Draws on the next animation frame (several requests make one frame). */
   requestRender() {
     if (!this.#viewer) return;
-    this.#requestFrame();
+    this.#edits.requestFrame();
   }
 
   /**
@@ -744,11 +734,9 @@ export class SyngraspApp {
   }
 
   #stop() {
-    if (this.#frame) cancelAnimationFrame(this.#frame);
-    this.#frame = 0;
+    this.#edits.stop();
     this.#ix.stopWheelTimer();
     this.#ix.stopKeyTimer();
-    this.#pending.clear();
     this.#events.abort();
     this.#input?.disconnect();
   }
