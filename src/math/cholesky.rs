@@ -6,50 +6,121 @@
 use super::isa::{isa, Isa};
 use super::{all_finite, Mat, Real};
 
-/// A Cholesky factorisation of a symmetric positive definite matrix, refused when its
-/// pivots show it numerically singular: `(min L_ii / max L_ii)^2 <= rcond_min` (an upper
-/// bound of the reciprocal condition number, cheap compared with an SVD).
-pub struct Spd(Cholesky);
+/// A Cholesky factorisation of a symmetric positive definite matrix, refused when it is
+/// numerically singular: its reciprocal condition number in the 1-norm, estimated as
+/// LAPACK's `dpocon` does (Hager and Higham's estimate of `||A^-1||_1` from a few solves
+/// with the factor), or the pivots' `(min L_ii / max L_ii)^2` where that is smaller, is at
+/// most `rcond_min`. The pivots alone bound the condition from one side only: a 6 x 6
+/// `G G'` with an eigenvalue 1e-17 of its largest (two contacts on one link) has pivots
+/// within 1.6e-12 of each other.
+pub struct Spd {
+    factor: Cholesky,
+    rcond: Real,
+}
 
 impl Spd {
-    /// Factorises `a` (its lower triangle is used); `None` when it is not positive
-    /// definite to a pivot-based reciprocal condition above `rcond_min`.
+    /// Factorises `a` (symmetric; its lower triangle is used); `None` when it is not
+    /// positive definite to a reciprocal condition above `rcond_min`.
     pub fn new(a: &Mat, rcond_min: Real) -> Option<Spd> {
-        let f = Spd(Cholesky::new(a)?);
-        if f.0.size() > 0 && f.rcond_estimate() <= rcond_min {
+        let factor = Cholesky::new(a)?;
+        let rcond = if factor.size() == 0 { 1.0 } else { pivot_rcond(&factor).min(one_norm_rcond(a, &factor)) };
+        if factor.size() > 0 && rcond <= rcond_min {
             return None;
         }
-        Some(f)
+        Some(Spd { factor, rcond })
     }
 
     /// `a^-1 b`; `None` if the result is not finite or `b` has the wrong number of rows.
     pub fn solve(&self, b: &Mat) -> Option<Mat> {
-        self.0.solve(b).filter(all_finite)
+        self.factor.solve(b).filter(all_finite)
     }
 
     /// `a^-1 diag(d)`; `None` if the result is not finite or `d` has the wrong length.
     pub fn solve_diagonal(&self, d: &[Real]) -> Option<Mat> {
-        self.0.solve_diagonal(d).filter(all_finite)
+        self.factor.solve_diagonal(d).filter(all_finite)
     }
 
     /// Order n of the factorised matrix.
     pub fn size(&self) -> usize {
-        self.0.size()
+        self.factor.size()
     }
 
     /// `L^-1 b` with `a = L L'`, so that `b' a^-1 b = (L^-1 b)' (L^-1 b)`.
     pub fn solve_lower(&self, b: &Mat) -> Option<Mat> {
-        self.0.solve_lower(b).filter(all_finite)
+        self.factor.solve_lower(b).filter(all_finite)
     }
 
-    /// `(min L_ii / max L_ii)^2`, the pivot-based condition estimate.
+    /// The estimate of the reciprocal condition number the factor was accepted with (1
+    /// for an empty matrix, 0 when a solve was not finite).
     pub fn rcond_estimate(&self) -> Real {
-        let (lo, hi) = self.0.pivots().fold((Real::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x.abs()), hi.max(x.abs())));
-        if hi > 0.0 {
-            (lo / hi).powi(2)
-        } else {
-            0.0
+        self.rcond
+    }
+}
+
+/// `(min L_ii / max L_ii)^2`: an upper bound of the reciprocal condition number (the
+/// pivots lie between the extreme eigenvalues).
+fn pivot_rcond(f: &Cholesky) -> Real {
+    let (lo, hi) = f.pivots().fold((Real::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x.abs()), hi.max(x.abs())));
+    if hi > 0.0 {
+        (lo / hi).powi(2)
+    } else {
+        0.0
+    }
+}
+
+/// `1 / (||a||_1 est(||a^-1||_1))`, the estimate of Hager (1984) with Higham's (1988)
+/// safeguards, as LAPACK's `dlacn2`: alternate solves with the sign vector of the last
+/// solution and with the unit vector of the largest entry of the next (`a^-1` is
+/// symmetric, so `a^-T = a^-1`), at most five, then Higham's alternating vector as a
+/// second candidate. The estimate of `||a^-1||_1` is a lower bound, nearly always within
+/// a factor 3 of it, so the result is never below the true reciprocal condition. `a` is
+/// read as its lower triangle mirrored, as the factor reads it.
+fn one_norm_rcond(a: &Mat, f: &Cholesky) -> Real {
+    let n = f.size();
+    let entry = |i: usize, j: usize| if i >= j { a[(i, j)] } else { a[(j, i)] };
+    let a_norm = (0..n).map(|j| (0..n).map(|i| entry(i, j).abs()).sum::<Real>()).fold(0.0, Real::max);
+    if a_norm == 0.0 {
+        return 0.0;
+    }
+    let solve = |x: &[Real]| -> Option<Vec<Real>> {
+        let y = f.solve(&Mat::from_column_slice(n, 1, x))?;
+        y.iter().all(|v| v.is_finite()).then(|| y.as_slice().to_vec())
+    };
+    let one_norm = |v: &[Real]| v.iter().map(|x| x.abs()).sum::<Real>();
+    let estimate = || -> Option<Real> {
+        let mut x = vec![1.0 / n as Real; n];
+        let mut est = 0.0;
+        let mut last_j = usize::MAX;
+        for iteration in 0..5 {
+            let y = solve(&x)?;
+            let norm = one_norm(&y);
+            if iteration > 0 && norm <= est {
+                break;
+            }
+            est = norm;
+            let signs: Vec<Real> = y.iter().map(|&v| if v >= 0.0 { 1.0 } else { -1.0 }).collect();
+            let z = solve(&signs)?;
+            let j = (0..n).fold(0, |b, i| if z[i].abs() > z[b].abs() { i } else { b });
+            let zx: Real = z.iter().zip(&x).map(|(a, b)| a * b).sum();
+            if iteration > 0 && (z[j].abs() <= zx || j == last_j) {
+                break;
+            }
+            last_j = j;
+            x = vec![0.0; n];
+            x[j] = 1.0;
         }
+        let alternating: Vec<Real> = (0..n)
+            .map(|i| {
+                let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+                sign * (1.0 + i as Real / (n.max(2) - 1) as Real)
+            })
+            .collect();
+        let higham = 2.0 * one_norm(&solve(&alternating)?) / (3.0 * n as Real);
+        Some(est.max(higham))
+    };
+    match estimate() {
+        Some(inv_norm) if inv_norm > 0.0 => 1.0 / (a_norm * inv_norm),
+        _ => 0.0,
     }
 }
 
@@ -355,6 +426,39 @@ mod tests {
     use super::*;
     use crate::math::gram;
     use crate::math::testing::{close, sample};
+
+    #[test]
+    fn a_singular_matrix_whose_pivots_hide_it_is_refused() {
+        // a = L L' with L unit lower triangular, -10 below the diagonal: every pivot is 1,
+        // yet L^-1 grows like 11^n, so a (12 x 12) has a condition number near 1e26.
+        let n = 12;
+        let l = Mat::from_fn(n, n, |i, j| match i.cmp(&j) {
+            std::cmp::Ordering::Equal => 1.0,
+            std::cmp::Ordering::Greater => -10.0,
+            std::cmp::Ordering::Less => 0.0,
+        });
+        let a = &l * l.transpose();
+        let f = Cholesky::new(&a).expect("positive pivots");
+        assert!(pivot_rcond(&f) > 0.5, "the pivots alone would accept it: {}", pivot_rcond(&f));
+        let r = one_norm_rcond(&a, &f);
+        assert!(r < 1e-20, "1-norm estimate {r}");
+        assert!(Spd::new(&a, 1e-13).is_none());
+        // A well-conditioned matrix: the estimate of ||a^-1||_1 is a lower bound, so the
+        // reciprocal condition is at least the exact one, and close to it.
+        let q =
+            Mat::from_fn(6, 6, |i, j| ((i * 7 + j * 3) % 5) as Real - 2.0 + if i == j { 3.0 } else { 0.0 }).qr().q();
+        let d = crate::math::Vector::from_column_slice(&[4.0, 3.0, 2.0, 1.0, 0.5, 0.25]);
+        let good = &q * Mat::from_diagonal(&d) * q.transpose();
+        let good = (&good + good.transpose()) * 0.5;
+        let f = Spd::new(&good, 1e-13).expect("well-conditioned");
+        let exact = 1.0 / (one_norm(&good) * one_norm(&good.clone().try_inverse().unwrap()));
+        let est = f.rcond_estimate();
+        assert!(est >= exact * (1.0 - 1e-9) && est <= 3.0 * exact, "{est} vs {exact}");
+    }
+
+    fn one_norm(a: &Mat) -> Real {
+        (0..a.ncols()).map(|j| a.column(j).iter().map(|x| x.abs()).sum::<Real>()).fold(0.0, Real::max)
+    }
 
     #[test]
     fn portable_sweeps_match_the_dispatched_ones() {

@@ -1,0 +1,4 @@
+% No-op: SGhuman24DoF draws the hand it builds; this tool runs without graphics.
+function varargout = axis(varargin)
+  varargout = cell(1, nargout);
+end
