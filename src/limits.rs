@@ -32,5 +32,8 @@ pub const MAX_DESCRIPTION_BYTES: usize = 2 << 20;
 pub const MAX_ROBOT_JOINTS: usize = 64;
 /// Links (URDF) or bodies (MJCF) of a robot description.
 pub const MAX_ROBOT_LINKS: usize = 256;
+/// Nesting depth of the elements of an XML robot description (the bodies' chain is at
+/// most [`MAX_ROBOT_LINKS`] deep; frames, defaults and the document's own levels add a few).
+pub const MAX_XML_DEPTH: usize = 512;
 /// Nesting depth of MJCF `<default>` classes and `<include>` files.
 pub const MAX_MJCF_NESTING: usize = 64;

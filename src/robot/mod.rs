@@ -239,13 +239,76 @@ pub fn import(format: Format, text: &str, opts: &ImportOptions) -> Result<Import
     tree::build(desc, opts).map_err(|m| Error::field(&field, m))
 }
 
-/// Parses XML, or says where it is malformed (`file:line:column: message`).
+/// Parses XML, or says where it is malformed (`file:line:column: message`) or nested
+/// deeper than [`crate::limits::MAX_XML_DEPTH`] elements.
 pub(crate) fn parse_xml<'a>(text: &'a str, file: &str) -> std::result::Result<roxmltree::Document<'a>, String> {
+    if let Some(at) = first_element_deeper_than(text, crate::limits::MAX_XML_DEPTH) {
+        let line = text.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        return Err(format!(
+            "{file}:{line}: elements nested deeper than {} (a robot description needs far fewer)",
+            crate::limits::MAX_XML_DEPTH
+        ));
+    }
     let opts = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: 1 << 20 };
     roxmltree::Document::parse_with_options(text, opts).map_err(|e| {
         let p = e.pos();
         format!("{file}:{}:{}: malformed XML: {e}", p.row, p.col)
     })
+}
+
+/// The byte offset of the first start tag at a nesting depth above `limit`, `None` when
+/// there is none. The parser and the readers descend recursively, so a deep enough file
+/// (ten thousand nested frames fit in 150 KB) would exhaust the stack; this scan is flat.
+/// Comments, CDATA sections, processing instructions and declarations are skipped, quoted
+/// attribute values may hold `>`; what is malformed is left for the parser to report.
+fn first_element_deeper_than(text: &str, limit: usize) -> Option<usize> {
+    let b = text.as_bytes();
+    let find =
+        |from: usize, pat: &[u8]| b[from.min(b.len())..].windows(pat.len()).position(|w| w == pat).map(|k| from + k);
+    let mut depth = 0usize;
+    let mut i = 0;
+    while let Some(k) = b[i..].iter().position(|&c| c == b'<') {
+        let p = i + k;
+        let rest = &b[p..];
+        let skip_to = |end: &[u8]| find(p + 1, end).map(|e| e + end.len());
+        let next = if rest.starts_with(b"<!--") {
+            skip_to(b"-->")
+        } else if rest.starts_with(b"<![CDATA[") {
+            skip_to(b"]]>")
+        } else if rest.starts_with(b"<?") {
+            skip_to(b"?>")
+        } else if rest.starts_with(b"<!") {
+            skip_to(b">")
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            skip_to(b">")
+        } else {
+            // A start tag: its end is the first '>' outside quotes.
+            let mut quote = None;
+            let mut end = None;
+            for (j, &c) in rest.iter().enumerate().skip(1) {
+                match (quote, c) {
+                    (None, b'"' | b'\'') => quote = Some(c),
+                    (Some(q), _) if c == q => quote = None,
+                    (None, b'>') => {
+                        end = Some(j);
+                        break;
+                    }
+                    _ => {}
+                }
+            }
+            let end = end?;
+            if rest[end - 1] != b'/' {
+                depth += 1;
+                if depth > limit {
+                    return Some(p);
+                }
+            }
+            Some(p + end + 1)
+        };
+        i = next?;
+    }
+    None
 }
 
 /// `file:line:column` of a node.

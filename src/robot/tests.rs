@@ -694,3 +694,28 @@ fn mjcf_joints_of_the_root_body_are_dropped_with_a_warning_that_names_them() {
     let h = mjcf_hand(&t("").replace(r#"<joint name="base_yaw"/>"#, &many));
     assert_eq!(h.model.nq(), 1);
 }
+
+#[test]
+fn deeply_nested_xml_is_refused_before_parsing() {
+    // Ten thousand nested frames (or unknown elements) would exhaust the stack of the
+    // recursive parser and readers: a clear error instead, in both formats.
+    let deep = |open: &str, close: &str, n: usize| format!("{}{}", open.repeat(n), close.repeat(n));
+    let frames = format!(
+        "<mujoco><worldbody><body name='p'>{}<body><joint/></body></body></worldbody></mujoco>",
+        deep("<frame>", "</frame>", 10_000)
+    );
+    let e = import(Format::Mjcf, &frames, &ImportOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("nested deeper than 512"), "{e}");
+    let urdf_text = format!("<robot name='r'><link name='a'>{}</link></robot>", deep("<x a='>'>", "</x>", 30_000));
+    let e = import(Format::Urdf, &urdf_text, &ImportOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("nested deeper than 512"), "{e}");
+    // At the limit, comments, CDATA, self-closing tags and quoted '>' do not count.
+    let ok = format!(
+        "<mujoco><!-- <a><b> --><worldbody><body name='p'><![CDATA[<c><d>]]>{}<body name='f'><joint name='j' axis='0 0 1'/><geom size='1'/></body></body></worldbody></mujoco>",
+        "<frame/>".repeat(5_000)
+    );
+    assert!(import(Format::Mjcf, &ok, &ImportOptions::default()).is_ok());
+    let at_limit = |n: usize| format!("{}{}", "<e q='>'>".repeat(n), "</e>".repeat(n));
+    assert_eq!(super::first_element_deeper_than(&at_limit(512), 512), None);
+    assert_eq!(super::first_element_deeper_than(&at_limit(513), 512), Some(512 * 9));
+}
