@@ -157,7 +157,11 @@ fn check_case(name: &str, doc: &Value) -> Check<'static> {
         }
     }
     if let Some(eqs) = e.get("quasistatic") {
-        if !is_error(eqs) && !eqs.is_null() {
+        if warned(e, "quasistatic", "") && r["quasistatic"].is_null() {
+            // The toolbox warned (a singular grasp: its response is a singular solve's);
+            // ours is undefined, with a warning.
+            c.record("quasistatic", Ok(()));
+        } else if !is_error(eqs) && !eqs.is_null() {
             for k in ["du", "dq", "dz", "dlambda", "dtau", "dsigma", "dqr"] {
                 if eqs.get(k).is_some() {
                     c.record(&format!("quasistatic.{k}"), close_json(&r["quasistatic"][k], &eqs[k], RTOL));
@@ -202,12 +206,57 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
                 if r["rigid_body_motions"].is_null() { Ok(()) } else { Err("expected null".into()) },
             );
         } else {
-            for k in ["Zrb", "Urb", "Qrb", "Zarb"] {
-                let (Some(a), Some(b)) = (basis(&r["rigid_body_motions"][k]), basis(&erb[k])) else {
-                    c.record(&format!("rigid_body_motions.{k}"), Err("missing".into()));
-                    continue;
+            // The toolbox's Zrb = ker(P) by Basile-Marro can hold a column P does not
+            // annihilate (|P z| a third of |P|, seen on random scenes): then ours is held to
+            // the definition (annihilated, as many columns), and the blocks made from the
+            // toolbox's Zrb are not comparable.
+            let p_ref = to_mat(&e["maps"]["P"]);
+            let z_ref = basis(&erb["Zrb"]);
+            let kernel_ok = match (&p_ref, &z_ref) {
+                (Some(p), Some(z)) if z.ncols() > 0 && p.ncols() == z.nrows() => (p * z).amax() <= 1e-6 * p.amax(),
+                _ => true,
+            };
+            if !kernel_ok {
+                let (p, zt) = (to_mat(&r["maps"]["P"]).unwrap(), z_ref.unwrap());
+                let zo = basis(&r["rigid_body_motions"]["Zrb"]).unwrap();
+                let res = if zo.ncols() != zt.ncols() {
+                    Err(format!("dimension {} != reference {} (whose kernel is not one)", zo.ncols(), zt.ncols()))
+                } else if zo.ncols() > 0 && (&p * &zo).amax() > 1e-9 * p.amax() {
+                    Err(format!("|P Zrb| = {:e}: not a kernel", (&p * &zo).amax()))
+                } else {
+                    Ok(())
                 };
-                c.record(&format!("rigid_body_motions.{k}"), same_subspace(&a, &b, tol));
+                c.record("rigid_body_motions.Zrb", res);
+            } else {
+                // Blocks that are round-off on the toolbox's side (Urb of motions that leave
+                // the object still: 1e-14 against unit Zrb columns) have no direction to
+                // compare; ours must then be that small too.
+                let scale =
+                    ["Zrb", "Qrb", "Zarb"].iter().filter_map(|k| to_mat(&erb[*k])).fold(0.0f64, |m, b| m.max(b.amax()));
+                let noise = ROUNDOFF_BLOCK_RTOL * scale;
+                for k in ["Zrb", "Urb", "Qrb", "Zarb"] {
+                    let (Some(a), Some(b)) = (basis(&r["rigid_body_motions"][k]), basis(&erb[k])) else {
+                        c.record(&format!("rigid_body_motions.{k}"), Err("missing".into()));
+                        continue;
+                    };
+                    let result = if b.ncols() > 0 && b.amax() <= noise {
+                        if a.amax() <= noise {
+                            Ok(())
+                        } else {
+                            Err(format!(
+                                "reference block is round-off (<= {noise:.1e}) but ours reaches {:.1e}",
+                                a.amax()
+                            ))
+                        }
+                    } else {
+                        // Ranks relative to the largest singular value, as the homogeneous
+                        // solution's blocks: V Zrb of motions that leave the object nearly
+                        // still keeps a 6e-14 column of round-off in the toolbox, which
+                        // Octave's default tolerance (1.9e-14 there) would count.
+                        same_subspace_rank_rtol(&a, &b, tol, 1e-9)
+                    };
+                    c.record(&format!("rigid_body_motions.{k}"), result);
+                }
             }
         }
     }
@@ -275,7 +324,10 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
             continue;
         }
         if rm.is_null() {
-            c.record(rk, Err("ours is null".into()));
+            // Where the toolbox warned that its homogeneous system is singular, its Gamma
+            // (and so this pencil) comes from a singular solve; ours may be undefined.
+            let ok = warned(e, "quasistatic_hsolution", "");
+            c.record(rk, if ok { Ok(()) } else { Err("ours is null".into()) });
             continue;
         }
         let ed: Vec<f64> = to_mat(&em["D"]).map(|d| d.diagonal().iter().copied().collect()).unwrap_or_default();
@@ -312,9 +364,9 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
         };
         for (i, &d) in od.iter().enumerate() {
             if !d.is_finite()
-                || d.abs() < 1e-6 * scale
+                || d.abs() <= 1e-6 * scale
                 || d > 1e6 * scale.min(1e300)
-                || od.iter().enumerate().any(|(j, &x)| j != i && (x - d).abs() < 1e-4 * scale)
+                || od.iter().enumerate().any(|(j, &x)| j != i && (x - d).abs() <= 1e-4 * scale)
             {
                 continue;
             }
