@@ -83,8 +83,9 @@ fn one_norm_rcond(a: &Mat, f: &Cholesky) -> Real {
         return 0.0;
     }
     let solve = |x: &[Real]| -> Option<Vec<Real>> {
-        let y = f.solve(&Mat::from_column_slice(n, 1, x))?;
-        y.iter().all(|v| v.is_finite()).then(|| y.as_slice().to_vec())
+        let mut y = x.to_vec();
+        f.solve_vector_in_place(&mut y);
+        y.iter().all(|v| v.is_finite()).then_some(y)
     };
     let one_norm = |v: &[Real]| v.iter().map(|x| x.abs()).sum::<Real>();
     let estimate = || -> Option<Real> {
@@ -414,6 +415,24 @@ impl Cholesky {
         self.sweeps_transposed(Transposed::diagonal(d), true, true)
     }
 
+    /// `A^-1 x` in place for one vector of length n, by the plain sweeps (the condition
+    /// estimate's few solves need none of the right-hand sides' packing).
+    fn solve_vector_in_place(&self, x: &mut [Real]) {
+        let (n, l) = (self.n, &self.l);
+        debug_assert_eq!(x.len(), n);
+        for j in 0..n {
+            x[j] /= l[j * n + j];
+            let xj = x[j];
+            for i in j + 1..n {
+                x[i] -= l[j * n + i] * xj;
+            }
+        }
+        for j in (0..n).rev() {
+            let s = (j + 1..n).fold(x[j], |s, i| s - l[j * n + i] * x[i]);
+            x[j] = s / l[j * n + j];
+        }
+    }
+
     /// `L^-1 b` (`b` n x r): with it `b' A^-1 b = (L^-1 b)' (L^-1 b)`, symmetric by
     /// construction.
     pub fn solve_lower(&self, b: &Mat) -> Option<Mat> {
@@ -454,6 +473,19 @@ mod tests {
         let exact = 1.0 / (one_norm(&good) * one_norm(&good.clone().try_inverse().unwrap()));
         let est = f.rcond_estimate();
         assert!(est >= exact * (1.0 - 1e-9) && est <= 3.0 * exact, "{est} vs {exact}");
+    }
+
+    #[test]
+    fn the_vector_solve_is_the_matrix_solve() {
+        for n in [1, 2, 5, 13] {
+            let a = gram(&sample(n + 3, n, 7 + n as u64)) + Mat::identity(n, n);
+            let f = Cholesky::new(&a).unwrap();
+            let b = sample(n, 1, 3);
+            let mut x = b.as_slice().to_vec();
+            f.solve_vector_in_place(&mut x);
+            let y = f.solve(&b).unwrap();
+            assert!(close(&Mat::from_column_slice(n, 1, &x), &y, 1e-12), "n = {n}");
+        }
     }
 
     fn one_norm(a: &Mat) -> Real {
