@@ -417,3 +417,28 @@ fn package_urls_go_through_the_file_lookup_in_memory_too() {
     assert!(h.warnings.is_empty(), "{:?}", h.warnings);
     assert!((l1_mesh(&h).1 - 10.0).abs() < 1e-5);
 }
+
+#[test]
+fn a_nested_include_falls_back_to_the_including_files_directory() {
+    // main includes parts/a.xml, which includes b.xml: MuJoCo looks in the main file's
+    // directory first, then in parts/.
+    let main = r#"<mujoco><worldbody><body name="palm"><include file="parts/a.xml"/></body></worldbody></mujoco>"#;
+    let a = r#"<mujoco><include file="b.xml"/></mujoco>"#;
+    let b = |name: &str| {
+        format!(
+            r#"<mujoco><body name="{name}" pos="0.01 0 0"><joint name="j0" axis="0 1 0"/><body name="tip" pos="0 0 0.03"/></body></mujoco>"#
+        )
+    };
+    let mut only_beside = MemoryFiles::new();
+    only_beside.insert("models/parts/a.xml", a);
+    only_beside.insert("models/parts/b.xml", b("in_parts"));
+    // Another b.xml elsewhere, so that a lookup by the bare name cannot find it instead.
+    only_beside.insert("elsewhere/b.xml", b("elsewhere"));
+    let h = mjcf_with(main, &only_beside, "models").unwrap();
+    assert!(h.model.link_index("in_parts").is_some());
+    // Where both exist, the main file's directory wins.
+    let mut both = only_beside;
+    both.insert("models/b.xml", b("in_main"));
+    let h = mjcf_with(main, &both, "models").unwrap();
+    assert!(h.model.link_index("in_main").is_some() && h.model.link_index("in_parts").is_none());
+}

@@ -48,6 +48,9 @@ struct Reader<'a> {
     names: HashMap<String, usize>,
     /// Named joints of the hand.
     joint_names: HashMap<String, ()>,
+    /// Every `name` of a `<joint>` element in the document (unnamed joints' generated
+    /// names avoid them).
+    written_joint_names: std::collections::HashSet<String>,
     /// Named joints of the root body (not part of the hand) -> the root body's name.
     root_joints: HashMap<String, String>,
     movable: usize,
@@ -82,6 +85,11 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         joints: vec![],
         names: HashMap::new(),
         joint_names: HashMap::new(),
+        written_joint_names: doc
+            .descendants()
+            .filter(|n| n.has_tag_name("joint"))
+            .filter_map(|n| n.attribute("name").map(str::to_string))
+            .collect(),
         root_joints: HashMap::new(),
         movable: 0,
         couplings: None,
@@ -297,6 +305,7 @@ impl<'a> Reader<'a> {
                     self.world_bodies(c, o, c.attribute("childclass").unwrap_or(class), out)?;
                 }
                 "replicate" => return Err(replicate_refused(&self.at(c))),
+                "attach" => return Err(attach_refused(&self.at(c))),
                 _ => {}
             }
         }
@@ -323,11 +332,18 @@ impl<'a> Reader<'a> {
                     self.contents(c, this, o, &cc, depth + 1)?;
                 }
                 "replicate" => return Err(replicate_refused(&self.at(c))),
+                "attach" => return Err(attach_refused(&self.at(c))),
                 _ => {}
             }
         }
         Ok(())
     }
+}
+
+/// The error for MuJoCo's `<attach>` (a body of another model, `<asset><model>`, grafted
+/// in), which this reader does not compose.
+fn attach_refused(at: &str) -> String {
+    format!("{at}: <attach> is not supported: write the attached model's bodies out (saving the compiled model from MuJoCo gives the composed file)")
 }
 
 /// The error for MuJoCo's `<replicate>` (copies of a subtree at rotated or shifted

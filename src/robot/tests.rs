@@ -719,3 +719,106 @@ fn deeply_nested_xml_is_refused_before_parsing() {
     assert_eq!(super::first_element_deeper_than(&at_limit(512), 512), None);
     assert_eq!(super::first_element_deeper_than(&at_limit(513), 512), Some(512 * 9));
 }
+
+/// A forearm with a wrist joint carrying the palm, which carries two one-joint fingers.
+const ARM_AND_HAND_MJCF: &str = r#"<mujoco><compiler angle="radian"/><worldbody>
+  <body name="forearm">
+    <body name="palm" pos="0 0 0.1"><joint name="wrist" axis="1 0 0"/>
+      <body name="f1" pos="0.02 0 0.05"><joint name="j1" axis="0 1 0"/><body name="t1" pos="0 0 0.03"/></body>
+      <body name="f2" pos="-0.02 0 0.05"><joint name="j2" axis="0 1 0"/><body name="t2" pos="0 0 0.03"/></body>
+    </body>
+  </body></worldbody>
+  <equality><joint joint1="j2" joint2="wrist" polycoef="0 0.5 0 0 0"/></equality></mujoco>"#;
+
+#[test]
+fn joints_above_hand_root_are_not_part_of_the_hand() {
+    // With the default root the wrist joint moves both fingers: refused, pointing at hand.root.
+    let e = import(Format::Mjcf, ARM_AND_HAND_MJCF, &ImportOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("'wrist'") && e.contains("hand.root"), "{e}");
+    // With hand.root = palm the wrist (the joint carrying the root) is held fixed, with a
+    // warning; j2, coupled to it, is held fixed with it.
+    let h =
+        import(Format::Mjcf, ARM_AND_HAND_MJCF, &ImportOptions { root: Some("palm"), ..Default::default() }).unwrap();
+    assert_eq!(h.model.joint_names, vec!["j1", "j2"]);
+    assert!(h.warnings.iter().any(|w| w.contains("'wrist'") && w.contains("not part of the hand")), "{:?}", h.warnings);
+    assert!(h.warnings.iter().any(|w| w.contains("'j2'") && w.contains("held fixed")), "{:?}", h.warnings);
+    let s = h.model.coupling.clone().expect("the coupling matrix");
+    assert_eq!((s.nrows(), s.ncols()), (2, 1));
+    assert_eq!((s[(0, 0)], s[(1, 0)]), (1.0, 0.0));
+    // The hand's kinematics hang from the palm: the tip of f1 is 50 + 30 mm above it.
+    assert!(
+        close(&link_pos(&h, &[0.0, 0.0], "t1"), &Vec3::new(20.0, 0.0, 80.0)),
+        "{}",
+        link_pos(&h, &[0.0, 0.0], "t1")
+    );
+    // A URDF arm below which the hand hangs: the arm's joints are not part of the hand.
+    let urdf_text = r#"<robot name="arm"><link name="base"/><link name="upper"/><link name="palm"/><link name="a"/><link name="b"/>
+      <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 0 1"/><limit lower="-1" upper="1"/></joint>
+      <joint name="elbow" type="revolute"><parent link="upper"/><child link="palm"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-1" upper="1"/></joint>
+      <joint name="fa" type="revolute"><parent link="palm"/><child link="a"/><origin xyz="0.02 0 0.05"/><axis xyz="0 1 0"/><limit lower="0" upper="1"/></joint>
+      <joint name="fb" type="revolute"><parent link="palm"/><child link="b"/><origin xyz="-0.02 0 0.05"/><axis xyz="0 1 0"/><limit lower="0" upper="1"/></joint>
+    </robot>"#;
+    let h = import(Format::Urdf, urdf_text, &ImportOptions { root: Some("palm"), ..Default::default() }).unwrap();
+    assert_eq!(h.model.joint_names, vec!["fa", "fb"]);
+    assert!(h.warnings.iter().any(|w| w.contains("'shoulder', 'elbow'")), "{:?}", h.warnings);
+}
+
+#[test]
+fn mjcf_equality_defaults_and_unmodelled_constraints() {
+    let two = |equality: &str, defaults: &str| {
+        format!(
+            r#"<mujoco><compiler angle="radian"/>{defaults}<worldbody><body name="p">
+              <body name="a" pos="0.02 0 0"><joint name="j0" axis="0 1 0"/><body name="ta" pos="0 0 0.03"/></body>
+              <body name="b" pos="-0.02 0 0"><joint name="j1" axis="0 1 0"/><body name="tb" pos="0 0 0.03"/></body>
+            </body></worldbody><equality>{equality}</equality></mujoco>"#
+        )
+    };
+    let coupled = |text: &str| mjcf_hand(text).model.coupling.is_some();
+    let eq = r#"<joint joint1="j1" joint2="j0" polycoef="0 0.5 0 0 0"/>"#;
+    assert!(coupled(&two(eq, "")));
+    // <default><equality active="false"/> (main, or the element's class) turns it off, as in MuJoCo.
+    assert!(!coupled(&two(eq, r#"<default><equality active="false"/></default>"#)));
+    let classed = r#"<joint class="off" joint1="j1" joint2="j0" polycoef="0 0.5 0 0 0"/>"#;
+    assert!(!coupled(&two(classed, r#"<default><default class="off"><equality active="false"/></default></default>"#)));
+    // The joint defaults do not apply to an equality.
+    assert!(coupled(&two(eq, r#"<default><joint active="false"/></default>"#)));
+    // Closed loops and tendon couplings are not modelled: a warning names each.
+    let h = mjcf_hand(&two(r#"<connect body1="ta" body2="tb" anchor="0 0 0"/><weld body1="a"/>"#, ""));
+    assert!(h.warnings.iter().any(|w| w.contains("<equality><connect> is ignored")), "{:?}", h.warnings);
+    assert!(h.warnings.iter().any(|w| w.contains("<equality><weld> is ignored")), "{:?}", h.warnings);
+}
+
+#[test]
+fn an_unnamed_joint_never_takes_a_written_name() {
+    // The joint of body a has no name; body b's is written "joint0" and j2 follows it.
+    let text = r#"<mujoco><compiler angle="radian"/><worldbody><body name="p">
+      <body name="a" pos="0.02 0 0"><joint axis="0 1 0"/><body name="ta" pos="0 0 0.03"/></body>
+      <body name="b" pos="-0.02 0 0"><joint name="joint0" axis="0 1 0"/><body name="tb" pos="0 0 0.03"/></body>
+      <body name="c" pos="0 0.02 0"><joint name="j2" axis="0 1 0"/><body name="tc" pos="0 0 0.03"/></body>
+    </body></worldbody><equality><joint joint1="j2" joint2="joint0" polycoef="0 0.5 0 0 0"/></equality></mujoco>"#;
+    let h = mjcf_hand(text);
+    assert_eq!(h.model.joint_names, vec!["joint0_", "joint0", "j2"]);
+    let s = h.model.coupling.clone().unwrap();
+    // Columns: the independent joints (the unnamed one, joint0); j2 = 0.5 joint0.
+    assert_eq!((s[(2, 0)], s[(2, 1)]), (0.0, 0.5));
+}
+
+#[test]
+fn mjcf_composition_and_global_coordinates_are_refused() {
+    let e = import(
+        Format::Mjcf,
+        "<mujoco><worldbody><body name='p'><attach model='m' body='b' prefix='x'/></body></worldbody></mujoco>",
+        &ImportOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("<attach> is not supported"), "{e}");
+    let e = import(
+        Format::Mjcf,
+        "<mujoco><compiler coordinate='global'/><worldbody><body name='p'><body><joint/></body></body></worldbody></mujoco>",
+        &ImportOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("coordinate='global'") && e.contains("only local"), "{e}");
+}

@@ -89,22 +89,33 @@ pub fn build(desc: Description, opts: &ImportOptions) -> R<ImportedHand> {
             }
         }
     }
-    let unreached_movable: Vec<&str> = desc
-        .joints
-        .iter()
-        .filter(|j| j.kind != JointKind::Fixed && !reached[j.child])
-        .map(|j| j.name.as_str())
+    // Movable joints not below the root: above it (an arm's, a wrist's: the one carrying
+    // the root included) or in another tree. Below a chosen `hand.root` they are not part
+    // of the hand, which hangs from the root placed by the scene's pose; with the default
+    // root they are an error (a description with several roots: which is the hand?).
+    let outside: Vec<usize> = (0..desc.joints.len())
+        .filter(|&ji| desc.joints[ji].kind != JointKind::Fixed)
+        .filter(|&ji| !reached[desc.joints[ji].child] || desc.joints[ji].child == root)
         .collect();
-    if !unreached_movable.is_empty() {
-        return Err(format!(
-            "{file}: joints {} are not below the root link '{}' (set hand.root, or remove them)",
-            unreached_movable.iter().map(|n| format!("'{n}'")).collect::<Vec<_>>().join(", "),
+    if !outside.is_empty() {
+        let names = outside.iter().map(|&ji| format!("'{}'", desc.joints[ji].name)).collect::<Vec<_>>().join(", ");
+        if opts.root.is_none() {
+            return Err(format!(
+                "{file}: joints {names} are not below the root link '{}' (set hand.root to the link the hand hangs from, or remove them)",
+                desc.links[root].name
+            ));
+        }
+        warnings.push(format!(
+            "{file}: joint{} {names} {} not below hand.root '{}': not part of the hand (held fixed; the root is placed by pose)",
+            if outside.len() == 1 { "" } else { "s" },
+            if outside.len() == 1 { "is" } else { "are" },
             desc.links[root].name
         ));
     }
 
-    // Movable joints in document order: their place in q.
-    let movable: Vec<usize> = (0..desc.joints.len()).filter(|&i| desc.joints[i].kind != JointKind::Fixed).collect();
+    // The hand's movable joints in document order: their place in q.
+    let movable: Vec<usize> =
+        (0..desc.joints.len()).filter(|&i| desc.joints[i].kind != JointKind::Fixed && !outside.contains(&i)).collect();
     let mut qpos = vec![usize::MAX; desc.joints.len()];
     for (k, &ji) in movable.iter().enumerate() {
         qpos[ji] = k;
@@ -214,7 +225,7 @@ pub fn build(desc: Description, opts: &ImportOptions) -> R<ImportedHand> {
         })
         .collect();
 
-    let coupling = coupling_matrix(&desc, &movable, &qpos, file)?;
+    let coupling = coupling_matrix(&desc, &movable, &qpos, file, &mut warnings)?;
     let placement = if opts.root.is_some() && root != desc.root {
         warnings.push(format!(
             "{file}: hand.root '{}' is at the origin without a pose (its placement in the file is not applied)",
@@ -242,28 +253,48 @@ pub fn build(desc: Description, opts: &ImportOptions) -> R<ImportedHand> {
 /// couplings composes). A file's multiplier relates its units (radians, metres), `q` holds
 /// radians and millimetres: a prismatic joint's factor is 1000 times its file's. `None`
 /// without couplings.
-fn coupling_matrix(desc: &Description, movable: &[usize], qpos: &[usize], file: &str) -> R<Option<Mat>> {
+///
+/// A coupling of a joint that is not part of the hand (above `hand.root`) is left out; a
+/// joint of the hand coupled to one that is not is held fixed with it (a warning says so).
+fn coupling_matrix(
+    desc: &Description,
+    movable: &[usize],
+    qpos: &[usize],
+    file: &str,
+    warnings: &mut Vec<String>,
+) -> R<Option<Mat>> {
     if desc.couplings.is_empty() {
         return Ok(None);
     }
     let nq = movable.len();
-    let find = |name: &str| -> R<usize> {
+    // Some(q index) for a joint of the hand, None for a movable joint outside it.
+    let find = |name: &str| -> R<Option<usize>> {
         desc.joints
             .iter()
             .position(|j| j.name == name)
             .filter(|&ji| desc.joints[ji].kind != JointKind::Fixed)
-            .map(|ji| qpos[ji])
+            .map(|ji| (qpos[ji] < nq).then_some(qpos[ji]))
             .ok_or_else(|| format!("{file}: coupling: '{name}' is not a movable joint"))
     };
     // leader[i] = (leader index or None, multiplier).
     let mut leader: Vec<Option<(Option<usize>, f64)>> = vec![None; nq];
     for c in &desc.couplings {
-        let i = find(&c.joint)?;
+        let Some(i) = find(&c.joint)? else { continue };
         if leader[i].is_some() {
             return Err(format!("{file}: joint '{}' is coupled twice", c.joint));
         }
         let o = match &c.other {
-            Some(n) => Some(find(n)?),
+            Some(n) => match find(n)? {
+                Some(o) => Some(o),
+                None => {
+                    warnings.push(format!(
+                        "{file}: joint '{}' is coupled to '{n}', which is not part of the hand: it is held fixed",
+                        c.joint
+                    ));
+                    leader[i] = Some((None, 0.0));
+                    continue;
+                }
+            },
             None => None,
         };
         // q_i [mm or rad] = unit(i) q_i [file] = unit(i) m q_o [file] = unit(i) / unit(o) m q_o.

@@ -42,6 +42,15 @@ impl Compiler {
                     other => return Err(format!("{at}: <compiler angle='{other}'> (expected degree or radian)")),
                 };
             }
+            if let Some(s) = c.attribute("coordinate") {
+                // MuJoCo reads every position and orientation in the parent's frame and
+                // refuses the old global coordinates.
+                if s != "local" {
+                    return Err(format!(
+                        "{at}: <compiler coordinate='{s}'>: only local coordinates are read (MuJoCo no longer supports global ones)"
+                    ));
+                }
+            }
             if let Some(s) = c.attribute("eulerseq") {
                 let b = s.as_bytes();
                 if b.len() != 3 || !b.iter().all(|c| b"xyzXYZ".contains(c)) {

@@ -146,6 +146,8 @@ pub struct Resolved<'a, 'i, 'd> {
     pub node: Node<'a, 'i>,
     pub class: String,
     defaults: &'d Defaults,
+    /// The default element whose attributes apply (the node's own tag unless set).
+    tag: Option<&'static str>,
 }
 
 impl<'a, 'i, 'd> Resolved<'a, 'i, 'd> {
@@ -155,11 +157,18 @@ impl<'a, 'i, 'd> Resolved<'a, 'i, 'd> {
         if !defaults.has(&class) {
             return Err(format!("{what}: unknown default class '{class}'"));
         }
-        Ok(Resolved { node, class, defaults })
+        Ok(Resolved { node, class, defaults, tag: None })
+    }
+
+    /// The same element with the defaults of `<default><tag>` (an `<equality><joint>`
+    /// takes those of `<equality>`, not of `<joint>`).
+    pub fn with_defaults_of(self, tag: &'static str) -> Self {
+        Resolved { tag: Some(tag), ..self }
     }
 
     /// The attribute: the element's own, else its class's default.
     pub fn attr(&self, name: &str) -> Option<&str> {
-        self.node.attribute(name).or_else(|| self.defaults.get(self.node.tag_name().name(), &self.class, name))
+        let tag = self.tag.unwrap_or(self.node.tag_name().name());
+        self.node.attribute(name).or_else(|| self.defaults.get(tag, &self.class, name))
     }
 }

@@ -1,7 +1,8 @@
 //! MJCF `<include file="...">`: the included file is an MJCF document whose `<mujoco>`
 //! children replace the `<include>` element, as MuJoCo's parser splices it, wherever it
-//! is. The file name is relative to the directory of the main model file (MuJoCo's rule,
-//! so a nested include names its file from there too) and is read through the importer's
+//! is. The file name is relative to the directory of the main model file, and for a
+//! nested include, where no such file is, to the directory of the file that includes it
+//! (MuJoCo's rule); it is read through the importer's
 //! [`FileSource`]. A chain of includes deeper than [`limits::MAX_MJCF_NESTING`], a file
 //! that includes itself (directly or not), a missing file and a spliced text over
 //! [`limits::MAX_DESCRIPTION_BYTES`] are errors naming the `<include>` (file, line and
@@ -128,7 +129,18 @@ fn expand(
         cursor = r.end;
         let what = format!("{}: <include>", pos(inc));
         let f = inc.attribute("file").ok_or_else(|| format!("{what} has no file attribute"))?;
-        let path = join(base_dir, f);
+        // MuJoCo's rule: the main file's directory, else (a nested include) the directory
+        // of the file that includes it.
+        let mut path = join(base_dir, f);
+        if idx > 0 {
+            if let Some(src) = files.filter(|s| !s.exists_at(&path)) {
+                let here = name.rsplit_once('/').map_or("", |(dir, _)| dir);
+                let beside = join(here, f);
+                if src.exists_at(&beside) {
+                    path = beside;
+                }
+            }
+        }
         if stack.len() > limits::MAX_MJCF_NESTING {
             return Err(format!("{what} '{f}': includes nested more than {} deep", limits::MAX_MJCF_NESTING));
         }

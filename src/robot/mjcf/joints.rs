@@ -11,7 +11,10 @@ use std::f64::consts::PI;
 impl Reader<'_> {
     pub(super) fn joint(&mut self, j: Node, class: &str) -> R<JointDesc> {
         let at = self.at(j);
-        let jname = j.attribute("name").map(|s| s.to_string()).unwrap_or_else(|| format!("joint{}", self.joints.len()));
+        let jname = match j.attribute("name") {
+            Some(n) => n.to_string(),
+            None => self.unnamed_joint_name(),
+        };
         let what = format!("{at}: joint '{jname}'");
         let el = Resolved::new(j, class, &self.defaults, &what)?;
         let limited = match el.attr("limited").unwrap_or("auto") {
@@ -94,14 +97,36 @@ impl Reader<'_> {
         })
     }
 
+    /// A name for an unnamed joint: `joint<k>` (`k` its index), made unique against every
+    /// joint name the document writes, so that a coupling or a report never mistakes it for
+    /// a named joint.
+    fn unnamed_joint_name(&self) -> String {
+        let mut name = format!("joint{}", self.joints.len());
+        while self.written_joint_names.contains(&name) || self.joints.iter().any(|j| j.name == name) {
+            name.push('_');
+        }
+        name
+    }
+
     pub(super) fn read_equality(&mut self, root: Node) -> R<()> {
         let mut out = vec![];
         for e in root.children().filter(|n| n.has_tag_name("equality")).flat_map(|e| e.children()) {
+            if !e.is_element() {
+                continue;
+            }
             if !e.has_tag_name("joint") {
+                // Closed loops (<connect>, <weld>) and tendon or flex couplings constrain the
+                // tree in ways a hand model of joint chains and linear couplings cannot hold.
+                self.warnings.push(format!(
+                    "{}: <equality><{}> is ignored: only <joint> couplings are modelled (closed loops and tendon couplings are not)",
+                    self.at(e),
+                    e.tag_name().name()
+                ));
                 continue;
             }
             let what = format!("{}: <equality><joint>", self.at(e));
-            let el = Resolved::new(e, MAIN, &self.defaults, &what)?;
+            // Its defaults are those of <default><equality> (every kind of constraint shares them).
+            let el = Resolved::new(e, MAIN, &self.defaults, &what)?.with_defaults_of("equality");
             if el.attr("active") == Some("false") {
                 continue;
             }
