@@ -344,14 +344,14 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
             let inv = |v: &[f64]| v.iter().map(|&x| if x.is_infinite() { 0.0 } else { 1.0 / x }).collect::<Vec<f64>>();
             let (oi, ei) = (inv(&od), inv(&ed.iter().copied().filter(|x| !x.is_nan()).collect::<Vec<_>>()));
             let mscale = oi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            // 2e-3: this pencil is ill-conditioned (1/d spans ~15 decades), so the kernel's
-            // round-off and the toolbox's 1e-7 clipping of Gamma move its extreme values:
-            // measured 1.5e-3 relative on U1_random1, <= 5e-5 elsewhere.
+            // This pencil is ill-conditioned (1/d spans ~15 decades); with each ratio taken
+            // from the Cholesky factor that resolves it, the values agree to 1e-7 relative
+            // (U1_tendon_example; 1e-10 elsewhere).
             let r = if ei.len() == oi.len() {
-                same_set(&oi, &ei, 2e-3, mscale)
+                same_set(&oi, &ei, RTOL, mscale)
             } else {
                 ei.iter()
-                    .find(|&&x| !oi.iter().any(|&y| (x - y).abs() <= 2e-3 * mscale))
+                    .find(|&&x| !oi.iter().any(|&y| (x - y).abs() <= RTOL * mscale))
                     .map_or(Ok(()), |x| Err(format!("toolbox 1/d = {x} not among ours {oi:?}")))
             };
             c.record(&format!("{rk}.values"), r);

@@ -56,8 +56,32 @@ fn principal(task: &Mat, input: &Mat, w_task: &Mat, w_input: &Mat, what: &str) -
     let mut pairs: Vec<(Option<f64>, crate::math::Vector)> = Vec::with_capacity(k);
     if is_definite(&b) {
         let (vals, v) = generalized_symmetric_eigen(&a, &b).ok_or_else(|| Singular::new(what, "Cholesky failed"))?;
-        for (i, &d) in vals.iter().enumerate() {
-            pairs.push((Some(d), v.column(i).into_owned()));
+        // Through B's Cholesky factor a ratio d is resolved to about eps d_max, so where B
+        // is ill-conditioned the small ratios are not (a force pencil of a grasp whose `sco`
+        // has a singular value 1e-6 of its largest: the largest 1/d 6% off). The reversed
+        // pencil, through A's factor, resolves them: each ratio is taken from the side that
+        // resolves it, above the geometric mean of the extremes from B's factor, below it
+        // from A's (both ends to their precision, as LAPACK's QZ gives them, which the
+        // toolbox's eig(A, B) uses where A and B are not exactly symmetric).
+        let reversed = if is_definite(&a) { generalized_symmetric_eigen(&b, &a) } else { None };
+        match reversed {
+            Some((mu, va)) if mu.len() == k && k > 0 && mu[k - 1] > 0.0 => {
+                let split = (vals[k - 1].max(0.0) / mu[k - 1]).sqrt();
+                for (i, &d) in vals.iter().enumerate() {
+                    // The i-th smallest ratio is the i-th largest mu.
+                    let m = mu[k - 1 - i];
+                    if d >= split || m <= 0.0 {
+                        pairs.push((Some(d), v.column(i).into_owned()));
+                    } else {
+                        pairs.push((Some(1.0 / m), va.column(k - 1 - i) / m.sqrt()));
+                    }
+                }
+            }
+            _ => {
+                for (i, &d) in vals.iter().enumerate() {
+                    pairs.push((Some(d), v.column(i).into_owned()));
+                }
+            }
         }
     } else if is_definite(&a) {
         // B is singular: solve the reversed pencil B v = mu A v (A definite), d = 1 / mu.
@@ -132,6 +156,24 @@ mod tests {
     /// Every eigenvector comes with its task direction's largest entry positive, whatever
     /// the sign the eigensolver gave: the same directions from `Gamma` and from `Gamma`
     /// with its columns negated.
+    /// A pencil whose ratios span 15 decades, with both metrics definite: every ratio to
+    /// 1e-6 relative, the round-off of forming the metrics (through B's factor alone the
+    /// smallest is resolved only to about eps d_max = 1e-7, a tenth of itself).
+    #[test]
+    fn both_ends_of_an_ill_conditioned_pencil_are_resolved() {
+        let q = Mat::from_fn(3, 3, |i, j| ((i * 5 + j * 7) % 4) as f64 - 1.5 + if i == j { 2.0 } else { 0.0 }).qr().q();
+        let (a, b) = ([1.0, 1e-3, 1e-6], [1e-9, 1e-3, 1.0]);
+        let root = |d: [f64; 3]| {
+            Mat::from_diagonal(&crate::math::Vector::from_column_slice(&d.map(f64::sqrt))) * q.transpose()
+        };
+        let m = principal(&root(a), &root(b), &Mat::identity(3, 3), &Mat::identity(3, 3), "test").unwrap();
+        let want = [1e9, 1.0, 1e-6];
+        for (got, want) in m.values.iter().zip(want) {
+            let got = got.expect("finite");
+            assert!((got - want).abs() <= 1e-6 * want, "{got} vs {want}");
+        }
+    }
+
     #[test]
     fn eigenvectors_have_the_canonical_sign() {
         let s = crate::bench::reference_scene().unwrap();

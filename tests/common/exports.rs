@@ -232,16 +232,11 @@ pub const SAMPLED_BOUND: &str = "wrench_space.epsilon_linf.upper";
 /// Keys compared at a wider tolerance than the comparison's, and why (measured on the
 /// reference cases between a built-in hand and its exports, whose `J` and `G` agree to
 /// 2e-15 of their scale).
-pub const WIDER: [(&str, f64, &str); 2] = [
+pub const WIDER: [(&str, f64, &str); 1] = [
     (
         "contact_forces",
         1e-6,
         "the best internal forces are a BFGS minimiser that stops when the gradient is below 1e-10 of the cost, which fixes them to about 1e-7 (measured: 8.1e-8, 3F_midlinks)",
-    ),
-    (
-        "force_manipulability",
-        1e-3,
-        "its pencil is reduced by the Cholesky factor of sco' sco, nearly singular on most postures (ratios up to 2e12), and the symmetric eigensolver's error is then round-off times the largest ratio: the built-in hand's own values are up to 9.5e-4 from a GSVD of [wco; sco] (U1_random1), and move by up to 1.3e-4 with the last bits of J (U1_random1, 3F_midlinks), though wco and sco agree to 1e-11",
     ),
 ];
 
