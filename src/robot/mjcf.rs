@@ -30,7 +30,7 @@ pub use defaults::Defaults;
 use super::{numbers, vec3, Coupling, Description, ImportOptions, JointDesc, JointKind, LinkDesc, MM_PER_M};
 use crate::limits;
 use crate::math::{homogeneous, Mat3, Mat4, Vec3};
-use defaults::{own_orientation, MAIN};
+use defaults::{own_orientation, Resolved, MAIN};
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
 
@@ -51,6 +51,8 @@ struct Reader<'a> {
     /// Every `name` of a `<joint>` element in the document (unnamed joints' generated
     /// names avoid them).
     written_joint_names: std::collections::HashSet<String>,
+    /// The same for `<body>` elements.
+    written_body_names: std::collections::HashSet<String>,
     /// Named joints of the root body (not part of the hand) -> the root body's name.
     root_joints: HashMap<String, String>,
     movable: usize,
@@ -88,6 +90,11 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         written_joint_names: doc
             .descendants()
             .filter(|n| n.has_tag_name("joint"))
+            .filter_map(|n| n.attribute("name").map(str::to_string))
+            .collect(),
+        written_body_names: doc
+            .descendants()
+            .filter(|n| n.has_tag_name("body"))
             .filter_map(|n| n.attribute("name").map(str::to_string))
             .collect(),
         root_joints: HashMap::new(),
@@ -181,7 +188,15 @@ impl<'a> Reader<'a> {
         }
         let name = match b.attribute("name") {
             Some(n) => n.to_string(),
-            None => format!("body{}", self.links.len()),
+            None => {
+                // `body<k>` (its index), made unique against every body name the document
+                // writes, as an unnamed joint's.
+                let mut n = format!("body{}", self.links.len());
+                while self.written_body_names.contains(&n) || self.names.contains_key(&n) {
+                    n.push('_');
+                }
+                n
+            }
         };
         let what = format!("{at}: body '{name}'");
         let class = b.attribute("childclass").unwrap_or(childclass).to_string();
@@ -192,6 +207,8 @@ impl<'a> Reader<'a> {
         let mut joint_nodes = vec![];
         for j in b.children().filter(|n| n.is_element()) {
             match j.tag_name().name() {
+                // The root body's (a floating base's) is dropped with its other joints.
+                "freejoint" if parent.is_none() => joint_nodes.push(j),
                 "freejoint" => {
                     return Err(format!(
                         "{}: body '{name}' has a free joint; a hand's joints are hinges and slides",
@@ -210,17 +227,26 @@ impl<'a> Reader<'a> {
             // The root body is the wrist, placed by the scene's pose: its joints (a mobile
             // base, a slide to move the hand) are read and checked but are no joints of
             // the hand, and do not count towards the hand's joint limit.
+            // A free or ball joint there (a floating base) is dropped alike, unread.
             let mut dropped = vec![];
             for j in &joint_nodes {
-                let jd = self.joint(*j, &class)?;
+                let jat = self.at(*j);
+                let free = j.has_tag_name("freejoint")
+                    || matches!(
+                        Resolved::new(*j, &class, &self.defaults, &format!("{jat}: joint"))?.attr("type"),
+                        Some("free" | "ball")
+                    );
+                if !free {
+                    self.joint(*j, &class)?;
+                }
                 if let Some(n) = j.attribute("name") {
                     if self.root_joints.insert(n.to_string(), name.clone()).is_some() {
-                        return Err(format!("{}: joint '{n}' is defined twice", jd.at));
+                        return Err(format!("{jat}: joint '{n}' is defined twice"));
                     }
                 }
                 dropped.push(match j.attribute("name") {
                     Some(n) => format!("'{n}'"),
-                    None => format!("(unnamed, {})", jd.at),
+                    None => format!("(unnamed, {jat})"),
                 });
             }
             self.warnings.push(format!(

@@ -680,9 +680,28 @@ fn mjcf_joints_of_the_root_body_are_dropped_with_a_warning_that_names_them() {
     assert!(w.contains("fixed wrist"), "{w}");
     // The root stays where the file puts it: a at 10 mm, b at 20 mm along x.
     assert!(close(&link_pos(&h, &[0.0], "b"), &Vec3::new(20.0, 0.0, 0.0)));
-    // A coupling naming one says why it cannot be used.
-    let e = mjcf_err(&t(r#"<equality><joint joint1="j" joint2="base_yaw"/></equality>"#));
-    assert!(e.contains("joint 'base_yaw' is on the root body 'palm'") && e.contains("fixed wrist"), "{e}");
+    // A joint of the hand coupled to one is held fixed with it (a zero row of S), with a
+    // warning; a coupling of one is left out.
+    let h = mjcf_hand(&t(r#"<equality><joint joint1="j" joint2="base_yaw"/></equality>"#));
+    assert_eq!(h.model.coupling.as_ref().map(|s| (s.nrows(), s.ncols())), Some((1, 0)));
+    assert!(
+        h.warnings.iter().any(|w| w.contains("'j' is coupled to 'base_yaw' of the root body 'palm'")),
+        "{:?}",
+        h.warnings
+    );
+    let h = mjcf_hand(&t(r#"<equality><joint joint1="base_yaw" joint2="j"/></equality>"#));
+    assert!(h.model.coupling.is_none());
+    // A floating base (a free or ball joint of the root body) is dropped alike.
+    for free in
+        [r#"<freejoint name="float"/>"#, r#"<joint name="float" type="free"/>"#, r#"<joint name="float" type="ball"/>"#]
+    {
+        let h = mjcf_hand(&t("").replace(r#"<joint name="base_yaw"/>"#, free));
+        assert_eq!(h.model.joint_names, ["j"]);
+        assert!(h.warnings.join("\n").contains("'float'"), "{:?}", h.warnings);
+    }
+    // An equality's active must be a boolean.
+    let e = mjcf_err(&t(r#"<equality><joint joint1="j" active="maybe"/></equality>"#));
+    assert!(e.contains("active='maybe'"), "{e}");
     // Another unknown name gets the nearest joint of the hand.
     let e = mjcf_err(&t(r#"<equality><joint joint1="jj"/></equality>"#));
     assert!(e.contains("'jj' is not a joint of the hand (did you mean 'j'?)"), "{e}");
@@ -786,6 +805,18 @@ fn mjcf_equality_defaults_and_unmodelled_constraints() {
     let h = mjcf_hand(&two(r#"<connect body1="ta" body2="tb" anchor="0 0 0"/><weld body1="a"/>"#, ""));
     assert!(h.warnings.iter().any(|w| w.contains("<equality><connect> is ignored")), "{:?}", h.warnings);
     assert!(h.warnings.iter().any(|w| w.contains("<equality><weld> is ignored")), "{:?}", h.warnings);
+}
+
+#[test]
+fn an_unnamed_body_never_takes_a_written_name() {
+    // The third body has no name and would be body2... were a body not written so.
+    let text = r#"<mujoco><compiler angle="radian"/><worldbody><body name="p">
+      <body name="body2" pos="0.02 0 0"><joint name="j0" axis="0 1 0"/><body name="ta" pos="0 0 0.03"/></body>
+      <body pos="-0.02 0 0"><joint name="j1" axis="0 1 0"/><body name="tb" pos="0 0 0.03"/></body>
+    </body></worldbody></mujoco>"#;
+    let h = mjcf_hand(text);
+    assert!(h.model.link_index("body2").is_some() && h.model.link_index("body3").is_some());
+    assert!(close(&link_pos(&h, &[0.0, 0.0], "body2"), &Vec3::new(20.0, 0.0, 0.0)));
 }
 
 #[test]

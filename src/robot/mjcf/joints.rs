@@ -130,8 +130,12 @@ impl Reader<'_> {
             if el.attr("active") == Some("false") {
                 continue;
             }
+            match el.attr("active") {
+                None | Some("true") => {}
+                Some(other) => return Err(format!("{what}: active='{other}' (expected true or false)")),
+            }
             let j1 = el.attr("joint1").ok_or_else(|| format!("{what} without joint1"))?.to_string();
-            let j2 = el.attr("joint2").map(|s| s.to_string());
+            let mut j2 = el.attr("joint2").map(|s| s.to_string());
             let c = numbers(el.attr("polycoef").unwrap_or("0 1 0 0 0"), 5, &format!("{what} polycoef"))?;
             if c[2..].iter().any(|&x| x != 0.0) {
                 self.warnings.push(format!(
@@ -140,12 +144,20 @@ impl Reader<'_> {
                     c[1]
                 ));
             }
+            // The root body's joints are not part of the hand (it is the fixed wrist, placed
+            // by pose): a coupling of one is left out; a joint of the hand coupled to one is
+            // held fixed with it.
+            if self.root_joints.contains_key(&j1) {
+                continue;
+            }
+            if let Some(body) = j2.as_ref().and_then(|j| self.root_joints.get(j)) {
+                self.warnings.push(format!(
+                    "{what}: joint '{j1}' is coupled to '{}' of the root body '{body}', which is not part of the hand: it is held fixed",
+                    j2.as_deref().unwrap_or("")
+                ));
+                j2 = None;
+            }
             for j in std::iter::once(&j1).chain(j2.iter()) {
-                if let Some(body) = self.root_joints.get(j) {
-                    return Err(format!(
-                        "{what}: joint '{j}' is on the root body '{body}', which the hand model treats as the fixed wrist (its joints are not part of the hand)"
-                    ));
-                }
                 if !self.joint_names.contains_key(j) {
                     // Sorted, so a tie gives the same hint every run.
                     let mut names: Vec<&str> = self.joint_names.keys().map(|s| s.as_str()).collect();
