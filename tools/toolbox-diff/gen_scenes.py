@@ -10,7 +10,7 @@ constructors as JSON; this tool runs where the toolbox does, outside `make test`
 scene: one of the six built-in hands, a posture uniform within its limits, identity,
 Santello or a random synergy matrix, 1 to 6 contacts on fingertips and links (mostly hard
 finger; soft and complete ones too), the default or an explicit object centre, scalar or
-matrix stiffness, sometimes a wrist pose and a dzr.
+matrix stiffness, sometimes explicit normals, a wrist pose and a dzr.
 """
 import json
 import math
@@ -94,6 +94,9 @@ def scene(rng, hands, santello):
     if rng.random() < 0.25:
         base = [row[3] for row in fingers[0]["base"][:3]]
         obj["center"] = [round(b + rng.uniform(-40, 80), 3) for b in base]
+        if rng.random() < 0.4:
+            # Explicit normals (any length: the toolbox normalises them).
+            obj["normals"] = [[round(rng.gauss(0, 1), 3) for _ in range(3)] for _ in contacts]
     s["object"] = obj
     nl = sum({"hard_finger": 3, "soft_finger": 4, "complete": 6}[c["type"]] for c in contacts)
     if rng.random() < 0.15 and all(c["type"] == "hard_finger" for c in contacts):
