@@ -4,6 +4,7 @@ original toolbox to run (run_cases.m) and the golden test to compare with.
 
     python3 gen_scenes.py OUT_DIR COUNT [SEED]
 
+A quarter of the scenes have a random custom DH hand (2 to 4 fingers of 1 to 4 joints).
 Hands, limits and the Santello synergies come from the workspace's hand tables
 (`$SYNGRASP_HANDS`, default `../shared/hands` beside the checkout: the toolbox's
 constructors as JSON; this tool runs where the toolbox does, outside `make test`). Each
@@ -42,12 +43,34 @@ def rotation(rng):
     ]
 
 
+def custom_hand(rng):
+    """A random DH hand: 2 to 4 fingers of 1 to 4 joints, bases around a palm."""
+    fingers = []
+    for f in range(rng.randint(2, 4)):
+        dh = []
+        for _ in range(rng.randint(1, 4)):
+            alpha = rng.choice([0.0, 0.0, math.pi / 2, -math.pi / 2, round(rng.uniform(-1.5, 1.5), 3)])
+            dh.append([alpha, round(rng.uniform(10, 50), 2), 0, round(rng.choice([0, 0, rng.uniform(-10, 10)]), 2)])
+        r = rotation(rng)
+        t = [round(rng.uniform(-40, 40), 2) for _ in range(3)]
+        base = [r[0] + [t[0]], r[1] + [t[1]], r[2] + [t[2]], [0, 0, 0, 1]]
+        fingers.append({"dh": dh, "base": base, "n_joints": len(dh)})
+    return fingers
+
+
 def scene(rng, hands, santello):
-    model = rng.choice(MODELS)
-    h = hands[model]
+    if rng.random() < 0.25:
+        fingers = custom_hand(rng)
+        model = "custom"
+        h = {"joint_limits": [[0, math.pi / 2]] * sum(f["n_joints"] for f in fingers), "fingers": fingers}
+        hand = {"name": "random_dh", "fingers": [{"dh": f["dh"], "base": f["base"]} for f in fingers]}
+    else:
+        model = rng.choice(MODELS)
+        h = hands[model]
+        hand = {"model": model}
     q = [rng.uniform(*sorted(lim)) for lim in h["joint_limits"]]
     nq = len(q)
-    s = {"version": 1, "hand": {"model": model}}
+    s = {"version": 1, "hand": hand}
     if rng.random() < 0.2:
         r = rotation(rng)
         t = [rng.uniform(-50, 50) for _ in range(3)]

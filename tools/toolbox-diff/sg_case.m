@@ -6,7 +6,7 @@
 % {"re", "im"}.
 %
 % Supported scenes: the six built-in hands (pose for all but human24, applied to the
-% finger bases as the reference cases did), q, synergies "identity" | "santello" | a
+% finger bases as the reference cases did) and custom DH hands, q, synergies "identity" | "santello" | a
 % matrix, fingertip and link contacts of the three types, object center and normals,
 % scalar or matrix stiffness, dzr.
 function e = sg_case(s)
@@ -18,14 +18,19 @@ function e = sg_case(s)
   ctors = struct('paradigmatic', 'SGparadigmatic', 'three_fingered', 'SG3Fingered', ...
                  'human24', 'SGhuman24DoF', 'dlr_hit2', 'SGDLRHandII', 'modular', 'SGmodularHand', ...
                  'underactuated1', 'SGunderActuated1');
-  ctor = ctors.(s.hand.model);
-  if isfield(s, 'pose') && ~isempty(s.pose) && ~strcmp(s.hand.model, 'human24')
-    hand = feval(ctor, s.pose);
-  else
-    hand = feval(ctor);
-    if isfield(s, 'pose') && ~isempty(s.pose)
-      for i = 1:numel(hand.F), hand.F{i}.base = s.pose * hand.F{i}.base; end
+  if isfield(s.hand, 'fingers')
+    % A custom hand: SGmakeFinger(dh, T * base, q0) per finger, then SGmakeHand.
+    T = eye(4);
+    if isfield(s, 'pose') && ~isempty(s.pose), T = s.pose; end
+    fs = s.hand.fingers;
+    if isstruct(fs), fs = num2cell(fs); end
+    F = cell(1, numel(fs));
+    for i = 1:numel(fs)
+      F{i} = SGmakeFinger(fs{i}.dh, T * fs{i}.base, zeros(rows(fs{i}.dh), 1));
     end
+    hand = SGmakeHand(F);
+  else
+    hand = builtin_hand(s, ctors);
   end
   q = s.q(:);
   hand = SGmoveHand(hand, q);
@@ -155,6 +160,18 @@ function e = sg_case(s)
     end
     if ~isempty(w)
       warns.(key) = w;
+    end
+  end
+end
+
+function hand = builtin_hand(s, ctors)
+  ctor = ctors.(s.hand.model);
+  if isfield(s, 'pose') && ~isempty(s.pose) && ~strcmp(s.hand.model, 'human24')
+    hand = feval(ctor, s.pose);
+  else
+    hand = feval(ctor);
+    if isfield(s, 'pose') && ~isempty(s.pose)
+      for i = 1:numel(hand.F), hand.F{i}.base = s.pose * hand.F{i}.base; end
     end
   end
 end
