@@ -28,8 +28,11 @@ pub const MAX_MESH_TRIANGLES: usize = 200_000;
 pub const MAX_MESH_BYTES: usize = 64 << 20;
 /// Bytes of a robot description (URDF or MJCF text).
 pub const MAX_DESCRIPTION_BYTES: usize = 2 << 20;
-/// Movable joints of a robot description.
+/// Movable joints of an imported hand (its `q`).
 pub const MAX_ROBOT_JOINTS: usize = 64;
+/// Movable joints of a robot description, the hand's and those above its `hand.root` (an
+/// arm's, a humanoid's) together.
+pub const MAX_DESCRIPTION_JOINTS: usize = 256;
 /// Links (URDF) or bodies (MJCF) of a robot description.
 pub const MAX_ROBOT_LINKS: usize = 256;
 /// Nesting depth of the elements of an XML robot description (the bodies' chain is at

@@ -265,12 +265,12 @@ impl<'a> Reader<'a> {
                 }
             }
             self.movable += 1;
-            if self.movable > limits::MAX_ROBOT_JOINTS {
+            if self.movable > limits::MAX_DESCRIPTION_JOINTS {
                 return Err(format!(
-                    "{}: joint '{}': more than {} joints, the most allowed",
+                    "{}: joint '{}': more than {} joints, the most allowed in a description",
                     jd.at,
                     jd.name,
-                    limits::MAX_ROBOT_JOINTS
+                    limits::MAX_DESCRIPTION_JOINTS
                 ));
             }
             let child = if k + 1 == n_joints {

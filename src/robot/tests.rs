@@ -853,3 +853,45 @@ fn mjcf_composition_and_global_coordinates_are_refused() {
     .to_string();
     assert!(e.contains("coordinate='global'") && e.contains("only local"), "{e}");
 }
+
+#[test]
+fn the_joint_limit_is_the_hands_not_the_descriptions() {
+    // A 70-joint arm chain, then a palm with two one-joint fingers.
+    let n_arm = 70;
+    let mut links = String::from(r#"<link name="l0"/>"#);
+    let mut joints = String::new();
+    for i in 1..=n_arm {
+        links.push_str(&format!(r#"<link name="l{i}"/>"#));
+        joints.push_str(&format!(
+            r#"<joint name="arm{i}" type="revolute"><parent link="l{}"/><child link="l{i}"/><origin xyz="0 0 0.01"/><axis xyz="0 1 0"/><limit lower="-1" upper="1"/></joint>"#,
+            i - 1
+        ));
+    }
+    let hand = format!(
+        r#"<link name="fa"/><link name="fb"/>
+        <joint name="a" type="revolute"><parent link="l{n_arm}"/><child link="fa"/><origin xyz="0.02 0 0.05"/><axis xyz="0 1 0"/><limit lower="0" upper="1"/></joint>
+        <joint name="b" type="revolute"><parent link="l{n_arm}"/><child link="fb"/><origin xyz="-0.02 0 0.05"/><axis xyz="0 1 0"/><limit lower="0" upper="1"/></joint>"#
+    );
+    let text = format!(r#"<robot name="arm">{links}{joints}{hand}</robot>"#);
+    let palm = format!("l{n_arm}");
+    let h = import(Format::Urdf, &text, &ImportOptions { root: Some(&palm), ..Default::default() }).unwrap();
+    assert_eq!(h.model.joint_names, ["a", "b"]);
+    // From the arm's base, the hand would have 72 joints (and shared ones): refused.
+    assert!(import(Format::Urdf, &text, &ImportOptions::default()).is_err());
+    // A hand of 65 fingers' joints is refused by the hand's limit, naming it.
+    let fingers: String = (0..=crate::limits::MAX_ROBOT_JOINTS)
+        .map(|i| {
+            format!(
+                r#"<link name="f{i}"/><joint name="j{i}" type="revolute"><parent link="p"/><child link="f{i}"/><origin xyz="0 0 0.01"/><axis xyz="0 1 0"/><limit lower="0" upper="1"/></joint>"#
+            )
+        })
+        .collect();
+    let e = import(
+        Format::Urdf,
+        &format!(r#"<robot name="many"><link name="p"/>{fingers}</robot>"#),
+        &ImportOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("65 movable joints, at most 64"), "{e}");
+}

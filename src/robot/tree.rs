@@ -116,6 +116,13 @@ pub fn build(desc: Description, opts: &ImportOptions) -> R<ImportedHand> {
     // The hand's movable joints in document order: their place in q.
     let movable: Vec<usize> =
         (0..desc.joints.len()).filter(|&i| desc.joints[i].kind != JointKind::Fixed && !outside.contains(&i)).collect();
+    if movable.len() > limits::MAX_ROBOT_JOINTS {
+        return Err(format!(
+            "{file}: the hand has {} movable joints, at most {} allowed (set hand.root to the link the hand hangs from if some are an arm's)",
+            movable.len(),
+            limits::MAX_ROBOT_JOINTS
+        ));
+    }
     let mut qpos = vec![usize::MAX; desc.joints.len()];
     for (k, &ji) in movable.iter().enumerate() {
         qpos[ji] = k;

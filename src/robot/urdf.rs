@@ -112,8 +112,11 @@ pub fn read(text: &str, opts: &ImportOptions) -> R<Description> {
         let mut axis = Vec3::x();
         if kind != JointKind::Fixed {
             movable += 1;
-            if movable > limits::MAX_ROBOT_JOINTS {
-                return Err(format!("{what}: more than {} movable joints, the most allowed", limits::MAX_ROBOT_JOINTS));
+            if movable > limits::MAX_DESCRIPTION_JOINTS {
+                return Err(format!(
+                    "{what}: more than {} movable joints, the most allowed in a description",
+                    limits::MAX_DESCRIPTION_JOINTS
+                ));
             }
             if let Some(a) = child(j, "axis") {
                 let v = vec3(&numbers(a.attribute("xyz").unwrap_or("1 0 0"), 3, &format!("{what} <axis xyz>"))?);
