@@ -780,6 +780,18 @@ fn joints_above_hand_root_are_not_part_of_the_hand() {
     let h = import(Format::Urdf, urdf_text, &ImportOptions { root: Some("palm"), ..Default::default() }).unwrap();
     assert_eq!(h.model.joint_names, vec!["fa", "fb"]);
     assert!(h.warnings.iter().any(|w| w.contains("'shoulder', 'elbow'")), "{:?}", h.warnings);
+    // An arm joint that follows a joint of the hand: the coupling is left out, said so.
+    let mimic = urdf_text.replace(
+        r#"<child link="palm"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-1" upper="1"/>"#,
+        r#"<child link="palm"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-1" upper="1"/><mimic joint="fa" multiplier="2"/>"#,
+    );
+    assert_ne!(mimic, urdf_text);
+    let h = import(Format::Urdf, &mimic, &ImportOptions { root: Some("palm"), ..Default::default() }).unwrap();
+    assert!(
+        h.warnings.iter().any(|w| w.contains("'elbow', which is not part of the hand, follows 'fa'")),
+        "{:?}",
+        h.warnings
+    );
 }
 
 #[test]
@@ -799,8 +811,16 @@ fn mjcf_equality_defaults_and_unmodelled_constraints() {
     assert!(!coupled(&two(eq, r#"<default><equality active="false"/></default>"#)));
     let classed = r#"<joint class="off" joint1="j1" joint2="j0" polycoef="0 0.5 0 0 0"/>"#;
     assert!(!coupled(&two(classed, r#"<default><default class="off"><equality active="false"/></default></default>"#)));
-    // The joint defaults do not apply to an equality.
+    // The joint defaults do not apply to an equality, and an equality's hold no polycoef.
     assert!(coupled(&two(eq, r#"<default><joint active="false"/></default>"#)));
+    let e = import(
+        Format::Mjcf,
+        &two(eq, r#"<default><equality polycoef="0 2 0 0 0"/></default>"#),
+        &ImportOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("<equality polycoef>") && e.contains("only active, solref and solimp"), "{e}");
     // Closed loops and tendon couplings are not modelled: a warning names each.
     let h = mjcf_hand(&two(r#"<connect body1="ta" body2="tb" anchor="0 0 0"/><weld body1="a"/>"#, ""));
     assert!(h.warnings.iter().any(|w| w.contains("<equality><connect> is ignored")), "{:?}", h.warnings);

@@ -286,7 +286,15 @@ fn coupling_matrix(
     // leader[i] = (leader index or None, multiplier).
     let mut leader: Vec<Option<(Option<usize>, f64)>> = vec![None; nq];
     for c in &desc.couplings {
-        let Some(i) = find(&c.joint)? else { continue };
+        let Some(i) = find(&c.joint)? else {
+            if let Some(n) = c.other.as_deref().filter(|n| matches!(find(n), Ok(Some(_)))) {
+                warnings.push(format!(
+                    "{file}: joint '{}', which is not part of the hand, follows '{n}' of the hand: the coupling is left out",
+                    c.joint
+                ));
+            }
+            continue;
+        };
         if leader[i].is_some() {
             return Err(format!("{file}: joint '{}' is coupled twice", c.joint));
         }

@@ -79,6 +79,16 @@ impl Defaults {
             if ORIENTED.contains(&tag) {
                 own_orientation(e, &format!("{}: <{tag}> of default class '{name}'", at(e)))?;
             }
+            if tag == "equality" {
+                // MuJoCo's defaults of an equality are its activity and solver settings only.
+                if let Some(a) = e.attributes().find(|a| !["active", "solref", "solimp"].contains(&a.name())) {
+                    return Err(format!(
+                        "{}: <equality {}> in default class '{name}': a default equality holds only active, solref and solimp",
+                        at(e),
+                        a.name()
+                    ));
+                }
+            }
             let attrs = class.elements.entry(tag.to_string()).or_default();
             for a in e.attributes() {
                 attrs.insert(a.name().to_string(), a.value().to_string());
