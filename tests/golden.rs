@@ -184,6 +184,16 @@ fn internal_part(g: &syngrasp::math::Mat, b: &syngrasp::math::Mat) -> syngrasp::
     b * keep
 }
 
+/// Where the toolbox's block is round-off (at most `noise`), ours must be too: there is no
+/// direction to compare.
+fn both_roundoff(ours: &syngrasp::math::Mat, noise: f64) -> Result<(), String> {
+    if ours.amax() <= noise {
+        Ok(())
+    } else {
+        Err(format!("reference block is round-off (<= {noise:.1e}) but ours reaches {:.1e}", ours.amax()))
+    }
+}
+
 /// A toolbox basis; one all-zero column (Basile-Marro's "empty") becomes no column.
 fn basis(v: &Value) -> Option<syngrasp::math::Mat> {
     let m = to_mat(v)?;
@@ -240,14 +250,7 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
                         continue;
                     };
                     let result = if b.ncols() > 0 && b.amax() <= noise {
-                        if a.amax() <= noise {
-                            Ok(())
-                        } else {
-                            Err(format!(
-                                "reference block is round-off (<= {noise:.1e}) but ours reaches {:.1e}",
-                                a.amax()
-                            ))
-                        }
+                        both_roundoff(&a, noise)
                     } else {
                         // Ranks relative to the largest singular value, as the homogeneous
                         // solution's blocks: V Zrb of motions that leave the object nearly
@@ -295,14 +298,7 @@ fn subspace_checks(c: &mut Check, r: &Value, e: &Value) {
                     if let (Some(a), Some(b)) = (to_mat(&rh[&k]), eh.get(&k).and_then(to_mat)) {
                         let zero_in_theory = p == "h" && (u == "u" || u == "w");
                         let result = if zero_in_theory && b.amax() <= noise {
-                            if a.amax() <= noise {
-                                Ok(())
-                            } else {
-                                Err(format!(
-                                    "reference block is round-off (<= {noise:.1e}) but ours reaches {:.1e}",
-                                    a.amax()
-                                ))
-                            }
+                            both_roundoff(&a, noise)
                         } else {
                             same_subspace_rank_rtol(&a, &b, 1e-9, 1e-9)
                         };

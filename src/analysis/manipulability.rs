@@ -63,25 +63,18 @@ fn principal(task: &Mat, input: &Mat, w_task: &Mat, w_input: &Mat, what: &str) -
         // resolves it, above the geometric mean of the extremes from B's factor, below it
         // from A's (both ends to their precision, as LAPACK's QZ gives them, which the
         // toolbox's eig(A, B) uses where A and B are not exactly symmetric).
-        let reversed = if is_definite(&a) { generalized_symmetric_eigen(&b, &a) } else { None };
-        match reversed {
-            Some((mu, va)) if mu.len() == k && k > 0 && mu[k - 1] > 0.0 => {
-                let split = (vals[k - 1].max(0.0) / mu[k - 1]).sqrt();
-                for (i, &d) in vals.iter().enumerate() {
-                    // The i-th smallest ratio is the i-th largest mu.
-                    let m = mu[k - 1 - i];
-                    if d >= split || m <= 0.0 {
-                        pairs.push((Some(d), v.column(i).into_owned()));
-                    } else {
-                        pairs.push((Some(1.0 / m), va.column(k - 1 - i) / m.sqrt()));
-                    }
-                }
-            }
-            _ => {
-                for (i, &d) in vals.iter().enumerate() {
-                    pairs.push((Some(d), v.column(i).into_owned()));
-                }
-            }
+        let reversed = if is_definite(&a) { generalized_symmetric_eigen(&b, &a) } else { None }
+            .filter(|(mu, _)| mu.len() == k && k > 0 && mu[k - 1] > 0.0);
+        for (i, &d) in vals.iter().enumerate() {
+            // The i-th smallest ratio is the i-th largest mu.
+            let below = reversed.as_ref().and_then(|(mu, va)| {
+                let (m, split) = (mu[k - 1 - i], (vals[k - 1].max(0.0) / mu[k - 1]).sqrt());
+                (d < split && m > 0.0).then(|| (1.0 / m, va.column(k - 1 - i) / m.sqrt()))
+            });
+            pairs.push(match below {
+                Some((d, v)) => (Some(d), v),
+                None => (Some(d), v.column(i).into_owned()),
+            });
         }
     } else if is_definite(&a) {
         // B is singular: solve the reversed pencil B v = mu A v (A definite), d = 1 / mu.

@@ -188,15 +188,11 @@ impl<'a> Reader<'a> {
         }
         let name = match b.attribute("name") {
             Some(n) => n.to_string(),
-            None => {
-                // `body<k>` (its index), made unique against every body name the document
-                // writes, as an unnamed joint's.
-                let mut n = format!("body{}", self.links.len());
-                while self.written_body_names.contains(&n) || self.names.contains_key(&n) {
-                    n.push('_');
-                }
-                n
-            }
+            // `body<k>` (its index), made unique against every body name the document
+            // writes, as an unnamed joint's.
+            None => unused_name(format!("body{}", self.links.len()), |n| {
+                self.written_body_names.contains(n) || self.names.contains_key(n)
+            }),
         };
         let what = format!("{at}: body '{name}'");
         let class = b.attribute("childclass").unwrap_or(childclass).to_string();
@@ -364,6 +360,15 @@ impl<'a> Reader<'a> {
         }
         Ok(())
     }
+}
+
+/// `base` with `_` appended until `taken` refuses it: a generated name that no written
+/// name of the document can be mistaken for.
+fn unused_name(mut base: String, taken: impl Fn(&str) -> bool) -> String {
+    while taken(&base) {
+        base.push('_');
+    }
+    base
 }
 
 /// The error for MuJoCo's `<attach>` (a body of another model, `<asset><model>`, grafted

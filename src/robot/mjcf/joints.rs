@@ -101,11 +101,9 @@ impl Reader<'_> {
     /// joint name the document writes, so that a coupling or a report never mistakes it for
     /// a named joint.
     fn unnamed_joint_name(&self) -> String {
-        let mut name = format!("joint{}", self.joints.len());
-        while self.written_joint_names.contains(&name) || self.joints.iter().any(|j| j.name == name) {
-            name.push('_');
-        }
-        name
+        super::unused_name(format!("joint{}", self.joints.len()), |n| {
+            self.written_joint_names.contains(n) || self.joints.iter().any(|j| j.name == n)
+        })
     }
 
     pub(super) fn read_equality(&mut self, root: Node) -> R<()> {
