@@ -38,5 +38,10 @@ pub const MAX_ROBOT_LINKS: usize = 256;
 /// Nesting depth of the elements of an XML robot description (the bodies' chain is at
 /// most [`MAX_ROBOT_LINKS`] deep; frames, defaults and the document's own levels add a few).
 pub const MAX_XML_DEPTH: usize = 512;
+/// Stack of a thread that runs the engine on untrusted input: the page's wasm (set at link
+/// time in `.cargo/config.toml`) and the batch workers. A description nested to
+/// [`MAX_XML_DEPTH`] needs about 1 MiB of it in a release build (parser and readers), 4 MiB
+/// unoptimised.
+pub const STACK_BYTES: usize = 8 << 20;
 /// Nesting depth of MJCF `<default>` classes and `<include>` files.
 pub const MAX_MJCF_NESTING: usize = 64;

@@ -567,3 +567,50 @@ fn typed_values_cross_as_json_text_or_js_values_identically() {
     }
     web_sys::console::log_1(&format!("boundary: {b}").into());
 }
+
+#[wasm_bindgen_test]
+fn descriptions_at_the_size_limits_open_and_analyse_within_the_pages_stack() {
+    // The readers recurse through the bodies and frames of an MJCF: a document nested to
+    // the XML depth limit (254 bodies, each in a frame of its parent) must fit the wasm
+    // stack, in the import and in the analysis, which parses the scene's text again.
+    let chain = 254;
+    let mut mjcf = String::from("<mujoco><worldbody>");
+    for k in 0..chain {
+        mjcf.push_str(&format!("<body name='b{k}' pos='0 0 0.001'><frame>"));
+    }
+    mjcf.push_str("<body name='f' pos='0 0 0.01'><joint name='j' axis='0 1 0'/><geom size='0.005'></geom></body>");
+    mjcf.push_str(&"</frame></body>".repeat(chain));
+    mjcf.push_str("</worldbody></mujoco>");
+    let scene = web::opened_hand_scene("deep.xml", &mjcf).map_err(message).unwrap();
+    let report = json(&web::analyze(&scene).map_err(message).unwrap());
+    assert_eq!(report["nq"], 1);
+    let tip = numbers(&report["fingertips"][0]);
+    // The root body is the wrist (placed by the scene's pose): 253 bodies of 1 mm below it,
+    // then the finger's 10 mm.
+    assert!((tip[2] - 263.0).abs() < 1e-9, "{tip:?}");
+    // One level deeper is refused by name, not by a stack overflow.
+    let deeper = mjcf.replacen("<frame>", "<frame><frame>", 1).replacen("</frame>", "</frame></frame>", 1);
+    let msg = message(web::opened_hand_scene("deep.xml", &deeper).unwrap_err());
+    assert!(msg.contains("nested deeper than 512"), "{msg}");
+
+    // A URDF chain of the most links allowed, fixed joints but the last.
+    let links = syngrasp::limits::MAX_ROBOT_LINKS;
+    let mut urdf = String::from("<robot name='chain'>");
+    for k in 0..links {
+        urdf.push_str(&format!(
+            "<link name='l{k}'><collision><geometry><sphere radius='0.005'/></geometry></collision></link>"
+        ));
+    }
+    for k in 1..links {
+        let kind = if k + 1 == links { "revolute" } else { "fixed" };
+        urdf.push_str(&format!(
+            "<joint name='j{k}' type='{kind}'><parent link='l{}'/><child link='l{k}'/><origin xyz='0 0 0.001'/><axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>",
+            k - 1
+        ));
+    }
+    urdf.push_str("</robot>");
+    let scene = web::opened_hand_scene("chain.urdf", &urdf).map_err(message).unwrap();
+    let report = json(&web::analyze(&scene).map_err(message).unwrap());
+    assert_eq!(report["nq"], 1);
+    assert!(!web::has_panicked());
+}

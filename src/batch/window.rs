@@ -43,7 +43,7 @@ where
     }
 }
 
-/// The worker threads of [`windowed`]: rayon's global pool, or one of `n` threads.
+/// The worker threads of [`windowed`]: a rayon pool of its own (`Default`: rayon's global pool).
 /// (On wasm32 the work runs on the calling thread.)
 #[derive(Default)]
 pub struct Pool {
@@ -52,14 +52,17 @@ pub struct Pool {
 }
 
 impl Pool {
-    /// `jobs` threads; 0 = rayon's global pool (every core, or `RAYON_NUM_THREADS`).
+    /// `jobs` threads (0: every core, or `RAYON_NUM_THREADS`), each with a stack of
+    /// [`crate::limits::STACK_BYTES`] (rayon's global pool has the platform's default, 2 MiB,
+    /// which a description at the nesting limit comes near in an unoptimised build).
     pub fn new(jobs: usize) -> io::Result<Pool> {
         #[cfg(not(target_arch = "wasm32"))]
         {
-            if jobs == 0 {
-                return Ok(Pool { own: None });
-            }
-            let p = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().map_err(io::Error::other)?;
+            let p = rayon::ThreadPoolBuilder::new()
+                .num_threads(jobs)
+                .stack_size(crate::limits::STACK_BYTES)
+                .build()
+                .map_err(io::Error::other)?;
             Ok(Pool { own: Some(p) })
         }
         #[cfg(target_arch = "wasm32")]

@@ -351,7 +351,8 @@ impl<'a> Reader<'a> {
                     if let Some(j) = c.children().find(|x| x.has_tag_name("joint") || x.has_tag_name("freejoint")) {
                         return Err(format!("{}: a joint inside a <frame> is not supported", self.at(j)));
                     }
-                    self.contents(c, this, o, &cc, depth + 1)?;
+                    // A frame is no body: the document's nesting limit bounds frames.
+                    self.contents(c, this, o, &cc, depth)?;
                 }
                 "replicate" => return Err(replicate_refused(&self.at(c))),
                 "attach" => return Err(attach_refused(&self.at(c))),

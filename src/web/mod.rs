@@ -23,7 +23,7 @@ mod session;
 mod viewer;
 
 pub use boundary::{bench_boundary, boundary_agreement_of_default_scene};
-pub use page::{default_object, layer_list};
+pub use page::{default_object, layer_list, opened_hand_scene};
 pub use planner::PlannerRun;
 pub use session::Session;
 pub use viewer::Viewer;

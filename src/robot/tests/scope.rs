@@ -197,3 +197,28 @@ fn the_joint_limit_is_the_hands_not_the_descriptions() {
     .to_string();
     assert!(e.contains("65 movable joints, at most 64"), "{e}");
 }
+
+/// An MJCF whose elements nest exactly [`crate::limits::MAX_XML_DEPTH`] deep: 254 bodies,
+/// each in a frame of its parent, carrying a one-joint finger at the bottom.
+fn mjcf_at_the_nesting_limit() -> String {
+    let chain = 254;
+    let mut text = String::from("<mujoco><worldbody>");
+    for k in 0..chain {
+        text.push_str(&format!("<body name='b{k}' pos='0 0 0.001'><frame>"));
+    }
+    text.push_str("<body name='f' pos='0 0 0.01'><joint name='j' axis='0 1 0'/><geom size='0.005'></geom></body>");
+    text.push_str(&"</frame></body>".repeat(chain));
+    text.push_str("</worldbody></mujoco>");
+    text
+}
+
+#[test]
+fn a_description_nested_to_the_limit_imports() {
+    let text = mjcf_at_the_nesting_limit();
+    assert_eq!(crate::robot::first_element_deeper_than(&text, crate::limits::MAX_XML_DEPTH), None);
+    assert!(crate::robot::first_element_deeper_than(&text, crate::limits::MAX_XML_DEPTH - 1).is_some());
+    let h = import(Format::Mjcf, &text, &ImportOptions::default()).unwrap();
+    assert_eq!(h.model.joint_names, vec!["j"]);
+    // 254 bodies 1 mm apart, then the finger's 10 mm.
+    assert!(close(&link_pos(&h, &[0.0], "f"), &Vec3::new(0.0, 0.0, 264.0)), "{}", link_pos(&h, &[0.0], "f"));
+}
