@@ -1071,6 +1071,21 @@ fn cli_good_scene_exits_0() {
     assert_eq!(code, 0, "stderr: {err}");
     let v: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["nc"], json!(5));
+    assert!(
+        v["wrench_space"].get("epsilon_linf_exact").is_none() && v["wrench_space"].get("epsilon_exact_cones").is_none()
+    );
+    // The exact epsilons on request, the rest of the report unchanged.
+    let (code, exact_out, err) = cli(&["analyze", "--exact-linf", "--exact-cones", p.to_str().unwrap()]);
+    assert_eq!(code, 0, "stderr: {err}");
+    let mut exact: Value = serde_json::from_str(&exact_out).unwrap();
+    let ws = exact["wrench_space"].as_object_mut().unwrap();
+    let linf = ws.remove("epsilon_linf_exact").expect("epsilon_linf_exact");
+    assert!(ws.remove("epsilon_exact_cones").is_some());
+    assert_eq!(linf["method"], "SupportSearch");
+    let value = linf["value"].as_f64().unwrap();
+    assert!(value >= v["wrench_space"]["epsilon_linf"]["lower"].as_f64().unwrap());
+    assert!(value <= v["wrench_space"]["epsilon_linf"]["upper"].as_f64().unwrap() * (1.0 + 1e-9));
+    assert_eq!(exact, v);
 }
 
 #[test]

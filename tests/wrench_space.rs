@@ -327,3 +327,61 @@ fn the_reports_exact_cone_epsilon_lies_between_inscribed_and_circumscribed_cones
     // The rest of the report is the same.
     assert_eq!(r.wrench_space.as_ref().map(|w| w.epsilon_l1), plain.wrench_space.as_ref().map(|w| w.epsilon_l1));
 }
+
+/// The report's exactly found L-infinity epsilon (asked for with
+/// `Options::wrench_space_linf_exact`) is the hull of the Minkowski sum's, where that hull
+/// is affordable (the reference cases of 3 contacts: 729 points; at 4 contacts the 6,561
+/// points' coplanar sums make the hull exceed its facet budget), and lies
+/// in the bracket the report gives without it; the key is absent unless asked for, and
+/// asking changes nothing else.
+#[test]
+fn the_reports_exact_linf_epsilon_is_the_minkowski_hulls_and_lies_in_its_bracket() {
+    use syngrasp::analysis::Options;
+    let opts = Options { wrench_space_linf_exact: true, ..Options::default() };
+    let mut compared = 0;
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/reference/cases");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    paths.sort();
+    for path in paths {
+        let case: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let scene = syngrasp::Scene::from_value(&case["scene"]).unwrap();
+        let plain = syngrasp::analyze(&scene).unwrap();
+        let Some(pw) = plain.wrench_space.as_ref() else { continue };
+        if !pw.force_closure || plain.grasp.nc() != 3 {
+            continue;
+        }
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        assert!(pw.epsilon_linf_exact.is_none() && !plain.to_json().contains("epsilon_linf_exact"), "{name}");
+        let r = syngrasp::report::analyze_with(&scene, &opts).unwrap();
+        let w = r.wrench_space.as_ref().unwrap();
+        let exact = w.epsilon_linf_exact.as_ref().expect("asked for");
+        assert_eq!(exact.method, "SupportSearch", "{name}");
+        let value = exact.value.expect("the search ends at the nearest facet");
+        assert_eq!((exact.lower, exact.upper), (value, value), "{name}");
+        let bracket = &pw.epsilon_linf;
+        assert!(bracket.value.is_none(), "{name}: beyond two contacts the report brackets it");
+        let slack = 1e-9 * bracket.upper;
+        assert!(bracket.lower - slack <= value && value <= bracket.upper + slack, "{name}: {value} {bracket:?}");
+        let hull_opts = WrenchOptions {
+            linf_max_points: 10_000,
+            exact_cones: false,
+            volume: false,
+            method: EpsilonMethod::Hull,
+            ..WrenchOptions::default()
+        };
+        let reference = wrench_quality_of_grasp(&r.grasp, scene.friction.mu, &hull_opts).unwrap().epsilon_linf;
+        assert_eq!(reference.method, LinfMethod::MinkowskiHull, "{name}");
+        let want = reference.value.unwrap();
+        assert!((value - want).abs() <= 1e-9 * want, "{name}: search {value}, Minkowski hull {want}");
+        // Nothing else of the report moves.
+        let mut without = r.clone();
+        without.wrench_space.as_mut().unwrap().epsilon_linf_exact = None;
+        assert_eq!(without.to_json(), plain.to_json(), "{name}");
+        compared += 1;
+    }
+    assert!(compared >= 8, "force-closure reference cases of 3 contacts: {compared}");
+}

@@ -149,6 +149,12 @@ pub struct Options {
     /// (`wrench_space.epsilon_exact_cones`; about as long again as the L1 search). Off by
     /// default: the key is then absent.
     pub wrench_space_exact_cones: bool,
+    /// Within the wrench space, also the L-infinity epsilon found exactly
+    /// (`wrench_space.epsilon_linf_exact`: the expanding polytope on the Minkowski sum's
+    /// support function, to the sum's nearest facet) where the report's `epsilon_linf` is a
+    /// bracket (beyond two contacts). It costs about as much as the whole report again at
+    /// five contacts. Off by default: the key is then absent.
+    pub wrench_space_linf_exact: bool,
     /// Compute the report's subspaces: `internal_forces` (`grasp_analysis`),
     /// `controllable_internal_forces` and `rigid_body_motions`. Off, their keys are `null`
     /// with a warning, unless the best internal forces need them as their basis.
@@ -178,6 +184,7 @@ impl Default for Options {
             wrench_space_linf: true,
             wrench_space_volume: true,
             wrench_space_exact_cones: false,
+            wrench_space_linf_exact: false,
             subspaces: true,
             contact_forces: true,
             homogeneous_solution: true,

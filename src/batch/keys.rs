@@ -74,11 +74,15 @@ pub struct WrenchSpaceShown {
     /// The epsilon of exact circular cones (`wrench_space.epsilon_exact_cones`), which the
     /// whole report leaves out unless asked for: only a key naming it asks for it.
     pub exact_cones: bool,
+    /// The exactly found L-infinity epsilon (`wrench_space.epsilon_linf_exact`), likewise
+    /// only for a key naming it.
+    pub linf_exact: bool,
 }
 
 /// What of the wrench space a result kept to `keys` shows: all the whole report has of it
 /// for `wrench_space`, `warnings` and `warnings.wrench_space` (the warnings say what was
-/// computed); the exact-cone epsilon only for a key under `wrench_space.epsilon_exact_cones`.
+/// computed); the exact-cone epsilon only for a key under `wrench_space.epsilon_exact_cones`,
+/// the exactly found L-infinity epsilon only for one under `wrench_space.epsilon_linf_exact`.
 pub fn wrench_space_shown(keys: &[KeyPath]) -> WrenchSpaceShown {
     let mut shown = WrenchSpaceShown::default();
     for k in keys {
@@ -98,6 +102,10 @@ pub fn wrench_space_shown(keys: &[KeyPath]) -> WrenchSpaceShown {
             ["wrench_space", "epsilon_exact_cones", ..] => {
                 shown.any = true;
                 shown.exact_cones = true;
+            }
+            ["wrench_space", "epsilon_linf_exact", ..] => {
+                shown.any = true;
+                shown.linf_exact = true;
             }
             ["wrench_space", ..] => shown.any = true,
             _ => {}
@@ -119,6 +127,7 @@ pub fn options_for_keys(keys: &[KeyPath]) -> crate::analysis::Options {
         wrench_space_linf: shown.linf,
         wrench_space_volume: shown.volume,
         wrench_space_exact_cones: shown.exact_cones,
+        wrench_space_linf_exact: shown.linf_exact,
         subspaces: false,
         contact_forces: false,
         homogeneous_solution: false,
@@ -127,7 +136,11 @@ pub fn options_for_keys(keys: &[KeyPath]) -> crate::analysis::Options {
     for k in keys {
         let key = match k.0.as_slice() {
             [w] if w == "warnings" => {
-                return crate::analysis::Options { wrench_space_exact_cones: shown.exact_cones, ..Default::default() }
+                return crate::analysis::Options {
+                    wrench_space_exact_cones: shown.exact_cones,
+                    wrench_space_linf_exact: shown.linf_exact,
+                    ..Default::default()
+                }
             }
             [w, key, ..] if w == "warnings" => key,
             [key, ..] => key,
@@ -200,6 +213,12 @@ mod tests {
         assert!(!exact("wrench_space,warnings") && !exact("wrench_space.epsilon_l1"));
         assert!(exact("wrench_space.epsilon_exact_cones.value,wrench_space"));
         assert!(exact("wrench_space,wrench_space.epsilon_exact_cones"));
+        let exact_linf = |k: &str| options_for_keys(&parse_keys(k).unwrap()).wrench_space_linf_exact;
+        assert!(!exact_linf("wrench_space,warnings") && !exact_linf("wrench_space.epsilon_linf"));
+        assert!(
+            exact_linf("wrench_space.epsilon_linf_exact.value")
+                && exact_linf("warnings,wrench_space.epsilon_linf_exact")
+        );
         // Without the L-infinity epsilon the report keeps the rest and brackets it trivially.
         let reference = crate::bench::reference_scene().unwrap();
         let opts =

@@ -17,6 +17,8 @@ commands:
                                   (SCENE.json may be - for standard input)
       --exact-cones               also the L1 epsilon of exact circular friction cones
                                   (wrench_space.epsilon_exact_cones, to 1e-6 relative)
+      --exact-linf                also the L-infinity epsilon found exactly where
+                                  epsilon_linf is a bracket (wrench_space.epsilon_linf_exact)
   plan SCENE.json [options]       grasp planner on the scene's hand and solid object: print
                                   every candidate ranked best first, as JSON
       --pregrasps N               random pregrasps (default 10, at most 10000)
@@ -296,7 +298,7 @@ fn finish(result: syngrasp::Result<serde_json::Value>, pretty: bool) -> ExitCode
     }
 }
 
-/// `syngrasp analyze SCENE.json [--pretty] [--exact-cones]`. Every error, the analysis's
+/// `syngrasp analyze SCENE.json [--pretty] [--exact-cones] [--exact-linf]`. Every error, the analysis's
 /// included, is bad input (exit 2).
 fn cli_analyze(args: &[String]) -> ExitCode {
     let mut path = None;
@@ -309,6 +311,10 @@ fn cli_analyze(args: &[String]) -> ExitCode {
         }
         "--exact-cones" => {
             opts.wrench_space_exact_cones = true;
+            Ok(())
+        }
+        "--exact-linf" => {
+            opts.wrench_space_linf_exact = true;
             Ok(())
         }
         s => positional(&mut path, s, "analyze"),

@@ -75,6 +75,10 @@ pub struct WrenchSpaceReport {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub epsilon_exact_cones: Option<ExactConesReport>,
     pub epsilon_linf: EpsilonLinfReport,
+    /// The L-infinity epsilon found exactly, when asked for
+    /// (`Options::wrench_space_linf_exact`; the key is absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub epsilon_linf_exact: Option<EpsilonLinfReport>,
     pub force_closure: bool,
     pub mu: Real,
     #[serde(serialize_with = "ser::number")]
@@ -116,6 +120,12 @@ pub struct EpsilonLinfReport {
     pub value: Option<Real>,
 }
 
+impl EpsilonLinfReport {
+    pub(super) fn of(e: &crate::analysis::wrench_space::LinfEpsilon) -> EpsilonLinfReport {
+        EpsilonLinfReport { lower: e.lower, method: format!("{:?}", e.method), upper: e.upper, value: e.value }
+    }
+}
+
 impl WrenchSpaceReport {
     pub(super) fn of(q: &WrenchQuality, mu: Real) -> WrenchSpaceReport {
         WrenchSpaceReport {
@@ -123,12 +133,8 @@ impl WrenchSpaceReport {
             cone_edges: q.cone_edges,
             epsilon_l1: q.epsilon_l1,
             epsilon_exact_cones: None,
-            epsilon_linf: EpsilonLinfReport {
-                lower: q.epsilon_linf.lower,
-                method: format!("{:?}", q.epsilon_linf.method),
-                upper: q.epsilon_linf.upper,
-                value: q.epsilon_linf.value,
-            },
+            epsilon_linf: EpsilonLinfReport::of(&q.epsilon_linf),
+            epsilon_linf_exact: None,
             force_closure: q.force_closure,
             mu,
             torque_scale: q.torque_scale,

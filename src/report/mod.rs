@@ -257,6 +257,30 @@ fn wrench_space_section(
                         Err(e) => w.add("wrench_space", format!("epsilon_exact_cones: {e}")),
                     }
                 }
+                if opts.wrench_space_linf_exact {
+                    section.epsilon_linf_exact = if q.epsilon_linf.value.is_some() {
+                        // Already exact (two contacts' Minkowski hull, or not force closure).
+                        Some(section.epsilon_linf.clone())
+                    } else {
+                        let mut found = vec![];
+                        let exact = crate::analysis::wrench_space::exact_linf_epsilon_of_grasp(
+                            g,
+                            mu,
+                            &wo,
+                            q.force_closure,
+                            q.epsilon_l1,
+                            &mut found,
+                        );
+                        found.iter().for_each(|m| w.add("wrench_space", m.clone()));
+                        match exact {
+                            Ok(e) => Some(EpsilonLinfReport::of(&e)),
+                            Err(e) => {
+                                w.add("wrench_space", format!("epsilon_linf_exact: {e}"));
+                                None
+                            }
+                        }
+                    };
+                }
                 Some(section)
             }
             Err(e) => {

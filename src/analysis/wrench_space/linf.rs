@@ -3,6 +3,7 @@
 //! the L1 epsilon and a sampled support function (the hull method).
 
 use super::support::{min_support, nearest_normals, LinfSupport};
+use super::{contacts_of_grasp, primitive_wrenches, resolve_inputs};
 use super::{search_options, EpsilonMethod, LinfEpsilon, LinfMethod, WrenchOptions};
 use crate::analysis::epsilon_search;
 use crate::error::Result;
@@ -17,6 +18,31 @@ pub(super) fn minkowski_affordable(nc: usize, k: usize, opts: &WrenchOptions) ->
 
 fn minkowski_points(nc: usize, k: usize, opts: &WrenchOptions) -> Option<usize> {
     (0..nc).try_fold(1usize, |acc, _| acc.checked_mul(k + 1)).filter(|&c| c <= opts.linf_max_points)
+}
+
+/// The L-infinity epsilon of grasp `g` (friction `mu`, the contacts and torque scale of
+/// [`wrench_quality_of_grasp`](super::wrench_quality_of_grasp)) exactly, whatever
+/// `opts.method`: from the hull of the Minkowski sum when it has at most
+/// `opts.linf_max_points` points, else by the expanding polytope on the sum's support
+/// function, which ends at the sum's nearest facet (bracketed, with a warning, only if it
+/// runs out of support queries). `force_closure` and `eps1` are the L1 set's, which decide
+/// the grasp's force closure for both sets.
+pub fn exact_linf_epsilon_of_grasp(
+    g: &crate::grasp::Grasp,
+    mu: Real,
+    opts: &WrenchOptions,
+    force_closure: bool,
+    eps1: Real,
+    warnings: &mut Vec<String>,
+) -> Result<LinfEpsilon> {
+    if !force_closure {
+        return Ok(LinfEpsilon { value: Some(0.0), lower: 0.0, upper: 0.0, method: LinfMethod::NotForceClosure });
+    }
+    let contacts = contacts_of_grasp(g)?;
+    let (cs, rho, _) = resolve_inputs(&contacts, &g.center, mu, g.solid.as_ref().map(|s| s.radius()), opts)?;
+    let w = primitive_wrenches(&cs, &g.center, mu, opts.cone_edges, rho, 1.0);
+    let search = WrenchOptions { method: EpsilonMethod::Search, ..opts.clone() };
+    linf_epsilon(&w, cs.len(), opts.cone_edges, eps1, &[], &search, warnings)
 }
 
 pub(super) fn linf_epsilon(

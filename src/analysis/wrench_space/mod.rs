@@ -53,6 +53,7 @@ mod support;
 
 pub use exact_cones::exact_cone_epsilon_of_grasp;
 pub use l1::epsilon_l1;
+pub use linf::exact_linf_epsilon_of_grasp;
 pub use options::{EpsilonMethod, WrenchOptions};
 pub(crate) use primitives::resolve_inputs;
 pub use primitives::{cone_edges, contacts_of_grasp, primitive_wrenches, tangent_basis, WrenchContact};
