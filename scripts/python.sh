@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The Python package: builds the abi3 wheel (maturin build --release, crate python/),
 # creates the virtualenv target/venv if missing (maturin, numpy, pytest, dask,
-# distributed and mujoco from PyPI, each skipped when already importable), installs the
+# distributed, mujoco and scipy from PyPI, each skipped when already importable), installs the
 # wheel and runs pytest on python/tests/ (the CLI's output is the reference: it is built
-# too; MuJoCo is the independent reference of test_independent_kinematics.py).
+# too; MuJoCo is the independent reference of test_independent_kinematics.py, Qhull through
+# scipy that of test_independent_wrench_space.py).
 # Exit code: pytest's (0 all passed; 5, no test collected, is a failure here).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -24,7 +25,7 @@ if [ ! -x "$PY" ]; then
   fi
 fi
 need=()
-for mod in maturin numpy pytest dask distributed mujoco; do
+for mod in maturin numpy pytest dask distributed mujoco scipy; do
   "$PY" -c "import $mod" 2>/dev/null || need+=("$mod")
 done
 if [ ${#need[@]} -gt 0 ]; then

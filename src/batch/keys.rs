@@ -37,10 +37,12 @@ fn lookup<'a>(v: &'a Value, path: &[String]) -> Option<&'a Value> {
 }
 
 /// Keeps the `keys` of `v`: the result has each path (nested objects as in `v`), `null`
-/// where `v` lacks it.
+/// where `v` lacks it. A key under another kept key adds nothing: the whole value is kept
+/// as it is (a `null` section stays `null`, whatever the order of the keys).
 pub fn filter_keys(v: &Value, keys: &[KeyPath]) -> Value {
+    let covered = |k: &KeyPath| keys.iter().any(|p| p.0.len() < k.0.len() && k.0.starts_with(&p.0));
     let mut out = Map::new();
-    for k in keys {
+    for k in keys.iter().filter(|k| !covered(k)) {
         let leaf = lookup(v, &k.0).cloned().unwrap_or(Value::Null);
         let mut slot = &mut out;
         for (i, seg) in k.0.iter().enumerate() {
@@ -172,6 +174,15 @@ mod tests {
         assert_eq!(filter_keys(&v, &keys), json!({"a": 1, "b": {"c": 2}, "e": {"1": 20}, "x": {"y": null}}));
         assert!(parse_keys(" , ").is_err());
         assert_eq!(parse_keys("a..b").unwrap_err().path(), Some("keys"));
+        // A key under a kept key adds nothing, in either order: a null section stays null.
+        let v = json!({"a": null, "b": {"c": 2, "d": 3}});
+        for keys in ["a,a.x,b.c,b", "a.x,a,b,b.c"] {
+            assert_eq!(
+                filter_keys(&v, &parse_keys(keys).unwrap()),
+                json!({"a": null, "b": {"c": 2, "d": 3}}),
+                "{keys}"
+            );
+        }
     }
 
     #[test]
