@@ -300,6 +300,33 @@ test('the analysis panel follows every edit (its numbers are updated in place, n
   await page.context().close();
 });
 
+test('the exact ε (L∞) box: ticked, every analysis finds it exactly (as syngrasp analyze --exact-linf) and the card shows it; unticked, the range is back', async () => {
+  const page = await openReady();
+  const box = page.locator('#card-wrench #exact-linf');
+  assert.equal(await box.isChecked(), false, 'off by default');
+  const plain = await report(page);
+  assert.equal(plain.wrench_space.epsilon_linf.value, null, 'five contacts: the report brackets it');
+  assert.equal('epsilon_linf_exact' in plain.wrench_space, false, 'the key is absent');
+  assert.match(await page.locator('#card-wrench').innerText(), /…/, 'the card shows the range');
+  await box.check();
+  await page.waitForFunction(() => window.syngrasp.report().wrench_space.epsilon_linf_exact);
+  for (const z of [null, 0.3]) {
+    const r = z === null ? await report(page) : await page.evaluate((z) => window.syngrasp.setSynergy(0, z), z);
+    const exact = r.wrench_space.epsilon_linf_exact;
+    const bracket = r.wrench_space.epsilon_linf;
+    assert.equal(exact.method, 'SupportSearch');
+    assert.ok(exact.value >= bracket.lower && exact.value <= bracket.upper * (1 + 1e-9), `z1 = ${z}: in the bracket`);
+    assert.equal(await shown(page, 'wrench.epsilon_linf_exact'), exact.value, `z1 = ${z}: the card shows it`);
+    assert.equal(await page.locator('#card-wrench #exact-linf').isChecked(), true, 'the box stays ticked');
+  }
+  await page.locator('#card-wrench #exact-linf').uncheck();
+  await page.waitForFunction(() => !('epsilon_linf_exact' in window.syngrasp.report().wrench_space));
+  assert.equal(await page.locator('[data-key="wrench.epsilon_linf_exact"]').count(), 0, 'the exact value is gone');
+  assert.match(await page.locator('#card-wrench').innerText(), /…/, 'the range is shown again');
+  noErrors(page);
+  await page.context().close();
+});
+
 test('the stiffness can be edited as full matrices (JSON); a wrong size is refused with the field named', async () => {
   const page = await openReady();
   const before = await report(page);
@@ -1648,6 +1675,7 @@ test('every number is explained: the analysis panel and the inspector carry data
     'force_closure',
     'epsilon_l1',
     'epsilon_linf',
+    'epsilon_linf_exact',
     'dim_E',
     'dim_Es',
     'rigid_body_motions',

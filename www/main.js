@@ -450,7 +450,17 @@ async function boot() {
     panels = {
       hand: createHandPanel($('panel-hand'), app, { onError }),
       grasp: createGraspPanel($('panel-grasp'), app, { onError, onStatus }),
-      analysis: createAnalysisPanel($('analysis-cards'), { colors: legendColors }),
+      analysis: createAnalysisPanel($('analysis-cards'), {
+        colors: legendColors,
+        exactLinf: () => app.exactLinf,
+        onExactLinf: (on) => {
+          try {
+            app.setExactLinf(on);
+          } catch (e) {
+            onError(e);
+          }
+        },
+      }),
       inspector: createInspector($('panel-inspector'), app, { onStatus }),
       planner: createPlannerPanel($('panel-planner'), app, { onError, onStatus }),
       examples: createExamplesPanel($('panel-examples'), app, { onError, onStatus }),

@@ -352,6 +352,19 @@ export class SyngraspApp {
     if (this.#viewer && this.#session) this.#call(() => this.#viewer.show(this.#session, keepView));
   }
 
+  /** Whether every analysis also finds the L-infinity epsilon exactly (false before the first load). */
+  get exactLinf() {
+    return this.#session ? this.#call(() => this.#session.exact_linf()) : false;
+  }
+
+  /**
+   * Every analysis also finds the L-infinity epsilon exactly, or no longer: the report then
+   * has `wrench_space.epsilon_linf_exact`, as `syngrasp analyze --exact-linf` prints it.
+   */
+  setExactLinf(on) {
+    this.edit((s) => s.set_exact_linf(Boolean(on)), 'analysis');
+  }
+
   /** The current scene in canonical form (a fresh object each call), or null before the first load. */
   scene() {
     return this.#session ? JSON.parse(this.#call(() => this.#session.scene_json())) : null;

@@ -22,6 +22,9 @@ pub struct Session {
     pub synergies: SynergyState,
     pub derived: Derived,
     analyses: u32,
+    /// Every analysis also finds the L-infinity epsilon exactly
+    /// (`Options::wrench_space_linf_exact`, as `syngrasp analyze --exact-linf`).
+    exact_linf: bool,
 }
 
 /// How to close the hand ([`Session::close_hand`]).
@@ -124,7 +127,7 @@ impl Session {
         let report = crate::analyze(&scene)?;
         let derived = Derived::of(&scene, &report);
         let synergies = SynergyState::of(&scene, &report);
-        Ok(Session { scene, report, report_json: None, synergies, derived, analyses: 1 })
+        Ok(Session { scene, report, report_json: None, synergies, derived, analyses: 1, exact_linf: false })
     }
 
     /// Opens a scene given as JSON text (errors name the field).
@@ -135,13 +138,36 @@ impl Session {
     /// Analyses `scene` in full (a slider drag's every frame too: the report is the CLI's);
     /// on success it becomes the session's scene.
     fn apply(&mut self, scene: Scene) -> Result<()> {
-        let report = crate::analyze(&scene)?;
+        let report = crate::report::analyze_with(&scene, &self.analysis_options())?;
         self.analyses += 1;
         self.derived = Derived::of(&scene, &report);
         self.scene = scene;
         self.report = report;
         self.report_json = None;
         Ok(())
+    }
+
+    /// The options of every analysis: the defaults, `syngrasp analyze`'s, but for the
+    /// exact L-infinity epsilon when it is on.
+    pub fn analysis_options(&self) -> crate::analysis::Options {
+        crate::analysis::Options { wrench_space_linf_exact: self.exact_linf, ..Default::default() }
+    }
+
+    /// Whether every analysis also finds the L-infinity epsilon exactly.
+    pub fn exact_linf(&self) -> bool {
+        self.exact_linf
+    }
+
+    /// Turns the exact L-infinity epsilon on or off (`wrench_space.epsilon_linf_exact` of
+    /// the report): a change analyses the scene again (the report is then
+    /// `syngrasp analyze --exact-linf`'s); on an error the session keeps what it had.
+    pub fn set_exact_linf(&mut self, on: bool) -> Result<()> {
+        if on == self.exact_linf {
+            return Ok(());
+        }
+        self.exact_linf = on;
+        let scene = self.scene.clone();
+        self.apply(scene).inspect_err(|_| self.exact_linf = !on)
     }
 
     /// [`Session::apply`] for an edit that keeps the synergies: the activations follow.
@@ -499,6 +525,37 @@ mod tests {
         assert_eq!(s.synergies.reference, s.report.kinematics.q);
         assert!(s.drawing().ghost_q.is_none());
         assert!(s.set_z(vec![0.0; 3]).is_err());
+    }
+
+    /// With the exact L-infinity epsilon on, every analysis is `syngrasp analyze
+    /// --exact-linf`'s (edits and loads included) and the panel has the value; off, the
+    /// report is the plain one again.
+    #[test]
+    fn the_exact_linf_epsilon_follows_every_edit_while_it_is_on() {
+        let mut s = session();
+        let exact = crate::analysis::Options { wrench_space_linf_exact: true, ..Default::default() };
+        let panel_value = |s: &Session| match &s.summary().wrench {
+            WrenchPanel::Available(w) => w.epsilon_linf_exact.as_ref().and_then(|e| e.value),
+            WrenchPanel::Unavailable(_) => None,
+        };
+        assert!(panel_value(&s).is_none() && !s.exact_linf());
+        s.set_exact_linf(true).unwrap();
+        assert_eq!(s.analysis_count(), 2);
+        s.set_exact_linf(true).unwrap();
+        assert_eq!(s.analysis_count(), 2, "no change, no analysis");
+        for z in [0.2, -0.6] {
+            s.set_synergy(0, z).unwrap();
+            let cli = crate::report::analyze_with(&s.scene, &exact).unwrap();
+            assert_eq!(s.report_json(), cli.to_json(), "z = {z}");
+            let want = cli.wrench_space.as_ref().unwrap().epsilon_linf_exact.as_ref().unwrap().value;
+            assert!(want.is_some() && panel_value(&s) == want, "z = {z}");
+        }
+        s.load(crate::bench::reference_scene().unwrap()).unwrap();
+        assert!(panel_value(&s).is_some(), "a loaded scene keeps the setting");
+        s.set_exact_linf(false).unwrap();
+        let plain = crate::analyze(&s.scene).unwrap().to_json();
+        assert_eq!(s.report_json(), plain);
+        assert!(panel_value(&s).is_none());
     }
 
     /// A slider drag's edits are analysed in full, each as `syngrasp analyze` would, the

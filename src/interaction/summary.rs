@@ -28,6 +28,8 @@ pub struct WrenchNumbers {
     /// The L1 epsilon.
     pub epsilon: Real,
     pub epsilon_linf: EpsilonLinfReport,
+    /// The L-infinity epsilon found exactly, when the session asks for it (`null` otherwise).
+    pub epsilon_linf_exact: Option<EpsilonLinfReport>,
     pub force_closure: bool,
     pub mu: Real,
     pub torque_scale: Real,
@@ -53,6 +55,7 @@ impl WrenchPanel {
                 cone_edges: ws.cone_edges,
                 epsilon: ws.epsilon_l1,
                 epsilon_linf: ws.epsilon_linf.clone(),
+                epsilon_linf_exact: ws.epsilon_linf_exact.clone(),
                 force_closure: ws.force_closure,
                 mu: ws.mu,
                 torque_scale: ws.torque_scale,

@@ -151,6 +151,18 @@ impl Session {
         self.core.clear_contacts().map_err(js_error)
     }
 
+    /// Whether every analysis also finds the L-infinity epsilon exactly.
+    pub fn exact_linf(&self) -> bool {
+        self.core.exact_linf()
+    }
+
+    /// Turns the exact L-infinity epsilon on or off (the report's
+    /// `wrench_space.epsilon_linf_exact`, as `syngrasp analyze --exact-linf`); a change
+    /// analyses again.
+    pub fn set_exact_linf(&mut self, on: bool) -> Result<(), JsError> {
+        self.core.set_exact_linf(on).map_err(js_error)
+    }
+
     /// Sets friction (`mu`) and the force bounds of the best internal forces.
     pub fn set_friction(&mut self, mu: f64, fmin: f64, fmax: f64) -> Result<(), JsError> {
         self.core.set_friction(mu, fmin, fmax).map_err(js_error)

@@ -116,7 +116,15 @@ class Slots {
   }
 }
 
-export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
+/**
+ * `exactLinf()` says whether the analyses find the L-infinity epsilon exactly, and
+ * `onExactLinf(on)` asks for it (the wrench-space card's "exact" box, shown while the
+ * report only brackets it).
+ */
+export function createAnalysisPanel(
+  root,
+  { colors = () => ({}), exactLinf = () => false, onExactLinf = () => {} } = {},
+) {
   let slots = new Slots();
 
   function update(summary, state) {
@@ -219,14 +227,31 @@ export function createAnalysisPanel(root, { colors = () => ({}) } = {}) {
                   {},
                   w.epsilon_linf.value !== null
                     ? keyed('wrench.epsilon_linf', w.epsilon_linf.value)
-                    : h(
-                        'span',
-                        explainProps('epsilon_linf'),
-                        text(
-                          'wrench.epsilon_linf_range',
-                          `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}`,
+                    : (w.epsilon_linf_exact?.value ?? null) !== null
+                      ? keyed('wrench.epsilon_linf_exact', w.epsilon_linf_exact.value)
+                      : h(
+                          'span',
+                          explainProps('epsilon_linf'),
+                          text(
+                            'wrench.epsilon_linf_range',
+                            `${fmt(w.epsilon_linf.lower, 3)} … ${fmt(w.epsilon_linf.upper, 3)}`,
+                          ),
                         ),
-                      ),
+                  // Where the report brackets it: the box that asks for the exact value.
+                  w.epsilon_linf.value === null ? slots.shape(`exact-linf:${exactLinf()}`) : null,
+                  w.epsilon_linf.value === null
+                    ? h(
+                        'label',
+                        { class: 'note exact-linf', ...explainProps('epsilon_linf_exact') },
+                        h('input', {
+                          type: 'checkbox',
+                          id: 'exact-linf',
+                          checked: exactLinf(),
+                          onchange: (e) => onExactLinf(e.target.checked),
+                        }),
+                        ' exact',
+                      )
+                    : null,
                 ),
                 h('dt', explainProps('wrench_volume'), 'volume'),
                 h('dd', explainProps('wrench_volume'), keyed('wrench.volume', w.volume)),

@@ -32,6 +32,8 @@ export const EXPLAIN = {
     'ε (L1), the Ferrari–Canny quality: the radius of the largest ball around the origin inside the convex hull of the contact wrenches (sum of normal forces bounded by 1), in N (torques divided by the torque scale in mm). Larger is better; 0 without force closure.',
   epsilon_linf:
     'ε (L∞), the Ferrari–Canny quality with each normal force bounded by 1 (Minkowski sum of the contact wrench sets), in N; shown as a range when only bounds are known. Larger is better; 0 without force closure.',
+  epsilon_linf_exact:
+    'Exact ε (L∞): without it, beyond two contacts ε (L∞) is shown as a range (from ε (L1) to a support-function bound); ticked, every analysis also finds it exactly, by an expanding polytope inside the Minkowski sum of the contact wrench sets, run until it reaches the sum’s nearest facet (as syngrasp analyze --exact-linf; about doubles the analysis time at five contacts).',
   wrench_volume:
     'The volume of the L1 grasp wrench space: the 6-D volume of the convex hull of the contact wrenches, in N⁶ (torques divided by the torque scale count as N). Larger is better.',
   wrench_cones:
@@ -137,6 +139,7 @@ export function explainKeyOf(dataKey) {
     'wrench.epsilon': 'epsilon_l1',
     'wrench.epsilon_linf': 'epsilon_linf',
     'wrench.epsilon_linf_range': 'epsilon_linf',
+    'wrench.epsilon_linf_exact': 'epsilon_linf_exact',
     'wrench.cones': 'wrench_cones',
     'wrench.volume': 'wrench_volume',
     internal_forces: 'dim_E',
