@@ -255,15 +255,42 @@ fn scene_of(py: Python<'_>, scene: &Bound<'_, PyAny>) -> PyResult<Box<syngrasp::
     py.allow_threads(|| syngrasp::Scene::from_value(&v)).map(Box::new).map_err(|e| scene_error(&e))
 }
 
-/// analyze(scene) -> dict
+/// analyze(scene, keys=None) -> dict
 ///
 /// The analysis report of a scene (a dict, or JSON text, in the scene format), as
 /// `syngrasp analyze` prints it; every matrix a numpy array of shape (rows, cols).
+/// `keys` ("a,b.c" or a list) keeps only those keys, computing only what they show, as
+/// `batch` does (a key under `wrench_space.epsilon_linf_exact` or
+/// `wrench_space.epsilon_exact_cones` adds that exact epsilon).
 /// Raises SceneError naming the field for a bad scene.
 #[pyfunction]
-fn analyze(py: Python<'_>, scene: &Bound<'_, PyAny>) -> PyResult<PyObject> {
+#[pyo3(signature = (scene, keys=None))]
+fn analyze(py: Python<'_>, scene: &Bound<'_, PyAny>, keys: Option<&Bound<'_, PyAny>>) -> PyResult<PyObject> {
+    let keys = key_paths(keys)?;
     let s = scene_of(py, scene)?;
-    run(py, Ok(Job::Analyze(s)))
+    match keys {
+        None => run(py, Ok(Job::Analyze(s))),
+        Some(keys) => {
+            let job = Job::Analyze(s);
+            let out = py.allow_threads(|| sb::run_job_keeping(&job, Some(&keys))).map_err(|e| scene_error(&e))?;
+            Ok(text_to_py(py, &out.json)?.unbind())
+        }
+    }
+}
+
+/// The `keys` argument ("a,b.c", a list of keys, or None) as key paths.
+fn key_paths(keys: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<KeyPath>>> {
+    match keys {
+        None => Ok(None),
+        Some(k) if k.is_none() => Ok(None),
+        Some(k) => {
+            let text = match k.downcast::<PyString>() {
+                Ok(s) => s.to_cow()?.into_owned(),
+                Err(_) => k.try_iter()?.map(|x| x?.extract::<String>()).collect::<PyResult<Vec<_>>>()?.join(","),
+            };
+            Ok(Some(sb::parse_keys(&text).map_err(|e| scene_error(&e))?))
+        }
+    }
 }
 
 /// plan(scene, pregrasps=10, quality="gii", seed=1, offset=None, step=0.1) -> dict
@@ -402,17 +429,7 @@ fn strip_path(message: &str, path: &str) -> String {
 #[pyfunction]
 #[pyo3(signature = (items, keys=None, jobs=0, window=0))]
 fn batch(items: &Bound<'_, PyAny>, keys: Option<&Bound<'_, PyAny>>, jobs: usize, window: usize) -> PyResult<BatchIter> {
-    let keys = match keys {
-        None => None,
-        Some(k) if k.is_none() => None,
-        Some(k) => {
-            let text = match k.downcast::<PyString>() {
-                Ok(s) => s.to_cow()?.into_owned(),
-                Err(_) => k.try_iter()?.map(|x| x?.extract::<String>()).collect::<PyResult<Vec<_>>>()?.join(","),
-            };
-            Some(sb::parse_keys(&text).map_err(|e| scene_error(&e))?)
-        }
-    };
+    let keys = key_paths(keys)?;
     let pool =
         Pool::new(jobs).map_err(|e| PyValueError::new_err(format!("cannot start {jobs} worker threads: {e}")))?;
     let window = if window > 0 { window } else { sb::WINDOW_PER_THREAD * pool.threads() };

@@ -2,7 +2,8 @@
 
 The Rust engine of the `syngrasp` command-line tool, called from Python:
 
-- ``analyze(scene) -> dict``: the analysis report (the keys of ``syngrasp analyze``);
+- ``analyze(scene, keys=None) -> dict``: the analysis report (the keys of
+  ``syngrasp analyze``; ``keys`` keeps only those, computing only what they show);
 - ``plan(scene, pregrasps=10, quality="gii", seed=1, offset=None, step=0.1) -> dict``;
 - ``close(scene, step=0.1, synergy=False) -> dict``: the scene closed on its object;
 - ``batch(items, keys=None, jobs=0, window=0)``: yields one record per item, in order,

@@ -113,6 +113,21 @@ def test_batch_keys_and_unconvertible_items():
         syngrasp.batch(items, keys="")
 
 
+def test_analyze_keys_equal_the_cli_batch_keys_and_add_the_exact_epsilons():
+    scene = tips("paradigmatic", 5)
+    keys = "nq,quality.gii,G,wrench_space.epsilon_linf_exact,wrench_space.epsilon_l1"
+    got = syngrasp.analyze(scene, keys=keys)
+    want = json.loads(cli("batch", "--keys", keys, stdin=json.dumps(scene) + "\n"))["report"]
+    assert plain(got) == want
+    assert isinstance(got["G"], np.ndarray) and got["G"].shape == (6, 15)
+    exact = got["wrench_space"]["epsilon_linf_exact"]
+    assert exact["method"] == "SupportSearch" and exact["value"] > got["wrench_space"]["epsilon_l1"]
+    assert syngrasp.analyze(scene, keys=["nq"]) == {"nq": 20}
+    assert plain(syngrasp.analyze(scene, keys=None)) == plain(syngrasp.analyze(scene))
+    with pytest.raises(syngrasp.SceneError):
+        syngrasp.analyze(scene, keys="")
+
+
 def test_batch_reads_a_generator_lazily():
     pulled = []
 
