@@ -385,3 +385,85 @@ fn the_reports_exact_linf_epsilon_is_the_minkowski_hulls_and_lies_in_its_bracket
     }
     assert!(compared >= 8, "force-closure reference cases of 3 contacts: {compared}");
 }
+
+/// A scene of point fingers (one zero-length DH link each, at `tips`) touching an object
+/// at `center` with explicit inward `normals`.
+fn point_contacts_scene(tips: &[[f64; 3]], normals: &[[f64; 3]], center: [f64; 3], mu: f64) -> syngrasp::Scene {
+    let fingers: Vec<serde_json::Value> = tips
+        .iter()
+        .map(|p| {
+            serde_json::json!({"dh": [[0, 0, 0, 0]],
+                "base": [[1, 0, 0, p[0]], [0, 1, 0, p[1]], [0, 0, 1, p[2]], [0, 0, 0, 1]]})
+        })
+        .collect();
+    let contacts: Vec<serde_json::Value> =
+        (0..tips.len()).map(|f| serde_json::json!({"finger": f, "tip": true})).collect();
+    syngrasp::Scene::from_value(&serde_json::json!({
+        "version": 1, "hand": {"name": "points", "fingers": fingers}, "contacts": contacts,
+        "object": {"center": center, "normals": normals}, "friction": {"mu": mu}}))
+    .unwrap()
+}
+
+/// Where the hull needs a joggle (nearly coplanar wrenches), the volume is given only when
+/// the joggle's bound on its error is small against it: the bound covers the error on a
+/// well-conditioned wrench space (against Qhull's volume of the unjoggled wrenches,
+/// 2.0863128480178212, which 40-digit arithmetic confirms), and a wrench space thinner than
+/// the joggle (whose joggled volume was 7 times Qhull's 1.04e-9) has none, with a warning.
+#[test]
+fn a_joggled_hulls_volume_comes_with_its_bound_or_not_at_all() {
+    let analyse = |scene: &syngrasp::Scene| {
+        let r = syngrasp::analyze(scene).unwrap();
+        let w = r.warnings.of("wrench_space").to_vec();
+        (r.wrench_space.unwrap(), w)
+    };
+    // Four contacts on a circle, nearly coplanar (1e-9 mm out of the plane).
+    let (s, c) = (17.320508075688767, 2.4492935982947065e-15);
+    let well = point_contacts_scene(
+        &[
+            [20.0, 0.0, -1.220016036283787e-09],
+            [-20.0, c, 1.8959087314303692e-09],
+            [-10.0, -s, -1.9299265540737478e-09],
+            [10.0, -s, -5.062002693110623e-10],
+        ],
+        &[
+            [-1.0, 0.0, 6.100080181418934e-11],
+            [1.0, -1.2246467991473532e-16, -9.479543657151846e-11],
+            [0.5000000000000004, 0.8660254037844384, 9.649632770368739e-11],
+            [-0.5000000000000001, 0.8660254037844386, 2.5310013465553116e-11],
+        ],
+        [0.0, 0.0, 0.0],
+        1.0,
+    );
+    let (ws, warnings) = analyse(&well);
+    assert!(warnings.iter().any(|w| w.contains("joggled")), "{warnings:?}");
+    let stated = warnings
+        .iter()
+        .find_map(|w| w.strip_prefix("volume_l1 is the joggled hull's, within "))
+        .and_then(|w| w.split(' ').next())
+        .and_then(|x| x.parse::<f64>().ok())
+        .expect("the volume's relative bound");
+    let qhull = 2.0863128480178212;
+    assert!(stated < 1e-2, "{stated}");
+    assert!((ws.volume_l1 - qhull).abs() <= stated * qhull, "{} against {qhull} within {stated}", ws.volume_l1);
+    // Three contacts, two of them 1e-6 mm apart with opposite normals: a thin wrench space.
+    let thin = point_contacts_scene(
+        &[
+            [0.0, 98.71785780445819, -43.39861520686776],
+            [0.0, 64.4647329894029, -2.1814738694622613],
+            [0.0, 64.46473673251126, -2.181474524549945],
+        ],
+        &[
+            [0.0, -0.639143227484247, 0.7690877289107012],
+            [0.0, 0.6391432804402286, -0.7690876849021205],
+            [0.0, 0.6391431745282542, -0.7690877729192849],
+        ],
+        [0.0, 75.88244250879079, -15.920521200293322],
+        0.5,
+    );
+    let (ws, warnings) = analyse(&thin);
+    assert!(ws.volume_l1.is_nan(), "{}", ws.volume_l1);
+    assert!(warnings.iter().any(|w| w.starts_with("volume_l1 not resolved")), "{warnings:?}");
+    assert!(syngrasp::analyze(&thin).unwrap().to_json().contains("\"volume_l1\":null"));
+    // Force closure and the L1 epsilon come from the search, unjoggled (Qhull: 8.606948390e-9).
+    assert!(ws.force_closure && (ws.epsilon_l1 - 8.60694839011078e-09).abs() <= 1e-6 * ws.epsilon_l1);
+}

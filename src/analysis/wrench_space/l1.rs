@@ -31,6 +31,10 @@ pub fn epsilon_l1(
     Ok((fc, if fc { l1.depth } else { 0.0 }, rho))
 }
 
+/// A joggled hull's volume is given when the joggle's bound on its error
+/// ([`crate::geometry::hull::HullSummary::volume_uncertainty`]) is at most this fraction of it.
+const VOLUME_RESOLVED_RTOL: Real = 1e-2;
+
 pub(super) fn wrench_scale(w: &[[Real; 6]]) -> Real {
     w.iter().flat_map(|x| x.iter()).fold(0.0, |a: Real, &b| a.max(b.abs())).max(Real::MIN_POSITIVE)
 }
@@ -60,6 +64,21 @@ pub(super) fn epsilon_of_points(
     if hull.affine_dim < WRENCH_DIM {
         return Ok(HullEpsilon { affine_dim: hull.affine_dim, depth: 0.0, volume: 0.0, normals: vec![] });
     }
+    let mut volume = hull.volume;
+    if want_volume && hull.volume_uncertainty > VOLUME_RESOLVED_RTOL * hull.volume {
+        // A wrench space thinner than the joggle: its joggled volume is mostly the joggle's
+        // (6x and 4e8x the exact one in the cases that showed it).
+        warnings.push(format!(
+            "volume_l1 not resolved: the wrench space is thinner than the joggle (volume {:.1e}, uncertainty {:.1e})",
+            hull.volume, hull.volume_uncertainty
+        ));
+        volume = Real::NAN;
+    } else if hull.volume_uncertainty > 0.0 {
+        warnings.push(format!(
+            "volume_l1 is the joggled hull's, within {:.1e} (relative) of the exact one",
+            hull.volume_uncertainty / hull.volume
+        ));
+    }
     let depth = hull.offsets.iter().copied().fold(Real::INFINITY, Real::min);
-    Ok(HullEpsilon { affine_dim: WRENCH_DIM, depth, volume: hull.volume, normals: hull.planes::<WRENCH_DIM>() })
+    Ok(HullEpsilon { affine_dim: WRENCH_DIM, depth, volume, normals: hull.planes::<WRENCH_DIM>() })
 }

@@ -60,6 +60,11 @@ pub struct HullSummary {
     pub volume: Real,
     /// Relative size of the random perturbation applied to the input (0 = none).
     pub joggle: Real,
+    /// How far the joggle may have moved `volume` from the unjoggled points' hull: every
+    /// point moved by at most `r = sqrt(dim) * joggle * scale` (`scale` the largest
+    /// coordinate), which changes the volume by at most `r` times the boundary's
+    /// `(dim-1)`-volume, to first order (Steiner's formula). 0 without a joggle or a volume.
+    pub volume_uncertainty: Real,
 }
 
 impl HullSummary {
@@ -111,6 +116,12 @@ pub fn hull_summary<const N: usize>(
         .collect();
     let (built, _, joggle) = construct(&rows, N, tol_rel, seed)?;
     let volume = if with_volume { volume_of::<N>(&built) } else { 0.0 };
+    let volume_uncertainty = if with_volume && joggle > 0.0 {
+        let scale = rows.iter().flat_map(|p| p[..N].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
+        (N as Real).sqrt() * joggle * scale * boundary_volume::<N>(&built)
+    } else {
+        0.0
+    };
     Ok(HullSummary {
         dim: N,
         affine_dim: built.affine_dim,
@@ -119,6 +130,7 @@ pub fn hull_summary<const N: usize>(
         vertices: built.verts,
         volume,
         joggle,
+        volume_uncertainty,
     })
 }
 
@@ -167,6 +179,15 @@ fn volume_of<const D: usize>(b: &quickhull::Built) -> Real {
     let total: Real =
         b.size.iter().zip(&b.normal).zip(&b.offset).map(|((s, n), off)| s * (off - dot(&n[..D], c))).sum();
     total / fact
+}
+
+/// The `(D-1)`-volume of a built hull's boundary (each facet's size over `(D-1)!`).
+fn boundary_volume<const D: usize>(b: &quickhull::Built) -> Real {
+    if b.affine_dim < D {
+        return 0.0;
+    }
+    let fact: Real = (1..D).map(|i| i as Real).product();
+    b.size.iter().sum::<Real>() / fact
 }
 
 /// `|det m|` (`m` destroyed) by Gaussian elimination with partial pivoting, the rows
