@@ -467,3 +467,33 @@ fn a_joggled_hulls_volume_comes_with_its_bound_or_not_at_all() {
     // Force closure and the L1 epsilon come from the search, unjoggled (Qhull: 8.606948390e-9).
     assert!(ws.force_closure && (ws.epsilon_l1 - 8.60694839011078e-09).abs() <= 1e-6 * ws.epsilon_l1);
 }
+
+/// Six contacts on a planar hexagon (given to 8 digits), pushing towards its centre: the
+/// L-infinity search's inner polytope grew by thousands of facets a support query and
+/// exhausted the memory (gigabytes, then an abort) long before its 20,000 queries ran out.
+/// The facet budget stops it with a bracket, as the query budget does, and says so.
+#[test]
+fn the_exact_linf_search_on_a_degenerate_sum_stops_at_its_facet_budget_with_a_bracket() {
+    let (s, c) = (17.32050808, 0.8660254);
+    let scene = point_contacts_scene(
+        &[[20.0, 0.0, 0.0], [10.0, s, 0.0], [-10.0, s, 0.0], [-20.0, 0.0, 0.0], [-10.0, -s, 0.0], [10.0, -s, 0.0]],
+        &[[-1.0, 0.0, 0.0], [-0.5, -c, 0.0], [0.5, -c, 0.0], [1.0, 0.0, 0.0], [0.5, c, 0.0], [-0.5, c, 0.0]],
+        [0.0, 0.0, 0.0],
+        1.0,
+    );
+    let opts = syngrasp::analysis::Options { wrench_space_linf_exact: true, ..Default::default() };
+    let r = syngrasp::report::analyze_with(&scene, &opts).unwrap();
+    let w = r.wrench_space.as_ref().unwrap();
+    let exact = w.epsilon_linf_exact.as_ref().unwrap();
+    assert!(exact.value.is_none(), "{exact:?}");
+    assert!(w.epsilon_linf.lower <= exact.lower && exact.lower <= exact.upper && exact.upper <= w.epsilon_linf.upper);
+    assert!(exact.upper - exact.lower <= 1e-6 * exact.upper, "a tight bracket all the same: {exact:?}");
+    let budget = syngrasp::analysis::epsilon_search::EpsilonOptions::default().max_facets;
+    let stopped = r.warnings.of("wrench_space").iter().find(|m| m.starts_with("the L-infinity search stopped"));
+    let facets: usize = stopped
+        .and_then(|m| m.split(" and ").nth(1))
+        .and_then(|m| m.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .expect("the warning gives the facets");
+    assert!(facets <= budget, "{facets} live facets within the budget of {budget} created");
+}

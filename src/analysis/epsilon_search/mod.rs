@@ -83,6 +83,12 @@ pub struct EpsilonOptions {
     /// Support queries at most; a search that reaches it returns `converged: false` with
     /// the bounds reached.
     pub max_iterations: usize,
+    /// Facets the inner polytope may create (about 150 bytes each), stopping as
+    /// `max_iterations` does: on nearly degenerate sums (six coplanar contacts on a
+    /// hexagon) the polytope grows by thousands of facets a query and would exhaust the
+    /// memory (gigabytes) long before the queries run out. The searches of ordinary grasps
+    /// create a few thousand.
+    pub max_facets: usize,
 }
 
 impl Default for EpsilonOptions {
@@ -93,6 +99,7 @@ impl Default for EpsilonOptions {
             exact_cone_rtol: 1e-6,
             exact_cone_samples: 8,
             max_iterations: 20_000,
+            max_facets: 400_000,
         }
     }
 }
@@ -121,6 +128,9 @@ impl EpsilonOptions {
         if self.max_iterations == 0 {
             return Err(Error::field("max_iterations", "must be positive"));
         }
+        if self.max_facets == 0 {
+            return Err(Error::field("max_facets", "must be positive"));
+        }
         Ok(())
     }
 }
@@ -144,7 +154,7 @@ pub struct EpsilonResult {
     pub direction: Wrench,
     /// `h(direction)`.
     pub direction_support: Real,
-    /// The stop criterion was met (false only when `max_iterations` ran out).
+    /// The stop criterion was met (false only when `max_iterations` or `max_facets` ran out).
     pub converged: bool,
     /// Affine dimension of the sample points (6 unless the set is flat).
     pub affine_dim: usize,

@@ -319,7 +319,7 @@ fn search_in(
             continue;
         }
         let u = poly.normal[f];
-        if iterations >= opts.max_iterations {
+        if iterations >= opts.max_iterations || poly.offset.len() > opts.max_facets {
             let fc = d > fc_tol;
             if !fc {
                 return Ok(not_closure(D, best_upper.1, best_upper.0, iterations, poly.pts.len(), poly.live, false));

@@ -40,8 +40,8 @@ pub(super) fn exact_cone_search(
     let r = epsilon_search::epsilon_l1_exact_cones(&cones, &search_options(opts))?;
     if !r.converged {
         warnings.push(format!(
-            "the exact-cone search stopped after {} support queries: its epsilon is bracketed",
-            r.iterations
+            "the exact-cone search stopped after {} support queries and {} facets: its epsilon is bracketed",
+            r.iterations, r.facets
         ));
     }
     Ok(ExactConeEpsilon {

@@ -88,8 +88,8 @@ pub(super) fn linf_epsilon(
         let r = epsilon_search::epsilon_linf(w, k, &search_options(opts))?;
         if !r.converged {
             warnings.push(format!(
-                "the L-infinity search stopped after {} support queries: epsilon_linf is bracketed",
-                r.iterations
+                "the L-infinity search stopped after {} support queries and {} facets: epsilon_linf is bracketed",
+                r.iterations, r.facets
             ));
             return Ok(LinfEpsilon {
                 value: None,
