@@ -217,7 +217,15 @@ fn a_description_nested_to_the_limit_imports() {
     let text = mjcf_at_the_nesting_limit();
     assert_eq!(crate::robot::first_element_deeper_than(&text, crate::limits::MAX_XML_DEPTH), None);
     assert!(crate::robot::first_element_deeper_than(&text, crate::limits::MAX_XML_DEPTH - 1).is_some());
-    let h = import(Format::Mjcf, &text, &ImportOptions::default()).unwrap();
+    // On a thread with the stack the engine asks for untrusted input (an unoptimised
+    // build needs about 4 MiB here, more than a test thread's 2 MiB).
+    let h = std::thread::Builder::new()
+        .stack_size(crate::limits::STACK_BYTES)
+        .spawn(move || import(Format::Mjcf, &text, &ImportOptions::default()))
+        .unwrap()
+        .join()
+        .unwrap()
+        .unwrap();
     assert_eq!(h.model.joint_names, vec!["j"]);
     // 254 bodies 1 mm apart, then the finger's 10 mm.
     assert!(close(&link_pos(&h, &[0.0], "f"), &Vec3::new(0.0, 0.0, 264.0)), "{}", link_pos(&h, &[0.0], "f"));
