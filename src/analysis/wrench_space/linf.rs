@@ -25,8 +25,8 @@ fn minkowski_points(nc: usize, k: usize, opts: &WrenchOptions) -> Option<usize> 
 /// `opts.method`: from the hull of the Minkowski sum when it has at most
 /// `opts.linf_max_points` points, else by the expanding polytope on the sum's support
 /// function, which ends at the sum's nearest facet (bracketed, with a warning, only if it
-/// runs out of support queries). `force_closure` and `eps1` are the L1 set's, which decide
-/// the grasp's force closure for both sets.
+/// runs out of support queries or of facets, `EpsilonOptions::max_facets`). `force_closure`
+/// and `eps1` are the L1 set's, which decide the grasp's force closure for both sets.
 pub fn exact_linf_epsilon_of_grasp(
     g: &crate::grasp::Grasp,
     mu: Real,
