@@ -468,6 +468,37 @@ fn a_joggled_hulls_volume_comes_with_its_bound_or_not_at_all() {
     assert!(ws.force_closure && (ws.epsilon_l1 - 8.60694839011078e-09).abs() <= 1e-6 * ws.epsilon_l1);
 }
 
+/// An unjoggled hull drops points up to its coplanarity tolerance above a facet, which
+/// bounds its volume's error too: on a wrench space as thin as `mu = 1e-6` makes it the
+/// volume was 5.7e-4 off Qhull's (4.5200649352e-27, confirmed with the smallest facet
+/// offsets recomputed in exact arithmetic) without a word; now it states a bound that
+/// covers that. A regular grasp's bound (~4e-9) is not stated.
+#[test]
+fn a_thin_unjoggled_hulls_volume_states_its_bound() {
+    let thin = point_contacts_scene(
+        &[[-69.375, 58.974, -12.063], [-76.407, 51.416, -14.518], [2.197, 82.561, -22.727]],
+        &[[0.952, 0.236, -0.194], [0.91, 0.411, -0.061], [-0.933, -0.34, 0.117]],
+        [-47.862, 64.317, -16.436],
+        1e-6,
+    );
+    let r = syngrasp::analyze(&thin).unwrap();
+    let warnings = r.warnings.of("wrench_space").to_vec();
+    assert!(!warnings.iter().any(|w| w.contains("joggled")), "{warnings:?}");
+    let stated = warnings
+        .iter()
+        .find_map(|w| w.strip_prefix("volume_l1 is within "))
+        .and_then(|w| w.split(' ').next())
+        .and_then(|x| x.parse::<f64>().ok())
+        .expect("the volume's relative bound");
+    let qhull = 4.5200649352225506e-27;
+    let volume = r.wrench_space.unwrap().volume_l1;
+    assert!(stated < 1e-2, "{stated}");
+    assert!((volume - qhull).abs() <= stated * qhull, "{volume} against {qhull} within {stated}");
+    let regular = syngrasp::analyze(&syngrasp::bench::reference_scene().unwrap()).unwrap();
+    assert!(regular.warnings.of("wrench_space").iter().all(|w| !w.starts_with("volume_l1")));
+    assert!(regular.wrench_space.unwrap().volume_l1 > 0.0);
+}
+
 /// Six contacts on a planar hexagon (given to 8 digits), pushing towards its centre: the
 /// L-infinity search's inner polytope grew by thousands of facets a support query and
 /// exhausted the memory (gigabytes, then an abort) long before its 20,000 queries ran out.

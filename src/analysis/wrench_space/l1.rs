@@ -31,9 +31,15 @@ pub fn epsilon_l1(
     Ok((fc, if fc { l1.depth } else { 0.0 }, rho))
 }
 
-/// A joggled hull's volume is given when the joggle's bound on its error
-/// ([`crate::geometry::hull::HullSummary::volume_uncertainty`]) is at most this fraction of it.
+/// The volume is given when the bound on its error from the hull's coplanarity tolerance
+/// and joggle ([`crate::geometry::hull::HullSummary::volume_uncertainty`]) is at most this
+/// fraction of it.
 const VOLUME_RESOLVED_RTOL: Real = 1e-2;
+
+/// An unjoggled hull's volume whose bound is above this fraction of it comes with a
+/// warning stating the bound (the tolerance alone bounds regular grasps' volumes to
+/// ~4e-9; a joggled volume always states its bound).
+const VOLUME_STATED_RTOL: Real = 1e-6;
 
 pub(super) fn wrench_scale(w: &[[Real; 6]]) -> Real {
     w.iter().flat_map(|x| x.iter()).fold(0.0, |a: Real, &b| a.max(b.abs())).max(Real::MIN_POSITIVE)
@@ -66,16 +72,23 @@ pub(super) fn epsilon_of_points(
     }
     let mut volume = hull.volume;
     if want_volume && hull.volume_uncertainty > VOLUME_RESOLVED_RTOL * hull.volume {
-        // A wrench space thinner than the joggle: its joggled volume is mostly the joggle's
-        // (6x and 4e8x the exact one in the cases that showed it).
+        // A wrench space thinner than the joggle or the coplanarity tolerance: its volume
+        // is mostly theirs (6x and 4e8x the exact one in the joggled cases that showed it).
         warnings.push(format!(
-            "volume_l1 not resolved: the wrench space is thinner than the joggle (volume {:.1e}, uncertainty {:.1e})",
-            hull.volume, hull.volume_uncertainty
+            "volume_l1 not resolved: the wrench space is thinner than the hull's {} (volume {:.1e}, uncertainty {:.1e})",
+            if hull.joggle > 0.0 { "joggle" } else { "coplanarity tolerance" },
+            hull.volume,
+            hull.volume_uncertainty
         ));
         volume = Real::NAN;
-    } else if hull.volume_uncertainty > 0.0 {
+    } else if want_volume && hull.joggle > 0.0 {
         warnings.push(format!(
             "volume_l1 is the joggled hull's, within {:.1e} (relative) of the exact one",
+            hull.volume_uncertainty / hull.volume
+        ));
+    } else if want_volume && hull.volume_uncertainty > VOLUME_STATED_RTOL * hull.volume {
+        warnings.push(format!(
+            "volume_l1 is within {:.1e} (relative) of the exact one: the wrench space is thin against the hull's coplanarity tolerance",
             hull.volume_uncertainty / hull.volume
         ));
     }

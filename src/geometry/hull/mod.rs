@@ -60,10 +60,11 @@ pub struct HullSummary {
     pub volume: Real,
     /// Relative size of the random perturbation applied to the input (0 = none).
     pub joggle: Real,
-    /// How far the joggle may have moved `volume` from the unjoggled points' hull: every
-    /// point moved by at most `r = sqrt(dim) * joggle * scale` (`scale` the largest
-    /// coordinate), which changes the volume by at most `r` times the boundary's
-    /// `(dim-1)`-volume, to first order (Steiner's formula). 0 without a joggle or a volume.
+    /// How far `volume` may be from the exact hull's of the input points, to first order
+    /// (Steiner's formula: moving the boundary out by `r` adds at most `r` times its
+    /// `(dim-1)`-volume): `r` is the coplanarity tolerance `tol` (a point up to `tol` above
+    /// a facet counts as on it) plus, after a joggle, `sqrt(dim) * joggle * scale`, the most
+    /// any point moved (`scale` the largest coordinate). 0 without a volume or when flat.
     pub volume_uncertainty: Real,
 }
 
@@ -116,9 +117,9 @@ pub fn hull_summary<const N: usize>(
         .collect();
     let (built, _, joggle) = construct(&rows, N, tol_rel, seed)?;
     let volume = if with_volume { volume_of::<N>(&built) } else { 0.0 };
-    let volume_uncertainty = if with_volume && joggle > 0.0 {
+    let volume_uncertainty = if with_volume && built.affine_dim == N {
         let scale = rows.iter().flat_map(|p| p[..N].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
-        (N as Real).sqrt() * joggle * scale * boundary_volume::<N>(&built)
+        (absolute_tol(tol_rel, scale) + (N as Real).sqrt() * joggle * scale) * boundary_volume::<N>(&built)
     } else {
         0.0
     };
@@ -142,8 +143,8 @@ fn construct(
     seed: u64,
 ) -> Result<(quickhull::Built, Vec<Pt>, Real), HullError> {
     let scale = rows.iter().flat_map(|p| p[..dim].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
+    let tol = absolute_tol(tol_rel, scale);
     let scale = if scale > 0.0 { scale } else { 1.0 };
-    let tol = tol_rel.max(1e-14) * scale;
     let mut built = quickhull::build(rows, dim, tol);
     if built.is_ok() {
         return built.map(|b| (b, rows.to_vec(), 0.0));
@@ -165,6 +166,12 @@ fn construct(
         built = quickhull::build(&pts, dim, tol);
     }
     built.map(|b| (b, pts, joggle))
+}
+
+/// The absolute coplanarity tolerance of points whose largest coordinate is `scale`: a
+/// point at most this far above a facet's plane counts as on it.
+fn absolute_tol(tol_rel: Real, scale: Real) -> Real {
+    tol_rel.max(1e-14) * if scale > 0.0 { scale } else { 1.0 }
 }
 
 /// The volume of a built hull in dimension `D`: the sum over facets of the simplices
