@@ -66,8 +66,8 @@ pub fn pack_ids(bits: u32, parts: &[&[u32]]) -> u64 {
 }
 
 /// [`pack_ids`] of `ids` without the one at `skip`: the key of the ridge of a facet
-/// opposite one of its vertices (the hull's linking, done for every new facet's ridges).
-#[inline]
+/// opposite one of its vertices (the reference [`pack_ids_but_each`] is tested against).
+#[cfg(test)]
 pub fn pack_ids_but(bits: u32, ids: &[u32], skip: usize) -> u64 {
     let mut key = 0u64;
     for (j, &w) in ids.iter().enumerate() {
@@ -76,6 +76,36 @@ pub fn pack_ids_but(bits: u32, ids: &[u32], skip: usize) -> u64 {
         }
     }
     key
+}
+
+/// [`pack_ids_but`] of `ids` for every `skip` at once (`keys[k]` without `ids[k]`), from
+/// running prefixes and suffixes: linear in `ids.len()` instead of quadratic.
+#[inline]
+pub fn pack_ids_but_each(bits: u32, ids: &[u32], keys: &mut [u64]) {
+    let m = ids.len();
+    if m == 0 {
+        return;
+    }
+    // Suffixes first, stored in `keys`: keys[k] = pack(ids[k + 1..]).
+    let mut suffix = 0u64;
+    let mut shift = 0u32;
+    for k in (0..m).rev() {
+        keys[k] = suffix;
+        if k > 0 {
+            suffix |= (ids[k] as u64) << shift;
+            shift += bits;
+        }
+    }
+    // Then each prefix pack(ids[..k]) above its suffix's m - 1 - k ids (no shift when the
+    // suffix is empty; the prefix is empty for k = 0).
+    let mut prefix = 0u64;
+    for k in 0..m {
+        if k > 0 {
+            let low = bits * (m - 1 - k) as u32;
+            keys[k] |= if low == 0 { prefix } else { prefix << low };
+        }
+        prefix = (prefix << bits) | ids[k] as u64;
+    }
 }
 
 #[derive(Clone, Copy, Default)]
@@ -182,6 +212,18 @@ mod tests {
             assert_eq!(pack_ids_but(16, &ids, skip), pack_ids(16, &[&rest]), "skip {skip}");
         }
         assert_ne!(pack_ids_but(16, &ids, 0), pack_ids_but(16, &ids, 1));
+    }
+
+    #[test]
+    fn every_key_without_one_id_at_once_is_each_key_alone() {
+        for ids in [&[7u32][..], &[3, 9], &[3, 17, 40, 41, 1000], &[1, 2, 3, 4, 5, 6, 7]] {
+            let bits = packed_bits(ids.len() - 1, 1 << 9).unwrap();
+            let mut keys = [0u64; 8];
+            pack_ids_but_each(bits, ids, &mut keys[..ids.len()]);
+            for (skip, &key) in keys[..ids.len()].iter().enumerate() {
+                assert_eq!(key, pack_ids_but(bits, ids, skip), "{ids:?} without {skip}");
+            }
+        }
     }
 
     #[test]

@@ -10,7 +10,7 @@
 use super::facet::{hyperplane, Pt, NONE};
 use super::{dot, HullError, MAX_HULL_DIM};
 use crate::geometry::kept::{with_kept, KeptSlot};
-use crate::geometry::ridges::{pack_ids_but, packed_bits, RidgeKey, RidgeTable, NO_VERTEX};
+use crate::geometry::ridges::{pack_ids_but_each, packed_bits, RidgeKey, RidgeTable, NO_VERTEX};
 use crate::math::Real;
 
 const M: usize = MAX_HULL_DIM;
@@ -385,12 +385,15 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         }
         // Link the new facets among themselves through their ridges containing p.
         match bits {
-            Some(bits) => link_cone::<D, u64>(fs, new_ids, p as u32, packed, |rest, k| pack_ids_but(bits, rest, k))?,
-            None => link_cone::<D, [u32; M - 2]>(fs, new_ids, p as u32, ridges, |rest, k| {
-                let mut key = [NO_VERTEX; M - 2];
-                key[..k].copy_from_slice(&rest[..k]);
-                key[k..rest.len() - 1].copy_from_slice(&rest[k + 1..]);
-                key
+            Some(bits) => link_cone::<D, u64>(fs, new_ids, p as u32, packed, |rest, keys| {
+                pack_ids_but_each(bits, rest, &mut keys[..rest.len()])
+            })?,
+            None => link_cone::<D, [u32; M - 2]>(fs, new_ids, p as u32, ridges, |rest, keys| {
+                for (k, key) in keys[..rest.len()].iter_mut().enumerate() {
+                    *key = [NO_VERTEX; M - 2];
+                    key[..k].copy_from_slice(&rest[..k]);
+                    key[k..rest.len() - 1].copy_from_slice(&rest[k + 1..]);
+                }
             })?,
         }
         if new_ids.iter().any(|&a| fs.f[a].nbr[..D].contains(&NONE)) {
@@ -453,27 +456,28 @@ struct Wedge {
     apex: u32,
 }
 
-/// Links the new facets `new_ids` (the cone from apex `p`) among themselves: the key of a
-/// facet's ridge opposite vertex `v != p` is made by `key_of(rest, k)` from the facet's
-/// vertices without `p` (`rest`, in increasing order, as the facet's) and without the
-/// `k`-th of them (`v`); each key occurs twice.
+/// Links the new facets `new_ids` (the cone from apex `p`) among themselves: the keys of a
+/// facet's ridges opposite its vertices `v != p` are made by `keys_of(rest, keys)` from
+/// the facet's vertices without `p` (`rest`, in increasing order, as the facet's), `keys[k]`
+/// the ridge without the `k`-th of them; each key occurs twice.
 fn link_cone<const D: usize, Key: RidgeKey>(
     fs: &mut Arena,
     new_ids: &[usize],
     p: u32,
     ridges: &mut RidgeTable<Key>,
-    key_of: impl Fn(&[u32], usize) -> Key,
+    keys_of: impl Fn(&[u32], &mut [Key; M]),
 ) -> Result<(), HullError> {
     ridges.begin(new_ids.len() * (D - 1));
+    let mut keys = [Key::default(); M];
     for &a in new_ids {
         let verts = fs.f[a].verts;
         let at_p = verts[..D].iter().position(|&w| w == p).ok_or(HullError::Degenerate { why: "apex" })?;
         let mut rest = [0u32; M];
         rest[..at_p].copy_from_slice(&verts[..at_p]);
         rest[at_p..D - 1].copy_from_slice(&verts[at_p + 1..D]);
-        for k in 0..D - 1 {
+        keys_of(&rest[..D - 1], &mut keys);
+        for (k, &key) in keys[..D - 1].iter().enumerate() {
             let j = if k < at_p { k } else { k + 1 };
-            let key = key_of(&rest[..D - 1], k);
             let met =
                 ridges.meet(key, a as u32, j as u8).map_err(|_| HullError::Degenerate { why: "unmatched ridge" })?;
             if let Some((b, sb)) = met {
