@@ -52,8 +52,8 @@ pub fn packed_bits(len: usize, ids: usize) -> Option<u32> {
 }
 
 /// The key of the vertex ids `parts` (one after the other) packed `bits` to an id (see
-/// [`packed_bits`]).
-#[inline]
+/// [`packed_bits`]): the reference the keys of [`pack_ids_but_each`] are tested against.
+#[cfg(test)]
 pub fn pack_ids(bits: u32, parts: &[&[u32]]) -> u64 {
     // Plain loops: a chained iterator over the parts compiled to several times the work.
     let mut key = 0u64;

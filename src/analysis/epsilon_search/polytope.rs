@@ -5,7 +5,7 @@ use super::support::SupportFunction;
 use super::{add_to, dot, sub, EpsilonOptions, EpsilonResult, Wrench, D};
 use crate::error::{Error, Result};
 use crate::geometry::kept::{with_kept, KeptSlot};
-use crate::geometry::ridges::{pack_ids, packed_bits, RidgeKey, RidgeTable};
+use crate::geometry::ridges::{pack_ids_but_each, packed_bits, RidgeKey, RidgeTable};
 use crate::math::Real;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -424,8 +424,13 @@ fn search_in(
         }
         // Link the new facets through their ridges containing p.
         match packed_bits(D - 2, poly.pts.len()) {
-            Some(bits) => link_cone(poly, new_ids, packed, |ids| pack_ids(bits, &[ids])),
-            None => link_cone(poly, new_ids, ridges, |ids| *ids),
+            Some(bits) => link_cone(poly, new_ids, packed, |rest, keys| pack_ids_but_each(bits, rest, keys)),
+            None => link_cone(poly, new_ids, ridges, |rest, keys| {
+                for (k, key) in keys.iter_mut().enumerate() {
+                    key[..k].copy_from_slice(&rest[..k]);
+                    key[k..].copy_from_slice(&rest[k + 1..]);
+                }
+            }),
         }
         if new_ids.iter().any(|&id| poly.nbr[id].contains(&NONE)) {
             return Err(numerical("unmatched ridge"));
@@ -439,23 +444,22 @@ fn search_in(
 }
 
 /// Links the new facets `new_ids` (the cone from the newest vertex, the last of each
-/// facet's) among themselves: the key of the ridge opposite vertex `k < D - 1` is made by
-/// `key_of` from the other four vertex ids; each key occurs twice (or in pairs, where the
-/// horizon touches itself).
+/// facet's) among themselves: the keys of the ridges opposite vertices `k < D - 1` are made
+/// by `keys_of(rest, keys)` from the other vertex ids (`rest`, the first `D - 1`), `keys[k]`
+/// without the `k`-th; each key occurs twice (or in pairs, where the horizon touches
+/// itself).
 fn link_cone<Key: RidgeKey>(
     poly: &mut Polytope,
     new_ids: &[usize],
     ridges: &mut RidgeTable<Key>,
-    key_of: impl Fn(&[u32; D - 2]) -> Key,
+    keys_of: impl Fn(&[u32], &mut [Key; D - 1]),
 ) {
     ridges.begin(new_ids.len() * (D - 1));
+    let mut keys = [Key::default(); D - 1];
     for &id in new_ids {
-        let vs = poly.verts[id];
-        for k in 0..D - 1 {
-            let mut ids = [0u32; D - 2];
-            ids[..k].copy_from_slice(&vs[..k]);
-            ids[k..].copy_from_slice(&vs[k + 1..D - 1]);
-            if let Some((other, slot)) = ridges.meet_in_pairs(key_of(&ids), id as u32, k as u8) {
+        keys_of(&poly.verts[id][..D - 1], &mut keys);
+        for (k, &key) in keys.iter().enumerate() {
+            if let Some((other, slot)) = ridges.meet_in_pairs(key, id as u32, k as u8) {
                 poly.nbr[id][k] = other;
                 poly.nbr[other as usize][slot as usize] = id as u32;
             }
