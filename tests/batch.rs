@@ -181,3 +181,65 @@ fn plan_and_close_jobs_equal_the_library_calls() {
     }
     assert_ne!(out[1]["scene"], out[2]["scene"], "the step reaches the closing");
 }
+
+/// Runs `syngrasp ARGS` on `input` and returns (exit code, stderr).
+fn run_failing(args: &[&str], input: &[u8]) -> (i32, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_syngrasp"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The tool may stop reading early (that is the point): a broken pipe is expected.
+    let _ = child.stdin.take().unwrap().write_all(input);
+    let out = child.wait_with_output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Settings that would exhaust the memory or the stack, and an output that would overwrite
+/// its own input, are refused with a message naming them, before any work.
+#[test]
+fn settings_beyond_the_limits_and_an_output_over_the_input_are_refused() {
+    let line = format!("{}\n", tips("three_fingered", 3, None));
+    for (args, says) in [
+        (vec!["batch", "--window", "18446744073709551615"], "--window: must be from 1 to"),
+        (vec!["batch", "--window", "1000000000"], "--window: must be from 1 to"),
+        (vec!["batch", "--jobs", "100000"], "--jobs: must be from 1 to"),
+        (vec!["bench", "--reps", "18446744073709551615"], "--reps N (a whole number from 1 to"),
+    ] {
+        let (code, err) = run_failing(&args, line.as_bytes());
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    // A key path deeper than any report (its records would be nested beyond what the
+    // resume reads back, and dropping them recursed off the stack).
+    let deep = vec!["a"; 100].join(".");
+    let (code, err) = run_failing(&["batch", "--keys", &deep], line.as_bytes());
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("segments, at most 16 allowed"), "{err}");
+    // --out and --resume naming the input file.
+    let dir = std::env::temp_dir().join(format!("syngrasp-batch-same-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join("in.jsonl");
+    std::fs::write(&input, &line).unwrap();
+    let path = input.to_str().unwrap();
+    let alias = format!("{}/./in.jsonl", dir.to_str().unwrap());
+    for flag in ["--out", "--resume"] {
+        let (code, err) = run_failing(&["batch", path, flag, &alias], b"");
+        assert_eq!(code, 2, "{flag}: {err}");
+        assert!(err.contains("is the input file"), "{flag}: {err}");
+        assert_eq!(std::fs::read_to_string(&input).unwrap(), line, "{flag} left the input as it was");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A scene read from an endless or huge stream is refused by its size after the limit,
+/// not read whole.
+#[test]
+fn an_oversized_scene_stream_is_refused_by_size() {
+    let big = vec![b' '; syngrasp::limits::MAX_SCENE_BYTES + 10];
+    let (code, err) = run_failing(&["analyze", "-"], &big);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("the scene is over 1048576 bytes"), "{err}");
+}

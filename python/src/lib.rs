@@ -425,14 +425,17 @@ fn strip_path(message: &str, path: &str) -> String {
 /// {"line", "field", "kind", "message"}} for a bad item (the batch goes on). An item
 /// without id gets its 1-based position. `keys` ("a,b.c" or a list) keeps only those
 /// keys of each result; `jobs` worker threads (0 = every core); `window` items in flight
-/// (0 = 32 per thread).
+/// (0 = 32 per thread; at most 4096).
 #[pyfunction]
 #[pyo3(signature = (items, keys=None, jobs=0, window=0))]
 fn batch(items: &Bound<'_, PyAny>, keys: Option<&Bound<'_, PyAny>>, jobs: usize, window: usize) -> PyResult<BatchIter> {
     let keys = key_paths(keys)?;
+    if window > sb::MAX_WINDOW {
+        return Err(PyValueError::new_err(format!("window: at most {} items in flight, got {window}", sb::MAX_WINDOW)));
+    }
     let pool =
         Pool::new(jobs).map_err(|e| PyValueError::new_err(format!("cannot start {jobs} worker threads: {e}")))?;
-    let window = if window > 0 { window } else { sb::WINDOW_PER_THREAD * pool.threads() };
+    let window = if window > 0 { window } else { (sb::WINDOW_PER_THREAD * pool.threads()).min(sb::MAX_WINDOW) };
     Ok(BatchIter {
         input: items.try_iter()?.unbind(),
         keys,

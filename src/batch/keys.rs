@@ -10,7 +10,16 @@ use serde_json::{Map, Value};
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct KeyPath(pub Vec<String>);
 
-/// Parses `a,b.c` into key paths. Errors name the flag `--keys` (or `keys`).
+/// Most keys of one [`parse_keys`] list.
+pub const MAX_KEYS: usize = 4096;
+
+/// Most segments of one key path: the report is nested far less deep, and a record nested
+/// as deep as a key must stay within what JSON readers (the batch's own `--resume`
+/// included) take.
+pub const MAX_KEY_DEPTH: usize = 16;
+
+/// Parses `a,b.c` into key paths (at most [`MAX_KEYS`], each at most [`MAX_KEY_DEPTH`]
+/// segments). Errors name the flag `--keys` (or `keys`).
 pub fn parse_keys(text: &str) -> Result<Vec<KeyPath>> {
     let keys: Vec<KeyPath> = text
         .split(',')
@@ -23,6 +32,16 @@ pub fn parse_keys(text: &str) -> Result<Vec<KeyPath>> {
     }
     if let Some(k) = keys.iter().find(|k| k.0.iter().any(|s| s.is_empty())) {
         return Err(Error::field("keys", format!("empty segment in '{}'", k.0.join("."))));
+    }
+    if keys.len() > MAX_KEYS {
+        return Err(Error::field("keys", format!("{} keys, at most {MAX_KEYS} allowed", keys.len())));
+    }
+    if let Some(k) = keys.iter().find(|k| k.0.len() > MAX_KEY_DEPTH) {
+        let shown: String = k.0[..3].join(".");
+        return Err(Error::field(
+            "keys",
+            format!("'{shown}...' has {} segments, at most {MAX_KEY_DEPTH} allowed", k.0.len()),
+        ));
     }
     Ok(keys)
 }

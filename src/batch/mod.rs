@@ -54,12 +54,16 @@ pub const MAX_LINE_BYTES: usize = crate::limits::MAX_SCENE_BYTES + 4096;
 /// Default lines in flight per worker thread.
 pub const WINDOW_PER_THREAD: usize = 32;
 
+/// Most lines in flight ([`BatchOptions::window`]): each may be [`MAX_LINE_BYTES`] long, so
+/// the window bounds the batch's memory.
+pub const MAX_WINDOW: usize = 4096;
+
 /// Settings of [`run`].
 #[derive(Debug, Clone, Default)]
 pub struct BatchOptions {
     /// Keep only these keys of each result (`None` = all).
     pub keys: Option<Vec<KeyPath>>,
-    /// Lines in flight (`0` = [`WINDOW_PER_THREAD`] per worker thread).
+    /// Lines in flight (`0` = [`WINDOW_PER_THREAD`] per worker thread; at most [`MAX_WINDOW`]).
     pub window: usize,
     /// Ids to skip (already written).
     pub skip: ResumeSet,
@@ -90,7 +94,7 @@ pub fn run(
     progress: &mut dyn FnMut(&Progress),
 ) -> io::Result<Progress> {
     let pool = Pool::new(opts.jobs)?;
-    let window = if opts.window > 0 { opts.window } else { WINDOW_PER_THREAD * pool.threads() };
+    let window = if opts.window > 0 { opts.window } else { WINDOW_PER_THREAD * pool.threads() }.min(MAX_WINDOW);
     let mut lines = Lines::new(input, MAX_LINE_BYTES);
     let mut p = Progress::default();
     let keys = opts.keys.as_deref();

@@ -4,7 +4,12 @@
 use serde_json::Value;
 use std::collections::HashSet;
 use std::hash::{Hash, Hasher};
-use std::io::{self, BufRead};
+use std::io::{self, BufRead, Read};
+
+/// Longest line of a resumed output: far above any record (the report of the largest
+/// scene the limits allow is a few MB), so that a file that is not an output, or one
+/// ending in a run of bytes without a newline, is refused instead of read whole.
+pub const MAX_RECORD_BYTES: usize = 256 << 20;
 
 /// The ids already written to an output, kept as 128-bit hashes of their JSON text
 /// (16 bytes each; the string `"5"` and the number `5` are different ids).
@@ -36,7 +41,13 @@ impl ResumeSet {
         let mut n = 0usize;
         loop {
             buf.clear();
-            let len = r.read_until(b'\n', &mut buf)?;
+            let len = (&mut r).take(MAX_RECORD_BYTES as u64 + 1).read_until(b'\n', &mut buf)?;
+            if len > MAX_RECORD_BYTES {
+                return Err(io::Error::new(
+                    io::ErrorKind::InvalidData,
+                    format!("resume file line {}: over {MAX_RECORD_BYTES} bytes, not a batch record", n + 1),
+                ));
+            }
             if len == 0 || buf.last() != Some(&b'\n') {
                 break;
             }
@@ -87,5 +98,15 @@ mod tests {
         assert!(!set.contains(&json!("1")) && !set.contains(&json!(3)));
         assert_eq!(len as usize, text.rfind('\n').unwrap() + 1);
         assert!(ResumeSet::read("[1]\n".as_bytes()).is_err());
+    }
+
+    /// A file ending in a run of bytes without a newline longer than any record (a sparse
+    /// file, `/dev/zero`) is refused after `MAX_RECORD_BYTES`, not read into memory whole.
+    #[test]
+    fn a_line_longer_than_any_record_is_refused() {
+        let head = "{\"id\":1,\"report\":{}}\n";
+        let endless = head.as_bytes().chain(std::io::repeat(0));
+        let e = ResumeSet::read(std::io::BufReader::new(endless)).unwrap_err();
+        assert!(e.to_string().contains("resume file line 2: over"), "{e}");
     }
 }

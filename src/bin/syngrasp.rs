@@ -38,11 +38,11 @@ commands:
   batch [IN.jsonl] [options]      JSON Lines: one scene or job per line (IN or standard
                                   input), one record per line in input order (README:
                                   Batch); all cores
-      --keys a,b.c                keep only these keys of each result
-      --jobs N                    worker threads (default: every core)
+      --keys a,b.c                keep only these keys of each result (at most 16 levels deep)
+      --jobs N                    worker threads (default: every core; at most 1024)
       --out FILE                  write to FILE instead of standard output
       --resume FILE               skip the ids already in FILE and append to it
-      --window N                  lines in flight (default 32 per thread)
+      --window N                  lines in flight (default 32 per thread; at most 4096)
   example NAME                    run one of the paper's examples and print its numbers
                                   (tendon, fourbar, writing, mapping, planner)
   bench [--reps N] [--robot]      time the engine (median over N repetitions) and print JSON
@@ -51,16 +51,50 @@ commands:
   export-hand NAME --urdf|--mjcf  print a built-in or bundled hand as URDF or MJCF
   help                            this text";
 
+/// A scene file's text (`-`: standard input), read no further than one byte past
+/// `limits::MAX_SCENE_BYTES` (so that `/dev/zero` or an endless pipe is refused by size
+/// instead of filling the memory); the scene parser names the size.
 fn read_input(path: &str) -> Result<String, String> {
-    if path == "-" {
-        let mut s = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
-            .map_err(|e| format!("cannot read standard input: {e}"))?;
-        Ok(s)
+    use std::io::Read;
+    let cap = syngrasp::limits::MAX_SCENE_BYTES as u64 + 1;
+    let mut bytes = Vec::new();
+    let read = if path == "-" {
+        std::io::stdin()
+            .lock()
+            .take(cap)
+            .read_to_end(&mut bytes)
+            .map_err(|e| format!("cannot read standard input: {e}"))
     } else {
-        std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))
+        std::fs::File::open(path)
+            .and_then(|f| f.take(cap).read_to_end(&mut bytes))
+            .map_err(|e| format!("cannot read {path}: {e}"))
+    };
+    read?;
+    if bytes.len() as u64 >= cap {
+        return Err(format!(
+            "{}: the scene is over {} bytes, at most {} allowed",
+            if path == "-" { "standard input" } else { path },
+            syngrasp::limits::MAX_SCENE_BYTES,
+            syngrasp::limits::MAX_SCENE_BYTES
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("cannot read {path}: not UTF-8 text ({e})"))
+}
+
+/// Whether two paths name the same existing file (a path that does not exist yet is no
+/// other file).
+fn same_file(a: &str, b: &str) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
     }
 }
+
+/// Most repetitions of `syngrasp bench` (the default is 300; a million takes hours).
+const MAX_BENCH_REPS: usize = 1_000_000;
+
+/// Most worker threads of `syngrasp batch` (each reserves `limits::STACK_BYTES` of stack).
+const MAX_JOBS: usize = 1024;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -96,9 +130,9 @@ fn main() -> ExitCode {
                     continue;
                 }
                 match (a.as_str(), it.next().map(|v| v.parse::<usize>())) {
-                    ("--reps", Some(Ok(n))) if n > 0 => reps = n,
+                    ("--reps", Some(Ok(n))) if (1..=MAX_BENCH_REPS).contains(&n) => reps = n,
                     _ => {
-                        eprintln!("error: bench takes --reps N (a positive integer)\n{USAGE}");
+                        eprintln!("error: bench takes --reps N (a whole number from 1 to {MAX_BENCH_REPS})\n{USAGE}");
                         return ExitCode::from(2);
                     }
                 }
@@ -438,14 +472,14 @@ fn cli_batch(args: &[String]) -> ExitCode {
                 }
                 "--jobs" => {
                     jobs = parse_flag(flag_value(&mut it, a)?, a, "a positive whole number")?;
-                    if jobs == 0 {
-                        return Err("--jobs: must be at least 1".into());
+                    if !(1..=MAX_JOBS).contains(&jobs) {
+                        return Err(format!("--jobs: must be from 1 to {MAX_JOBS}"));
                     }
                 }
                 "--window" => {
                     opts.window = parse_flag(flag_value(&mut it, a)?, a, "a positive whole number")?;
-                    if opts.window == 0 {
-                        return Err("--window: must be at least 1".into());
+                    if !(1..=syngrasp::batch::MAX_WINDOW).contains(&opts.window) {
+                        return Err(format!("--window: must be from 1 to {}", syngrasp::batch::MAX_WINDOW));
                     }
                 }
                 "--out" | "--resume" => {
@@ -460,6 +494,12 @@ fn cli_batch(args: &[String]) -> ExitCode {
     })();
     if let Err(e) = parsed {
         return bad_input(&format!("{e} (see `syngrasp help`)"));
+    }
+    if let (Some((path, resume)), Some(input)) = (&out, &input) {
+        if input != "-" && same_file(path, input) {
+            let flag = if *resume { "--resume" } else { "--out" };
+            return bad_input(&format!("{flag} {path} is the input file: the output would overwrite it"));
+        }
     }
     let fail = |msg: String| {
         eprintln!("error: {msg}");
