@@ -264,3 +264,33 @@ fn big_scene() -> String {
     }
     json!({"version": 1, "hand": {"model": "paradigmatic"}, "q": vec![0.3; 20], "contacts": contacts}).to_string()
 }
+
+/// A solid without a centre or size is placed for the hand; on a description given by
+/// path, once the tool has read it (it was refused as "not read" before), the same as for
+/// the same description given inline. Until it is read, the scene writes the object back
+/// as it was given.
+#[test]
+fn a_default_placed_solid_on_a_description_read_from_a_file_is_placed_for_that_hand() {
+    let dir = temp_dir("robot-cli-placed");
+    copy_allegro(&dir, true);
+    let by_path = write_scene(&dir, json!({"shape": "sphere"}));
+    let text = std::fs::read_to_string(dir.join("hand/allegro.urdf")).unwrap();
+    let mut inline: Value = serde_json::from_str(&std::fs::read_to_string(&by_path).unwrap()).unwrap();
+    inline["hand"]["text"] = json!(text);
+    let inline_path = dir.join("inline.json");
+    std::fs::write(&inline_path, inline.to_string()).unwrap();
+    let report = |p: &Path| {
+        let (code, out, err) = run(&["analyze", p.to_str().unwrap()], &dir, None);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<Value>(&out).unwrap()
+    };
+    let (a, b) = (report(&by_path), report(&inline_path));
+    assert_eq!(a["object_center"], b["object_center"]);
+    assert_eq!(a["wrench_space"]["torque_scale_source"], "object_radius", "{}", a["wrench_space"]);
+    assert_eq!(a["wrench_space"]["torque_scale"], b["wrench_space"]["torque_scale"]);
+    let (code, _, err) = run(&["close", by_path.to_str().unwrap()], &dir, None);
+    assert_eq!(code, 0, "{err}");
+    let parsed = syngrasp::Scene::from_json(&std::fs::read_to_string(&by_path).unwrap()).unwrap();
+    assert_eq!(parsed.to_value()["object"], json!({"shape": "sphere"}));
+    let _ = std::fs::remove_dir_all(&dir);
+}

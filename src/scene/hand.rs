@@ -200,6 +200,9 @@ impl Scene {
                 self.pose = h.placement;
             }
         }
+        if let Some(object) = self.object_pending.take() {
+            self.object = super::object::parse_object(&object, "object", self)?;
+        }
         Ok(())
     }
 }

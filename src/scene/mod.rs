@@ -55,6 +55,11 @@ pub struct Scene {
     pub friction_given: bool,
     /// A free-text name of the scene (optional; kept for round trips, not analysed).
     pub name: Option<String>,
+    /// The scene's `object` as given, while a solid without a centre or size waits for the
+    /// robot description it is placed for (a `hand.urdf`/`hand.mjcf` path not read yet):
+    /// [`Scene::load_files_from`] places it once the hand is read, and
+    /// [`Scene::to_value`] writes it back as it was given until then.
+    pub object_pending: Option<Value>,
 }
 
 const SCENE_KEYS: [&str; 12] =
@@ -80,6 +85,7 @@ impl Scene {
             friction: FrictionSpec::default(),
             friction_given: false,
             name: None,
+            object_pending: None,
         }
     }
 
@@ -173,9 +179,14 @@ impl Scene {
         }
         if let Some(o) = non_null(obj.get("object")) {
             // A solid without a centre or size is placed for the hand as parsed so far
-            // (hand, pose, q: all read above).
-            let object = object::parse_object(o, "object", &scene)?;
-            scene.object = object;
+            // (hand, pose, q: all read above); for a robot description not read yet, once
+            // it is (the fields are checked then).
+            let unread = matches!(&scene.hand, HandSpec::Robot(r) if r.imported.is_none() && r.text.is_none());
+            if unread && object::needs_placement(o) {
+                scene.object_pending = Some(o.clone());
+            } else {
+                scene.object = object::parse_object(o, "object", &scene)?;
+            }
         }
         if let Some(s) = non_null(obj.get("stiffness")) {
             let so = json::object(s, "stiffness")?;
@@ -232,7 +243,7 @@ impl Scene {
             },
         );
         m.insert("contacts".into(), Value::Array(self.contacts.iter().map(contact::contact_to_json).collect()));
-        m.insert("object".into(), object::object_to_json(&self.object));
+        m.insert("object".into(), self.object_pending.clone().unwrap_or_else(|| object::object_to_json(&self.object)));
         let st = |s: &Stiffness| match s {
             Stiffness::Scalar(k) => json::num(*k),
             Stiffness::Matrix(m) => json::mat_to_json(m),

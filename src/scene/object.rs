@@ -62,6 +62,14 @@ fn placement_hand(scene: &Scene) -> Result<(crate::kinematics::HandModel, Vec<Re
     Ok((model, q))
 }
 
+/// Whether the object value `v` is a solid (sphere, cube, cylinder) without a centre or
+/// without a size: one that [`parse_object`] places for the scene's hand.
+pub(super) fn needs_placement(v: &Value) -> bool {
+    let Some(obj) = v.as_object() else { return false };
+    let solid = matches!(obj.get("shape").and_then(Value::as_str), Some("sphere" | "cube" | "cylinder"));
+    solid && (non_null(obj.get("center")).is_none() || non_null(obj.get("size")).is_none())
+}
+
 /// `scene` supplies the hand, pose and posture for a solid's default centre and size.
 pub(super) fn parse_object(v: &Value, path: &str, scene: &Scene) -> Result<ObjectSpec> {
     let obj = json::object(v, path)?;
