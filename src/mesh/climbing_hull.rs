@@ -54,12 +54,85 @@ impl std::fmt::Debug for ClimbingHull {
     }
 }
 
+/// Facets the quickhull of one point set may create (about 70 MB of scratch and a fifth
+/// of a second): a hull of about 130,000 triangles, far finer than a collision shape needs.
+pub const MAX_HULL_FACETS: usize = 400_000;
+
+/// Points on which parry's hull is the fallback (70 ms for 20,000 points on a sphere).
+const PARRY_HULL_MAX_POINTS: usize = 20_000;
+
+/// The convex hull of `points` by [`crate::geometry::hull`]: its vertices (the input points
+/// it uses, in the order of first use) and its triangles, counter-clockwise seen from
+/// outside; `None` where it would need a joggle, or for flat points; the error when the
+/// hull is too fine for [`MAX_HULL_FACETS`].
+#[allow(clippy::type_complexity)]
+fn quickhull_triangles(points: &[Vector]) -> Result<Option<(Vec<Vector>, Vec<[u32; 3]>)>, String> {
+    use crate::geometry::hull::{hull_summary_within, HullError};
+    let pts: Vec<[Real; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+    let hull = match hull_summary_within(&pts, 1e-10, 1, false, MAX_HULL_FACETS) {
+        Ok(h) => h,
+        Err(HullError::TooManyFacets { limit }) => {
+            return Err(format!(
+                "its convex hull is too fine: more than {limit} facets ({} points; simplify the mesh)",
+                points.len()
+            ))
+        }
+        Err(_) => return Ok(None),
+    };
+    if hull.affine_dim < 3 || hull.joggle > 0.0 || hull.vertices.is_empty() {
+        return Ok(None);
+    }
+    let mut index = vec![u32::MAX; points.len()];
+    let mut used = Vec::new();
+    let mut triangles = Vec::with_capacity(hull.vertices.len());
+    for (v, n) in hull.vertices.iter().zip(&hull.normals) {
+        let mut t = [0u32; 3];
+        for (k, &i) in v[..3].iter().enumerate() {
+            let Some(slot) = index.get_mut(i as usize) else { return Ok(None) };
+            if *slot == u32::MAX {
+                *slot = used.len() as u32;
+                used.push(points[i as usize]);
+            }
+            t[k] = *slot;
+        }
+        let [a, b, c] = t.map(|i| used[i as usize]);
+        if (b - a).cross(c - a).dot(Vector::new(n[0], n[1], n[2])) < 0.0 {
+            t.swap(1, 2);
+        }
+        triangles.push(t);
+    }
+    Ok(Some((used, triangles)))
+}
+
 impl ClimbingHull {
     /// The hull of `points`; the error says why there is none (no hull, no volume relative
     /// to the cube of the points' extent, not a closed convex mesh).
     pub fn from_points(points: &[Vector]) -> Result<Self, String> {
+        // The engine's quickhull, within a facet budget (parry's hull took 29 s on the
+        // 600,000 points of a 200,000-triangle mesh of a sphere, within the mesh limits);
+        // parry's where the quickhull would need a joggle, on a point set small enough for it.
+        match quickhull_triangles(points) {
+            Ok(Some((points, triangles))) => {
+                if let Ok(hull) = Self::from_hull(points, triangles) {
+                    return Ok(hull);
+                }
+            }
+            Ok(None) => {}
+            Err(too_fine) => return Err(too_fine),
+        }
+        if points.len() > PARRY_HULL_MAX_POINTS {
+            return Err(format!(
+                "no convex hull: the points are numerically degenerate and too many ({}) for the fallback (at most {PARRY_HULL_MAX_POINTS})",
+                points.len()
+            ));
+        }
         let (points, triangles) =
             parry3d_f64::transformation::try_convex_hull(points).map_err(|e| format!("no convex hull: {e:?}"))?;
+        Self::from_hull(points, triangles)
+    }
+
+    /// The climbing hull of a convex hull given as its vertices and outward triangles.
+    fn from_hull(points: Vec<Vector>, triangles: Vec<[u32; 3]>) -> Result<Self, String> {
         // A flat set's "hull" is two sheets: no volume. Summed about a vertex of the hull
         // and judged against the cube of its bounding box's diagonal, so that a hull far
         // from the origin is judged by its own size.
@@ -335,6 +408,39 @@ mod tests {
             assert!((half.local_support_point(dir).dot(dir) - want).abs() < 1e-12);
         }
         assert!(hull.scaled(0.0).is_none() && hull.scaled(Real::NAN).is_none());
+    }
+
+    /// The engine's quickhull and parry's give the same solid: the same volume, and every
+    /// point of the set inside or on the other's hull.
+    #[test]
+    fn the_quickhull_is_parrys_hull() {
+        let mut rng = Rng::new(5);
+        let ico: Vec<Vector> = crate::mesh::icosphere(10.0, 3).vertices.iter().map(crate::mesh::to_p).collect();
+        let cloud: Vec<Vector> = (0..500).map(|_| random_dir(&mut rng) * 7.0).collect();
+        for (what, points) in [("icosphere", ico), ("cloud", cloud)] {
+            let (qp, qt) = quickhull_triangles(&points).unwrap().expect("no joggle needed");
+            let (pp, pt) = parry3d_f64::transformation::try_convex_hull(&points).unwrap();
+            let volume = |p: &[Vector], t: &[[u32; 3]]| -> Real {
+                t.iter().map(|t| p[t[0] as usize].dot(p[t[1] as usize].cross(p[t[2] as usize])) / 6.0).sum()
+            };
+            let (vq, vp) = (volume(&qp, &qt), volume(&pp, &pt));
+            assert!(vq > 0.0 && (vq - vp).abs() <= 1e-12 * vp, "{what}: {vq} vs {vp}");
+            let mut q = qp.clone();
+            q.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
+            let mut p = pp.clone();
+            p.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
+            assert_eq!(q, p, "{what}: the same vertices");
+        }
+    }
+
+    /// A hull finer than the facet budget is refused at once, saying so (parry's hull of
+    /// these 200,000 points on a sphere is 400,000 triangles and seconds).
+    #[test]
+    fn a_hull_finer_than_the_budget_is_refused() {
+        let mut rng = Rng::new(9);
+        let sphere: Vec<Vector> = (0..200_000).map(|_| random_dir(&mut rng).normalize() * 20.0).collect();
+        let e = ClimbingHull::from_points(&sphere).unwrap_err();
+        assert!(e.contains("too fine: more than 400000 facets"), "{e}");
     }
 
     #[test]

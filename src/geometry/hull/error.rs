@@ -14,6 +14,9 @@ pub enum HullError {
     /// A facet came out numerically degenerate or the facet graph did not close (`why`);
     /// after the joggled retries, the reason of the last one.
     Degenerate { why: &'static str },
+    /// The construction created more than `limit` facets (its storage bound; a joggle
+    /// would not make fewer).
+    TooManyFacets { limit: usize },
 }
 
 impl fmt::Display for HullError {
@@ -39,6 +42,9 @@ impl From<HullError> for crate::Error {
             HullError::NotFinite { point } => Error::field(format!("points[{point}]"), "must be finite"),
             HullError::Degenerate { why } => {
                 Error::numerical("convex hull", format!("failed even on joggled input: {why}"))
+            }
+            HullError::TooManyFacets { limit } => {
+                Error::numerical("convex hull", format!("more than {limit} facets created, the most allowed"))
             }
         }
     }

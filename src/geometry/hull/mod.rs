@@ -93,6 +93,10 @@ impl HullSummary {
     }
 }
 
+/// Facets a construction may create (created, not kept: about 180 bytes each, so 360 MB
+/// at most) before it stops with [`HullError::TooManyFacets`].
+pub const MAX_FACETS: usize = 2_000_000;
+
 /// The hull of `N`-coordinate points (`2 <= N <=` [`MAX_HULL_DIM`]) as a [`HullSummary`];
 /// `tol_rel` and `seed` as in [`ConvexHull::new`]. `with_volume`: also the volume.
 pub fn hull_summary<const N: usize>(
@@ -100,6 +104,18 @@ pub fn hull_summary<const N: usize>(
     tol_rel: Real,
     seed: u64,
     with_volume: bool,
+) -> Result<HullSummary, HullError> {
+    hull_summary_within(points, tol_rel, seed, with_volume, MAX_FACETS)
+}
+
+/// [`hull_summary`] that stops with [`HullError::TooManyFacets`] once it has created
+/// `max_facets` facets (for hulls whose size bounds what their users can afford).
+pub fn hull_summary_within<const N: usize>(
+    points: &[[Real; N]],
+    tol_rel: Real,
+    seed: u64,
+    with_volume: bool,
+    max_facets: usize,
 ) -> Result<HullSummary, HullError> {
     if !(2..=MAX_HULL_DIM).contains(&N) {
         return Err(HullError::Dimension { dim: N });
@@ -115,7 +131,7 @@ pub fn hull_summary<const N: usize>(
             a
         })
         .collect();
-    let (built, _, joggle) = construct(&rows, N, tol_rel, seed)?;
+    let (built, _, joggle) = construct(&rows, N, tol_rel, seed, max_facets)?;
     let volume = if with_volume { volume_of::<N>(&built) } else { 0.0 };
     let volume_uncertainty = if with_volume && built.affine_dim == N {
         let scale = rows.iter().flat_map(|p| p[..N].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
@@ -141,12 +157,13 @@ fn construct(
     dim: usize,
     tol_rel: Real,
     seed: u64,
+    max_facets: usize,
 ) -> Result<(quickhull::Built, Vec<Pt>, Real), HullError> {
     let scale = rows.iter().flat_map(|p| p[..dim].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
     let tol = absolute_tol(tol_rel, scale);
     let scale = if scale > 0.0 { scale } else { 1.0 };
-    let mut built = quickhull::build(rows, dim, tol);
-    if built.is_ok() {
+    let mut built = quickhull::build(rows, dim, tol, max_facets);
+    if built.is_ok() || matches!(built, Err(HullError::TooManyFacets { .. })) {
         return built.map(|b| (b, rows.to_vec(), 0.0));
     }
     let mut rng = SplitMix64::new(seed);
@@ -163,7 +180,10 @@ fn construct(
                 q[c] = p[c] + joggle * scale * (2.0 * rng.next_f64() - 1.0);
             }
         }
-        built = quickhull::build(&pts, dim, tol);
+        built = quickhull::build(&pts, dim, tol, max_facets);
+        if matches!(built, Err(HullError::TooManyFacets { .. })) {
+            break;
+        }
     }
     built.map(|b| (b, pts, joggle))
 }
@@ -301,7 +321,7 @@ impl ConvexHull {
                 a
             })
             .collect();
-        let (built, pts, joggle) = construct(&rows, dim, tol_rel, seed)?;
+        let (built, pts, joggle) = construct(&rows, dim, tol_rel, seed, MAX_FACETS)?;
         let facets = (0..built.offset.len())
             .map(|f| Facet {
                 vertices: built.verts[f][..dim].iter().map(|&v| v as usize).collect(),

@@ -125,35 +125,41 @@ impl Scratch {
 
 /// The hull of the `points` (`d` leading coordinates each; `tol` the absolute
 /// coplanarity tolerance); [`HullError::Degenerate`] when a facet comes out numerically
-/// degenerate or the facet graph does not close (the caller retries on joggled input).
+/// degenerate or the facet graph does not close (the caller retries on joggled input);
+/// [`HullError::TooManyFacets`] when more than `max_facets` were created.
 /// Flat points give no facets, their affine dimension and their centroid as interior.
-pub(super) fn build(pts: &[Pt], d: usize, tol: Real) -> Result<Built, HullError> {
+pub(super) fn build(pts: &[Pt], d: usize, tol: Real, max_facets: usize) -> Result<Built, HullError> {
     match d {
-        2 => build_in::<2>(pts, tol),
-        3 => build_in::<3>(pts, tol),
-        4 => build_in::<4>(pts, tol),
-        5 => build_in::<5>(pts, tol),
-        6 => build_in::<6>(pts, tol),
-        7 => build_in::<7>(pts, tol),
-        8 => build_in::<8>(pts, tol),
+        2 => build_in::<2>(pts, tol, max_facets),
+        3 => build_in::<3>(pts, tol, max_facets),
+        4 => build_in::<4>(pts, tol, max_facets),
+        5 => build_in::<5>(pts, tol, max_facets),
+        6 => build_in::<6>(pts, tol, max_facets),
+        7 => build_in::<7>(pts, tol, max_facets),
+        8 => build_in::<8>(pts, tol, max_facets),
         _ => Err(HullError::Dimension { dim: d }),
     }
 }
 
 /// [`build`] in dimension `D` (a constant, so that the loops over coordinates unroll), in
 /// the thread's kept storage.
-fn build_in<const D: usize>(pts: &[Pt], tol: Real) -> Result<Built, HullError> {
+fn build_in<const D: usize>(pts: &[Pt], tol: Real, max_facets: usize) -> Result<Built, HullError> {
     with_kept(
         &SCRATCH,
         |scratch| {
             scratch.reset();
-            build_with::<D>(pts, tol, scratch)
+            build_with::<D>(pts, tol, max_facets, scratch)
         },
         |scratch| scratch.fs.f.capacity() <= KEPT_FACETS,
     )
 }
 
-fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> Result<Built, HullError> {
+fn build_with<const D: usize>(
+    pts: &[Pt],
+    tol: Real,
+    max_facets: usize,
+    scratch: &mut Scratch,
+) -> Result<Built, HullError> {
     let d = D;
     let n = pts.len();
     let mut centroid = [0.0; M];
@@ -323,7 +329,6 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
     }
     queue.extend(0..=d);
     let mut stamp: u32 = 0;
-    let max_facets = 2_000_000usize;
     while let Some(f0) = queue.pop() {
         if !fs.f[f0].alive || fs.f[f0].head == NONE {
             continue;
@@ -425,7 +430,7 @@ fn build_with<const D: usize>(pts: &[Pt], tol: Real, scratch: &mut Scratch) -> R
         }
         queue.extend(new_ids.iter().copied());
         if fs.f.len() > max_facets {
-            return Err(HullError::Degenerate { why: "too many facets" });
+            return Err(HullError::TooManyFacets { limit: max_facets });
         }
     }
     let mut out = Built {
