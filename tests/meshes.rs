@@ -623,3 +623,27 @@ fn a_share_link_carries_an_inline_mesh() {
         _ => panic!(),
     }
 }
+
+/// A mesh object that is not closed analyses, with a warning that says so and how many
+/// edges are open; a closed one has none.
+#[test]
+fn an_open_mesh_object_is_analysed_with_a_warning() {
+    let closed = cube_obj();
+    // The cube without its last face: four open edges.
+    let open: String = closed
+        .lines()
+        .filter(|l| *l != closed.lines().filter(|l| l.starts_with("f ")).last().unwrap())
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let warnings = |obj: &str| {
+        let text = serde_json::to_string(obj).unwrap();
+        let scene = format!(
+            r#"{{"version": 1, "hand": {{"model": "three_fingered"}}, "contacts": [{{"finger": 0, "tip": true}}, {{"finger": 1, "tip": true}}, {{"finger": 2, "tip": true}}], "object": {{"shape": "mesh", "text": {text}, "format": "obj"}}}}"#
+        );
+        let r = syngrasp::analyze(&Scene::from_json(&scene).unwrap()).unwrap();
+        r.warnings.of("object_center").to_vec()
+    };
+    assert!(warnings(&closed).is_empty(), "{:?}", warnings(&closed));
+    let w = warnings(&open);
+    assert!(w.iter().any(|m| m.contains("is not closed (4 edges without exactly two triangles)")), "{w:?}");
+}

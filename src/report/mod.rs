@@ -326,6 +326,17 @@ pub fn analyze_with(scene: &Scene, opts: &Options) -> Result<Report> {
     for msg in &g.warnings {
         w.add("contacts", msg.clone());
     }
+    if let crate::scene::ObjectSpec::Solid(crate::scene::Solid { mesh: Some(m), .. }) = &scene.object {
+        if let Some(open) = m.geometry().map(|g| g.open_edges()).filter(|&n| n > 0) {
+            w.add(
+                "object_center",
+                format!(
+                    "the mesh object '{}' is not closed ({open} edges without exactly two triangles): inside and outside near its openings are as its surface normals say",
+                    m.name()
+                ),
+            );
+        }
+    }
     let outside = crate::synergies::joints_outside_limits(&g.model, &g.kin.q);
     if !outside.is_empty() {
         w.add("q", format!("joints {outside:?} are outside the hand's joint limits"));
