@@ -630,11 +630,8 @@ fn a_share_link_carries_an_inline_mesh() {
 fn an_open_mesh_object_is_analysed_with_a_warning() {
     let closed = cube_obj();
     // The cube without its last face: four open edges.
-    let open: String = closed
-        .lines()
-        .filter(|l| *l != closed.lines().filter(|l| l.starts_with("f ")).last().unwrap())
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let last_face = closed.lines().rfind(|l| l.starts_with("f ")).unwrap();
+    let open: String = closed.lines().filter(|l| *l != last_face).map(|l| format!("{l}\n")).collect();
     let warnings = |obj: &str| {
         let text = serde_json::to_string(obj).unwrap();
         let scene = format!(
