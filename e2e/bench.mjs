@@ -17,6 +17,9 @@
 //             rasterisation of the frame is included), total  the frame's own work
 //             (analysis to drawn), input_to_frame  from the first input event of the frame
 //             to the end of its rendering (including the waits).
+// `browser_work_per_drag_frame`: Chromium's own main-thread work per frame of the same
+// drag (style, layout, paint, pre-paint, layerize, commit, from a trace), which follows
+// the page's frame and is not in its timings.
 // Series: `mouse_drag` (real mouse on the z1 slider: every frame's edit is the full
 // analysis, the wrench space included, as the page does, and the frames are drafts: drawn
 // at half resolution with coarser meshes, as the user sees them during the drag;
@@ -180,8 +183,51 @@ const keyboard = async () => {
   }
 };
 
+/**
+ * The browser's own work on its main thread per drag frame, outside the page's frame
+ * (which ends when the render call returns): style, layout, paint, pre-paint, layerize and
+ * commit, summed from a Chromium trace of a mouse drag (devtools.timeline) and divided by
+ * the frames the page recorded.
+ */
+async function browserWork() {
+  const file = path.join(OUT, 'drag-trace.json');
+  fs.mkdirSync(OUT, { recursive: true });
+  await page.evaluate(() => {
+    window.syngrasp.syncFrames(false);
+    window.syngrasp.clearTimings();
+  });
+  await browser.startTracing(page, {
+    path: file,
+    categories: ['devtools.timeline', 'disabled-by-default-devtools.timeline'],
+  });
+  await mouse();
+  await frames(page);
+  await browser.stopTracing();
+  const n = (await page.evaluate(() => window.syngrasp.timings())).length;
+  const events = JSON.parse(fs.readFileSync(file, 'utf8')).traceEvents;
+  fs.rmSync(file);
+  const main = events.find((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
+  const names = {
+    UpdateLayoutTree: 'style',
+    Layout: 'layout',
+    Paint: 'paint',
+    PrePaint: 'pre_paint',
+    Layerize: 'layerize',
+    Commit: 'commit',
+  };
+  const ms = Object.fromEntries(Object.values(names).map((k) => [k, 0]));
+  for (const e of events) {
+    if (e.ph === 'X' && main && e.pid === main.pid && e.tid === main.tid && names[e.name])
+      ms[names[e.name]] += e.dur / 1000;
+  }
+  const per = Object.fromEntries(Object.entries(ms).map(([k, v]) => [k, v / Math.max(1, n)]));
+  per.total = Object.values(per).reduce((a, b) => a + b, 0);
+  return { frames: n, ms_per_frame: per };
+}
+
 const out = { setup };
 out.mouse_drag = await series(mouse, false);
+out.browser_work_per_drag_frame = await browserWork();
 out.mouse_drag_gpu = await series(mouse, true);
 out.keyboard = await series(keyboard, false);
 out.keyboard_gpu = await series(keyboard, true);

@@ -5,7 +5,7 @@
 import { LOCAL_PREFIX, loadStoredFragment, SceneHistory } from './scene-history.js';
 import { SyngraspApp } from './syngrasp-app.js';
 import { createAnalysisPanel } from './ui/analysis-panel.js';
-import { $, download, fill, h } from './ui/dom.js';
+import { $, download, fill, h, setText } from './ui/dom.js';
 import { createExamplesPanel } from './ui/examples-panel.js';
 import { installExplanations } from './ui/explain.js';
 import { createGraspPanel } from './ui/grasp-panel.js';
@@ -178,7 +178,7 @@ function showLegend() {
   if (key === legendKey) {
     for (const { role, detail } of entries) {
       const d = legendDetails.get(role);
-      if (d && d.textContent !== detail) d.textContent = detail;
+      if (d) setText(d, detail);
     }
     return;
   }

@@ -3,7 +3,7 @@
 // manipulability ellipsoids' semi-axes. Numbers come from the session's summary (equal
 // to report()'s); every shown value keeps its exact number in data-value.
 
-import { $, fill, fmt, h, num } from './dom.js';
+import { $, fill, fmt, h, num, setText } from './dom.js';
 import { explain, explainId, explainKeyOf, explainProps, explanation } from './explain.js';
 
 const QUALITY = [
@@ -61,7 +61,7 @@ class Slots {
       (el) => {
         if (el.dataset.value === value) return;
         el.dataset.value = value;
-        el.textContent = fmt(x, digits);
+        setText(el, fmt(x, digits));
       },
     );
   }
@@ -77,7 +77,7 @@ class Slots {
         el.setAttribute('aria-describedby', explainId(ek));
       }
       el.dataset.value = String(v);
-      el.textContent = short ? (v ? '✓' : '✗') : v ? `✓ ${yes}` : `✗ ${no}`;
+      setText(el, short ? (v ? '✓' : '✗') : v ? `✓ ${yes}` : `✗ ${no}`);
     };
     return this.#slot(
       key,
@@ -130,7 +130,7 @@ export function createAnalysisPanel(
   function update(summary, state) {
     const set = (id, t) => {
       const el = $(id);
-      if (el.textContent !== t) el.textContent = t;
+      setText(el, t);
     };
     for (const k of ['hand', 'nq', 'nz', 'nc', 'nl']) {
       const dd = $(`summary-${k}`);

@@ -1,5 +1,5 @@
-// Small DOM helpers. Text is only ever set with textContent (never innerHTML), so scene
-// and link text cannot become markup.
+// Small DOM helpers. Text is only ever set as text (textContent or a text node's data, never
+// innerHTML), so scene and link text cannot become markup.
 
 /** Creates an element: h('button', { type: 'button', onclick }, 'text', child, ...). */
 export function h(tag, props = {}, ...children) {
@@ -43,6 +43,20 @@ export function fmt(x, digits = 4) {
   const a = Math.abs(x);
   if (a >= 1e6 || a < 1e-4) return x.toExponential(digits - 1).replace('e+', 'e');
   return Number(x.toPrecision(digits)).toString();
+}
+
+/**
+ * Sets the text of `el` (which holds text only), writing into its text node when it has
+ * one: the browser then re-lays out that text alone, where textContent would replace the
+ * node (a new layout object, its style recomputed) on every slider frame.
+ */
+export function setText(el, text) {
+  const t = el.firstChild;
+  if (t && t.nodeType === Node.TEXT_NODE && !t.nextSibling) {
+    if (t.data !== text) t.data = text;
+  } else if (el.textContent !== text) {
+    el.textContent = text;
+  }
 }
 
 /** A <span> showing fmt(x) that keeps the exact number in data-value (for tests and copying). */

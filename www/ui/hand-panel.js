@@ -2,7 +2,7 @@
 // (q = q_ref + S z, with the reference posture drawn as a ghost hand), joint sliders
 // grouped by finger within their limits, wrist pose and compliance.
 
-import { fill, fmt, h, numberInput, row, select } from './dom.js';
+import { fill, fmt, h, numberInput, row, select, setText } from './dom.js';
 import { createRobotHands } from './robot-hands.js';
 
 const DEG = 180 / Math.PI;
@@ -46,7 +46,7 @@ function setSlider(s, v, unit = '') {
   if (Number(s.input.value) !== v) s.input.value = String(v);
   const text = fmt(v, 3);
   if (s.out.textContent === text) return;
-  s.out.textContent = text;
+  setText(s.out, text);
   s.input.setAttribute('aria-valuetext', `${text} ${unit}`.trim());
 }
 
