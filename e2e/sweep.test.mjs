@@ -216,6 +216,21 @@ test('the singular-value bar charts of G and J follow a slider drag', async () =
       `singular_values_${name}`,
     );
   }
+  // The value axis ends at a round number just above the largest bar.
+  for (const name of ['G', 'J']) {
+    const top = Math.max(
+      ...(await page
+        .locator(`[data-plot="sv-${name}"] [data-role="y-axis"] text`)
+        .evaluateAll((els) => els.map((e) => Number(e.dataset.value)))),
+    );
+    const largest = Math.max(...sp[name]);
+    assert.ok(top >= largest && top <= (4 / 3) * largest * (1 + 1e-9), `${name}: axis top ${top} for ${largest}`);
+    const mantissa = top / 10 ** Math.floor(Math.log10(top));
+    assert.ok(
+      [1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8].some((f) => Math.abs(mantissa - f) < 1e-9),
+      `${name}: ${top}`,
+    );
+  }
   // GII is sigma_min / sigma_max of G.
   assert.ok(close(sp.G.at(-1) / sp.G[0], r.quality.gii, 1e-9));
   await dragSlider(page, '#synergy-0', 0.8);

@@ -1,7 +1,8 @@
 // Bar charts of the singular values of the grasp matrix G and the hand Jacobian J of the
 // current analysis (Session.spectra: the report's G and J), redrawn after every analysis.
-// A chart keeps its bars and writes only the numbers that changed, so a slider drag
-// costs a few attribute writes per frame.
+// A chart keeps its bars and writes only the numbers that changed, and its value axis
+// ends at a round number above the largest (niceCeiling), so a slider drag costs a few
+// attribute writes per frame and the axis stays put.
 
 import { fill, fmt, h } from './dom.js';
 import { explainSvg, s, scale, yAxis } from './svg-plot.js';
@@ -12,6 +13,21 @@ const LEFT = 46;
 const RIGHT = 6;
 const TOP = 8;
 const BOTTOM = 20;
+
+/** Tops of the value axis within each decade: the axis moves in these steps during a drag. */
+const STEPS = [1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10];
+
+/**
+ * The smallest "round" number at least `x` (1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power
+ * of ten; 0 for 0): the top of the value axis, so that it stays put while a slider moves
+ * the bars (and is not rebuilt every frame).
+ */
+export function niceCeiling(x) {
+  if (!(x > 0) || !Number.isFinite(x)) return 0;
+  const decade = 10 ** Math.floor(Math.log10(x));
+  const step = STEPS.find((f) => f * decade >= x * (1 - 1e-12)) ?? 10;
+  return Number((step * decade).toPrecision(3));
+}
 
 /** One chart (data-plot="sv-<name>"); returns {el, update(values)}. */
 function chart(name) {
@@ -72,7 +88,7 @@ function chart(name) {
       return;
     }
     if (!svg || bars.length !== list.length) build(list.length);
-    const max = Math.max(...list.map((v) => (Number.isFinite(v) ? v : 0)), 0);
+    const max = niceCeiling(Math.max(...list.map((v) => (Number.isFinite(v) ? v : 0)), 0));
     const y = scale(0, max > 0 ? max : 1, H - BOTTOM, TOP);
     list.forEach((v, i) => {
       const bar = bars[i];
