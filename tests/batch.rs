@@ -243,3 +243,39 @@ fn an_oversized_scene_stream_is_refused_by_size() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("the scene is over 1048576 bytes"), "{err}");
 }
+
+/// A wrench-space hull that outgrows the memory the process may have is an error of that
+/// section (`wrench_space` null, a warning), not an abort of the tool: 64 palm contacts
+/// on a ring make a 6-D hull of 512 points that needs about 600 MB, here under a 400 MB
+/// limit of the address space.
+#[cfg(unix)]
+#[test]
+fn a_hull_that_outgrows_the_memory_limit_is_a_warning_not_an_abort() {
+    let ring: Vec<Value> = (0..64)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::TAU / 64.0;
+            json!({"link": "palm", "point": [10.0 * a.cos(), 10.0 * a.sin(), 0.0]})
+        })
+        .collect();
+    let urdf = "<robot name=\"r\"><link name=\"palm\"/><link name=\"l0\"/><joint name=\"j0\" type=\"revolute\">\
+        <parent link=\"palm\"/><child link=\"l0\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"1 0 0\"/>\
+        <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>";
+    let scene = json!({"version": 1, "hand": {"urdf": "h.urdf", "text": urdf}, "contacts": ring});
+    let mut child = Command::new("bash")
+        .arg("-c")
+        .arg(format!("ulimit -v 400000 && exec {} analyze -", env!("CARGO_BIN_EXE_syngrasp")))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(scene.to_string().as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(report["wrench_space"].is_null(), "{}", report["wrench_space"]);
+    let warnings = report["warnings"]["wrench_space"].to_string();
+    assert!(warnings.contains("convex hull: out of memory after"), "{warnings}");
+    assert_eq!(report["nc"], 64, "the rest of the report is there");
+}

@@ -77,6 +77,7 @@ fn quickhull_triangles(points: &[Vector]) -> Result<Option<(Vec<Vector>, Vec<[u3
                 points.len()
             ))
         }
+        Err(e @ HullError::OutOfMemory { .. }) => return Err(e.to_string()),
         Err(_) => return Ok(None),
     };
     if hull.affine_dim < 3 || hull.joggle > 0.0 || hull.vertices.is_empty() {

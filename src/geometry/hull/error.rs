@@ -17,6 +17,8 @@ pub enum HullError {
     /// The construction created more than `limit` facets (its storage bound; a joggle
     /// would not make fewer).
     TooManyFacets { limit: usize },
+    /// The facets' storage could not grow past `facets` facets (the allocator refused).
+    OutOfMemory { facets: usize },
 }
 
 impl fmt::Display for HullError {
@@ -45,6 +47,9 @@ impl From<HullError> for crate::Error {
             }
             HullError::TooManyFacets { limit } => {
                 Error::numerical("convex hull", format!("more than {limit} facets created, the most allowed"))
+            }
+            HullError::OutOfMemory { facets } => {
+                Error::numerical("convex hull", format!("out of memory after {facets} facets"))
             }
         }
     }

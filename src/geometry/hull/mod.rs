@@ -163,7 +163,10 @@ fn construct(
     let tol = absolute_tol(tol_rel, scale);
     let scale = if scale > 0.0 { scale } else { 1.0 };
     let mut built = quickhull::build(rows, dim, tol, max_facets);
-    if built.is_ok() || matches!(built, Err(HullError::TooManyFacets { .. })) {
+    let final_error = |b: &Result<quickhull::Built, HullError>| {
+        matches!(b, Err(HullError::TooManyFacets { .. } | HullError::OutOfMemory { .. }))
+    };
+    if built.is_ok() || final_error(&built) {
         return built.map(|b| (b, rows.to_vec(), 0.0));
     }
     let mut rng = SplitMix64::new(seed);
@@ -181,7 +184,7 @@ fn construct(
             }
         }
         built = quickhull::build(&pts, dim, tol, max_facets);
-        if matches!(built, Err(HullError::TooManyFacets { .. })) {
+        if final_error(&built) {
             break;
         }
     }

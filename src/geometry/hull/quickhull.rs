@@ -126,7 +126,8 @@ impl Scratch {
 /// The hull of the `points` (`d` leading coordinates each; `tol` the absolute
 /// coplanarity tolerance); [`HullError::Degenerate`] when a facet comes out numerically
 /// degenerate or the facet graph does not close (the caller retries on joggled input);
-/// [`HullError::TooManyFacets`] when more than `max_facets` were created.
+/// [`HullError::TooManyFacets`] when more than `max_facets` were created,
+/// [`HullError::OutOfMemory`] when the facets' storage could not grow.
 /// Flat points give no facets, their affine dimension and their centroid as interior.
 pub(super) fn build(pts: &[Pt], d: usize, tol: Real, max_facets: usize) -> Result<Built, HullError> {
     match d {
@@ -277,6 +278,12 @@ fn build_with<const D: usize>(
                 Some(s) => s,
                 None => hyperplane(pts, vs, d, tiny, &mut [0.0; M]).unwrap_or(0.0),
             };
+        }
+        if fs.f.len() == fs.f.capacity() {
+            // The arena is most of a large hull's memory: growing it may fail (a batch of
+            // large hulls under a memory limit), which is an error, not an abort.
+            let more = fs.f.capacity().max(64);
+            fs.f.try_reserve_exact(more).map_err(|_| HullError::OutOfMemory { facets: fs.f.len() })?;
         }
         fs.f.push(FacetRec {
             normal: nrm,
