@@ -25,18 +25,18 @@ fn batch(args: &[&str], input: &str) -> Vec<Value> {
 }
 
 fn batch_text(args: &[&str], input: &str) -> String {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_syngrasp"))
-        .arg("batch")
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
+    let args: Vec<&str> = std::iter::once("batch").chain(args.iter().copied()).collect();
+    let out = run_tool(Command::new(env!("CARGO_BIN_EXE_syngrasp")).args(&args), input.as_bytes());
     assert!(out.status.success(), "batch failed: {}", String::from_utf8_lossy(&out.stderr));
     String::from_utf8(out.stdout).unwrap()
+}
+
+/// Runs `command` with `input` on its standard input; its output. The tool may stop
+/// reading early (an input over a limit): the broken pipe is not an error here.
+fn run_tool(command: &mut Command, input: &[u8]) -> std::process::Output {
+    let mut child = command.stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let _ = child.stdin.take().unwrap().write_all(input);
+    child.wait_with_output().unwrap()
 }
 
 /// A value as it reads back from its JSON text.
@@ -184,16 +184,7 @@ fn plan_and_close_jobs_equal_the_library_calls() {
 
 /// Runs `syngrasp ARGS` on `input` and returns (exit code, stderr).
 fn run_failing(args: &[&str], input: &[u8]) -> (i32, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_syngrasp"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The tool may stop reading early (that is the point): a broken pipe is expected.
-    let _ = child.stdin.take().unwrap().write_all(input);
-    let out = child.wait_with_output().unwrap();
+    let out = run_tool(Command::new(env!("CARGO_BIN_EXE_syngrasp")).args(args), input);
     (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
@@ -241,7 +232,7 @@ fn an_oversized_scene_stream_is_refused_by_size() {
     let big = vec![b' '; syngrasp::limits::MAX_SCENE_BYTES + 10];
     let (code, err) = run_failing(&["analyze", "-"], &big);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("the scene is over 1048576 bytes"), "{err}");
+    assert!(err.contains("the scene is over 1048576 bytes, the most allowed"), "{err}");
 }
 
 /// A wrench-space hull that outgrows the memory the process may have is an error of that
@@ -261,16 +252,8 @@ fn a_hull_that_outgrows_the_memory_limit_is_a_warning_not_an_abort() {
         <parent link=\"palm\"/><child link=\"l0\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"1 0 0\"/>\
         <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>";
     let scene = json!({"version": 1, "hand": {"urdf": "h.urdf", "text": urdf}, "contacts": ring});
-    let mut child = Command::new("bash")
-        .arg("-c")
-        .arg(format!("ulimit -v 400000 && exec {} analyze -", env!("CARGO_BIN_EXE_syngrasp")))
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(scene.to_string().as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
+    let limited = format!("ulimit -v 400000 && exec {} analyze -", env!("CARGO_BIN_EXE_syngrasp"));
+    let out = run_tool(Command::new("bash").arg("-c").arg(limited), scene.to_string().as_bytes());
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{err}");
     let report: Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -404,6 +404,16 @@ fn point_contacts_scene(tips: &[[f64; 3]], normals: &[[f64; 3]], center: [f64; 3
     .unwrap()
 }
 
+/// The relative bound a volume warning states: the number after `prefix`.
+fn stated_bound(warnings: &[String], prefix: &str) -> f64 {
+    warnings
+        .iter()
+        .find_map(|w| w.strip_prefix(prefix))
+        .and_then(|w| w.split(' ').next())
+        .and_then(|x| x.parse::<f64>().ok())
+        .unwrap_or_else(|| panic!("no warning '{prefix}...' in {warnings:?}"))
+}
+
 /// Where the hull needs a joggle (nearly coplanar wrenches), the volume is given only when
 /// the joggle's bound on its error is small against it: the bound covers the error on a
 /// well-conditioned wrench space (against Qhull's volume of the unjoggled wrenches,
@@ -436,12 +446,7 @@ fn a_joggled_hulls_volume_comes_with_its_bound_or_not_at_all() {
     );
     let (ws, warnings) = analyse(&well);
     assert!(warnings.iter().any(|w| w.contains("joggled")), "{warnings:?}");
-    let stated = warnings
-        .iter()
-        .find_map(|w| w.strip_prefix("volume_l1 is the joggled hull's, within "))
-        .and_then(|w| w.split(' ').next())
-        .and_then(|x| x.parse::<f64>().ok())
-        .expect("the volume's relative bound");
+    let stated = stated_bound(&warnings, "volume_l1 is the joggled hull's, within ");
     let qhull = 2.0863128480178212;
     assert!(stated < 1e-2, "{stated}");
     assert!((ws.volume_l1 - qhull).abs() <= stated * qhull, "{} against {qhull} within {stated}", ws.volume_l1);
@@ -484,12 +489,7 @@ fn a_thin_unjoggled_hulls_volume_states_its_bound() {
     let r = syngrasp::analyze(&thin).unwrap();
     let warnings = r.warnings.of("wrench_space").to_vec();
     assert!(!warnings.iter().any(|w| w.contains("joggled")), "{warnings:?}");
-    let stated = warnings
-        .iter()
-        .find_map(|w| w.strip_prefix("volume_l1 is within "))
-        .and_then(|w| w.split(' ').next())
-        .and_then(|x| x.parse::<f64>().ok())
-        .expect("the volume's relative bound");
+    let stated = stated_bound(&warnings, "volume_l1 is within ");
     let qhull = 4.5200649352225506e-27;
     let volume = r.wrench_space.unwrap().volume_l1;
     assert!(stated < 1e-2, "{stated}");

@@ -71,12 +71,8 @@ fn read_input(path: &str) -> Result<String, String> {
     };
     read?;
     if bytes.len() as u64 >= cap {
-        return Err(format!(
-            "{}: the scene is over {} bytes, at most {} allowed",
-            if path == "-" { "standard input" } else { path },
-            syngrasp::limits::MAX_SCENE_BYTES,
-            syngrasp::limits::MAX_SCENE_BYTES
-        ));
+        let name = if path == "-" { "standard input" } else { path };
+        return Err(format!("{name}: the scene is over {} bytes, the most allowed", syngrasp::limits::MAX_SCENE_BYTES));
     }
     String::from_utf8(bytes).map_err(|e| format!("cannot read {path}: not UTF-8 text ({e})"))
 }

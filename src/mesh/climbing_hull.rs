@@ -411,8 +411,8 @@ mod tests {
         assert!(hull.scaled(0.0).is_none() && hull.scaled(Real::NAN).is_none());
     }
 
-    /// The engine's quickhull and parry's give the same solid: the same volume, and every
-    /// point of the set inside or on the other's hull.
+    /// The engine's quickhull and parry's give the same solid: the same vertices and the
+    /// same volume.
     #[test]
     fn the_quickhull_is_parrys_hull() {
         let mut rng = Rng::new(5);

@@ -134,7 +134,7 @@ pub fn hull_summary_within<const N: usize>(
     let (built, _, joggle) = construct(&rows, N, tol_rel, seed, max_facets)?;
     let volume = if with_volume { volume_of::<N>(&built) } else { 0.0 };
     let volume_uncertainty = if with_volume && built.affine_dim == N {
-        let scale = rows.iter().flat_map(|p| p[..N].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
+        let scale = coordinate_scale(&rows, N);
         (absolute_tol(tol_rel, scale) + (N as Real).sqrt() * joggle * scale) * boundary_volume::<N>(&built)
     } else {
         0.0
@@ -159,9 +159,8 @@ fn construct(
     seed: u64,
     max_facets: usize,
 ) -> Result<(quickhull::Built, Vec<Pt>, Real), HullError> {
-    let scale = rows.iter().flat_map(|p| p[..dim].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
+    let scale = coordinate_scale(rows, dim);
     let tol = absolute_tol(tol_rel, scale);
-    let scale = if scale > 0.0 { scale } else { 1.0 };
     let mut built = quickhull::build(rows, dim, tol, max_facets);
     let final_error = |b: &Result<quickhull::Built, HullError>| {
         matches!(b, Err(HullError::TooManyFacets { .. } | HullError::OutOfMemory { .. }))
@@ -191,10 +190,21 @@ fn construct(
     built.map(|b| (b, pts, joggle))
 }
 
-/// The absolute coplanarity tolerance of points whose largest coordinate is `scale`: a
-/// point at most this far above a facet's plane counts as on it.
+/// The largest absolute coordinate of the points (1 when every one is 0): what the
+/// relative tolerance and the joggle are relative to.
+fn coordinate_scale(rows: &[Pt], dim: usize) -> Real {
+    let scale = rows.iter().flat_map(|p| p[..dim].iter()).fold(0.0, |a: Real, &b| a.max(b.abs()));
+    if scale > 0.0 {
+        scale
+    } else {
+        1.0
+    }
+}
+
+/// The absolute coplanarity tolerance at [`coordinate_scale`] `scale`: a point at most this
+/// far above a facet's plane counts as on it.
 fn absolute_tol(tol_rel: Real, scale: Real) -> Real {
-    tol_rel.max(1e-14) * if scale > 0.0 { scale } else { 1.0 }
+    tol_rel.max(1e-14) * scale
 }
 
 /// The volume of a built hull in dimension `D`: the sum over facets of the simplices
